@@ -1,0 +1,2 @@
+//! Command-line front end of asv-fixed-time.
+fn main() {}

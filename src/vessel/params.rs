@@ -1,0 +1,179 @@
+//! Hydrodynamic parameters of the 3-DOF surface vessel, Section 3 eqs. (10)–(12),
+//! with CyberShip II (Skjetne, Fossen and Kokotović 2005, ref. [38]) as default.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{require_finite, require_positive, ParameterError};
+
+/// Rigid-body and hydrodynamic parameters of eqs. (10)–(12), named after the
+/// hydrodynamic derivatives they hold (`x_u_dot` is X_u̇, `y_abs_v_v` is
+/// Y_|v|v, …). Units: SI (kg, kg m², m, and the matching damping units).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VesselParams {
+    /// Mass m.
+    pub m: f64,
+    /// Yaw moment of inertia I_z.
+    pub i_z: f64,
+    /// Longitudinal position of the centre of gravity x_g.
+    pub x_g: f64,
+    /// Surge added mass X_u̇.
+    pub x_u_dot: f64,
+    /// Sway added mass Y_v̇.
+    pub y_v_dot: f64,
+    /// Sway–yaw added mass Y_ṙ.
+    pub y_r_dot: f64,
+    /// Yaw–sway added mass N_v̇.
+    pub n_v_dot: f64,
+    /// Yaw added inertia N_ṙ.
+    pub n_r_dot: f64,
+    /// Linear surge damping X_u.
+    pub x_u: f64,
+    /// Quadratic surge damping X_|u|u.
+    pub x_abs_u_u: f64,
+    /// Cubic surge damping X_uuu.
+    pub x_uuu: f64,
+    /// Linear sway damping Y_v.
+    pub y_v: f64,
+    /// Quadratic sway damping Y_|v|v.
+    pub y_abs_v_v: f64,
+    /// Cross sway damping Y_|r|v.
+    pub y_abs_r_v: f64,
+    /// Linear sway–yaw damping Y_r.
+    pub y_r: f64,
+    /// Cross sway–yaw damping Y_|v|r.
+    pub y_abs_v_r: f64,
+    /// Quadratic sway–yaw damping Y_|r|r.
+    pub y_abs_r_r: f64,
+    /// Linear yaw–sway damping N_v.
+    pub n_v: f64,
+    /// Quadratic yaw–sway damping N_|v|v.
+    pub n_abs_v_v: f64,
+    /// Cross yaw–sway damping N_|r|v.
+    pub n_abs_r_v: f64,
+    /// Linear yaw damping N_r.
+    pub n_r: f64,
+    /// Cross yaw damping N_|v|r.
+    pub n_abs_v_r: f64,
+    /// Quadratic yaw damping N_|r|r.
+    pub n_abs_r_r: f64,
+}
+
+impl VesselParams {
+    /// CyberShip II, the 1:70 supply-ship model of ref. [38], with the values of
+    /// SPEC §1 (the paper itself does not list them).
+    pub const fn cybership2() -> Self {
+        Self {
+            m: 23.8,
+            i_z: 1.76,
+            x_g: 0.046,
+            x_u_dot: -2.0,
+            y_v_dot: -10.0,
+            y_r_dot: 0.0,
+            n_v_dot: 0.0,
+            n_r_dot: -1.0,
+            x_u: -0.72253,
+            x_abs_u_u: -1.32742,
+            x_uuu: -5.86643,
+            y_v: -0.88965,
+            y_abs_v_v: -36.47287,
+            y_abs_r_v: -0.805,
+            y_r: -7.250,
+            y_abs_v_r: -0.845,
+            y_abs_r_r: -3.450,
+            n_v: 0.03130,
+            n_abs_v_v: 3.95645,
+            n_abs_r_v: 0.130,
+            n_r: -1.900,
+            n_abs_v_r: 0.080,
+            n_abs_r_r: -0.750,
+        }
+    }
+
+    /// Every field with its name, in declaration order.
+    pub fn fields(&self) -> [(&'static str, f64); 23] {
+        [
+            ("m", self.m),
+            ("i_z", self.i_z),
+            ("x_g", self.x_g),
+            ("x_u_dot", self.x_u_dot),
+            ("y_v_dot", self.y_v_dot),
+            ("y_r_dot", self.y_r_dot),
+            ("n_v_dot", self.n_v_dot),
+            ("n_r_dot", self.n_r_dot),
+            ("x_u", self.x_u),
+            ("x_abs_u_u", self.x_abs_u_u),
+            ("x_uuu", self.x_uuu),
+            ("y_v", self.y_v),
+            ("y_abs_v_v", self.y_abs_v_v),
+            ("y_abs_r_v", self.y_abs_r_v),
+            ("y_r", self.y_r),
+            ("y_abs_v_r", self.y_abs_v_r),
+            ("y_abs_r_r", self.y_abs_r_r),
+            ("n_v", self.n_v),
+            ("n_abs_v_v", self.n_abs_v_v),
+            ("n_abs_r_v", self.n_abs_r_v),
+            ("n_r", self.n_r),
+            ("n_abs_v_r", self.n_abs_v_r),
+            ("n_abs_r_r", self.n_abs_r_r),
+        ]
+    }
+
+    /// Checks the domain of eq. (10): every value finite, m > 0, I_z > 0, and
+    /// M = Mᵀ > 0. A failure names the field to change.
+    pub fn validate(&self) -> Result<(), ParameterError> {
+        for (name, value) in self.fields() {
+            require_finite(name, value)?;
+        }
+        require_positive("m", self.m)?;
+        require_positive("i_z", self.i_z)?;
+        // Symmetry of (10) needs m x_g − Y_ṙ = m x_g − N_v̇, i.e. Y_ṙ = N_v̇
+        // (SPEC §5 item 2: the paper's "Y_i = N_i").
+        if self.y_r_dot != self.n_v_dot {
+            return Err(ParameterError::new(
+                "n_v_dot",
+                self.n_v_dot,
+                format!(
+                    "M of eq. (10) is symmetric only if n_v_dot = y_r_dot (= {})",
+                    self.y_r_dot
+                ),
+            ));
+        }
+        // Sylvester's criterion on the leading minors of (10).
+        let m11 = self.m - self.x_u_dot;
+        if m11 <= 0.0 {
+            return Err(ParameterError::new(
+                "x_u_dot",
+                self.x_u_dot,
+                format!("M of eq. (10) not positive definite: m - x_u_dot = {m11} <= 0"),
+            ));
+        }
+        let m22 = self.m - self.y_v_dot;
+        if m22 <= 0.0 {
+            return Err(ParameterError::new(
+                "y_v_dot",
+                self.y_v_dot,
+                format!("M of eq. (10) not positive definite: m - y_v_dot = {m22} <= 0"),
+            ));
+        }
+        let m23 = self.m * self.x_g - self.y_r_dot;
+        let m33 = self.i_z - self.n_r_dot;
+        let minor = m22 * m33 - m23 * m23;
+        if minor <= 0.0 {
+            return Err(ParameterError::new(
+                "n_r_dot",
+                self.n_r_dot,
+                format!(
+                    "M of eq. (10) not positive definite: (m - y_v_dot)(i_z - n_r_dot) - (m x_g - y_r_dot)^2 = {minor} <= 0"
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Default for VesselParams {
+    fn default() -> Self {
+        Self::cybership2()
+    }
+}

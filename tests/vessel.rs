@@ -1,0 +1,254 @@
+//! Vessel model of Section 3: Jacobians against automatic differentiation and
+//! finite differences, structural identities, passivity, validation.
+
+use approx::assert_relative_eq;
+use asv_fixed_time::vessel::{
+    dissipated_power, is_dissipative, passivity_boundary_speed, Vessel, VesselParams,
+};
+use nalgebra::{SVector, Vector3, Vector6};
+use num_dual::{jacobian, DualSVec64};
+use proptest::prelude::*;
+
+use crate::alloc_counter::allocations_during;
+use crate::common::*;
+
+fn split(x: &SVector<f64, 6>) -> (Vector3<f64>, Vector3<f64>) {
+    (
+        x.fixed_rows::<3>(0).into_owned(),
+        x.fixed_rows::<3>(3).into_owned(),
+    )
+}
+
+fn plant_as_vector(
+    vessel: &Vessel,
+    x: &Vector6<f64>,
+    tau: &Vector3<f64>,
+    d: &Vector3<f64>,
+) -> Vector6<f64> {
+    let (eta, nu) = split(x);
+    let (eta_dot, nu_dot) = vessel.plant_rhs(&eta, &nu, tau, d);
+    Vector6::new(
+        eta_dot[0], eta_dot[1], eta_dot[2], nu_dot[0], nu_dot[1], nu_dot[2],
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn plant_jacobian_matches_dual_numbers_and_finite_differences(
+        eta in vector(5.0), phi in angle(), nu in velocity(), tau in vector(20.0), d in vector(10.0)
+    ) {
+        let vessel = Vessel::cybership2();
+        let eta = Vector3::new(eta[0], eta[1], phi);
+        let x = Vector6::new(eta[0], eta[1], eta[2], nu[0], nu[1], nu[2]);
+        let explicit = vessel.plant_jacobian(&eta, &nu, &d);
+        let (_, auto) = jacobian(
+            |x: SVector<DualSVec64<6>, 6>| {
+                let eta = x.fixed_rows::<3>(0).into_owned();
+                let nu = x.fixed_rows::<3>(3).into_owned();
+                let tau = tau.map(DualSVec64::from_re);
+                let d = d.map(DualSVec64::from_re);
+                let (a, b) = vessel.plant_rhs(&eta, &nu, &tau, &d);
+                SVector::<DualSVec64<6>, 6>::from_iterator(a.iter().chain(b.iter()).copied())
+            },
+            &x,
+        );
+        assert_matrix_close("∂(η̇,ν̇)/∂(η,ν) vs AD", &explicit, &auto, AD_TOLERANCE);
+        let fd = finite_difference_jacobian(|x| plant_as_vector(&vessel, x, &tau, &d), &x);
+        assert_matrix_close("∂(η̇,ν̇)/∂(η,ν) vs FD", &explicit, &fd, FD_TOLERANCE);
+    }
+
+    #[test]
+    fn input_jacobian_is_the_inverse_inertia(phi in angle(), nu in velocity(), tau in vector(20.0)) {
+        let vessel = Vessel::cybership2();
+        let (_, auto) = jacobian(
+            |t: SVector<DualSVec64<3>, 3>| {
+                let nu = nu.map(DualSVec64::from_re);
+                vessel.acceleration(DualSVec64::from_re(phi), &nu, &t, &Vector3::zeros())
+            },
+            &tau,
+        );
+        assert_matrix_close("∂ν̇/∂τ vs AD", &vessel.acceleration_input_jacobian(), &auto, AD_TOLERANCE);
+        assert_relative_eq!(vessel.acceleration_input_jacobian() * vessel.mass_matrix(), nalgebra::Matrix3::identity(), epsilon = 1e-14);
+    }
+
+    #[test]
+    fn coriolis_is_skew_and_does_no_work(nu in vector(3.0)) {
+        let vessel = Vessel::cybership2();
+        let c = vessel.coriolis(&nu);
+        assert_relative_eq!(c, -c.transpose(), epsilon = 0.0);
+        let work = nu.dot(&(c * nu));
+        prop_assert!(work.abs() <= 1e-12 * (1.0 + nu.norm_squared() * c.amax()), "νᵀCν = {work}");
+    }
+
+    #[test]
+    fn energy_balance_holds_along_the_dynamics(phi in angle(), nu in vector(3.0), tau in vector(20.0), d in vector(10.0)) {
+        // d/dt(½νᵀMν) = νᵀMν̇ (M symmetric) must equal νᵀ(τ − D(ν)ν) + νᵀMRᵀd.
+        let vessel = Vessel::cybership2();
+        let m = vessel.mass_matrix();
+        let nu_dot = vessel.acceleration(phi, &nu, &tau, &d);
+        let power = nu.dot(&(m * nu_dot));
+        let r = asv_fixed_time::kinematics::rotation(phi);
+        let balance = nu.dot(&tau) - dissipated_power(&vessel, &nu) + nu.dot(&(m * r.transpose() * d));
+        prop_assert!((power - balance).abs() <= 1e-11 * (1.0 + balance.abs()), "{power} vs {balance}");
+    }
+
+    #[test]
+    fn above_the_boundary_speed_damping_dissipates(dir in vector(1.0), extra in 0.001_f64..5.0) {
+        prop_assume!(dir.norm() > 1e-3);
+        let vessel = Vessel::cybership2();
+        let nu = dir.normalize() * (CYBERSHIP2_PASSIVITY_BOUNDARY * 1.0001 + extra);
+        prop_assert!(is_dissipative(&vessel, &nu), "νᵀDν = {} ≤ 0 at ν = {nu}", dissipated_power(&vessel, &nu));
+    }
+}
+
+/// The boundary speed the direction scan finds for CyberShip II, written in the
+/// doc comment of `vessel::passivity`.
+const CYBERSHIP2_PASSIVITY_BOUNDARY: f64 = 0.3894;
+
+#[test]
+fn damping_is_not_dissipative_at_low_speed() {
+    let vessel = Vessel::cybership2();
+    let (boundary, direction) = passivity_boundary_speed(&vessel, 400);
+    let boundary = boundary.expect("CyberShip II dissipates at high speed in every direction");
+    assert!(
+        (boundary - CYBERSHIP2_PASSIVITY_BOUNDARY).abs() < 5e-4,
+        "boundary {boundary}, direction {direction}"
+    );
+    // Sway and yaw rate of opposite sign, as the doc comment says.
+    assert!(
+        direction[0].abs() < 1e-6 && direction[1] * direction[2] < 0.0,
+        "{direction}"
+    );
+    // Just below the boundary, in its direction, damping feeds energy in.
+    let below = direction * (0.95 * boundary);
+    assert!(
+        !is_dissipative(&vessel, &below),
+        "νᵀDν = {}",
+        dissipated_power(&vessel, &below)
+    );
+    // At small speeds in that direction it fails too (the D(0) cross terms win) …
+    assert!(!is_dissipative(&vessel, &(direction * 1e-3)));
+    // … but pure surge always dissipates.
+    assert!(is_dissipative(&vessel, &Vector3::new(1e-3, 0.0, 0.0)));
+    // The SPEC §6 numbers: d23 + d32 ≈ 7.2 at ν = 0 while d22 d33 ≈ 1.7.
+    let d0 = vessel.damping(&Vector3::<f64>::zeros());
+    assert!((d0[(1, 2)] + d0[(2, 1)] - 7.2187).abs() < 1e-3);
+    assert!((d0[(1, 1)] * d0[(2, 2)] - 1.6903).abs() < 1e-3);
+    assert!(
+        (d0[(1, 2)] + d0[(2, 1)]).powi(2) > 4.0 * d0[(1, 1)] * d0[(2, 2)],
+        "symmetric part of D(0) indefinite"
+    );
+}
+
+#[test]
+fn cybership2_inertia_is_symmetric_positive_definite() {
+    let vessel = Vessel::cybership2();
+    let m = vessel.mass_matrix();
+    assert_eq!(m, m.transpose());
+    let eig = m.symmetric_eigenvalues();
+    assert!(eig.iter().all(|&l| l > 0.0), "{eig}");
+    assert_relative_eq!(m[(0, 0)], 25.8);
+    assert_relative_eq!(m[(1, 1)], 33.8);
+    assert_relative_eq!(m[(1, 2)], 23.8 * 0.046);
+    assert_relative_eq!(m[(2, 2)], 2.76);
+}
+
+fn rejected(params: VesselParams) -> String {
+    match Vessel::new(params) {
+        Ok(_) => panic!("accepted invalid parameters {params:?}"),
+        Err(e) => e.field,
+    }
+}
+
+#[test]
+fn invalid_parameters_name_their_field() {
+    let base = VesselParams::cybership2();
+    assert_eq!(
+        rejected(VesselParams {
+            y_abs_v_v: f64::NAN,
+            ..base
+        }),
+        "y_abs_v_v"
+    );
+    assert_eq!(
+        rejected(VesselParams {
+            n_r: f64::INFINITY,
+            ..base
+        }),
+        "n_r"
+    );
+    assert_eq!(rejected(VesselParams { m: 0.0, ..base }), "m");
+    assert_eq!(rejected(VesselParams { i_z: -1.0, ..base }), "i_z");
+    assert_eq!(
+        rejected(VesselParams {
+            x_u_dot: 30.0,
+            ..base
+        }),
+        "x_u_dot"
+    );
+    assert_eq!(
+        rejected(VesselParams {
+            y_v_dot: 24.0,
+            ..base
+        }),
+        "y_v_dot"
+    );
+    assert_eq!(
+        rejected(VesselParams {
+            n_v_dot: 0.5,
+            ..base
+        }),
+        "n_v_dot"
+    );
+    // A large cross term makes M indefinite although its diagonal is positive.
+    assert_eq!(
+        rejected(VesselParams {
+            y_r_dot: -20.0,
+            n_v_dot: -20.0,
+            ..base
+        }),
+        "n_r_dot"
+    );
+    let err = Vessel::new(VesselParams {
+        m: f64::NAN,
+        ..base
+    })
+    .unwrap_err();
+    assert!(err.to_string().contains("`m`"), "{err}");
+}
+
+#[test]
+fn parameters_round_trip_through_toml_and_reject_unknown_keys() {
+    let params = VesselParams::cybership2();
+    let text = toml::to_string(&params).unwrap();
+    let back: VesselParams = toml::from_str(&text).unwrap();
+    assert_eq!(params, back);
+    let bad = format!("{text}\nx_uu = 1.0\n");
+    let err = toml::from_str::<VesselParams>(&bad)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("x_uu"), "{err}");
+}
+
+#[test]
+fn the_plant_step_does_not_allocate() {
+    let vessel = Vessel::cybership2();
+    let eta = Vector3::new(1.0, 2.0, 0.3);
+    let nu = Vector3::new(0.4, -0.2, 0.1);
+    let tau = Vector3::new(5.0, 1.0, 0.5);
+    let d = Vector3::new(1.0, -1.0, 0.2);
+    let (count, out) = allocations_during(|| {
+        let mut acc = 0.0_f64;
+        for _ in 0..100 {
+            let (a, b) = vessel.plant_rhs(&eta, &nu, &tau, &d);
+            acc += a.sum() + b.sum();
+            acc += vessel.plant_jacobian(&eta, &nu, &d).sum();
+            acc += asv_fixed_time::kinematics::theta(&vessel, eta[2], &nu).sum();
+        }
+        acc
+    });
+    assert!(out.is_finite());
+    assert_eq!(count, 0, "the plant allocated {count} times in 100 steps");
+}
