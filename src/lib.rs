@@ -15,7 +15,12 @@
 //! code follows the reading of the project's SPEC §5, and each such place says so.
 #![warn(missing_docs)]
 
+pub mod control;
+pub mod disturbance;
 pub mod error;
 pub mod kinematics;
+pub mod reference;
 pub mod scalar;
+pub mod scenario;
+pub mod sim;
 pub mod vessel;

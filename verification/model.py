@@ -202,28 +202,23 @@ def reaching(s, xi_1, xi_2, alpha, beta):
     return xi_1 * vspow(s, alpha) + xi_2 * vspow(s, beta)
 
 
-def ismc(eta, nu, eta_d, nu_d, z, tau_d, rho, k, xi_1, xi_2, alpha, beta, p,
-         d_hat=None, simp=None, minv=None):
-    """(24); with d_hat, (31)."""
+def ismc_bracket(eta, nu, eta_d, nu_d, z, tau_d, rho, k, xi_1, xi_2, alpha, beta, p,
+                 d_hat=None, simp=None, minv=None):
+    """X of τ = M Rᵀ X for (24); with d_hat, (31)."""
     minv = mass_inverse(p) if minv is None else minv
     er = _common(eta, nu, eta_d, nu_d, z, rho, k, p, simp, minv)
     bracket = (er["Rd"] * minv * col(tau_d) - (er["theta"] - er["theta_d"]) - er["u_n"]
                - reaching(er["s"], xi_1, xi_2, alpha, beta))
     if d_hat is not None:
         bracket = bracket - col(d_hat)
-    return mass_matrix(p) * er["R"].T * bracket
+    return bracket
 
 
-def ftdo_ismc(eta, nu, eta_d, nu_d, z, tau_d, d_hat, rho, k, xi_1, xi_2, alpha, beta, p,
-              simp=None, minv=None):
-    return ismc(eta, nu, eta_d, nu_d, z, tau_d, rho, k, xi_1, xi_2, alpha, beta, p,
-                d_hat=d_hat, simp=simp, minv=minv)
-
-
-def ftuo_ismc(eta, nu, eta_d, nu_d, z, tau_d, phi_hat, rho, k, xi_1, xi_2, alpha, beta, p,
-              variant="completed", simp=None, minv=None):
-    """(39).  "completed": M Rᵀ (R_d M⁻¹ τ_d + Θ_d − S(σ₃)σ − Φ̂ − u_n − ξ₁⌈s⌋^α − ξ₂⌈s⌋^β);
-    "printed": M Rᵀ (R_d M⁻¹ τ_d + Θ_d − S(σ₃)σ)."""
+def ftuo_bracket(eta, nu, eta_d, nu_d, z, tau_d, phi_hat, rho, k, xi_1, xi_2, alpha, beta, p,
+                 variant="completed", simp=None, minv=None):
+    """X of τ = M Rᵀ X for (39).
+    "completed": R_d M⁻¹ τ_d + Θ_d − S(σ₃)σ − Φ̂ − u_n − ξ₁⌈s⌋^α − ξ₂⌈s⌋^β;
+    "printed":   R_d M⁻¹ τ_d + Θ_d − S(σ₃)σ."""
     minv = mass_inverse(p) if minv is None else minv
     er = _common(eta, nu, eta_d, nu_d, z, rho, k, p, simp, minv)
     sigma = er["sigma"]
@@ -232,7 +227,28 @@ def ftuo_ismc(eta, nu, eta_d, nu_d, z, tau_d, phi_hat, rho, k, xi_1, xi_2, alpha
         bracket = bracket - col(phi_hat) - er["u_n"] - reaching(er["s"], xi_1, xi_2, alpha, beta)
     elif variant != "printed":
         raise ValueError(variant)
-    return mass_matrix(p) * er["R"].T * bracket
+    return bracket
+
+
+def ismc(eta, nu, eta_d, nu_d, z, tau_d, rho, k, xi_1, xi_2, alpha, beta, p):
+    """(24): τ = M R(φ)ᵀ (R_d M⁻¹ τ_d − Θ_e − u_n − ξ₁⌈s⌋^α − ξ₂⌈s⌋^β)."""
+    X = ismc_bracket(eta, nu, eta_d, nu_d, z, tau_d, rho, k, xi_1, xi_2, alpha, beta, p)
+    return mass_matrix(p) * rotation(eta[2]).T * X
+
+
+def ftdo_ismc(eta, nu, eta_d, nu_d, z, tau_d, d_hat, rho, k, xi_1, xi_2, alpha, beta, p):
+    """(31): (24) with −d̂ inside the bracket."""
+    X = ismc_bracket(eta, nu, eta_d, nu_d, z, tau_d, rho, k, xi_1, xi_2, alpha, beta, p,
+                     d_hat=d_hat)
+    return mass_matrix(p) * rotation(eta[2]).T * X
+
+
+def ftuo_ismc(eta, nu, eta_d, nu_d, z, tau_d, phi_hat, rho, k, xi_1, xi_2, alpha, beta, p,
+              variant="completed"):
+    """(39), completed (SPEC §3) or as printed."""
+    X = ftuo_bracket(eta, nu, eta_d, nu_d, z, tau_d, phi_hat, rho, k, xi_1, xi_2, alpha, beta,
+                     p, variant=variant)
+    return mass_matrix(p) * rotation(eta[2]).T * X
 
 
 # --------------------------------------------------------------------------- observers

@@ -9,7 +9,7 @@ use crate::error::{require_finite, require_positive, ParameterError};
 /// hydrodynamic derivatives they hold (`x_u_dot` is X_u̇, `y_abs_v_v` is
 /// Y_|v|v, …). Units: SI (kg, kg m², m, and the matching damping units).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct VesselParams {
     /// Mass m.
     pub m: f64,

@@ -1,0 +1,160 @@
+//! The fixed-time disturbance observer (29) with the corrected auxiliary
+//! variable χ₀ = σ_e − χ (SPEC §5 item 7), and the FTDO-ISMC law (31)
+//! (Theorem 2).
+
+use nalgebra::{Matrix3x6, RealField, Vector3};
+
+use super::{
+    thrust_from_bracket, thrust_jacobian, Controller, ControllerState, Desired, EstimateKind,
+    FixedTimeLaw, Ismc, Measurement, ObserverGains, ObserverWarning, ReachingLaw, SlidingObserver,
+    TrackingErrors,
+};
+use crate::error::ParameterError;
+
+/// FTDO, eq. (29): χ₀ = σ_e − χ, χ̇ = R M⁻¹τ − R_d M⁻¹τ_d + Θ_e + d̂ + ψ(χ₀),
+/// d̂̇ᵢ = βᵢ sign(χ₀ᵢ), χ(0) = σ_e(0), d̂(0) = 0. Its error dynamics are (30).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ftdo {
+    core: SlidingObserver,
+}
+
+impl Ftdo {
+    /// Validates the gains (γᵢ ≤ 1 is accepted with a warning).
+    pub fn new(gains: ObserverGains) -> Result<Self, ParameterError> {
+        Ok(Self {
+            core: SlidingObserver::new(gains)?,
+        })
+    }
+
+    /// The observer core.
+    pub fn core(&self) -> &SlidingObserver {
+        &self.core
+    }
+
+    /// (χ̇, d̂̇) of (29), given the law's model (through `law`) and the thrust τ.
+    pub fn derivative<T: RealField + Copy>(
+        &self,
+        law: &Ismc,
+        y: &Measurement<T>,
+        yd: &Desired<T>,
+        tau: &Vector3<T>,
+        chi: &Vector3<T>,
+        d_hat: &Vector3<T>,
+    ) -> (Vector3<T>, Vector3<T>) {
+        let e = TrackingErrors::new(y, yd);
+        let m_inv = law.model().mass_matrix_inverse_as::<T>();
+        let chi0 = e.sigma_e - chi;
+        let chi_dot = e.rotation * (m_inv * tau) - e.rotation_d * (m_inv * yd.thrust)
+            + law.theta_error(y, yd, &e)
+            + d_hat
+            + self.core.correction(&chi0);
+        (chi_dot, self.core.estimate_rate(&chi0))
+    }
+}
+
+/// FTDO-ISMC, eq. (31): the ISMC bracket of (24) with −d̂ added.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FtdoIsmc {
+    law: Ismc,
+    observer: Ftdo,
+}
+
+impl FtdoIsmc {
+    /// Combines the ISMC of (24) with the FTDO of (29).
+    pub fn new(law: Ismc, observer: Ftdo) -> Self {
+        Self { law, observer }
+    }
+
+    /// The underlying ISMC.
+    pub fn ismc(&self) -> &Ismc {
+        &self.law
+    }
+
+    /// The observer.
+    pub fn observer(&self) -> &Ftdo {
+        &self.observer
+    }
+
+    /// τ of eq. (31).
+    pub fn thrust<T: RealField + Copy>(
+        &self,
+        y: &Measurement<T>,
+        yd: &Desired<T>,
+        z: &Vector3<T>,
+        d_hat: &Vector3<T>,
+    ) -> Vector3<T> {
+        let (e, b) = self.law.bracket(y, yd, z);
+        thrust_from_bracket(
+            &self.law.model().mass_matrix_as(),
+            &e.rotation,
+            &(b - d_hat),
+        )
+    }
+
+    /// Explicit ∂τ/∂(η_e, σ_e) of (31), with z and d̂ fixed.
+    pub fn thrust_jacobian(
+        &self,
+        y: &Measurement,
+        yd: &Desired,
+        z: &Vector3<f64>,
+        d_hat: &Vector3<f64>,
+    ) -> Matrix3x6<f64> {
+        let (e, b) = self.law.bracket(y, yd, z);
+        let (d_eta, d_sigma) = self.law.bracket_jacobian(y, &e, z);
+        thrust_jacobian(
+            &self.law.model().mass_matrix(),
+            &e.rotation,
+            &(b - d_hat),
+            &d_eta,
+            &d_sigma,
+        )
+    }
+}
+
+impl Controller for FtdoIsmc {
+    fn name(&self) -> &'static str {
+        "ftdo-ismc"
+    }
+    fn initial_state(&self, y: &Measurement, yd: &Desired) -> ControllerState {
+        ControllerState {
+            observer: TrackingErrors::new(y, yd).sigma_e,
+            ..ControllerState::default()
+        }
+    }
+    fn output(&self, _t: f64, xc: &ControllerState, y: &Measurement, yd: &Desired) -> Vector3<f64> {
+        self.thrust(y, yd, &xc.z, &xc.estimate)
+    }
+    fn derivative(
+        &self,
+        t: f64,
+        xc: &ControllerState,
+        y: &Measurement,
+        yd: &Desired,
+        tau: &Vector3<f64>,
+    ) -> ControllerState {
+        let z = self.law.derivative(t, xc, y, yd, tau).z;
+        let (observer, estimate) =
+            self.observer
+                .derivative(&self.law, y, yd, tau, &xc.observer, &xc.estimate);
+        ControllerState {
+            z,
+            observer,
+            estimate,
+        }
+    }
+    fn estimate_kind(&self) -> Option<EstimateKind> {
+        Some(EstimateKind::Disturbance)
+    }
+    fn reaching_law(&self) -> &ReachingLaw {
+        self.law.reaching_law()
+    }
+    fn fixed_time_law(&self) -> &FixedTimeLaw {
+        self.law.fixed_time_law()
+    }
+    fn warnings(&self) -> &[ObserverWarning] {
+        self.observer.core.warnings()
+    }
+    fn observer_gains(&self) -> Option<&ObserverGains> {
+        Some(self.observer.core.gains())
+    }
+}

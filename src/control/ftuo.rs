@@ -1,0 +1,243 @@
+//! The fixed-time unknown observer (37) of the lumped disturbance Φ (36),
+//! with e₀ = σ_e − e (SPEC §5 item 7), and the FTUO-ISMC law (39) completed
+//! as SPEC §3 reads it (Theorem 3). Neither can reach the plant's C and D:
+//! they hold only the inertia M and the desired-trajectory model (13)–(14).
+
+use nalgebra::{Matrix3, Matrix3x6, RealField, Vector3};
+
+use super::{
+    sliding_surface, thrust_from_bracket, thrust_jacobian, Controller, ControllerState, Desired,
+    EstimateKind, FixedTimeLaw, Measurement, ObserverGains, ObserverWarning, ReachingLaw,
+    SlidingObserver, TrackingErrors,
+};
+use crate::error::ParameterError;
+use crate::kinematics::{skew, theta};
+use crate::vessel::Vessel;
+
+/// What the FTUO side knows of the plant: its inertia M (10) and M⁻¹, nothing else.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InertiaModel {
+    mass: Matrix3<f64>,
+    mass_inverse: Matrix3<f64>,
+}
+
+impl InertiaModel {
+    /// Keeps only M and M⁻¹ of `vessel`.
+    pub fn of(vessel: &Vessel) -> Self {
+        Self {
+            mass: vessel.mass_matrix(),
+            mass_inverse: vessel.mass_matrix_inverse(),
+        }
+    }
+    /// M in the scalar `T`.
+    pub fn mass<T: RealField + Copy>(&self) -> Matrix3<T> {
+        self.mass.map(crate::scalar::cst)
+    }
+    /// M⁻¹ in the scalar `T`.
+    pub fn mass_inverse<T: RealField + Copy>(&self) -> Matrix3<T> {
+        self.mass_inverse.map(crate::scalar::cst)
+    }
+}
+
+/// S(σ₃)σ, the known part of Θ that the FTUO keeps (35).
+fn skew_product<T: RealField + Copy>(sigma: &Vector3<T>) -> Vector3<T> {
+    skew(sigma[2]) * sigma
+}
+
+/// FTUO, eq. (37): e₀ = σ_e − e, ė = R M⁻¹τ − R_d M⁻¹τ_d − Θ_d + S(σ₃)σ + Φ̂ + ψ(e₀),
+/// Φ̂̇ᵢ = βᵢ sign(e₀ᵢ), e(0) = σ_e(0), Φ̂(0) = 0. Its error dynamics are (38).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ftuo {
+    inertia: InertiaModel,
+    desired_model: Vessel,
+    core: SlidingObserver,
+}
+
+impl Ftuo {
+    /// An FTUO knowing the inertia and the desired-trajectory model (for Θ_d).
+    pub fn new(
+        inertia: InertiaModel,
+        desired_model: Vessel,
+        gains: ObserverGains,
+    ) -> Result<Self, ParameterError> {
+        Ok(Self {
+            inertia,
+            desired_model,
+            core: SlidingObserver::new(gains)?,
+        })
+    }
+
+    /// The observer core.
+    pub fn core(&self) -> &SlidingObserver {
+        &self.core
+    }
+
+    /// (ė, Φ̂̇) of (37).
+    pub fn derivative<T: RealField + Copy>(
+        &self,
+        y: &Measurement<T>,
+        yd: &Desired<T>,
+        tau: &Vector3<T>,
+        e_state: &Vector3<T>,
+        phi_hat: &Vector3<T>,
+    ) -> (Vector3<T>, Vector3<T>) {
+        let e = TrackingErrors::new(y, yd);
+        let m_inv = self.inertia.mass_inverse::<T>();
+        let e0 = e.sigma_e - e_state;
+        let theta_d = theta(&self.desired_model, yd.eta[2], &e.sigma_d);
+        let e_dot = e.rotation * (m_inv * tau) - e.rotation_d * (m_inv * yd.thrust) - theta_d
+            + skew_product(&e.sigma)
+            + phi_hat
+            + self.core.correction(&e0);
+        (e_dot, self.core.estimate_rate(&e0))
+    }
+}
+
+/// Which form of eq. (39) to evaluate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Law39Form {
+    /// Completed: M Rᵀ (R_d M⁻¹ τ_d + Θ_d − S(σ₃)σ − Φ̂ − u_n − ξ₁⌈s⌋^α − ξ₂⌈s⌋^β).
+    #[default]
+    Completed,
+    /// As printed: M Rᵀ (R_d M⁻¹ τ_d + Θ_d − S(σ₃)σ) (SPEC §5 item 11).
+    Printed,
+}
+
+/// FTUO-ISMC, eq. (39) completed as SPEC §3 reads it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FtuoIsmc {
+    inertia: InertiaModel,
+    desired_model: Vessel,
+    fixed_time: FixedTimeLaw,
+    reaching: ReachingLaw,
+    observer: Ftuo,
+    form: Law39Form,
+}
+
+impl FtuoIsmc {
+    /// The FTUO-ISMC with the observer `observer`; the inertia and desired
+    /// model are the observer's.
+    pub fn new(fixed_time: FixedTimeLaw, reaching: ReachingLaw, observer: Ftuo) -> Self {
+        Self {
+            inertia: observer.inertia,
+            desired_model: observer.desired_model,
+            fixed_time,
+            reaching,
+            observer,
+            form: Law39Form::Completed,
+        }
+    }
+
+    /// The same law in another form of (39).
+    pub fn with_form(mut self, form: Law39Form) -> Self {
+        self.form = form;
+        self
+    }
+
+    /// The observer.
+    pub fn observer(&self) -> &Ftuo {
+        &self.observer
+    }
+
+    fn bracket<T: RealField + Copy>(
+        &self,
+        y: &Measurement<T>,
+        yd: &Desired<T>,
+        z: &Vector3<T>,
+        phi_hat: &Vector3<T>,
+    ) -> (TrackingErrors<T>, Vector3<T>) {
+        let e = TrackingErrors::new(y, yd);
+        let m_inv = self.inertia.mass_inverse::<T>();
+        let theta_d = theta(&self.desired_model, yd.eta[2], &e.sigma_d);
+        let known = e.rotation_d * (m_inv * yd.thrust) + theta_d - skew_product(&e.sigma);
+        let b = match self.form {
+            Law39Form::Printed => known,
+            Law39Form::Completed => {
+                let s = sliding_surface(&e.sigma_e, z);
+                known
+                    - phi_hat
+                    - self.fixed_time.output(&e.eta_e, &e.sigma_e)
+                    - self.reaching.term(&s)
+            }
+        };
+        (e, b)
+    }
+
+    /// τ of eq. (39) (completed unless [`Law39Form::Printed`] was chosen).
+    pub fn thrust<T: RealField + Copy>(
+        &self,
+        y: &Measurement<T>,
+        yd: &Desired<T>,
+        z: &Vector3<T>,
+        phi_hat: &Vector3<T>,
+    ) -> Vector3<T> {
+        let (e, b) = self.bracket(y, yd, z, phi_hat);
+        thrust_from_bracket(&self.inertia.mass(), &e.rotation, &b)
+    }
+
+    /// Explicit ∂τ/∂(η_e, σ_e) of the completed (39), z and Φ̂ fixed:
+    /// ∂b/∂η_e = −∂u_n/∂η_e, ∂b/∂σ_e = −∂(S(σ₃)σ)/∂σ − ∂u_n/∂σ_e − ∂(ξ₁⌈s⌋^α + ξ₂⌈s⌋^β)/∂s.
+    pub fn thrust_jacobian(
+        &self,
+        y: &Measurement,
+        yd: &Desired,
+        z: &Vector3<f64>,
+        phi_hat: &Vector3<f64>,
+    ) -> Matrix3x6<f64> {
+        let (e, b) = self.bracket(y, yd, z, phi_hat);
+        let s = sliding_surface(&e.sigma_e, z);
+        let (un_eta, un_sigma) = self.fixed_time.jacobian(&e.eta_e, &e.sigma_e);
+        let sg = &e.sigma;
+        let skew_jac = Matrix3::new(0.0, -sg[2], -sg[1], sg[2], 0.0, sg[0], 0.0, 0.0, 0.0);
+        let d_sigma = -skew_jac - un_sigma - self.reaching.term_jacobian(&s);
+        thrust_jacobian(&self.inertia.mass, &e.rotation, &b, &(-un_eta), &d_sigma)
+    }
+}
+
+impl Controller for FtuoIsmc {
+    fn name(&self) -> &'static str {
+        "ftuo-ismc"
+    }
+    fn initial_state(&self, y: &Measurement, yd: &Desired) -> ControllerState {
+        ControllerState {
+            observer: TrackingErrors::new(y, yd).sigma_e,
+            ..ControllerState::default()
+        }
+    }
+    fn output(&self, _t: f64, xc: &ControllerState, y: &Measurement, yd: &Desired) -> Vector3<f64> {
+        self.thrust(y, yd, &xc.z, &xc.estimate)
+    }
+    fn derivative(
+        &self,
+        _t: f64,
+        xc: &ControllerState,
+        y: &Measurement,
+        yd: &Desired,
+        tau: &Vector3<f64>,
+    ) -> ControllerState {
+        let e = TrackingErrors::new(y, yd);
+        let (observer, estimate) = self
+            .observer
+            .derivative(y, yd, tau, &xc.observer, &xc.estimate);
+        ControllerState {
+            z: self.fixed_time.output(&e.eta_e, &e.sigma_e),
+            observer,
+            estimate,
+        }
+    }
+    fn estimate_kind(&self) -> Option<EstimateKind> {
+        Some(EstimateKind::LumpedDisturbance)
+    }
+    fn reaching_law(&self) -> &ReachingLaw {
+        &self.reaching
+    }
+    fn fixed_time_law(&self) -> &FixedTimeLaw {
+        &self.fixed_time
+    }
+    fn warnings(&self) -> &[ObserverWarning] {
+        self.observer.core.warnings()
+    }
+    fn observer_gains(&self) -> Option<&ObserverGains> {
+        Some(self.observer.core.gains())
+    }
+}

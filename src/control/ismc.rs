@@ -1,0 +1,137 @@
+//! The integral sliding-mode controller of eq. (24) (Theorem 1), which knows
+//! the full model (M, C, D) through Θ_e of eq. (21).
+
+use nalgebra::{Matrix3, Matrix3x6, RealField, Vector3};
+
+use super::{
+    sliding_surface, thrust_from_bracket, thrust_jacobian, Controller, ControllerState, Desired,
+    FixedTimeLaw, Measurement, ReachingLaw, TrackingErrors,
+};
+use crate::kinematics::{theta, theta_jacobian};
+use crate::vessel::Vessel;
+
+/// ISMC, eq. (24): τ = M Rᵀ (R_d M⁻¹ τ_d − Θ_e − u_n − ξ₁⌈s⌋^α − ξ₂⌈s⌋^β).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ismc {
+    model: Vessel,
+    fixed_time: FixedTimeLaw,
+    reaching: ReachingLaw,
+}
+
+impl Ismc {
+    /// An ISMC for the vessel model `model` (the plant as the controller knows it).
+    pub fn new(model: Vessel, fixed_time: FixedTimeLaw, reaching: ReachingLaw) -> Self {
+        Self {
+            model,
+            fixed_time,
+            reaching,
+        }
+    }
+
+    /// The model the law uses.
+    pub fn model(&self) -> &Vessel {
+        &self.model
+    }
+
+    /// Θ_e = Θ(η, σ) − Θ_d(η_d, σ_d), eq. (21), with the law's model.
+    pub fn theta_error<T: RealField + Copy>(
+        &self,
+        y: &Measurement<T>,
+        yd: &Desired<T>,
+        e: &TrackingErrors<T>,
+    ) -> Vector3<T> {
+        theta(&self.model, y.eta[2], &e.sigma) - theta(&self.model, yd.eta[2], &e.sigma_d)
+    }
+
+    /// The bracket b of (24) and the tracking errors it was computed from.
+    pub fn bracket<T: RealField + Copy>(
+        &self,
+        y: &Measurement<T>,
+        yd: &Desired<T>,
+        z: &Vector3<T>,
+    ) -> (TrackingErrors<T>, Vector3<T>) {
+        let e = TrackingErrors::new(y, yd);
+        let s = sliding_surface(&e.sigma_e, z);
+        let m_inv = self.model.mass_matrix_inverse_as::<T>();
+        let b = e.rotation_d * (m_inv * yd.thrust)
+            - self.theta_error(y, yd, &e)
+            - self.fixed_time.output(&e.eta_e, &e.sigma_e)
+            - self.reaching.term(&s);
+        (e, b)
+    }
+
+    /// τ of eq. (24).
+    pub fn thrust<T: RealField + Copy>(
+        &self,
+        y: &Measurement<T>,
+        yd: &Desired<T>,
+        z: &Vector3<T>,
+    ) -> Vector3<T> {
+        let (e, b) = self.bracket(y, yd, z);
+        thrust_from_bracket(&self.model.mass_matrix_as(), &e.rotation, &b)
+    }
+
+    /// Explicit ∂b/∂(η_e, σ_e) of the bracket of (24), desired state fixed:
+    /// ∂b/∂η_e = −∂Θ/∂φ e₃ᵀ − ∂u_n/∂η_e, ∂b/∂σ_e = −∂Θ/∂σ − ∂u_n/∂σ_e − ∂(ξ₁⌈s⌋^α + ξ₂⌈s⌋^β)/∂s.
+    pub(crate) fn bracket_jacobian(
+        &self,
+        y: &Measurement,
+        e: &TrackingErrors,
+        z: &Vector3<f64>,
+    ) -> (Matrix3<f64>, Matrix3<f64>) {
+        let s = sliding_surface(&e.sigma_e, z);
+        let th = theta_jacobian(&self.model, y.eta[2], &e.sigma);
+        let (un_eta, un_sigma) = self.fixed_time.jacobian(&e.eta_e, &e.sigma_e);
+        let mut d_eta = -un_eta;
+        for i in 0..3 {
+            d_eta[(i, 2)] -= th[(i, 0)];
+        }
+        let d_sigma =
+            -th.fixed_view::<3, 3>(0, 1).into_owned() - un_sigma - self.reaching.term_jacobian(&s);
+        (d_eta, d_sigma)
+    }
+
+    /// Explicit ∂τ/∂(η_e, σ_e) of (24) with the desired state and z fixed.
+    pub fn thrust_jacobian(
+        &self,
+        y: &Measurement,
+        yd: &Desired,
+        z: &Vector3<f64>,
+    ) -> Matrix3x6<f64> {
+        let (e, b) = self.bracket(y, yd, z);
+        let (d_eta, d_sigma) = self.bracket_jacobian(y, &e, z);
+        thrust_jacobian(&self.model.mass_matrix(), &e.rotation, &b, &d_eta, &d_sigma)
+    }
+}
+
+impl Controller for Ismc {
+    fn name(&self) -> &'static str {
+        "ismc"
+    }
+    fn initial_state(&self, _y: &Measurement, _yd: &Desired) -> ControllerState {
+        ControllerState::default()
+    }
+    fn output(&self, _t: f64, xc: &ControllerState, y: &Measurement, yd: &Desired) -> Vector3<f64> {
+        self.thrust(y, yd, &xc.z)
+    }
+    fn derivative(
+        &self,
+        _t: f64,
+        _xc: &ControllerState,
+        y: &Measurement,
+        yd: &Desired,
+        _tau: &Vector3<f64>,
+    ) -> ControllerState {
+        let e = TrackingErrors::new(y, yd);
+        ControllerState {
+            z: self.fixed_time.output(&e.eta_e, &e.sigma_e),
+            ..ControllerState::default()
+        }
+    }
+    fn reaching_law(&self) -> &ReachingLaw {
+        &self.reaching
+    }
+    fn fixed_time_law(&self) -> &FixedTimeLaw {
+        &self.fixed_time
+    }
+}

@@ -1,0 +1,201 @@
+//! Section 4: the fixed-time laws and observers.
+//!
+//! | item | paper |
+//! |---|---|
+//! | [`FixedTimeLaw`] | Lemma 1, eqs. (2)–(3), u_n of (23) |
+//! | [`sliding_surface`], [`ReachingLaw`] | eq. (22), reaching law of (24)–(27) |
+//! | [`Ismc`] | eq. (24), Theorem 1 |
+//! | [`Ftdo`], [`FtdoIsmc`] | observer (29)–(30), law (31), Theorem 2 |
+//! | [`Ftuo`], [`FtuoIsmc`] | observer (36)–(38), law (39) completed, Theorem 3 |
+//! | [`SampledController`] | discrete-time use of any [`Controller`] |
+//!
+//! A controller is a dynamic system: an output map τ = h(t, x_c, y, y_d) and
+//! a state derivative ẋ_c = f(t, x_c, y, y_d, τ), so the closed loop
+//! integrates its state in the same Runge–Kutta stages as the plant.
+
+mod fixed_time;
+mod ftdo;
+mod ftuo;
+mod ismc;
+mod observer;
+mod sampled;
+mod surface;
+
+pub use fixed_time::{FixedTimeGains, FixedTimeLaw, Lemma1Exponents, Lemma1Form};
+pub use ftdo::{Ftdo, FtdoIsmc};
+pub use ftuo::{Ftuo, FtuoIsmc, InertiaModel, Law39Form};
+pub use ismc::Ismc;
+pub use observer::{ObserverGains, ObserverWarning, SlidingObserver};
+pub use sampled::SampledController;
+pub use surface::{lyapunov_function, sliding_surface, ReachingGains, ReachingLaw};
+
+use nalgebra::{Matrix3, RealField, Vector3};
+
+use crate::kinematics::rotation;
+
+/// The measured plant state y = (η, ν) of (6)–(7).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement<T = f64> {
+    /// η = [x, y, φ].
+    pub eta: Vector3<T>,
+    /// ν = [u, v, r].
+    pub nu: Vector3<T>,
+}
+
+/// The desired state (η_d, ν_d) of (13)–(14) and the thrust τ_d driving it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Desired<T = f64> {
+    /// η_d.
+    pub eta: Vector3<T>,
+    /// ν_d.
+    pub nu: Vector3<T>,
+    /// τ_d(t).
+    pub thrust: Vector3<T>,
+}
+
+/// Tracking errors of eq. (20) and the transformed velocities of (15).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackingErrors<T = f64> {
+    /// R(φ).
+    pub rotation: Matrix3<T>,
+    /// R(φ_d).
+    pub rotation_d: Matrix3<T>,
+    /// σ = R(φ)ν.
+    pub sigma: Vector3<T>,
+    /// σ_d = R(φ_d)ν_d.
+    pub sigma_d: Vector3<T>,
+    /// η_e = η − η_d.
+    pub eta_e: Vector3<T>,
+    /// σ_e = σ − σ_d.
+    pub sigma_e: Vector3<T>,
+}
+
+impl<T: RealField + Copy> TrackingErrors<T> {
+    /// Eqs. (15) and (20) from the measured and desired states.
+    pub fn new(y: &Measurement<T>, yd: &Desired<T>) -> Self {
+        let r = rotation(y.eta[2]);
+        let rd = rotation(yd.eta[2]);
+        let sigma = r * y.nu;
+        let sigma_d = rd * yd.nu;
+        Self {
+            rotation: r,
+            rotation_d: rd,
+            sigma,
+            sigma_d,
+            eta_e: y.eta - yd.eta,
+            sigma_e: sigma - sigma_d,
+        }
+    }
+}
+
+/// The state x_c of a controller: the surface integral z of (22), and the
+/// observer's auxiliary state (χ of (29) or e of (37)) and estimate (d̂ or Φ̂).
+/// Laws without an observer leave the last two at zero.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ControllerState {
+    /// z = ∫u_n dt of (22), z(0) = 0.
+    pub z: Vector3<f64>,
+    /// χ of (29) or e of (37).
+    pub observer: Vector3<f64>,
+    /// d̂ of (29) or Φ̂ of (37).
+    pub estimate: Vector3<f64>,
+}
+
+impl ControllerState {
+    /// Number of scalars in the state.
+    pub const DIM: usize = 9;
+
+    /// The state as 9 numbers (z, observer, estimate).
+    pub fn to_array(&self) -> [f64; 9] {
+        let mut a = [0.0; 9];
+        a[0..3].copy_from_slice(self.z.as_slice());
+        a[3..6].copy_from_slice(self.observer.as_slice());
+        a[6..9].copy_from_slice(self.estimate.as_slice());
+        a
+    }
+
+    /// The inverse of [`Self::to_array`].
+    pub fn from_slice(a: &[f64]) -> Self {
+        Self {
+            z: Vector3::new(a[0], a[1], a[2]),
+            observer: Vector3::new(a[3], a[4], a[5]),
+            estimate: Vector3::new(a[6], a[7], a[8]),
+        }
+    }
+}
+
+/// What a controller's observer estimates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EstimateKind {
+    /// The external disturbance d(t) (FTDO, (29)).
+    Disturbance,
+    /// The lumped disturbance Φ of (36) (FTUO, (37)).
+    LumpedDisturbance,
+}
+
+/// A tracking controller as a dynamic system.
+pub trait Controller {
+    /// A short name ("ismc", "ftdo-ismc", "ftuo-ismc").
+    fn name(&self) -> &'static str;
+    /// Initial state x_c(0) (z(0) = 0, observer state = σ_e(0), estimate 0).
+    fn initial_state(&self, y: &Measurement, yd: &Desired) -> ControllerState;
+    /// The output map τ = h(t, x_c, y, y_d).
+    fn output(&self, t: f64, xc: &ControllerState, y: &Measurement, yd: &Desired) -> Vector3<f64>;
+    /// The state derivative ẋ_c = f(t, x_c, y, y_d, τ).
+    fn derivative(
+        &self,
+        t: f64,
+        xc: &ControllerState,
+        y: &Measurement,
+        yd: &Desired,
+        tau: &Vector3<f64>,
+    ) -> ControllerState;
+    /// What the observer estimates, if the law has one.
+    fn estimate_kind(&self) -> Option<EstimateKind> {
+        None
+    }
+    /// The reaching law, for Lyapunov monitoring and the bound T₀.
+    fn reaching_law(&self) -> &ReachingLaw;
+    /// The Lemma 1 law u_n.
+    fn fixed_time_law(&self) -> &FixedTimeLaw;
+    /// Conditions of the paper's theorems that these parameters violate.
+    fn warnings(&self) -> &[ObserverWarning] {
+        &[]
+    }
+    /// The observer's switching gains βᵢ (Assumptions 1 and 2), if any.
+    fn observer_gains(&self) -> Option<&ObserverGains> {
+        None
+    }
+}
+
+/// τ = M R(φ)ᵀ b: the common output map of (24), (31), (39), where b is the
+/// bracket of the law (the paper writes R⁻¹ = Rᵀ).
+pub(crate) fn thrust_from_bracket<T: RealField + Copy>(
+    mass: &Matrix3<T>,
+    rotation: &Matrix3<T>,
+    bracket: &Vector3<T>,
+) -> Vector3<T> {
+    mass * (rotation.transpose() * bracket)
+}
+
+/// ∂τ/∂(η_e, σ_e) for τ = M R(φ)ᵀ b(η_e, σ_e) with φ = φ_d + η_e₃:
+/// ∂τ/∂η_e = −M S(1) Rᵀ b e₃ᵀ + M Rᵀ ∂b/∂η_e and ∂τ/∂σ_e = M Rᵀ ∂b/∂σ_e.
+pub(crate) fn thrust_jacobian(
+    mass: &Matrix3<f64>,
+    rotation: &Matrix3<f64>,
+    bracket: &Vector3<f64>,
+    bracket_d_eta: &Matrix3<f64>,
+    bracket_d_sigma: &Matrix3<f64>,
+) -> nalgebra::Matrix3x6<f64> {
+    let rt = rotation.transpose();
+    let mut d_eta = mass * rt * bracket_d_eta;
+    let d_phi = -(mass * crate::kinematics::skew(1.0) * rt * bracket);
+    for i in 0..3 {
+        d_eta[(i, 2)] += d_phi[i];
+    }
+    let d_sigma = mass * rt * bracket_d_sigma;
+    let mut jac = nalgebra::Matrix3x6::zeros();
+    jac.fixed_view_mut::<3, 3>(0, 0).copy_from(&d_eta);
+    jac.fixed_view_mut::<3, 3>(0, 3).copy_from(&d_sigma);
+    jac
+}

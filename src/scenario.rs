@@ -1,0 +1,361 @@
+//! Scenarios: the Section 5 presets (SPEC §4) and user scenario files in TOML.
+//!
+//! A scenario names the law, its gains, the vessel, the initial conditions,
+//! the disturbance, τ_d and the integration settings. Parsing rejects an
+//! unknown key or a missing field, and validation rejects a value outside its
+//! domain; both errors name the field and its line in the file.
+
+use serde::{Deserialize, Serialize};
+
+use crate::control::{
+    Controller, FixedTimeGains, FixedTimeLaw, Ftdo, FtdoIsmc, Ftuo, FtuoIsmc, InertiaModel, Ismc,
+    ObserverGains, ReachingGains, ReachingLaw,
+};
+use crate::disturbance::{Disturbance, NoDisturbance, SinusoidalDisturbance};
+use crate::error::ParameterError;
+use crate::reference::PeriodicThrust;
+use crate::sim::{ClosedLoop, InitialConditions, SimConfig, SimulationError, Trace};
+use crate::vessel::{Vessel, VesselParams};
+
+/// Which control law of Section 4 a scenario runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Law {
+    /// ISMC, eq. (24).
+    #[serde(rename = "ismc")]
+    Ismc,
+    /// FTDO-ISMC, eqs. (29), (31).
+    #[serde(rename = "ftdo-ismc")]
+    FtdoIsmc,
+    /// FTUO-ISMC, eqs. (37), (39).
+    #[serde(rename = "ftuo-ismc")]
+    FtuoIsmc,
+}
+
+/// The disturbance d(t) of a scenario.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum DisturbanceSpec {
+    /// d ≡ 0.
+    None,
+    /// dᵢ = aᵢ sin(ωᵢt + φᵢ), eq. (42) form.
+    Sinusoidal {
+        /// aᵢ.
+        amplitude: [f64; 3],
+        /// ωᵢ.
+        angular_frequency: [f64; 3],
+        /// φᵢ.
+        phase: [f64; 3],
+    },
+}
+
+impl DisturbanceSpec {
+    /// Eq. (42).
+    pub fn paper() -> Self {
+        let d = SinusoidalDisturbance::paper();
+        DisturbanceSpec::Sinusoidal {
+            amplitude: d.amplitude,
+            angular_frequency: d.angular_frequency,
+            phase: d.phase,
+        }
+    }
+
+    /// The disturbance model.
+    pub fn build(&self) -> Result<Box<dyn Disturbance>, ParameterError> {
+        Ok(match *self {
+            DisturbanceSpec::None => Box::new(NoDisturbance),
+            DisturbanceSpec::Sinusoidal {
+                amplitude,
+                angular_frequency,
+                phase,
+            } => {
+                let d = SinusoidalDisturbance {
+                    amplitude,
+                    angular_frequency,
+                    phase,
+                };
+                d.validate().map_err(|e| prefix("disturbance", e))?;
+                Box::new(d)
+            }
+        })
+    }
+}
+
+/// A complete simulation scenario (one run).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Run name, used for file names.
+    pub name: String,
+    /// The law.
+    pub law: Law,
+    /// The plant's parameters (and the controller's model; CyberShip II by default).
+    #[serde(default)]
+    pub vessel: VesselParams,
+    /// Lemma 1 gains of u_n (23).
+    pub fixed_time: FixedTimeGains,
+    /// Reaching-law gains of (24).
+    pub reaching: ReachingGains,
+    /// Observer gains (FTDO-ISMC and FTUO-ISMC only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub observer: Option<ObserverGains>,
+    /// Initial conditions.
+    pub initial: InitialConditions,
+    /// d(t).
+    pub disturbance: DisturbanceSpec,
+    /// τ_d(t) of (13)–(14).
+    #[serde(default)]
+    pub reference: PeriodicThrust,
+    /// Integration settings.
+    pub sim: SimConfig,
+}
+
+fn prefix(table: &str, mut e: ParameterError) -> ParameterError {
+    e.field = format!("{table}.{}", e.field);
+    e
+}
+
+/// Step, horizon and recording of the Section 5 runs (chosen from the
+/// step-halving evidence in the report: see README).
+pub const SECTION5_SIM: SimConfig = SimConfig {
+    step: 1e-3,
+    horizon: 50.0,
+    record_interval: 0.01,
+    divergence_bound: 1e6,
+};
+
+/// Names of the five Section 5 runs, in report order.
+pub const SECTION5_RUNS: [&str; 5] = [
+    "ismc-case1",
+    "ismc-case2",
+    "ismc-disturbed",
+    "ftdo-ismc",
+    "ftuo-ismc",
+];
+
+impl Scenario {
+    /// The Section 5 preset `name` (one of [`SECTION5_RUNS`]).
+    pub fn preset(name: &str) -> Option<Scenario> {
+        let k5 = |rho| FixedTimeGains::uniform(rho, 5.0);
+        let reach = |xi, alpha| ReachingGains {
+            xi_1: xi,
+            xi_2: xi,
+            alpha,
+            beta: 2.0,
+        };
+        let base =
+            |name: &str, law, fixed_time, reaching, observer, initial, disturbance| Scenario {
+                name: name.to_string(),
+                law,
+                vessel: VesselParams::cybership2(),
+                fixed_time,
+                reaching,
+                observer,
+                initial,
+                disturbance,
+                reference: PeriodicThrust::paper(),
+                sim: SECTION5_SIM,
+            };
+        let case1 = InitialConditions::case1();
+        Some(match name {
+            "ismc-case1" => base(
+                name,
+                Law::Ismc,
+                k5(0.7),
+                reach(3.0, 0.5),
+                None,
+                case1,
+                DisturbanceSpec::None,
+            ),
+            "ismc-case2" => base(
+                name,
+                Law::Ismc,
+                k5(0.7),
+                reach(3.0, 0.5),
+                None,
+                InitialConditions::case2(),
+                DisturbanceSpec::None,
+            ),
+            // 5.2's ISMC under d(t), with FTDO-ISMC's controller gains, so the
+            // disturbance estimate is the only difference.
+            "ismc-disturbed" => base(
+                name,
+                Law::Ismc,
+                k5(0.7),
+                reach(4.0, 0.5),
+                None,
+                case1,
+                DisturbanceSpec::paper(),
+            ),
+            "ftdo-ismc" => base(
+                name,
+                Law::FtdoIsmc,
+                k5(0.7),
+                reach(4.0, 0.5),
+                Some(ObserverGains::section_5_2()),
+                case1,
+                DisturbanceSpec::paper(),
+            ),
+            "ftuo-ismc" => base(
+                name,
+                Law::FtuoIsmc,
+                k5(0.3),
+                reach(4.0, 0.1),
+                Some(ObserverGains::section_5_3()),
+                case1,
+                DisturbanceSpec::paper(),
+            ),
+            _ => return None,
+        })
+    }
+
+    /// Parses a scenario file; errors name the key and line.
+    pub fn from_toml(text: &str) -> Result<Scenario, ScenarioError> {
+        let scenario: Scenario =
+            toml::from_str(text).map_err(|e| ScenarioError::Parse(e.to_string()))?;
+        if let Err(e) = scenario.validate() {
+            let line = locate(text, &e.field);
+            return Err(ScenarioError::Invalid { error: e, line });
+        }
+        Ok(scenario)
+    }
+
+    /// The scenario as TOML.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a scenario always serialises")
+    }
+
+    /// Checks every value's domain by building the run's parts.
+    pub fn validate(&self) -> Result<(), ParameterError> {
+        self.build().map(|_| ())
+    }
+
+    /// Builds plant, controller, disturbance and reference thrust.
+    pub fn build(&self) -> Result<Built, ParameterError> {
+        let plant = Vessel::new(self.vessel).map_err(|e| prefix("vessel", e))?;
+        let fixed_time = FixedTimeLaw::new(self.fixed_time).map_err(|e| prefix("fixed_time", e))?;
+        let reaching = ReachingLaw::new(self.reaching).map_err(|e| prefix("reaching", e))?;
+        let observer = |law: &str| {
+            self.observer.ok_or_else(|| {
+                ParameterError::new(
+                    "observer",
+                    f64::NAN,
+                    format!("law {law} needs an [observer] table"),
+                )
+            })
+        };
+        let controller: Box<dyn Controller> = match self.law {
+            Law::Ismc => {
+                if self.observer.is_some() {
+                    return Err(ParameterError::new(
+                        "observer",
+                        f64::NAN,
+                        "law ismc has no observer: remove the [observer] table",
+                    ));
+                }
+                Box::new(Ismc::new(plant, fixed_time, reaching))
+            }
+            Law::FtdoIsmc => {
+                let ftdo = Ftdo::new(observer("ftdo-ismc")?).map_err(|e| prefix("observer", e))?;
+                Box::new(FtdoIsmc::new(Ismc::new(plant, fixed_time, reaching), ftdo))
+            }
+            Law::FtuoIsmc => {
+                let ftuo = Ftuo::new(InertiaModel::of(&plant), plant, observer("ftuo-ismc")?)
+                    .map_err(|e| prefix("observer", e))?;
+                Box::new(FtuoIsmc::new(fixed_time, reaching, ftuo))
+            }
+        };
+        self.initial.validate().map_err(|e| prefix("initial", e))?;
+        self.reference
+            .validate()
+            .map_err(|e| prefix("reference", e))?;
+        self.sim.steps().map_err(|e| prefix("sim", e))?;
+        Ok(Built {
+            plant,
+            controller,
+            disturbance: self.disturbance.build()?,
+            thrust: self.reference,
+        })
+    }
+
+    /// Builds and runs the scenario with its own settings.
+    pub fn run(&self) -> Result<Trace, SimulationError> {
+        self.run_with(&self.sim)
+    }
+
+    /// Builds and runs the scenario with other integration settings.
+    pub fn run_with(&self, config: &SimConfig) -> Result<Trace, SimulationError> {
+        let built = self.build()?;
+        built.closed_loop().run(&self.initial, config)
+    }
+}
+
+/// The parts of a scenario, ready to simulate.
+pub struct Built {
+    /// The plant, which is also the desired-trajectory model.
+    pub plant: Vessel,
+    /// The law.
+    pub controller: Box<dyn Controller>,
+    /// d(t).
+    pub disturbance: Box<dyn Disturbance>,
+    /// τ_d(t).
+    pub thrust: PeriodicThrust,
+}
+
+impl Built {
+    /// The closed loop of these parts.
+    pub fn closed_loop(&self) -> ClosedLoop<'_> {
+        ClosedLoop {
+            plant: &self.plant,
+            reference_model: &self.plant,
+            thrust: &self.thrust,
+            disturbance: self.disturbance.as_ref(),
+            controller: self.controller.as_ref(),
+        }
+    }
+}
+
+/// A scenario file that could not be used.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ScenarioError {
+    /// Malformed TOML, an unknown key or a missing field (the message has the line).
+    #[error("scenario file: {0}")]
+    Parse(String),
+    /// A value outside its domain.
+    #[error("scenario file{}: {error}", line.map(|l| format!(", line {l}")).unwrap_or_default())]
+    Invalid {
+        /// The validation error, naming the field as `table.key`.
+        error: ParameterError,
+        /// The 1-based line of the key in the file, where found.
+        line: Option<usize>,
+    },
+}
+
+/// The 1-based line where `table.key[...]` is set in a TOML text.
+fn locate(text: &str, field: &str) -> Option<usize> {
+    let field = field.split('[').next().unwrap_or(field);
+    let (table, key) = match field.rsplit_once('.') {
+        Some((t, k)) => (t, k),
+        None => ("", field),
+    };
+    let mut current = String::new();
+    for (i, line) in text.lines().enumerate() {
+        let l = line.trim();
+        if l.starts_with('[') {
+            current = l.trim_matches(|c| c == '[' || c == ']').trim().to_string();
+            continue;
+        }
+        if let Some((k, _)) = l.split_once('=') {
+            if current == table && k.trim() == key {
+                return Some(i + 1);
+            }
+        }
+    }
+    (table.is_empty() || !text.contains(&format!("[{table}]")))
+        .then_some(None)
+        .flatten()
+        .or_else(|| {
+            text.lines()
+                .position(|l| l.trim() == format!("[{table}]"))
+                .map(|i| i + 1)
+        })
+}

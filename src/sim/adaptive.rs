@@ -1,0 +1,104 @@
+//! Adaptive Dormand–Prince 5(4) integration (the `differential-equations`
+//! crate's `dopri5`) for runs whose initial errors span many decades, where a
+//! fixed RK4 step is either unstable or wasteful.
+
+use differential_equations::prelude::{ExplicitRungeKutta, IVP, ODE};
+use nalgebra::SVector;
+
+use super::SimulationError;
+
+/// Relative and absolute tolerances of the adaptive pair.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AdaptiveTolerances {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+    /// Largest step allowed.
+    pub max_step: f64,
+}
+
+impl Default for AdaptiveTolerances {
+    fn default() -> Self {
+        Self {
+            rtol: 1e-9,
+            atol: 1e-12,
+            max_step: 0.05,
+        }
+    }
+}
+
+/// The solution at evenly spaced output times, with the solver's statistics.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AdaptiveSolution<const N: usize> {
+    /// Output times.
+    pub t: Vec<f64>,
+    /// States at the output times.
+    pub y: Vec<SVector<f64, N>>,
+    /// Accepted steps.
+    pub accepted_steps: usize,
+    /// Rejected steps.
+    pub rejected_steps: usize,
+    /// Right-hand-side evaluations.
+    pub evaluations: usize,
+}
+
+struct Rhs<F>(F);
+
+impl<const N: usize, F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>> ODE<f64, SVector<f64, N>>
+    for Rhs<F>
+{
+    fn diff(&self, t: f64, y: &SVector<f64, N>, dydt: &mut SVector<f64, N>) {
+        *dydt = (self.0)(t, y);
+    }
+}
+
+/// Integrates ẏ = f(t, y) from t0 to t1 with Dormand–Prince 5(4), reporting
+/// y every `output_interval`. A solver failure (step size underflow, too many
+/// steps) or a non-finite state is an error with the time and state.
+pub fn integrate_adaptive<const N: usize>(
+    f: impl Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    t0: f64,
+    t1: f64,
+    y0: SVector<f64, N>,
+    output_interval: f64,
+    tolerances: AdaptiveTolerances,
+) -> Result<AdaptiveSolution<N>, SimulationError> {
+    let diverged = |t: f64, y: &SVector<f64, N>, reason: String| {
+        let mut state = [0.0; super::STATE_DIM];
+        for (s, v) in state.iter_mut().zip(y.iter()) {
+            *s = *v;
+        }
+        SimulationError::Diverged {
+            time: t,
+            reason,
+            state: Box::new(state),
+        }
+    };
+    let ode = Rhs(f);
+    let method = ExplicitRungeKutta::dopri5()
+        .rtol(tolerances.rtol)
+        .atol(tolerances.atol)
+        .h_max(tolerances.max_step)
+        .max_steps(10_000_000);
+    let solution = IVP::ode(&ode, t0, t1, y0)
+        .even(output_interval)
+        .method(method)
+        .solve()
+        .map_err(|e| diverged(t1, &y0, format!("adaptive solver failed: {e:?}")))?;
+    if let Some((t, y)) = solution
+        .t
+        .iter()
+        .zip(solution.y.iter())
+        .find(|(_, y)| y.iter().any(|v| !v.is_finite()))
+    {
+        return Err(diverged(*t, y, "state is not finite".into()));
+    }
+    Ok(AdaptiveSolution {
+        t: solution.t.clone(),
+        y: solution.y.clone(),
+        accepted_steps: solution.steps.accepted,
+        rejected_steps: solution.steps.rejected,
+        evaluations: solution.evals.function,
+    })
+}

@@ -1,0 +1,18 @@
+//! The closed-loop simulator: plant (6)–(7), reference (13)–(14), the
+//! controller's state (z of (22) and the observer of (29) or (37)) integrated
+//! together by fixed-step classical RK4 with every law evaluated in every
+//! stage; an adaptive Dormand–Prince 5(4) for runs spanning many decades; a
+//! Lyapunov monitor of (27), (33), (41); and settling-time metrics.
+
+mod adaptive;
+mod closed_loop;
+mod metrics;
+mod monitor;
+
+pub use adaptive::{integrate_adaptive, AdaptiveSolution, AdaptiveTolerances};
+pub use closed_loop::{
+    rk4_step, ClosedLoop, ClosedLoopState, InitialConditions, Sample, SimConfig, SimulationError,
+    Trace, STATE_DIM,
+};
+pub use metrics::{settling_time, total_variation};
+pub use monitor::{lyapunov_monitor, LyapunovPoint};

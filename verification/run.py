@@ -1,0 +1,75 @@
+#!/usr/bin/env python3
+"""Regenerate verification/derivations.json and verification/vectors.json.
+
+    python3 verification/run.py          # write both files
+    python3 verification/run.py --check  # regenerate in memory, exit 1 if the files are stale
+"""
+import json
+import os
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+
+import sympy  # noqa: E402
+import mpmath  # noqa: E402
+
+import derivations  # noqa: E402
+import vectors  # noqa: E402
+
+PINNED = {"sympy": "1.14.0", "mpmath": "1.3.0"}
+
+
+def dumps(obj):
+    return json.dumps(obj, indent=1, sort_keys=True) + "\n"
+
+
+def main(argv):
+    check = "--check" in argv[1:]
+    unknown = [a for a in argv[1:] if a != "--check"]
+    if unknown:
+        print(f"usage: {argv[0]} [--check]", file=sys.stderr)
+        return 2
+    for mod, ver in ((sympy, PINNED["sympy"]), (mpmath, PINNED["mpmath"])):
+        if mod.__version__ != ver:
+            print(f"warning: {mod.__name__} {mod.__version__} installed, {ver} pinned "
+                  "(output may differ)", file=sys.stderr)
+    t0 = time.time()
+    records = derivations.build()
+    t1 = time.time()
+    vecs = vectors.build()
+    t2 = time.time()
+    outputs = {"derivations.json": dumps(records), "vectors.json": dumps(vecs)}
+    bad = [r["id"] for r in records if r["corrected"] != "holds"]
+    summary = (f"{len(records)} derivation records ({t1 - t0:.1f} s), "
+               f"{len(vecs['cases'])} vector cases ({t2 - t1:.1f} s)")
+    if bad:
+        print("note: corrected reading does not hold for: " + ", ".join(bad), file=sys.stderr)
+    if check:
+        stale = []
+        for name, text in outputs.items():
+            path = os.path.join(HERE, name)
+            try:
+                with open(path, encoding="utf-8") as fh:
+                    current = fh.read()
+            except FileNotFoundError:
+                current = None
+            if current != text:
+                stale.append(name)
+        if stale:
+            print("STALE: verification/" + ", verification/".join(stale)
+                  + " differ from what verification/run.py generates; run "
+                  "`python3 verification/run.py` and commit the result", file=sys.stderr)
+            return 1
+        print("up to date: " + summary)
+        return 0
+    for name, text in outputs.items():
+        with open(os.path.join(HERE, name), "w", encoding="utf-8", newline="\n") as fh:
+            fh.write(text)
+    print("wrote verification/derivations.json, verification/vectors.json: " + summary)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
