@@ -2,5 +2,7 @@
 
 mod alloc_counter;
 mod common;
+mod control;
 mod kinematics;
+mod sim;
 mod vessel;

@@ -1,0 +1,324 @@
+//! Section 4 laws: Jacobians against dual numbers, parameter validation,
+//! warnings, and the discrete-time (sampled) use.
+
+use asv_fixed_time::control::*;
+use asv_fixed_time::kinematics::{earth_velocity, rotation};
+use asv_fixed_time::vessel::Vessel;
+use nalgebra::{Matrix3x6, SVector, Vector3};
+use num_dual::{jacobian, DualSVec64};
+use proptest::prelude::*;
+
+use crate::common::*;
+
+type D6 = DualSVec64<6>;
+
+fn fixed_time(rho: f64) -> FixedTimeLaw {
+    FixedTimeLaw::new(FixedTimeGains::uniform(rho, 5.0)).unwrap()
+}
+
+fn reaching(alpha: f64) -> ReachingLaw {
+    ReachingLaw::new(ReachingGains {
+        xi_1: 3.0,
+        xi_2: 4.0,
+        alpha,
+        beta: 2.0,
+    })
+    .unwrap()
+}
+
+/// A point where every |·|, sign and fractional power is differentiable:
+/// ν, η_e, σ_e and s = σ_e + z all have components away from zero.
+#[derive(Debug, Clone)]
+struct LawPoint {
+    y: Measurement,
+    yd: Desired,
+    z: Vector3<f64>,
+    estimate: Vector3<f64>,
+}
+
+fn law_point() -> impl Strategy<Value = LawPoint> {
+    (
+        vector(3.0),
+        angle(),
+        velocity(),
+        vector(3.0),
+        angle(),
+        velocity(),
+        vector(1.0),
+        vector(8.0),
+        vector(5.0),
+        (away_from_zero(), away_from_zero(), away_from_zero()),
+    )
+        .prop_map(|(p, phi, nu, pd, phid, nud, z, thrust, estimate, eta_e)| {
+            let eta_d = Vector3::new(pd[0], pd[1], phid);
+            let eta = eta_d + Vector3::new(eta_e.0, eta_e.1, eta_e.2);
+            let _ = p;
+            LawPoint {
+                y: Measurement {
+                    eta: Vector3::new(eta[0], eta[1], eta[2]),
+                    nu: rotation(eta[2]).transpose() * earth_velocity(phi, &nu),
+                },
+                yd: Desired {
+                    eta: eta_d,
+                    nu: nud,
+                    thrust,
+                },
+                z,
+                estimate,
+            }
+        })
+        .prop_filter("σ_e and s away from zero, ν away from zero", |p| {
+            let e = TrackingErrors::new(&p.y, &p.yd);
+            let s = e.sigma_e + p.z;
+            e.sigma_e
+                .iter()
+                .chain(s.iter())
+                .chain(p.y.nu.iter())
+                .all(|v| v.abs() > 0.05)
+        })
+}
+
+/// ∂τ/∂(η_e, σ_e) by dual numbers: x = (η_e, σ_e) ↦ η = η_d + η_e, ν = R(φ)ᵀ(σ_d + σ_e).
+fn auto_jacobian(
+    p: &LawPoint,
+    law: impl Fn(&Measurement<D6>, &Desired<D6>, &Vector3<D6>, &Vector3<D6>) -> Vector3<D6>,
+) -> Matrix3x6<f64> {
+    let e = TrackingErrors::new(&p.y, &p.yd);
+    let x = SVector::<f64, 6>::from_iterator(e.eta_e.iter().chain(e.sigma_e.iter()).copied());
+    let c = |v: &Vector3<f64>| v.map(D6::from_re);
+    let (_, jac) = jacobian(
+        |x: SVector<D6, 6>| {
+            let eta_e = x.fixed_rows::<3>(0).into_owned();
+            let sigma_e = x.fixed_rows::<3>(3).into_owned();
+            let yd = Desired {
+                eta: c(&p.yd.eta),
+                nu: c(&p.yd.nu),
+                thrust: c(&p.yd.thrust),
+            };
+            let eta = yd.eta + eta_e;
+            let sigma = rotation(yd.eta[2]) * yd.nu + sigma_e;
+            let y = Measurement {
+                eta,
+                nu: rotation(eta[2]).transpose() * sigma,
+            };
+            law(&y, &yd, &c(&p.z), &c(&p.estimate))
+        },
+        &x,
+    );
+    jac
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(128))]
+
+    #[test]
+    fn lemma1_jacobian_matches_dual_numbers(rho in 0.05_f64..0.95, eta_e in velocity(), sigma_e in velocity()) {
+        let law = fixed_time(rho);
+        let (d_eta, d_sigma) = law.jacobian(&eta_e, &sigma_e);
+        let x = SVector::<f64, 6>::from_iterator(eta_e.iter().chain(sigma_e.iter()).copied());
+        let (_, auto) = jacobian(|x: SVector<D6, 6>| law.output(&x.fixed_rows::<3>(0).into_owned(), &x.fixed_rows::<3>(3).into_owned()), &x);
+        let mut explicit = Matrix3x6::zeros();
+        explicit.fixed_view_mut::<3, 3>(0, 0).copy_from(&d_eta);
+        explicit.fixed_view_mut::<3, 3>(0, 3).copy_from(&d_sigma);
+        assert_matrix_close("∂u_n/∂(η_e,σ_e)", &explicit, &auto, AD_TOLERANCE);
+    }
+
+    #[test]
+    fn ismc_jacobian_matches_dual_numbers(p in law_point()) {
+        let law = Ismc::new(Vessel::cybership2(), fixed_time(0.7), reaching(0.5));
+        let auto = auto_jacobian(&p, |y, yd, z, _| law.thrust(y, yd, z));
+        assert_matrix_close("∂τ_ISMC/∂(η_e,σ_e)", &law.thrust_jacobian(&p.y, &p.yd, &p.z), &auto, AD_TOLERANCE);
+    }
+
+    #[test]
+    fn ftdo_ismc_jacobian_matches_dual_numbers(p in law_point()) {
+        let law = FtdoIsmc::new(Ismc::new(Vessel::cybership2(), fixed_time(0.7), reaching(0.5)), Ftdo::new(ObserverGains::section_5_2()).unwrap());
+        let auto = auto_jacobian(&p, |y, yd, z, d| law.thrust(y, yd, z, d));
+        assert_matrix_close("∂τ_FTDO-ISMC/∂(η_e,σ_e)", &law.thrust_jacobian(&p.y, &p.yd, &p.z, &p.estimate), &auto, AD_TOLERANCE);
+    }
+
+    #[test]
+    fn ftuo_ismc_jacobian_matches_dual_numbers(p in law_point()) {
+        let vessel = Vessel::cybership2();
+        let ftuo = Ftuo::new(InertiaModel::of(&vessel), vessel, ObserverGains::section_5_3()).unwrap();
+        let law = FtuoIsmc::new(fixed_time(0.3), reaching(0.1), ftuo);
+        let auto = auto_jacobian(&p, |y, yd, z, phi| law.thrust(y, yd, z, phi));
+        assert_matrix_close("∂τ_FTUO-ISMC/∂(η_e,σ_e)", &law.thrust_jacobian(&p.y, &p.yd, &p.z, &p.estimate), &auto, AD_TOLERANCE);
+    }
+}
+
+#[test]
+fn lemma1_exponents_follow_eq_3() {
+    let e = Lemma1Exponents::from_rho(0.7);
+    assert!((e.rho1 - 0.7 / 1.3).abs() < 1e-15);
+    assert!((e.rho2 - 0.7).abs() < 1e-15);
+    assert!((e.rho1_prime - 1.9 / 1.3).abs() < 1e-15);
+    assert!((e.rho2_prime - 1.9 / 1.6).abs() < 1e-15);
+    // ϱ₁ < 1 < ϱ₁' and ϱ₂ < 1 < ϱ₂' for every ϱ ∈ (0, 1).
+    for k in 1..100 {
+        let e = Lemma1Exponents::from_rho(k as f64 / 100.0);
+        assert!(
+            e.rho1 < 1.0 && e.rho1_prime > 1.0 && e.rho2 < 1.0 && e.rho2_prime > 1.0,
+            "{e:?}"
+        );
+    }
+}
+
+#[test]
+fn invalid_gains_name_their_parameter() {
+    let field =
+        |r: Result<FixedTimeLaw, asv_fixed_time::error::ParameterError>| r.unwrap_err().field;
+    assert_eq!(
+        field(FixedTimeLaw::new(FixedTimeGains::uniform(1.0, 5.0))),
+        "rho"
+    );
+    assert_eq!(
+        field(FixedTimeLaw::new(FixedTimeGains::uniform(0.0, 5.0))),
+        "rho"
+    );
+    assert_eq!(
+        field(FixedTimeLaw::new(FixedTimeGains {
+            k2_prime: -1.0,
+            ..FixedTimeGains::uniform(0.5, 5.0)
+        })),
+        "k2_prime"
+    );
+    assert_eq!(
+        field(FixedTimeLaw::new(FixedTimeGains {
+            k1: f64::NAN,
+            ..FixedTimeGains::uniform(0.5, 5.0)
+        })),
+        "k1"
+    );
+    let reach = |g: ReachingGains| ReachingLaw::new(g).unwrap_err().field;
+    let ok = ReachingGains {
+        xi_1: 3.0,
+        xi_2: 3.0,
+        alpha: 0.5,
+        beta: 2.0,
+    };
+    assert_eq!(reach(ReachingGains { alpha: 1.0, ..ok }), "alpha");
+    assert_eq!(reach(ReachingGains { beta: 1.0, ..ok }), "beta");
+    assert_eq!(reach(ReachingGains { xi_1: 0.0, ..ok }), "xi_1");
+    assert_eq!(
+        reach(ReachingGains {
+            xi_2: f64::INFINITY,
+            ..ok
+        }),
+        "xi_2"
+    );
+    let obs = |g: ObserverGains| Ftdo::new(g).unwrap_err().field;
+    let g = ObserverGains::section_5_2();
+    assert_eq!(
+        obs(ObserverGains {
+            lambda_1: [6.0, -1.0, 6.0],
+            ..g
+        }),
+        "lambda_1[1]"
+    );
+    assert_eq!(
+        obs(ObserverGains {
+            beta: [9.0, 6.0, 0.0],
+            ..g
+        }),
+        "beta[2]"
+    );
+    assert_eq!(
+        obs(ObserverGains {
+            gamma: [f64::NAN, 0.3, 0.8],
+            ..g
+        }),
+        "gamma[0]"
+    );
+}
+
+#[test]
+fn gamma_below_one_is_accepted_with_a_readable_warning() {
+    // The paper's own runs use γ = 0.3–0.8 (SPEC §5 item 8).
+    let law = FtdoIsmc::new(
+        Ismc::new(Vessel::cybership2(), fixed_time(0.7), reaching(0.5)),
+        Ftdo::new(ObserverGains::section_5_2()).unwrap(),
+    );
+    let axes: Vec<usize> = law
+        .warnings()
+        .iter()
+        .map(|w| match w {
+            ObserverWarning::GammaNotAboveOne { axis, .. } => *axis,
+        })
+        .collect();
+    assert_eq!(axes, vec![0, 1, 2]);
+    assert!(law.warnings()[2].to_string().contains("gamma[2] = 0.8"));
+    let fine = Ftdo::new(ObserverGains {
+        gamma: [1.5; 3],
+        ..ObserverGains::section_5_2()
+    })
+    .unwrap();
+    assert!(fine.core().warnings().is_empty());
+}
+
+#[test]
+fn sampled_controller_holds_thrust_and_tracks() {
+    // The ISMC at a 2 ms sampling period, plant integrated by RK4 at 0.5 ms with
+    // τ held: tracking still converges (to the level the sampling allows).
+    use asv_fixed_time::reference::{PeriodicThrust, ReferenceThrust};
+    use asv_fixed_time::sim::{rk4_step, InitialConditions};
+    let vessel = Vessel::cybership2();
+    let law = Ismc::new(vessel, fixed_time(0.7), reaching(0.5));
+    let mut sampled = SampledController::new(law, 2e-3).unwrap();
+    assert!(
+        SampledController::new(Ismc::new(vessel, fixed_time(0.7), reaching(0.5)), 0.0).is_none()
+    );
+    let ic = InitialConditions::case2();
+    let thrust = PeriodicThrust::paper();
+    let mut x = SVector::<f64, 12>::from_iterator(
+        ic.eta
+            .iter()
+            .chain(&ic.nu)
+            .chain(&ic.eta_d)
+            .chain(&ic.nu_d)
+            .copied(),
+    );
+    let sub = 4;
+    let h = sampled.period() / sub as f64;
+    let mut worst_late = 0.0_f64;
+    for k in 0..5000 {
+        let t = k as f64 * sampled.period();
+        let y = Measurement {
+            eta: x.fixed_rows::<3>(0).into_owned(),
+            nu: x.fixed_rows::<3>(3).into_owned(),
+        };
+        let yd = Desired {
+            eta: x.fixed_rows::<3>(6).into_owned(),
+            nu: x.fixed_rows::<3>(9).into_owned(),
+            thrust: thrust.thrust(t),
+        };
+        let tau = sampled.sample(t, &y, &yd);
+        assert_eq!(tau, sampled.held_thrust());
+        if t > 8.0 {
+            worst_late = worst_late.max((y.eta - yd.eta).amax());
+        }
+        for j in 0..sub {
+            let f = |t: f64, x: &SVector<f64, 12>| {
+                let (a, b) = vessel.plant_rhs(
+                    &x.fixed_rows::<3>(0).into_owned(),
+                    &x.fixed_rows::<3>(3).into_owned(),
+                    &tau,
+                    &Vector3::zeros(),
+                );
+                let (c, d) = vessel.plant_rhs(
+                    &x.fixed_rows::<3>(6).into_owned(),
+                    &x.fixed_rows::<3>(9).into_owned(),
+                    &thrust.thrust(t),
+                    &Vector3::zeros(),
+                );
+                SVector::<f64, 12>::from_iterator(a.iter().chain(&b).chain(&c).chain(&d).copied())
+            };
+            x = rk4_step(f, t + j as f64 * h, &x, h);
+        }
+    }
+    assert!(sampled.state().is_some());
+    assert!(
+        worst_late < 1e-3,
+        "sampled ISMC: max |η_e| after 8 s = {worst_late:e}"
+    );
+}
