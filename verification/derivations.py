@@ -108,7 +108,7 @@ def verdict(diffs, seed, fixed=None, n=3, samples=None):
         if not _is_zero_sym(d):
             raise RuntimeError("inconclusive: non-zero symbolic difference vanishes at samples: "
                                + str(d)[:400])
-    return "holds", f"SymPy reduces lhs - rhs to 0 ({len(diffs)} entries)"
+    return "holds", f"SymPy reduces lhs - rhs to 0 ({len(diffs)} {'entry' if len(diffs) == 1 else 'entries'})"
 
 
 def matdiff(A, B):
@@ -610,7 +610,8 @@ def check_lemma2():
            "Lemma 2: along V_dot <= -a V^p - b V^q (0 < p < 1 < q) V reaches 0 before "
            "int_0^1 dV/(a V^p) + int_1^oo dV/(b V^q) = 1/(a(1-p)) + 1/(b(q-1)) = T_max, whatever V(0)",
            None, "holds" if ok else "fails",
-           f"SymPy: the two integrals equal {sp.simplify(I1)} and {sp.simplify(I2)}, sum - T_max = {diff}; "
+           f"SymPy with p = 1 - w_p, q = 1 + w_q (w_p, w_q > 0): the two integrals equal {sp.simplify(I1)} and {sp.simplify(I2)}, sum - T_max = {diff}; "
+           "the integrand bounds 1/(aV^p + bV^q) <= 1/(aV^p), 1/(bV^q) give T(V0) <= T_max for every V0; "
            f"numerically for a = 3, p = 3/4, b = 2, q = 3/2: int_0^oo dV/(aV^p + bV^q) = {mpmath.nstr(T, 8)} < T_max = {sp.N(Tm, 8)}")
     # T0 from the corrected (27)
     a27, p27 = 2 ** ((alpha + 1) / 2) * xi1, (alpha + 1) / 2
@@ -621,7 +622,7 @@ def check_lemma2():
     cond = (sp.simplify((1 - p27).subs(alpha, 1 / (1 + ta))).is_positive
             and sp.simplify(p27.subs(alpha, 1 / (1 + ta))).is_positive
             and sp.simplify((q27 - 1).subs(beta, 1 + tb)).is_positive)
-    t51 = M.reaching_time_bound(3, 3, sp.Rational(1, 2), 2)
+    t51 = M.reaching_time_bound(sp.Integer(3), sp.Integer(3), sp.Rational(1, 2), sp.Integer(2))
     record("thm1-reaching-time-T0", "(27), Theorem 1",
            "Lemma 2 on the corrected (27) (a = 2^((alpha+1)/2) xi_1, p = (alpha+1)/2, b = 2^((beta+1)/2) xi_2, q = (beta+1)/2) gives "
            "T_0 = 1/(2^((alpha-1)/2) xi_1 (1-alpha)) + 1/(2^((beta-1)/2) xi_2 (beta-1)); the same T_1 in Theorem 2",
