@@ -15,6 +15,7 @@
 //! code follows the reading of the project's SPEC §5, and each such place says so.
 #![warn(missing_docs)]
 
+pub mod bounds;
 pub mod control;
 pub mod disturbance;
 pub mod error;

@@ -5,4 +5,5 @@ mod common;
 mod control;
 mod kinematics;
 mod sim;
+mod vectors;
 mod vessel;
