@@ -21,6 +21,7 @@ pub mod disturbance;
 pub mod error;
 pub mod kinematics;
 pub mod reference;
+pub mod report;
 pub mod scalar;
 pub mod scenario;
 pub mod sim;

@@ -2,7 +2,9 @@
 //! crate's `dopri5`) for runs whose initial errors span many decades, where a
 //! fixed RK4 step is either unstable or wasteful.
 
-use differential_equations::prelude::{ExplicitRungeKutta, IVP, ODE};
+use differential_equations::prelude::{
+    CrossingDirection, Event, EventConfig, ExplicitRungeKutta, IVP, ODE,
+};
 use nalgebra::SVector;
 
 use super::SimulationError;
@@ -53,6 +55,20 @@ impl<const N: usize, F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>> ODE<f64, S
     }
 }
 
+struct StopBelow(f64);
+
+impl<const N: usize> Event<f64, SVector<f64, N>> for StopBelow {
+    fn config(&self) -> EventConfig {
+        EventConfig {
+            direction: CrossingDirection::Negative,
+            terminate: Some(1),
+        }
+    }
+    fn event(&self, _t: f64, y: &SVector<f64, N>) -> f64 {
+        y.amax() - self.0
+    }
+}
+
 /// Integrates ẏ = f(t, y) from t0 to t1 with Dormand–Prince 5(4), reporting
 /// y every `output_interval`. A solver failure (step size underflow, too many
 /// steps) or a non-finite state is an error with the time and state.
@@ -63,6 +79,22 @@ pub fn integrate_adaptive<const N: usize>(
     y0: SVector<f64, N>,
     output_interval: f64,
     tolerances: AdaptiveTolerances,
+) -> Result<AdaptiveSolution<N>, SimulationError> {
+    integrate_adaptive_until(f, t0, t1, y0, output_interval, tolerances, None)
+}
+
+/// As [`integrate_adaptive`], but ends early the first time |y|∞ falls below
+/// `stop_below` (the crossing is located by root finding and is the last
+/// output point). Used for systems that reach the origin in finite time,
+/// where the error control would otherwise grind on with ever smaller steps.
+pub fn integrate_adaptive_until<const N: usize>(
+    f: impl Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    t0: f64,
+    t1: f64,
+    y0: SVector<f64, N>,
+    output_interval: f64,
+    tolerances: AdaptiveTolerances,
+    stop_below: Option<f64>,
 ) -> Result<AdaptiveSolution<N>, SimulationError> {
     let diverged = |t: f64, y: &SVector<f64, N>, reason: String| {
         let mut state = [0.0; super::STATE_DIM];
@@ -81,11 +113,16 @@ pub fn integrate_adaptive<const N: usize>(
         .atol(tolerances.atol)
         .h_max(tolerances.max_step)
         .max_steps(10_000_000);
-    let solution = IVP::ode(&ode, t0, t1, y0)
-        .even(output_interval)
-        .method(method)
-        .solve()
-        .map_err(|e| diverged(t1, &y0, format!("adaptive solver failed: {e:?}")))?;
+    let fail = |e| diverged(t1, &y0, format!("adaptive solver failed: {e:?}"));
+    let problem = IVP::ode(&ode, t0, t1, y0).even(output_interval);
+    let solution = match stop_below {
+        None => problem.method(method).solve().map_err(fail)?,
+        Some(level) => problem
+            .event(&StopBelow(level))
+            .method(method)
+            .solve()
+            .map_err(fail)?,
+    };
     if let Some((t, y)) = solution
         .t
         .iter()

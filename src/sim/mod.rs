@@ -9,7 +9,9 @@ mod closed_loop;
 mod metrics;
 mod monitor;
 
-pub use adaptive::{integrate_adaptive, AdaptiveSolution, AdaptiveTolerances};
+pub use adaptive::{
+    integrate_adaptive, integrate_adaptive_until, AdaptiveSolution, AdaptiveTolerances,
+};
 pub use closed_loop::{
     rk4_step, ClosedLoop, ClosedLoopState, InitialConditions, Sample, SimConfig, SimulationError,
     Trace, STATE_DIM,

@@ -1,0 +1,179 @@
+//! What the report measures on a recorded run: settling times, the surface
+//! reaching time, observer convergence and band, peak and total variation of
+//! τ, a chattering ratio, and the sup of ḋ and Φ̇ (Assumptions 1 and 2).
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use crate::sim::{settling_time, total_variation, Trace};
+
+/// Thresholds of the settling times, as keys of `summary.json`.
+pub const THRESHOLDS: [(&str, f64); 3] = [("1e-2", 1e-2), ("1e-3", 1e-3), ("1e-4", 1e-4)];
+
+/// Settling times of ‖η_e‖∞ and ‖σ_e‖∞ (s); `None` = not settled by the horizon.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SettlingTimes {
+    /// By threshold, for ‖η_e‖∞.
+    pub eta: BTreeMap<String, Option<f64>>,
+    /// By threshold, for ‖σ_e‖∞.
+    pub sigma: BTreeMap<String, Option<f64>>,
+}
+
+/// Observer convergence on one run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ObserverMetrics {
+    /// What is estimated: "d" or "Phi".
+    pub estimates: String,
+    /// Per axis: max |x − x̂| over the second half of the run.
+    pub band: [f64; 3],
+    /// Per axis: the time after which |x − x̂| stays ≤ 2 × band.
+    pub convergence_time: [Option<f64>; 3],
+    /// Per axis: max |x| over the run, for scale.
+    pub peak_truth: [f64; 3],
+}
+
+/// Assumption 1 (sup|ḋᵢ| ≤ κᵢ < βᵢ) or 2 (sup|Φ̇ᵢ| ≤ h₀ < βᵢ) measured along a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AssumptionCheck {
+    /// "1" (d) or "2" (Phi).
+    pub assumption: String,
+    /// Per axis: sup over the run of |ḋᵢ| (analytic) or |Φ̇ᵢ| (central differences at the record interval).
+    pub sup_rate: [f64; 3],
+    /// βᵢ.
+    pub beta: [f64; 3],
+    /// sup_rate < β per axis.
+    pub holds: [bool; 3],
+}
+
+/// Everything measured on one run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunMetrics {
+    /// Settling times.
+    pub settling_time: SettlingTimes,
+    /// The time after which ‖s‖∞ stays below 1e-3.
+    pub surface_time: Option<f64>,
+    /// ‖η_e‖∞, ‖σ_e‖∞ and ‖s‖∞ at the horizon.
+    pub final_error: BTreeMap<String, f64>,
+    /// Per axis: max |τᵢ|.
+    pub peak_tau: [f64; 3],
+    /// Per axis: total variation Σ|Δτᵢ| over the run (chattering index).
+    pub total_variation_tau: [f64; 3],
+    /// Per axis: TV(τᵢ) / TV(0.5 s moving average of τᵢ) over [10 s, horizon]:
+    /// ≈ 1 for a smooth input, ≫ 1 for a chattering one.
+    pub chattering_ratio: [f64; 3],
+    /// Observer convergence, for the observer laws.
+    pub observer: Option<ObserverMetrics>,
+    /// Assumption 1 or 2, for the observer laws.
+    pub assumption: Option<AssumptionCheck>,
+}
+
+fn column(trace: &Trace, f: impl Fn(&crate::sim::Sample) -> f64) -> Vec<f64> {
+    trace.samples.iter().map(f).collect()
+}
+
+fn moving_average(values: &[f64], window: usize) -> Vec<f64> {
+    let half = window / 2;
+    (0..values.len())
+        .map(|i| {
+            let lo = i.saturating_sub(half);
+            let hi = (i + half + 1).min(values.len());
+            values[lo..hi].iter().sum::<f64>() / (hi - lo) as f64
+        })
+        .collect()
+}
+
+/// Measures `trace`; `beta` are the observer's switching gains, if any.
+pub fn measure(trace: &Trace, beta: Option<[f64; 3]>) -> RunMetrics {
+    let t = column(trace, |p| p.t);
+    let eta = column(trace, |p| p.eta_e.amax());
+    let sigma = column(trace, |p| p.sigma_e.amax());
+    let s = column(trace, |p| p.s.amax());
+    let by = |values: &[f64]| {
+        THRESHOLDS
+            .iter()
+            .map(|(k, tol)| (k.to_string(), settling_time(&t, values, *tol)))
+            .collect()
+    };
+    let last = trace.samples.last().expect("a trace has samples");
+    let tau: [Vec<f64>; 3] = core::array::from_fn(|i| column(trace, |p| p.tau[i]));
+    let interval = trace.config.record_interval;
+    let window = ((0.5 / interval).round() as usize).max(1);
+    let from = t.iter().position(|&x| x >= 10.0).unwrap_or(0);
+    let chattering_ratio = core::array::from_fn(|i| {
+        let late = &tau[i][from..];
+        let smooth = total_variation(&moving_average(late, window));
+        total_variation(late) / smooth.max(1e-12)
+    });
+    let (observer, assumption) = match (trace.estimate_kind, beta) {
+        (Some(kind), Some(beta)) => {
+            let err: [Vec<f64>; 3] = core::array::from_fn(|i| {
+                column(trace, |p| {
+                    (p.estimated_truth(Some(kind)).unwrap() - p.controller.estimate)[i]
+                })
+            });
+            let truth: [Vec<f64>; 3] = core::array::from_fn(|i| {
+                column(trace, |p| p.estimated_truth(Some(kind)).unwrap()[i])
+            });
+            let half = t.len() / 2;
+            let band: [f64; 3] = core::array::from_fn(|i| {
+                err[i][half..].iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+            });
+            let convergence_time = core::array::from_fn(|i| {
+                settling_time(&t, &err[i], 2.0 * band[i] + f64::MIN_POSITIVE)
+            });
+            let peak_truth =
+                core::array::from_fn(|i| truth[i].iter().fold(0.0_f64, |m, v| m.max(v.abs())));
+            let lumped = kind == crate::control::EstimateKind::LumpedDisturbance;
+            let sup_rate: [f64; 3] = core::array::from_fn(|i| {
+                if lumped {
+                    truth[i]
+                        .windows(3)
+                        .map(|w| ((w[2] - w[0]) / (2.0 * interval)).abs())
+                        .fold(0.0, f64::max)
+                } else {
+                    trace
+                        .samples
+                        .iter()
+                        .map(|p| p.disturbance_rate[i].abs())
+                        .fold(0.0, f64::max)
+                }
+            });
+            (
+                Some(ObserverMetrics {
+                    estimates: if lumped { "Phi" } else { "d" }.into(),
+                    band,
+                    convergence_time,
+                    peak_truth,
+                }),
+                Some(AssumptionCheck {
+                    assumption: if lumped { "2" } else { "1" }.into(),
+                    sup_rate,
+                    beta,
+                    holds: core::array::from_fn(|i| sup_rate[i] < beta[i]),
+                }),
+            )
+        }
+        _ => (None, None),
+    };
+    RunMetrics {
+        settling_time: SettlingTimes {
+            eta: by(&eta),
+            sigma: by(&sigma),
+        },
+        surface_time: settling_time(&t, &s, 1e-3),
+        final_error: [
+            ("eta", last.eta_e.amax()),
+            ("sigma", last.sigma_e.amax()),
+            ("s", last.s.amax()),
+        ]
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v))
+        .collect(),
+        peak_tau: core::array::from_fn(|i| tau[i].iter().fold(0.0_f64, |m, v| m.max(v.abs()))),
+        total_variation_tau: core::array::from_fn(|i| total_variation(&tau[i])),
+        chattering_ratio,
+        observer,
+        assumption,
+    }
+}

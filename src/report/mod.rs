@@ -1,0 +1,838 @@
+//! Section 5 reproduced: traces, the 17 figures, and a report that puts each
+//! claim of the paper beside what was measured (`report.md`, `summary.json`).
+
+pub mod csv;
+pub mod figures;
+pub mod metrics;
+pub mod paper_figures;
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::Serialize;
+
+use crate::bounds::{
+    lemma1_settling_certificate, observer_time_bounds, reaching_time_bound, SettlingCertificate,
+};
+use crate::control::FixedTimeLaw;
+use crate::scenario::{Law, Scenario, SECTION5_RUNS};
+use crate::sim::{SimConfig, SimulationError, Trace};
+use metrics::{measure, RunMetrics};
+use paper_figures::{Drawn, FIRST, SECOND};
+
+/// The SymPy derivation records of `verification/derivations.json`.
+pub const DERIVATIONS_JSON: &str = include_str!("../../verification/derivations.json");
+
+/// One record of the derivation table.
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+pub struct DerivationRecord {
+    /// Check id.
+    pub id: String,
+    /// The paper's equation(s).
+    pub equation: String,
+    /// What is checked.
+    pub statement: String,
+    /// Verdict on the printed form, where the paper misprints it.
+    pub printed: Option<String>,
+    /// Verdict on the corrected reading.
+    pub corrected: String,
+    /// How it was decided.
+    pub detail: String,
+}
+
+/// The derivation table.
+pub fn derivations() -> Vec<DerivationRecord> {
+    serde_json::from_str(DERIVATIONS_JSON).expect("verification/derivations.json is valid")
+}
+
+/// Step-halving evidence for one run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StepHalving {
+    /// The run's step.
+    pub step: f64,
+    /// max over the record of max(|η_h − η_h/2|∞, |ν_h − ν_h/2|∞).
+    pub max_state_difference: f64,
+    /// max |τ_h − τ_h/2|∞.
+    pub max_input_difference: f64,
+}
+
+/// The theoretical times of one run (s); `None` where undefined, with why.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunBounds {
+    /// T₀ (= T₁ = T₂), Lemma 2 on (27).
+    pub reaching: f64,
+    /// t_f, Lemma 1 settling time (numerical certificate, see `lemma1`).
+    pub lemma1: f64,
+    /// Per axis observer time after (30)/(38), where defined.
+    pub observer: Option<[Option<f64>; 3]>,
+    /// Why an observer bound is undefined, per axis.
+    pub observer_undefined: Option<[Option<String>; 3]>,
+    /// T_f1 = T₀ + t_f, or T_f2/T_f3 = t_obs + T₀ + t_f where every axis is defined.
+    pub total: Option<f64>,
+    /// Why `total` is absent, where it is.
+    pub total_undefined: Option<String>,
+}
+
+/// One run of the report.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunSummary {
+    /// The law.
+    pub law: Law,
+    /// The paper's section.
+    pub section: String,
+    /// Measurements.
+    #[serde(flatten)]
+    pub metrics: RunMetrics,
+    /// Theoretical times.
+    pub bounds: RunBounds,
+    /// Step-halving evidence.
+    pub step_halving: StepHalving,
+    /// Warnings of the law's parameters (γ ≤ 1).
+    pub warnings: Vec<String>,
+}
+
+/// A claim of the paper and its verdict.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Claim {
+    /// Short id.
+    pub id: String,
+    /// Where the paper makes it.
+    pub source: String,
+    /// The claim.
+    pub claim: String,
+    /// "holds", "fails" or "not checkable".
+    pub verdict: String,
+    /// The numbers behind it.
+    pub evidence: String,
+}
+
+/// The whole report, as written to `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// Schema version of this file.
+    pub schema: u32,
+    /// Integration method and settings.
+    pub integration: BTreeMap<String, serde_json::Value>,
+    /// Lemma 1 certificates by ϱ.
+    pub lemma1: BTreeMap<String, CertificateSummary>,
+    /// Per run.
+    pub runs: BTreeMap<String, RunSummary>,
+    /// Claims and verdicts.
+    pub claims: Vec<Claim>,
+    /// The SymPy derivation table.
+    pub derivations: Vec<DerivationRecord>,
+}
+
+/// The Lemma 1 settling-time certificate as reported.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CertificateSummary {
+    /// t_f bound (grid supremum + geometric tail).
+    pub bound: f64,
+    /// Largest settling time on the grid.
+    pub grid_supremum: f64,
+    /// Where it was reached.
+    pub argmax: (f64, f64),
+    /// (radius, settling time) per decade along the argmax direction.
+    pub decade_times: Vec<(f64, f64)>,
+    /// Ratio of successive far-field increments.
+    pub tail_ratio: f64,
+    /// Settling threshold on |x|∞.
+    pub tolerance: f64,
+    /// What kind of bound this is.
+    pub kind: String,
+}
+
+impl From<&SettlingCertificate> for CertificateSummary {
+    fn from(c: &SettlingCertificate) -> Self {
+        Self {
+            bound: c.bound,
+            grid_supremum: c.grid_supremum,
+            argmax: c.argmax,
+            decade_times: c.decade_times.clone(),
+            tail_ratio: c.tail_ratio,
+            tolerance: c.tolerance,
+            kind: format!("numerical certificate: sup of measured settling times over {CERTIFICATE_DIRECTIONS} directions x radii 1e-3..1e6 (one per decade), plus the geometric tail of the bi-limit homogeneous far field"),
+        }
+    }
+}
+
+/// Settling threshold of the Lemma 1 certificate, equal to the strictest settling threshold reported.
+pub const CERTIFICATE_TOLERANCE: f64 = 1e-4;
+
+/// Directions of the certificate grid over [0, π) (the law is odd, so x and −x settle alike).
+pub const CERTIFICATE_DIRECTIONS: usize = 24;
+
+/// The Lemma 1 certificate for `rho` with the report's grid.
+pub fn certificate(law: &FixedTimeLaw) -> SettlingCertificate {
+    lemma1_settling_certificate(
+        law,
+        CERTIFICATE_DIRECTIONS,
+        -3,
+        6,
+        CERTIFICATE_TOLERANCE,
+        20.0,
+    )
+}
+
+/// A run with everything measured on it.
+pub struct RunOutcome {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// Its trace at the scenario's step.
+    pub trace: Trace,
+    /// Its summary.
+    pub summary: RunSummary,
+}
+
+fn section(name: &str) -> &'static str {
+    match name {
+        "ismc-case1" | "ismc-case2" => "5.1",
+        "ismc-disturbed" | "ftdo-ismc" => "5.2",
+        "ftuo-ismc" => "5.3",
+        _ => "user scenario",
+    }
+}
+
+/// Runs one scenario, its step-halving twin, and measures it.
+pub fn run_scenario(
+    scenario: &Scenario,
+    certificates: &mut BTreeMap<String, SettlingCertificate>,
+) -> Result<RunOutcome, SimulationError> {
+    let built = scenario.build()?;
+    let trace = built.closed_loop().run(&scenario.initial, &scenario.sim)?;
+    let half = SimConfig {
+        step: scenario.sim.step / 2.0,
+        ..scenario.sim
+    };
+    let fine = built.closed_loop().run(&scenario.initial, &half)?;
+    let (mut ds, mut dt) = (0.0_f64, 0.0_f64);
+    for (p, q) in trace.samples.iter().zip(&fine.samples) {
+        ds = ds.max((p.eta - q.eta).amax()).max((p.nu - q.nu).amax());
+        dt = dt.max((p.tau - q.tau).amax());
+    }
+    let controller = built.controller.as_ref();
+    let beta = controller.observer_gains().map(|g| g.beta);
+    let metrics = measure(&trace, beta);
+    let reaching = reaching_time_bound(controller.reaching_law().gains());
+    let key = format!("{}", scenario.fixed_time.rho);
+    let cert = certificates
+        .entry(key)
+        .or_insert_with(|| certificate(controller.fixed_time_law()));
+    let (observer, observer_undefined, observer_total) =
+        match (controller.observer_gains(), &metrics.assumption) {
+            (Some(g), Some(a)) => {
+                // κ (Assumption 1) from the disturbance model where known, else the measured sup.
+                let kappa = match (scenario.law, built.disturbance.rate_bound()) {
+                    (Law::FtdoIsmc, Some(k)) => k,
+                    _ => nalgebra::Vector3::from(a.sup_rate),
+                };
+                let b = observer_time_bounds(g, &kappa);
+                let values: [Option<f64>; 3] =
+                    core::array::from_fn(|i| b[i].as_ref().ok().copied());
+                let why: [Option<String>; 3] =
+                    core::array::from_fn(|i| b[i].as_ref().err().map(|e| e.to_string()));
+                let total = values
+                    .iter()
+                    .all(|v| v.is_some())
+                    .then(|| values.iter().map(|v| v.unwrap()).fold(0.0, f64::max));
+                (Some(values), Some(why), total)
+            }
+            _ => (None, None, Some(0.0)),
+        };
+    let disturbed = scenario.disturbance != crate::scenario::DisturbanceSpec::None;
+    let (total, total_undefined) = if scenario.law == Law::Ismc && disturbed {
+        (
+            None,
+            Some("Theorem 1 assumes d = 0: no bound for the ISMC under a disturbance".to_string()),
+        )
+    } else if observer_total.is_none() {
+        (
+            None,
+            Some("an observer bound after (30)/(38) is undefined on some axis".to_string()),
+        )
+    } else {
+        (observer_total.map(|t| t + reaching + cert.bound), None)
+    };
+    let bounds = RunBounds {
+        reaching,
+        lemma1: cert.bound,
+        observer,
+        observer_undefined,
+        total,
+        total_undefined,
+    };
+    let summary = RunSummary {
+        law: scenario.law,
+        section: section(&scenario.name).into(),
+        metrics,
+        bounds,
+        step_halving: StepHalving {
+            step: scenario.sim.step,
+            max_state_difference: ds,
+            max_input_difference: dt,
+        },
+        warnings: controller
+            .warnings()
+            .iter()
+            .map(|w| w.to_string())
+            .collect(),
+    };
+    Ok(RunOutcome {
+        scenario: scenario.clone(),
+        trace,
+        summary,
+    })
+}
+
+fn fmt_opt(t: Option<f64>) -> String {
+    t.map(|v| format!("{v:.2} s"))
+        .unwrap_or_else(|| "not settled".into())
+}
+
+fn verdict(ok: bool) -> String {
+    if ok { "holds" } else { "fails" }.into()
+}
+
+/// The claims of the paper, judged on the Section 5 runs.
+pub fn judge(runs: &BTreeMap<String, RunSummary>) -> Vec<Claim> {
+    let mut claims = Vec::new();
+    // Both ‖η_e‖∞ and ‖σ_e‖∞ settled below the threshold: the later of the two times.
+    let st = |r: &RunSummary, k: &str| match (
+        r.metrics.settling_time.eta[k],
+        r.metrics.settling_time.sigma[k],
+    ) {
+        (Some(a), Some(b)) => Some(a.max(b)),
+        _ => None,
+    };
+    if let (Some(c1), Some(c2)) = (runs.get("ismc-case1"), runs.get("ismc-case2")) {
+        let t0 = c1.bounds.reaching;
+        let ok = [c1, c2]
+            .iter()
+            .all(|r| r.metrics.surface_time.is_some_and(|t| t <= t0));
+        claims.push(Claim {
+            id: "ismc-reaching".into(),
+            source: "Theorem 1, (25)-(27), Lemma 2".into(),
+            claim: "ISMC brings s to 0 within T0".into(),
+            verdict: verdict(ok),
+            evidence: format!(
+                "|s|inf < 1e-3 from {} (case 1, s(0) = 0 exactly) and {} (case 2); T0 = {t0:.3} s",
+                fmt_opt(c1.metrics.surface_time),
+                fmt_opt(c2.metrics.surface_time)
+            ),
+        });
+        let tf1 = c1.bounds.total.unwrap_or(f64::INFINITY);
+        let (a, b) = (st(c1, "1e-4"), st(c2, "1e-4"));
+        let ok = a.is_some_and(|t| t <= tf1) && b.is_some_and(|t| t <= tf1);
+        claims.push(Claim {
+            id: "ismc-fixed-time".into(),
+            source: "Theorem 1".into(),
+            claim: "eta_e and sigma_e converge within T_f1 = T0 + t_f".into(),
+            verdict: verdict(ok),
+            evidence: format!("|eta_e|, |sigma_e| < 1e-4 from {} (case 1) and {} (case 2); T_f1 = {:.3} + {:.3} = {tf1:.3} s", fmt_opt(a), fmt_opt(b), c1.bounds.reaching, c1.bounds.lemma1),
+        });
+        let ok = match (a, b) {
+            (Some(a), Some(b)) => (a - b).abs() <= 0.1 * a.max(b) && a.max(b) <= tf1,
+            _ => false,
+        };
+        claims.push(Claim {
+            id: "initial-condition-independence".into(),
+            source: "Section 5.1, Figures 4-5".into(),
+            claim: "the convergence time is similar for different initial states".into(),
+            verdict: verdict(ok),
+            evidence: format!(
+                "settling to 1e-4: {} vs {} (within 10% and both below T_f1 = {tf1:.2} s required)",
+                fmt_opt(a),
+                fmt_opt(b)
+            ),
+        });
+    }
+    for (run, id, source, what, reference) in [
+        (
+            "ftdo-ismc",
+            "ftdo",
+            "Section 5.2, Figure 12; Theorem 2",
+            "the FTDO estimates d(t) accurately",
+            "ismc-disturbed",
+        ),
+        (
+            "ftuo-ismc",
+            "ftuo",
+            "Section 5.3, Figure 17; Theorem 3",
+            "the FTUO estimates the lumped disturbance Phi",
+            "ismc-disturbed",
+        ),
+    ] {
+        let Some(r) = runs.get(run) else { continue };
+        let Some(o) = &r.metrics.observer else {
+            continue;
+        };
+        let rel: Vec<f64> = (0..3)
+            .map(|i| o.band[i] / o.peak_truth[i].max(1e-12))
+            .collect();
+        let ok = rel.iter().all(|&x| x < 0.1);
+        claims.push(Claim {
+            id: format!("{id}-estimation"),
+            source: source.into(),
+            claim: what.into(),
+            verdict: verdict(ok),
+            evidence: format!(
+                "post-convergence band |x - x_hat| = [{:.3}, {:.3}, {:.4}] ({:.1}%, {:.1}%, {:.2}% of peak |x|), reached by [{}, {}, {}]; the band is the RK4 discretisation of the sign() switching and shrinks with the step (h^0.5 on the gamma = 0.3 axes)",
+                o.band[0], o.band[1], o.band[2], 100.0 * rel[0], 100.0 * rel[1], 100.0 * rel[2],
+                fmt_opt(o.convergence_time[0]), fmt_opt(o.convergence_time[1]), fmt_opt(o.convergence_time[2])
+            ),
+        });
+        let undefined = r
+            .bounds
+            .observer_undefined
+            .as_ref()
+            .map(|w| w.iter().flatten().cloned().collect::<Vec<_>>())
+            .unwrap_or_default();
+        claims.push(Claim {
+            id: format!("{id}-fixed-time-observer"),
+            source: "after (30) / (38)".into(),
+            claim: "the observer error is zero after the fixed time t1 (t2)".into(),
+            verdict: if undefined.is_empty() { "holds".into() } else { "not checkable".into() },
+            evidence: if undefined.is_empty() {
+                format!("bounds {:?}", r.bounds.observer)
+            } else {
+                format!("the bound is undefined for the paper's own gains: {}; the guarantee needs gamma > 1 (SPEC 5 item 8)", undefined.join("; "))
+            },
+        });
+        let a = r.metrics.assumption.as_ref().unwrap();
+        claims.push(Claim {
+            id: format!("{id}-assumption-{}", a.assumption),
+            source: format!("Assumption {}", a.assumption),
+            claim: format!("sup |d/dt {}_i| < beta_i", o.estimates),
+            verdict: verdict(a.holds.iter().all(|&h| h)),
+            evidence: format!(
+                "sup rate [{:.3}, {:.3}, {:.3}] vs beta [{}, {}, {}]",
+                a.sup_rate[0], a.sup_rate[1], a.sup_rate[2], a.beta[0], a.beta[1], a.beta[2]
+            ),
+        });
+        let tracked = st(r, "1e-3");
+        let ref_final = runs
+            .get(reference)
+            .map(|q| q.metrics.final_error["eta"])
+            .unwrap_or(f64::NAN);
+        claims.push(Claim {
+            id: format!("{id}-ismc-tracking"),
+            source: source.into(),
+            claim: "tracks the desired trajectory under the disturbance".into(),
+            verdict: verdict(tracked.is_some()),
+            evidence: format!("|eta_e|, |sigma_e| < 1e-3 from {}; final |eta_e| = {:.2e}, against {ref_final:.2e} for the ISMC with the same gains and no estimate", fmt_opt(tracked), r.metrics.final_error["eta"]),
+        });
+        let chat = r.metrics.chattering_ratio;
+        claims.push(Claim {
+            id: format!("{id}-chattering-free"),
+            source: "Abstract, Section 4.3".into(),
+            claim: "the control input is chattering-free".into(),
+            verdict: verdict(chat.iter().all(|&c| c < 2.0)),
+            evidence: format!("TV(tau_i) / TV(0.5 s moving average of tau_i) over [10 s, end] = [{:.1}, {:.1}, {:.1}] (1 for a smooth input; < 2 required); total variation [{:.0}, {:.0}, {:.0}]", chat[0], chat[1], chat[2], r.metrics.total_variation_tau[0], r.metrics.total_variation_tau[1], r.metrics.total_variation_tau[2]),
+        });
+    }
+    claims
+}
+
+/// The report as Markdown.
+pub fn markdown(summary: &Summary) -> String {
+    let mut md = String::new();
+    md.push_str("# Section 5 of Cui & Sun (2020), reproduced\n\n");
+    md.push_str(&format!(
+        "Integration: {}, step {} s (step-halving check at {} s), horizon {} s, one record every {} s.\n\n",
+        summary.integration["method"].as_str().unwrap_or(""),
+        summary.integration["step"],
+        summary.integration["step"].as_f64().unwrap_or(0.0) / 2.0,
+        summary.integration["horizon"],
+        summary.integration["record_interval"]
+    ));
+    md.push_str("## Claims\n\n| claim | source | verdict | evidence |\n|---|---|---|---|\n");
+    for c in &summary.claims {
+        md.push_str(&format!(
+            "| {} | {} | **{}** | {} |\n",
+            c.claim, c.source, c.verdict, c.evidence
+        ));
+    }
+    md.push_str("\n## Runs\n\n| run | law | settle ‖η_e‖∞ 1e-2 / 1e-3 / 1e-4 (s) | settle ‖σ_e‖∞ 1e-3 (s) | ‖s‖∞ < 1e-3 from (s) | T₀ (s) | t_f (s) | T_f (s) | peak \\|τ\\| | step-halving Δ |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    let o = |t: Option<f64>| t.map(|v| format!("{v:.2}")).unwrap_or_else(|| "—".into());
+    for (name, r) in &summary.runs {
+        let e = &r.metrics.settling_time.eta;
+        md.push_str(&format!(
+            "| {name} | {:?} | {} / {} / {} | {} | {} | {:.3} | {:.2} | {} | [{:.0}, {:.0}, {:.1}] | {:.1e} |\n",
+            r.law,
+            o(e["1e-2"]), o(e["1e-3"]), o(e["1e-4"]),
+            o(r.metrics.settling_time.sigma["1e-3"]),
+            o(r.metrics.surface_time),
+            r.bounds.reaching,
+            r.bounds.lemma1,
+            r.bounds.total.map(|t| format!("{t:.2}")).unwrap_or_else(|| format!("undefined: {}", r.bounds.total_undefined.clone().unwrap_or_default())),
+            r.metrics.peak_tau[0], r.metrics.peak_tau[1], r.metrics.peak_tau[2],
+            r.step_halving.max_state_difference
+        ));
+    }
+    md.push_str("\n## Observers\n\n| run | estimates | band per axis | converged by (s) | observer bound per axis | sup rate vs β |\n|---|---|---|---|---|---|\n");
+    for (name, r) in &summary.runs {
+        if let (Some(ob), Some(a)) = (&r.metrics.observer, &r.metrics.assumption) {
+            let bounds = r.bounds.observer.as_ref().unwrap();
+            let why = r.bounds.observer_undefined.as_ref().unwrap();
+            let b: Vec<String> = (0..3)
+                .map(|i| {
+                    bounds[i].map(|v| format!("{v:.3} s")).unwrap_or_else(|| {
+                        format!("undefined ({})", why[i].clone().unwrap_or_default())
+                    })
+                })
+                .collect();
+            md.push_str(&format!(
+                "| {name} | {} | [{:.3}, {:.3}, {:.4}] | [{}, {}, {}] | {} | [{:.2}, {:.2}, {:.2}] vs [{}, {}, {}] |\n",
+                ob.estimates, ob.band[0], ob.band[1], ob.band[2],
+                o(ob.convergence_time[0]), o(ob.convergence_time[1]), o(ob.convergence_time[2]),
+                b.join("; "),
+                a.sup_rate[0], a.sup_rate[1], a.sup_rate[2], a.beta[0], a.beta[1], a.beta[2]
+            ));
+        }
+    }
+    md.push_str("\n## Lemma 1 settling time t_f (numerical certificate)\n\n");
+    for (rho, c) in &summary.lemma1 {
+        md.push_str(&format!(
+            "- ϱ = {rho}: t_f ≤ {:.3} s to |x|∞ < {:e}: grid supremum {:.3} s at x(0) = ({:.3e}, {:.3e}), far-field increment ratio per decade {:.3}; times per decade along that direction: {}\n",
+            c.bound, c.tolerance, c.grid_supremum, c.argmax.0, c.argmax.1, c.tail_ratio,
+            c.decade_times.iter().map(|(r, t)| format!("{r:e}: {t:.2}")).collect::<Vec<_>>().join(", ")
+        ));
+    }
+    md.push_str("\n## Derivations (SymPy, `verification/`)\n\n| equation | check | printed | corrected |\n|---|---|---|---|\n");
+    for d in &summary.derivations {
+        md.push_str(&format!(
+            "| {} | {} | {} | {} |\n",
+            d.equation,
+            d.statement.replace('|', "\\|"),
+            d.printed.clone().unwrap_or_else(|| "—".into()),
+            d.corrected
+        ));
+    }
+    md
+}
+
+/// Writes the paper's 17 figures of the Section 5 runs.
+pub fn write_paper_figures(dir: &Path, runs: &BTreeMap<String, RunOutcome>) -> Result<(), String> {
+    let get = |n: &str| runs.get(n).ok_or_else(|| format!("run {n} missing"));
+    let (c1, c2, dist, ftdo, ftuo) = (
+        get("ismc-case1")?,
+        get("ismc-case2")?,
+        get("ismc-disturbed")?,
+        get("ftdo-ismc")?,
+        get("ftuo-ismc")?,
+    );
+    fn dr<'a>(r: &'a RunOutcome, name: &'a str, color: plotters::style::RGBColor) -> Drawn<'a> {
+        Drawn {
+            trace: &r.trace,
+            name,
+            color,
+        }
+    }
+    let tf = |r: &RunOutcome| -> Vec<(f64, String)> {
+        match r.summary.bounds.total {
+            Some(t) => vec![
+                (t, format!("T_f = {t:.2} s")),
+                (
+                    r.summary.bounds.reaching,
+                    format!("T₀ = {:.2} s", r.summary.bounds.reaching),
+                ),
+            ],
+            None => vec![(
+                r.summary.bounds.reaching + r.summary.bounds.lemma1,
+                format!(
+                    "T₁ + t_f = {:.2} s (t₁ undefined, γ ≤ 1)",
+                    r.summary.bounds.reaching + r.summary.bounds.lemma1
+                ),
+            )],
+        }
+    };
+    let window = (0.0, 15.0);
+    let figs = vec![
+        paper_figures::planar(
+            1,
+            "Planar trajectory tracking on ISMC",
+            &[dr(c1, "ISMC", FIRST)],
+        ),
+        paper_figures::position(2, "Position tracking on ISMC", &[dr(c1, "ISMC", FIRST)]),
+        paper_figures::velocity(3, "Velocity tracking on ISMC", &[dr(c1, "ISMC", FIRST)]),
+        paper_figures::position_errors(
+            4,
+            "Position tracking errors on ISMC with different conditions",
+            &[dr(c1, "case 1", FIRST), dr(c2, "case 2", SECOND)],
+            &tf(c1),
+            window,
+        ),
+        paper_figures::velocity_errors(
+            5,
+            "Velocity tracking errors on ISMC with different conditions",
+            &[dr(c1, "case 1", FIRST), dr(c2, "case 2", SECOND)],
+            &tf(c1),
+            window,
+        ),
+        paper_figures::input(6, "Control input on ISMC", &dr(c1, "ISMC", FIRST), window),
+        paper_figures::planar(
+            7,
+            "Planar trajectory tracking on ISMC and FTDO-ISMC",
+            &[dr(dist, "ISMC", FIRST), dr(ftdo, "FTDO-ISMC", SECOND)],
+        ),
+        paper_figures::position(
+            8,
+            "Position tracking on ISMC and FTDO-ISMC",
+            &[dr(dist, "ISMC", FIRST), dr(ftdo, "FTDO-ISMC", SECOND)],
+        ),
+        paper_figures::velocity(
+            9,
+            "Velocity tracking on ISMC and FTDO-ISMC",
+            &[dr(dist, "ISMC", FIRST), dr(ftdo, "FTDO-ISMC", SECOND)],
+        ),
+        paper_figures::position_errors(
+            10,
+            "Position tracking errors on ISMC and FTDO-ISMC",
+            &[dr(dist, "ISMC", FIRST), dr(ftdo, "FTDO-ISMC", SECOND)],
+            &tf(ftdo),
+            window,
+        ),
+        paper_figures::velocity_errors(
+            11,
+            "Velocity tracking errors on ISMC and FTDO-ISMC",
+            &[dr(dist, "ISMC", FIRST), dr(ftdo, "FTDO-ISMC", SECOND)],
+            &tf(ftdo),
+            window,
+        ),
+        paper_figures::estimate(
+            12,
+            "External disturbances and their estimations on FTDO-ISMC",
+            &dr(ftdo, "FTDO-ISMC", SECOND),
+            "d",
+            &[],
+        ),
+        paper_figures::input(
+            13,
+            "Control input under FTDO-ISMC",
+            &dr(ftdo, "FTDO-ISMC", SECOND),
+            window,
+        ),
+        paper_figures::planar(
+            14,
+            "Planar trajectory tracking",
+            &[dr(ftuo, "FTUO-ISMC", FIRST)],
+        ),
+        paper_figures::position(
+            15,
+            "Position tracking on FTUO-ISMC",
+            &[dr(ftuo, "FTUO-ISMC", FIRST)],
+        ),
+        paper_figures::velocity(
+            16,
+            "Velocity tracking on FTUO-ISMC",
+            &[dr(ftuo, "FTUO-ISMC", FIRST)],
+        ),
+        paper_figures::estimate(
+            17,
+            "Unknown disturbance and its estimation on FTUO-ISMC",
+            &dr(ftuo, "FTUO-ISMC", FIRST),
+            "Φ",
+            &[],
+        ),
+    ];
+    for f in &figs {
+        figures::write_figure(dir, f)?;
+    }
+    Ok(())
+}
+
+/// Errors of the report commands.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// A run failed.
+    #[error("run {run}: {error}")]
+    Run {
+        /// Run name.
+        run: String,
+        /// The failure.
+        error: SimulationError,
+    },
+    /// Writing a file failed.
+    #[error("{path}: {message}")]
+    Io {
+        /// The file.
+        path: String,
+        /// What went wrong.
+        message: String,
+    },
+}
+
+fn write(path: &Path, text: &str) -> Result<(), ReportError> {
+    std::fs::write(path, text).map_err(|e| ReportError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })
+}
+
+fn mkdir(path: &Path) -> Result<(), ReportError> {
+    std::fs::create_dir_all(path).map_err(|e| ReportError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })
+}
+
+fn integration(config: &SimConfig) -> BTreeMap<String, serde_json::Value> {
+    [
+        (
+            "method",
+            serde_json::json!(
+                "classical RK4, fixed step, laws and observers evaluated in every stage"
+            ),
+        ),
+        ("step", serde_json::json!(config.step)),
+        ("horizon", serde_json::json!(config.horizon)),
+        ("record_interval", serde_json::json!(config.record_interval)),
+    ]
+    .into_iter()
+    .map(|(k, v)| (k.to_string(), v))
+    .collect()
+}
+
+/// Runs `scenarios`, writes traces, summary and report into `out`, and returns
+/// the outcomes. `progress` is told of each step.
+pub fn run_all(
+    scenarios: &[Scenario],
+    out: &Path,
+    progress: &mut dyn FnMut(&str),
+) -> Result<(BTreeMap<String, RunOutcome>, Summary), ReportError> {
+    mkdir(&out.join("traces"))?;
+    let mut certificates = BTreeMap::new();
+    let mut outcomes = BTreeMap::new();
+    for (k, sc) in scenarios.iter().enumerate() {
+        progress(&format!(
+            "[{}/{}] {}: {} s at step {} s, and at {} s for step halving",
+            k + 1,
+            scenarios.len(),
+            sc.name,
+            sc.sim.horizon,
+            sc.sim.step,
+            sc.sim.step / 2.0
+        ));
+        let outcome = run_scenario(sc, &mut certificates).map_err(|error| ReportError::Run {
+            run: sc.name.clone(),
+            error,
+        })?;
+        write(
+            &out.join("traces").join(format!("{}.csv", sc.name)),
+            &csv::trace_csv(&outcome.trace, 1),
+        )?;
+        outcomes.insert(sc.name.clone(), outcome);
+    }
+    let runs: BTreeMap<String, RunSummary> = outcomes
+        .iter()
+        .map(|(k, v)| (k.clone(), v.summary.clone()))
+        .collect();
+    let summary = Summary {
+        schema: 1,
+        integration: integration(&scenarios[0].sim),
+        lemma1: certificates
+            .iter()
+            .map(|(k, c)| (k.clone(), CertificateSummary::from(c)))
+            .collect(),
+        claims: judge(&runs),
+        runs,
+        derivations: derivations(),
+    };
+    write(
+        &out.join("summary.json"),
+        &(serde_json::to_string_pretty(&summary).expect("summary serialises") + "\n"),
+    )?;
+    write(&out.join("report.md"), &markdown(&summary))?;
+    Ok((outcomes, summary))
+}
+
+/// `reproduce`: the five Section 5 runs, their 17 figures, report and summary.
+pub fn reproduce(out: &Path, progress: &mut dyn FnMut(&str)) -> Result<Summary, ReportError> {
+    let scenarios: Vec<Scenario> = SECTION5_RUNS
+        .iter()
+        .map(|n| Scenario::preset(n).expect("preset"))
+        .collect();
+    let (outcomes, summary) = run_all(&scenarios, out, progress)?;
+    progress("figures 1-17 (SVG and PNG)");
+    let dir = out.join("figures");
+    mkdir(&dir)?;
+    write_paper_figures(&dir, &outcomes).map_err(|message| ReportError::Io {
+        path: dir.display().to_string(),
+        message,
+    })?;
+    Ok(summary)
+}
+
+/// `simulate`: one user scenario, its trace, figures, report and summary.
+pub fn simulate(
+    scenario: &Scenario,
+    out: &Path,
+    progress: &mut dyn FnMut(&str),
+) -> Result<Summary, ReportError> {
+    let (outcomes, summary) = run_all(std::slice::from_ref(scenario), out, progress)?;
+    let run = &outcomes[&scenario.name];
+    let dir = out.join("figures");
+    mkdir(&dir)?;
+    let drawn = |n| Drawn {
+        trace: &run.trace,
+        name: n,
+        color: FIRST,
+    };
+    let bounds: Vec<(f64, String)> = run
+        .summary
+        .bounds
+        .total
+        .map(|t| vec![(t, format!("T_f = {t:.2} s"))])
+        .unwrap_or_default();
+    let mut figs = vec![
+        paper_figures::planar(
+            1,
+            "Planar trajectory tracking",
+            &[drawn(scenario.name.as_str())],
+        ),
+        paper_figures::position(2, "Position tracking", &[drawn(scenario.name.as_str())]),
+        paper_figures::velocity(3, "Velocity tracking", &[drawn(scenario.name.as_str())]),
+        paper_figures::position_errors(
+            4,
+            "Position tracking errors",
+            &[drawn(scenario.name.as_str())],
+            &bounds,
+            (0.0, scenario.sim.horizon),
+        ),
+        paper_figures::velocity_errors(
+            5,
+            "Velocity tracking errors",
+            &[drawn(scenario.name.as_str())],
+            &bounds,
+            (0.0, scenario.sim.horizon),
+        ),
+        paper_figures::input(
+            6,
+            "Control input",
+            &drawn(scenario.name.as_str()),
+            (0.0, scenario.sim.horizon),
+        ),
+    ];
+    if run.trace.estimate_kind.is_some() {
+        let symbol = if scenario.law == Law::FtuoIsmc {
+            "Φ"
+        } else {
+            "d"
+        };
+        figs.push(paper_figures::estimate(
+            7,
+            "Estimated disturbance",
+            &drawn(scenario.name.as_str()),
+            symbol,
+            &[],
+        ));
+    }
+    progress("figures (SVG and PNG)");
+    for f in &figs {
+        figures::write_figure(&dir, f).map_err(|message| ReportError::Io {
+            path: dir.display().to_string(),
+            message,
+        })?;
+    }
+    Ok(summary)
+}

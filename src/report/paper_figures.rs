@@ -1,0 +1,290 @@
+//! The figures of Section 5 (1–17), built from the recorded runs. Figures 2
+//! and 11 are missing from the paper's text but implied (position tracking on
+//! ISMC, velocity tracking errors on ISMC and FTDO-ISMC).
+
+use plotters::style::RGBColor;
+
+use super::figures::{Figure, Panel, Series, BLUE, GREEN, ORANGE, PURPLE};
+use crate::sim::Trace;
+
+/// A run as drawn: its trace, legend name and colour.
+pub struct Drawn<'a> {
+    /// The trace.
+    pub trace: &'a Trace,
+    /// Legend name.
+    pub name: &'a str,
+    /// Colour.
+    pub color: RGBColor,
+}
+
+const POSITION: [(&str, &str); 3] = [("x", "x (m)"), ("y", "y (m)"), ("φ", "φ (rad)")];
+const VELOCITY: [(&str, &str); 3] = [("u", "u (m/s)"), ("v", "v (m/s)"), ("r", "r (rad/s)")];
+const INPUT: [&str; 3] = ["τ₁ = F_u (N)", "τ₂ = F_v (N)", "τ₃ = F_r (N·m)"];
+
+fn series(
+    trace: &Trace,
+    label: String,
+    color: RGBColor,
+    dashed: bool,
+    f: impl Fn(&crate::sim::Sample) -> f64,
+) -> Series {
+    Series {
+        label,
+        points: trace.samples.iter().map(|p| (p.t, f(p))).collect(),
+        color,
+        dashed,
+    }
+}
+
+fn time_panel(
+    y_label: &str,
+    series: Vec<Series>,
+    x_range: Option<(f64, f64)>,
+    vertical_lines: Vec<(f64, String)>,
+) -> Panel {
+    Panel {
+        x_label: "t (s)".into(),
+        y_label: y_label.into(),
+        series,
+        vertical_lines,
+        x_range,
+        equal_aspect: false,
+    }
+}
+
+/// Planar trajectory (x, y) of each run and of the desired trajectory.
+pub fn planar(number: u8, title: &str, runs: &[Drawn]) -> Figure {
+    let mut s: Vec<Series> = runs
+        .iter()
+        .map(|r| Series {
+            label: r.name.to_string(),
+            points: r
+                .trace
+                .samples
+                .iter()
+                .map(|p| (p.eta[0], p.eta[1]))
+                .collect(),
+            color: r.color,
+            dashed: false,
+        })
+        .collect();
+    s.push(Series {
+        label: "desired".into(),
+        points: runs[0]
+            .trace
+            .samples
+            .iter()
+            .map(|p| (p.eta_d[0], p.eta_d[1]))
+            .collect(),
+        color: RGBColor(0, 0, 0),
+        dashed: true,
+    });
+    Figure {
+        number,
+        title: title.into(),
+        panels: vec![Panel {
+            x_label: "x (m)".into(),
+            y_label: "y (m)".into(),
+            series: s,
+            vertical_lines: vec![],
+            x_range: None,
+            equal_aspect: true,
+        }],
+    }
+}
+
+fn tracking(
+    number: u8,
+    title: &str,
+    runs: &[Drawn],
+    names: [(&str, &str); 3],
+    actual: fn(&crate::sim::Sample) -> [f64; 3],
+    desired: fn(&crate::sim::Sample) -> [f64; 3],
+) -> Figure {
+    let panels = (0..3)
+        .map(|i| {
+            let mut s: Vec<Series> = runs
+                .iter()
+                .map(|r| {
+                    series(
+                        r.trace,
+                        format!("{} {}", names[i].0, r.name),
+                        r.color,
+                        false,
+                        |p| actual(p)[i],
+                    )
+                })
+                .collect();
+            s.push(series(
+                runs[0].trace,
+                format!("{}_d desired", names[i].0),
+                RGBColor(0, 0, 0),
+                true,
+                |p| desired(p)[i],
+            ));
+            time_panel(names[i].1, s, None, vec![])
+        })
+        .collect();
+    Figure {
+        number,
+        title: title.into(),
+        panels,
+    }
+}
+
+/// Position tracking: x, y, φ against x_d, y_d, φ_d.
+pub fn position(number: u8, title: &str, runs: &[Drawn]) -> Figure {
+    tracking(
+        number,
+        title,
+        runs,
+        POSITION,
+        |p| [p.eta[0], p.eta[1], p.eta[2]],
+        |p| [p.eta_d[0], p.eta_d[1], p.eta_d[2]],
+    )
+}
+
+/// Velocity tracking: u, v, r against u_d, v_d, r_d.
+pub fn velocity(number: u8, title: &str, runs: &[Drawn]) -> Figure {
+    tracking(
+        number,
+        title,
+        runs,
+        VELOCITY,
+        |p| [p.nu[0], p.nu[1], p.nu[2]],
+        |p| [p.nu_d[0], p.nu_d[1], p.nu_d[2]],
+    )
+}
+
+fn errors(
+    number: u8,
+    title: &str,
+    runs: &[Drawn],
+    names: [(&str, &str); 3],
+    bounds: &[(f64, String)],
+    x_range: (f64, f64),
+    f: fn(&crate::sim::Sample) -> [f64; 3],
+) -> Figure {
+    let panels = (0..3)
+        .map(|i| {
+            let s = runs
+                .iter()
+                .map(|r| {
+                    series(
+                        r.trace,
+                        format!("{} − {}_d, {}", names[i].0, names[i].0, r.name),
+                        r.color,
+                        false,
+                        |p| f(p)[i],
+                    )
+                })
+                .collect();
+            let (sym, unit) = names[i].1.split_once(' ').unwrap_or((names[i].1, ""));
+            time_panel(
+                &format!("{sym} − {sym}_d {unit}"),
+                s,
+                Some(x_range),
+                bounds.to_vec(),
+            )
+        })
+        .collect();
+    Figure {
+        number,
+        title: title.into(),
+        panels,
+    }
+}
+
+/// Position tracking errors η − η_d, with the theoretical bounds as vertical lines.
+pub fn position_errors(
+    number: u8,
+    title: &str,
+    runs: &[Drawn],
+    bounds: &[(f64, String)],
+    x_range: (f64, f64),
+) -> Figure {
+    errors(number, title, runs, POSITION, bounds, x_range, |p| {
+        [p.eta_e[0], p.eta_e[1], p.eta_e[2]]
+    })
+}
+
+/// Velocity tracking errors ν − ν_d, with the theoretical bounds as vertical lines.
+pub fn velocity_errors(
+    number: u8,
+    title: &str,
+    runs: &[Drawn],
+    bounds: &[(f64, String)],
+    x_range: (f64, f64),
+) -> Figure {
+    errors(number, title, runs, VELOCITY, bounds, x_range, |p| {
+        let e = p.nu - p.nu_d;
+        [e[0], e[1], e[2]]
+    })
+}
+
+/// The control input τ of one run.
+pub fn input(number: u8, title: &str, run: &Drawn, x_range: (f64, f64)) -> Figure {
+    let panels = (0..3)
+        .map(|i| {
+            time_panel(
+                INPUT[i],
+                vec![series(
+                    run.trace,
+                    format!("τ{} {}", i + 1, run.name),
+                    run.color,
+                    false,
+                    |p| p.tau[i],
+                )],
+                Some(x_range),
+                vec![],
+            )
+        })
+        .collect();
+    Figure {
+        number,
+        title: title.into(),
+        panels,
+    }
+}
+
+/// The estimated quantity (d or Φ) and its estimate, per axis.
+pub fn estimate(
+    number: u8,
+    title: &str,
+    run: &Drawn,
+    symbol: &str,
+    bounds: &[(f64, String)],
+) -> Figure {
+    let kind = run.trace.estimate_kind;
+    let unit = ["(m/s²)", "(m/s²)", "(rad/s²)"];
+    let panels = (0..3)
+        .map(|i| {
+            let truth = series(run.trace, format!("{symbol}{}", i + 1), GREEN, false, |p| {
+                p.estimated_truth(kind).map(|v| v[i]).unwrap_or(f64::NAN)
+            });
+            let est = series(
+                run.trace,
+                format!("estimated {symbol}{}", i + 1),
+                PURPLE,
+                true,
+                |p| p.controller.estimate[i],
+            );
+            time_panel(
+                &format!("{symbol}{} {}", i + 1, unit[i]),
+                vec![truth, est],
+                None,
+                bounds.to_vec(),
+            )
+        })
+        .collect();
+    Figure {
+        number,
+        title: title.into(),
+        panels,
+    }
+}
+
+/// Default colours of the first and second run of a comparison.
+pub const FIRST: RGBColor = BLUE;
+/// Second run colour.
+pub const SECOND: RGBColor = ORANGE;
