@@ -3,7 +3,10 @@
 mod alloc_counter;
 mod common;
 mod control;
+mod golden;
 mod kinematics;
+mod report;
+mod scenario;
 mod sim;
 mod vectors;
 mod vessel;

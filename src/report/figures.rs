@@ -57,6 +57,8 @@ pub const GREEN: RGBColor = RGBColor(0, 158, 115);
 pub const PURPLE: RGBColor = RGBColor(204, 121, 167);
 /// Colour of the bound lines.
 pub const GREY: RGBColor = RGBColor(90, 90, 90);
+/// Colours of successive bound lines in a panel.
+pub const BOUND_COLORS: [RGBColor; 2] = [GREY, RGBColor(200, 30, 30)];
 
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
@@ -153,18 +155,21 @@ fn draw_panel<DB: DrawingBackend>(
                 });
         }
     }
-    for (x, label) in &panel.vertical_lines {
+    for (k, (x, label)) in panel.vertical_lines.iter().enumerate() {
+        let color = BOUND_COLORS[k % BOUND_COLORS.len()];
         if *x >= x0 && *x <= x1 {
             chart
                 .draw_series(DashedLineSeries::new(
                     vec![(*x, y0), (*x, y1)],
                     4,
                     4,
-                    GREY.stroke_width(1),
+                    color.stroke_width(2),
                 ))
                 .map_err(err)?
                 .label(label.as_str())
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], GREY.stroke_width(1)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(2))
+                });
         }
     }
     chart

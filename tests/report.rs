@@ -1,0 +1,112 @@
+//! The reproduce and simulate commands end to end (library calls): every
+//! file, the CSV header, the summary keys, and figures that are real images.
+
+use asv_fixed_time::report;
+use asv_fixed_time::scenario::Scenario;
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let dir =
+        std::env::temp_dir().join(format!("asv-fixed-time-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+#[test]
+fn reproduce_writes_every_file() {
+    let out = temp_dir("reproduce");
+    let mut messages = Vec::new();
+    let summary = report::reproduce(&out, &mut |m| messages.push(m.to_string())).unwrap();
+    assert!(messages.len() >= 6, "progress: {messages:?}");
+    for run in [
+        "ismc-case1",
+        "ismc-case2",
+        "ismc-disturbed",
+        "ftdo-ismc",
+        "ftuo-ismc",
+    ] {
+        let csv = std::fs::read_to_string(out.join("traces").join(format!("{run}.csv"))).unwrap();
+        let mut lines = csv.lines();
+        let header = lines.next().unwrap();
+        let observer = run.starts_with("ft");
+        let expected = if observer {
+            format!("{},{}", report::csv::HEADER, report::csv::OBSERVER_HEADER)
+        } else {
+            report::csv::HEADER.to_string()
+        };
+        assert_eq!(header, expected);
+        let rows: Vec<&str> = lines.collect();
+        assert_eq!(
+            rows.len(),
+            5001,
+            "{run}: one row every 0.01 s from 0 to 50 s"
+        );
+        assert!(
+            rows[100].starts_with("1,") || rows[100].starts_with("1.0"),
+            "{run}: row 100 is t = 1 s: {}",
+            &rows[100][..20]
+        );
+    }
+    for k in 1..=17 {
+        for ext in ["svg", "png"] {
+            let bytes =
+                std::fs::read(out.join("figures").join(format!("fig{k:02}.{ext}"))).unwrap();
+            assert!(
+                bytes.len() > 10_000,
+                "fig{k:02}.{ext} is only {} bytes",
+                bytes.len()
+            );
+            if ext == "png" {
+                assert_eq!(&bytes[1..4], b"PNG");
+            } else {
+                let text = String::from_utf8(bytes).unwrap();
+                assert!(text.contains("<svg") && text.contains(&format!("Figure {k}:")));
+            }
+        }
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let t = json["runs"]["ismc-case1"]["settling_time"]["eta"]["1e-3"]
+        .as_f64()
+        .unwrap();
+    assert!(t > 0.0 && t < 10.0, "{t}");
+    assert!(
+        json["runs"]["ismc-disturbed"]["settling_time"]["eta"]["1e-3"].is_null(),
+        "the undisturbed-law ISMC does not settle under d(t)"
+    );
+    let report_md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report_md.contains("## Claims") && report_md.contains("## Derivations"));
+    // Every claim has a verdict of the three kinds and its numbers.
+    for c in &summary.claims {
+        assert!(
+            ["holds", "fails", "not checkable"].contains(&c.verdict.as_str()),
+            "{c:?}"
+        );
+        assert!(c.evidence.chars().any(|ch| ch.is_ascii_digit()), "{c:?}");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn simulate_writes_trace_figures_and_summary_for_a_user_scenario() {
+    let out = temp_dir("simulate");
+    let mut sc = Scenario::preset("ftdo-ismc").unwrap();
+    sc.name = "short".into();
+    sc.sim.horizon = 5.0;
+    let summary = report::simulate(&sc, &out, &mut |_| {}).unwrap();
+    assert!(summary.runs.contains_key("short"));
+    assert_eq!(
+        std::fs::read_to_string(out.join("traces/short.csv"))
+            .unwrap()
+            .lines()
+            .count(),
+        502
+    );
+    for k in 1..=7 {
+        assert!(
+            out.join("figures").join(format!("fig{k:02}.png")).exists(),
+            "figure {k}"
+        );
+    }
+    assert!(out.join("summary.json").exists() && out.join("report.md").exists());
+    let _ = std::fs::remove_dir_all(&out);
+}
