@@ -6,7 +6,6 @@
 use nalgebra::Vector3;
 
 use crate::control::{FixedTimeLaw, ObserverGains, ReachingGains};
-use crate::sim::{integrate_adaptive_until, settling_time, AdaptiveTolerances};
 
 /// T₀ of Theorem 1, Lemma 2 applied per component to V = sᵢ²/2 (SPEC §5 item 6):
 /// V̇ = −2^((α+1)/2)ξ₁V^((α+1)/2) − 2^((β+1)/2)ξ₂V^((β+1)/2), so
@@ -100,35 +99,18 @@ pub fn lemma1_settling_certificate(
     tolerance: f64,
     horizon: f64,
 ) -> SettlingCertificate {
-    let tolerances = AdaptiveTolerances {
-        rtol: 1e-8,
-        atol: 1e-12,
-        max_step: 0.01,
-    };
+    // Each run stops once |x|∞ < tolerance·1e-3: near the origin the ϱ₁, ϱ₂
+    // part is homogeneous of negative degree, so a trajectory from a ball of
+    // radius r stays within c·r with c independent of r and does not return above
+    // the tolerance; without the stop the error control grinds on at x ≈ 0.
     let settle = |x1: f64, x2: f64| -> f64 {
-        let f = |_t: f64, x: &nalgebra::SVector<f64, 2>| {
-            nalgebra::Vector2::new(x[1], -law.scalar(x[0], x[1]))
-        };
-        // Integration stops once |x|∞ < tolerance·1e-3: near the origin the
-        // ϱ₁, ϱ₂ part is homogeneous of negative degree, so a trajectory from a
-        // ball of radius r stays within c·r with c independent of r (overshoot
-        // factors measured here are far below 1e3) and the state does not return
-        // above the tolerance; the settling time is read off the samples before
-        // the stop. Without the stop the error control grinds on at x ≈ 0.
-        let stop = tolerance * 1e-3;
-        let x0 = nalgebra::Vector2::new(x1, x2);
-        match integrate_adaptive_until(f, 0.0, horizon, x0, 0.01, tolerances, Some(stop)) {
-            Ok(sol) => {
-                let norms: Vec<f64> = sol.y.iter().map(|y| y.amax()).collect();
-                let stopped = norms.last().is_some_and(|&n| n <= stop * 1.01);
-                if stopped {
-                    settling_time(&sol.t, &norms, tolerance).unwrap_or(f64::INFINITY)
-                } else {
-                    f64::INFINITY
-                }
-            }
-            Err(_) => f64::INFINITY,
-        }
+        crate::fixed_time::lemma1_settling_time(
+            law,
+            nalgebra::Vector2::new(x1, x2),
+            tolerance,
+            horizon,
+        )
+        .unwrap_or(f64::INFINITY)
     };
     let mut best = (f64::NEG_INFINITY, (0.0, 0.0), 0usize);
     for k in 0..directions {

@@ -19,6 +19,7 @@ pub mod bounds;
 pub mod control;
 pub mod disturbance;
 pub mod error;
+pub mod fixed_time;
 pub mod kinematics;
 pub mod reference;
 pub mod report;

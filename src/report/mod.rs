@@ -119,6 +119,10 @@ pub struct Summary {
     pub runs: BTreeMap<String, RunSummary>,
     /// Claims and verdicts.
     pub claims: Vec<Claim>,
+    /// Fixed-time claims tested over decades of initial error.
+    pub fixed_time: Vec<crate::fixed_time::Growth>,
+    /// Observer time bound after (30)/(38) checked on γ > 1 variants of 5.2 and 5.3.
+    pub observer_variants: Vec<ObserverVariant>,
     /// The SymPy derivation table.
     pub derivations: Vec<DerivationRecord>,
 }
@@ -154,6 +158,150 @@ impl From<&SettlingCertificate> for CertificateSummary {
             kind: format!("numerical certificate: sup of measured settling times over {CERTIFICATE_DIRECTIONS} directions x radii 1e-3..1e6 (one per decade), plus the geometric tail of the bi-limit homogeneous far field"),
         }
     }
+}
+
+/// A γ > 1 variant of an observer run, where the bound after (30)/(38) is defined.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ObserverVariant {
+    /// The run it varies.
+    pub run: String,
+    /// The γ used.
+    pub gamma: [f64; 3],
+    /// Per axis bound (s), or why undefined.
+    pub bound: [Result<f64, String>; 3],
+    /// Per axis measured convergence time (|x − x̂| ≤ 2 × band).
+    pub measured: [Option<f64>; 3],
+    /// Per axis: measured ≤ bound.
+    pub verdict: [String; 3],
+}
+
+/// Runs the γ = 1.5 variant of `run` and checks its observer times against the bound.
+pub fn observer_variant(run: &str) -> Result<ObserverVariant, SimulationError> {
+    let mut sc = Scenario::preset(run).expect("observer preset");
+    let gamma = [1.5; 3];
+    if let Some(g) = sc.observer.as_mut() {
+        g.gamma = gamma;
+    }
+    let built = sc.build()?;
+    let trace = built.closed_loop().run(&sc.initial, &sc.sim)?;
+    let gains = sc.observer.expect("observer gains");
+    let m = measure(&trace, Some(gains.beta));
+    let kappa = match (sc.law, built.disturbance.rate_bound()) {
+        (Law::FtdoIsmc, Some(k)) => k,
+        _ => nalgebra::Vector3::from(m.assumption.as_ref().expect("observer run").sup_rate),
+    };
+    let b = observer_time_bounds(&gains, &kappa);
+    let bound: [Result<f64, String>; 3] =
+        core::array::from_fn(|i| b[i].clone().map_err(|e| e.to_string()));
+    let measured = m.observer.expect("observer run").convergence_time;
+    let verdict = core::array::from_fn(|i| match (&bound[i], measured[i]) {
+        (Ok(b), Some(t)) => verdict(t <= *b),
+        (Err(_), _) => "not checkable".to_string(),
+        (Ok(_), None) => "fails".to_string(),
+    });
+    Ok(ObserverVariant {
+        run: run.into(),
+        gamma,
+        bound,
+        measured,
+        verdict,
+    })
+}
+
+/// The fixed-time claims tested over decades of initial error.
+pub fn fixed_time_evidence(
+    certificates: &BTreeMap<String, SettlingCertificate>,
+    runs: &BTreeMap<String, RunSummary>,
+) -> Vec<crate::fixed_time::Growth> {
+    use crate::control::{FixedTimeGains, Lemma1Form};
+    use crate::fixed_time::{
+        closed_loop_growth, lemma1_growth, observer_growth, reaching_growth, ErrorKind,
+    };
+    let mut out = Vec::new();
+    for (rho, cert) in certificates {
+        let rho: f64 = rho.parse().expect("rho key");
+        let law = FixedTimeLaw::new(FixedTimeGains::uniform(rho, 5.0)).expect("Section 5 gains");
+        let mut g = lemma1_growth(&law, -2, 6, CERTIFICATE_TOLERANCE, 40.0, Some(cert.bound));
+        g.claim = format!("Lemma 1 (corrected (2)), rho = {rho}: x(0) = (r, 0)");
+        out.push(g);
+        let mut g = lemma1_growth(
+            &law.with_form(Lemma1Form::Printed),
+            -2,
+            6,
+            CERTIFICATE_TOLERANCE,
+            60.0,
+            None,
+        );
+        g.claim = format!("Lemma 1 as printed in (2) (no rho' terms), rho = {rho}: x(0) = (r, 0)");
+        out.push(g);
+    }
+    for name in ["ismc-case1", "ftuo-ismc"] {
+        if let Some(r) = runs.get(name) {
+            let sc = Scenario::preset(name).expect("preset");
+            let mut g = reaching_growth(&sc.reaching, -6, 6, r.bounds.reaching);
+            g.claim = format!("reaching law (25) with the gains of {name}: s(0) = r, against T0");
+            out.push(g);
+        }
+    }
+    if let Some(r) = runs.get("ismc-case1") {
+        let sc = Scenario::preset("ismc-case1").expect("preset");
+        for kind in [ErrorKind::Position, ErrorKind::Velocity] {
+            out.push(closed_loop_growth(
+                &sc,
+                kind,
+                -2,
+                4,
+                CERTIFICATE_TOLERANCE,
+                30.0,
+                None,
+                r.bounds.total,
+            ));
+        }
+    }
+    if runs.contains_key("ftdo-ismc") {
+        let sc = Scenario::preset("ftdo-ismc").expect("preset");
+        out.push(closed_loop_growth(
+            &sc,
+            ErrorKind::Position,
+            -2,
+            2,
+            1e-2,
+            20.0,
+            Some(1e-4),
+            None,
+        ));
+    }
+    // The observer error dynamics (30)/(38): chi_1(0) is the initial estimation error.
+    for (run, axis) in [("ftdo-ismc", 0usize), ("ftdo-ismc", 1), ("ftuo-ismc", 1)] {
+        let Some(r) = runs.get(run) else { continue };
+        let sc = Scenario::preset(run).expect("preset");
+        let g = sc.observer.expect("observer gains");
+        let a = r.metrics.assumption.as_ref().expect("observer run");
+        let omega = match sc.disturbance {
+            crate::scenario::DisturbanceSpec::Sinusoidal {
+                angular_frequency, ..
+            } => angular_frequency[axis],
+            crate::scenario::DisturbanceSpec::None => 0.0,
+        };
+        for gamma in [g.gamma[axis], 1.5] {
+            let mut e = observer_growth(
+                g.lambda_1[axis],
+                g.lambda_2[axis],
+                gamma,
+                g.beta[axis],
+                a.sup_rate[axis],
+                omega,
+                0,
+                3,
+                0.2,
+                1e-4,
+                None,
+            );
+            e.claim = format!("{run} observer error, axis {}: {}", axis + 1, e.claim);
+            out.push(e);
+        }
+    }
+    out
 }
 
 /// Settling threshold of the Lemma 1 certificate, equal to the strictest settling threshold reported.
@@ -498,6 +646,52 @@ pub fn markdown(summary: &Summary) -> String {
             c.decade_times.iter().map(|(r, t)| format!("{r:e}: {t:.2}")).collect::<Vec<_>>().join(", ")
         ));
     }
+    if !summary.fixed_time.is_empty() {
+        md.push_str("\n## Fixed-time claims over decades of initial error\n\nThe definition of fixed-time stability: the convergence time stays below one bound however large the initial error. Times are to the threshold given; `—` = not converged.\n\n| claim | threshold | r → time (s) | bound (s) | verdict | evidence |\n|---|---|---|---|---|---|\n");
+        for g in &summary.fixed_time {
+            let times: Vec<String> = g
+                .scales
+                .iter()
+                .zip(&g.times)
+                .map(|(r, t)| {
+                    format!(
+                        "{r:.0e}: {}",
+                        t.map(|v| format!("{v:.2}")).unwrap_or_else(|| "—".into())
+                    )
+                })
+                .collect();
+            md.push_str(&format!(
+                "| {} | {:e} | {} | {} | **{}** | {} |\n",
+                g.claim,
+                g.threshold,
+                times.join(", "),
+                g.bound
+                    .map(|b| format!("{b:.2}"))
+                    .unwrap_or_else(|| "—".into()),
+                g.verdict,
+                g.evidence
+            ));
+        }
+    }
+    if !summary.observer_variants.is_empty() {
+        md.push_str("\n## Observer time bound after (30)/(38) on γ = 1.5 variants\n\nThe paper's own γ (0.3–0.8) leave the bound undefined; with γ = 1.5 on every axis it is defined, and the measured convergence (|x − x̂| ≤ 2 × post-convergence band) is compared with it.\n\n| run | axis | bound (s) | measured (s) | verdict |\n|---|---|---|---|---|\n");
+        for v in &summary.observer_variants {
+            for i in 0..3 {
+                let b = match &v.bound[i] {
+                    Ok(b) => format!("{b:.3}"),
+                    Err(e) => format!("undefined: {e}"),
+                };
+                md.push_str(&format!(
+                    "| {} | {} | {} | {} | **{}** |\n",
+                    v.run,
+                    i + 1,
+                    b,
+                    o(v.measured[i]),
+                    v.verdict[i]
+                ));
+            }
+        }
+    }
     md.push_str("\n## Derivations (SymPy, `verification/`)\n\n| equation | check | printed | corrected |\n|---|---|---|---|\n");
     for d in &summary.derivations {
         md.push_str(&format!(
@@ -727,6 +921,25 @@ pub fn run_all(
         .iter()
         .map(|(k, v)| (k.clone(), v.summary.clone()))
         .collect();
+    let paper = scenarios
+        .iter()
+        .all(|s| Scenario::preset(&s.name).as_ref() == Some(s));
+    let (fixed_time, observer_variants) = if paper && scenarios.len() > 1 {
+        progress("fixed-time claims over decades of initial error; gamma = 1.5 observer variants");
+        let variants = ["ftdo-ismc", "ftuo-ismc"]
+            .iter()
+            .filter(|r| runs.contains_key(**r))
+            .map(|r| {
+                observer_variant(r).map_err(|error| ReportError::Run {
+                    run: format!("{r} (gamma = 1.5)"),
+                    error,
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        (fixed_time_evidence(&certificates, &runs), variants)
+    } else {
+        (Vec::new(), Vec::new())
+    };
     let summary = Summary {
         schema: 1,
         integration: integration(&scenarios[0].sim),
@@ -736,6 +949,8 @@ pub fn run_all(
             .collect(),
         claims: judge(&runs),
         runs,
+        fixed_time,
+        observer_variants,
         derivations: derivations(),
     };
     write(

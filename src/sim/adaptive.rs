@@ -55,9 +55,12 @@ impl<const N: usize, F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>> ODE<f64, S
     }
 }
 
-struct StopBelow(f64);
+/// A measure of the state and the level below which an integration stops.
+pub type StopRule<'a, const N: usize> = (&'a dyn Fn(&SVector<f64, N>) -> f64, f64);
 
-impl<const N: usize> Event<f64, SVector<f64, N>> for StopBelow {
+struct StopBelow<'a, const N: usize>(StopRule<'a, N>);
+
+impl<const N: usize> Event<f64, SVector<f64, N>> for StopBelow<'_, N> {
     fn config(&self) -> EventConfig {
         EventConfig {
             direction: CrossingDirection::Negative,
@@ -65,7 +68,7 @@ impl<const N: usize> Event<f64, SVector<f64, N>> for StopBelow {
         }
     }
     fn event(&self, _t: f64, y: &SVector<f64, N>) -> f64 {
-        y.amax() - self.0
+        (self.0 .0)(y) - self.0 .1
     }
 }
 
@@ -83,9 +86,9 @@ pub fn integrate_adaptive<const N: usize>(
     integrate_adaptive_until(f, t0, t1, y0, output_interval, tolerances, None)
 }
 
-/// As [`integrate_adaptive`], but ends early the first time |y|∞ falls below
-/// `stop_below` (the crossing is located by root finding and is the last
-/// output point). Used for systems that reach the origin in finite time,
+/// As [`integrate_adaptive`], but ends early the first time `measure(y)`
+/// falls below `level` for `stop = Some((measure, level))` (the crossing is
+/// located by root finding and is the last output point). Used for systems that reach the origin in finite time,
 /// where the error control would otherwise grind on with ever smaller steps.
 pub fn integrate_adaptive_until<const N: usize>(
     f: impl Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
@@ -94,7 +97,7 @@ pub fn integrate_adaptive_until<const N: usize>(
     y0: SVector<f64, N>,
     output_interval: f64,
     tolerances: AdaptiveTolerances,
-    stop_below: Option<f64>,
+    stop: Option<StopRule<'_, N>>,
 ) -> Result<AdaptiveSolution<N>, SimulationError> {
     let diverged = |t: f64, y: &SVector<f64, N>, reason: String| {
         let mut state = [0.0; super::STATE_DIM];
@@ -115,10 +118,10 @@ pub fn integrate_adaptive_until<const N: usize>(
         .max_steps(10_000_000);
     let fail = |e| diverged(t1, &y0, format!("adaptive solver failed: {e:?}"));
     let problem = IVP::ode(&ode, t0, t1, y0).even(output_interval);
-    let solution = match stop_below {
+    let solution = match stop {
         None => problem.method(method).solve().map_err(fail)?,
-        Some(level) => problem
-            .event(&StopBelow(level))
+        Some(rule) => problem
+            .event(&StopBelow(rule))
             .method(method)
             .solve()
             .map_err(fail)?,

@@ -10,7 +10,7 @@ mod metrics;
 mod monitor;
 
 pub use adaptive::{
-    integrate_adaptive, integrate_adaptive_until, AdaptiveSolution, AdaptiveTolerances,
+    integrate_adaptive, integrate_adaptive_until, AdaptiveSolution, AdaptiveTolerances, StopRule,
 };
 pub use closed_loop::{
     rk4_step, ClosedLoop, ClosedLoopState, InitialConditions, Sample, SimConfig, SimulationError,

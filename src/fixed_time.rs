@@ -1,0 +1,320 @@
+//! Fixed-time stability tested the way its definition reads: the convergence
+//! time must stay bounded as the initial error grows over decades. Each
+//! function returns the measured convergence time per decade of initial error
+//! for one claim of the paper; [`assess`] compares them with a theoretical
+//! bound, or, where there is none, with the growth a bounded time allows.
+//!
+//! | claim | paper | function |
+//! |---|---|---|
+//! | Lemma 1 law, corrected and printed | (2)–(3) | [`lemma1_growth`] |
+//! | reaching law | (25), Lemma 2 | [`reaching_growth`] |
+//! | closed loop under a law | Theorems 1–3 | [`closed_loop_growth`] |
+//! | observer error dynamics | (30), (38) | [`observer_growth`] |
+
+use nalgebra::{Vector2, Vector3};
+use serde::Serialize;
+
+use crate::bounds::exact_reaching_time;
+use crate::control::{FixedTimeLaw, ReachingGains};
+use crate::kinematics::rotation;
+use crate::scalar::{sign, signed_power};
+use crate::scenario::Scenario;
+use crate::sim::{
+    integrate_adaptive_until, rk4_step, settling_time, AdaptiveTolerances, ClosedLoopState,
+    InitialConditions,
+};
+
+/// Convergence time per initial-error scale.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Growth {
+    /// What was measured.
+    pub claim: String,
+    /// Initial-error scales (one per decade).
+    pub scales: Vec<f64>,
+    /// Convergence times (s); `None` = not converged within the horizon.
+    pub times: Vec<Option<f64>>,
+    /// The convergence threshold.
+    pub threshold: f64,
+    /// The theoretical fixed-time bound, where the paper gives or implies one.
+    pub bound: Option<f64>,
+    /// "holds" (every time finite and within the bound, or, with no bound,
+    /// decade increments shrinking by at least 0.8), or "fails".
+    pub verdict: String,
+    /// Why, in numbers.
+    pub evidence: String,
+}
+
+/// Judges `times` against `bound` (or against shrinking increments).
+pub fn assess(
+    claim: &str,
+    scales: Vec<f64>,
+    times: Vec<Option<f64>>,
+    threshold: f64,
+    bound: Option<f64>,
+) -> Growth {
+    let finite: Vec<f64> = times.iter().flatten().copied().collect();
+    let all = finite.len() == times.len();
+    let worst = finite.iter().copied().fold(0.0, f64::max);
+    let increments: Vec<f64> = finite.windows(2).map(|w| w[1] - w[0]).collect();
+    let shrinking = increments.len() >= 3
+        && increments[increments.len() - 2..]
+            .windows(2)
+            .all(|w| w[1] <= 0.8 * w[0].max(0.0));
+    let (ok, evidence) = match bound {
+        Some(b) => (
+            all && worst <= b,
+            format!(
+                "max time {worst:.3} s over scales {:e}..{:e} against the bound {b:.3} s",
+                scales[0],
+                scales[scales.len() - 1]
+            ),
+        ),
+        None => (
+            all && shrinking,
+            format!(
+                "decade increments {}: {}",
+                increments
+                    .iter()
+                    .map(|d| format!("{d:.3}"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                if shrinking {
+                    "shrinking (bounded time)"
+                } else {
+                    "not shrinking: the time grows with the initial error"
+                }
+            ),
+        ),
+    };
+    let ratio = match (finite.first(), finite.last()) {
+        (Some(a), Some(b)) if *a > 0.0 => format!(
+            "; time ratio last/first {:.1} for scale ratio {:.0e}",
+            b / a,
+            scales[scales.len() - 1] / scales[0]
+        ),
+        _ => String::new(),
+    };
+    Growth {
+        claim: claim.into(),
+        scales,
+        times,
+        threshold,
+        bound,
+        verdict: if ok { "holds" } else { "fails" }.into(),
+        evidence: if all {
+            evidence + &ratio
+        } else {
+            format!("not converged within the horizon at some scale; {evidence}")
+        },
+    }
+}
+
+fn decades(lo: i32, hi: i32) -> Vec<f64> {
+    (lo..=hi).map(|d| 10f64.powi(d)).collect()
+}
+
+/// Settling time of the Lemma 1 double integrator from x(0) = scale·direction
+/// to |x|∞ < `threshold` (adaptive pair; see `bounds::lemma1_settling_certificate`
+/// for the early stop).
+pub fn lemma1_settling_time(
+    law: &FixedTimeLaw,
+    x0: Vector2<f64>,
+    threshold: f64,
+    horizon: f64,
+) -> Option<f64> {
+    let f = |_t: f64, x: &Vector2<f64>| Vector2::new(x[1], -law.scalar(x[0], x[1]));
+    let norm = |y: &Vector2<f64>| y.amax();
+    let stop = threshold * 1e-3;
+    let tolerances = AdaptiveTolerances {
+        rtol: 1e-8,
+        atol: 1e-12,
+        max_step: 0.01,
+    };
+    let sol = integrate_adaptive_until(f, 0.0, horizon, x0, 0.01, tolerances, Some((&norm, stop)))
+        .ok()?;
+    let norms: Vec<f64> = sol.y.iter().map(|y| y.amax()).collect();
+    if norms.last().is_some_and(|&n| n <= stop * 1.01) {
+        settling_time(&sol.t, &norms, threshold)
+    } else {
+        None
+    }
+}
+
+/// Lemma 1 settling times from x(0) = 10^k·(1, 0), k = `lo`..=`hi`.
+pub fn lemma1_growth(
+    law: &FixedTimeLaw,
+    lo: i32,
+    hi: i32,
+    threshold: f64,
+    horizon: f64,
+    bound: Option<f64>,
+) -> Growth {
+    let scales = decades(lo, hi);
+    let times = scales
+        .iter()
+        .map(|&s| lemma1_settling_time(law, Vector2::new(s, 0.0), threshold, horizon))
+        .collect();
+    assess(
+        &format!("Lemma 1 law ({:?} form of (2)), x(0) = (r, 0)", law.form()),
+        scales,
+        times,
+        threshold,
+        bound,
+    )
+}
+
+/// Exact reaching times of (25) from s(0) = 10^k, against T₀.
+pub fn reaching_growth(gains: &ReachingGains, lo: i32, hi: i32, t0: f64) -> Growth {
+    let scales = decades(lo, hi);
+    let times = scales
+        .iter()
+        .map(|&s| Some(exact_reaching_time(gains, s)))
+        .collect();
+    assess("reaching law (25), s(0) = r", scales, times, 0.0, Some(t0))
+}
+
+/// Which part of the state the initial error is put in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum ErrorKind {
+    /// η(0) = η_d(0) + r·(1, −1, 0.5), ν(0) = 0.
+    Position,
+    /// η(0) = η_d(0), ν(0) = r·(1, 0.5, −0.2).
+    Velocity,
+}
+
+/// Closed-loop settling times of max(‖η_e‖∞, ‖σ_e‖∞) below `threshold` from
+/// initial errors 10^k (k = `lo`..=`hi`) on top of the scenario's desired
+/// initial state. `step = None` uses the adaptive pair (for laws without
+/// switching); `Some(h)` fixed-step RK4 (observer laws, whose sign() terms
+/// defeat step-size control).
+#[allow(clippy::too_many_arguments)] // one sweep: scenario, error kind, decades, threshold, horizon, integrator, bound
+pub fn closed_loop_growth(
+    scenario: &Scenario,
+    kind: ErrorKind,
+    lo: i32,
+    hi: i32,
+    threshold: f64,
+    horizon: f64,
+    step: Option<f64>,
+    bound: Option<f64>,
+) -> Growth {
+    let scales = decades(lo, hi);
+    let times = scales
+        .iter()
+        .map(|&r| {
+            let built = scenario.build().ok()?;
+            let cl = built.closed_loop();
+            let mut ic: InitialConditions = scenario.initial;
+            ic.nu_d = scenario.initial.nu_d;
+            for i in 0..3 {
+                match kind {
+                    ErrorKind::Position => {
+                        ic.eta[i] = ic.eta_d[i] + r * [1.0, -1.0, 0.5][i];
+                        ic.nu[i] = ic.nu_d[i];
+                    }
+                    ErrorKind::Velocity => {
+                        ic.eta[i] = ic.eta_d[i];
+                        ic.nu[i] = ic.nu_d[i] + r * [1.0, 0.5, -0.2][i];
+                    }
+                }
+            }
+            let err = |x: &ClosedLoopState| {
+                let v = |o: usize| Vector3::new(x[o], x[o + 1], x[o + 2]);
+                let sigma_e = rotation(x[2]) * v(3) - rotation(x[8]) * v(9);
+                (v(0) - v(6)).amax().max(sigma_e.amax())
+            };
+            let x0 = cl.initial_state(&ic);
+            let (t, e): (Vec<f64>, Vec<f64>) = match step {
+                None => {
+                    let tolerances = AdaptiveTolerances {
+                        rtol: 1e-8,
+                        atol: 1e-10,
+                        max_step: 0.01,
+                    };
+                    let sol = integrate_adaptive_until(
+                        |t, x| cl.rhs(t, x).0,
+                        0.0,
+                        horizon,
+                        x0,
+                        0.01,
+                        tolerances,
+                        Some((&err, threshold * 1e-3)),
+                    )
+                    .ok()?;
+                    (sol.t.clone(), sol.y.iter().map(err).collect())
+                }
+                Some(h) => {
+                    let n = (horizon / h).round() as usize;
+                    let stride = ((0.01 / h).round() as usize).max(1);
+                    let mut x = x0;
+                    let (mut t, mut e) = (vec![0.0], vec![err(&x)]);
+                    for k in 0..n {
+                        x = cl.step(k as f64 * h, &x, h);
+                        if x.iter().any(|v| !v.is_finite()) {
+                            return None;
+                        }
+                        if (k + 1) % stride == 0 {
+                            t.push((k + 1) as f64 * h);
+                            e.push(err(&x));
+                        }
+                    }
+                    (t, e)
+                }
+            };
+            settling_time(&t, &e, threshold)
+        })
+        .collect();
+    assess(
+        &format!("{} closed loop, {kind:?} error of size r", scenario.name),
+        scales,
+        times,
+        threshold,
+        bound,
+    )
+}
+
+/// The observer error dynamics (30) (and (38), which has the same form) on
+/// one axis: χ̇₀ = χ₁ − λ₁⌈χ₀⌋^(1/2) − λ₂⌈χ₀⌋^γ, χ̇₁ = −β sign(χ₀) + ḋ(t) with
+/// ḋ = κ cos(ωt), from χ₀(0) = 0, χ₁(0) = 10^k; the time after which
+/// |χ₁| stays below `threshold` (fixed-step RK4 at `step`).
+#[allow(clippy::too_many_arguments)]
+pub fn observer_growth(
+    lambda_1: f64,
+    lambda_2: f64,
+    gamma: f64,
+    beta: f64,
+    kappa: f64,
+    omega: f64,
+    lo: i32,
+    hi: i32,
+    threshold: f64,
+    step: f64,
+    bound: Option<f64>,
+) -> Growth {
+    let scales = decades(lo, hi);
+    let f = |t: f64, x: &Vector2<f64>| {
+        Vector2::new(
+            x[1] - lambda_1 * signed_power(x[0], 0.5) - lambda_2 * signed_power(x[0], gamma),
+            -beta * sign(x[0]) + kappa * (omega * t).cos(),
+        )
+    };
+    let times = scales
+        .iter()
+        .map(|&c| {
+            // χ₁ falls at most at rate β + κ, on average at about β: allow three
+            // times that, plus 10 s; slower convergence counts as not converged.
+            let horizon = 3.0 * c / beta + 10.0;
+            let n = (horizon / step).ceil() as usize;
+            let mut x = Vector2::new(0.0, c);
+            let mut last_above = 0.0;
+            for k in 0..n {
+                x = rk4_step(f, k as f64 * step, &x, step);
+                if x[1].abs() >= threshold {
+                    last_above = (k + 1) as f64 * step;
+                }
+            }
+            (last_above < horizon - 1.0).then_some(last_above)
+        })
+        .collect();
+    assess(&format!("observer error (30)/(38), gamma = {gamma}, beta = {beta}, kappa = {kappa:.3}: chi_1(0) = r"), scales, times, threshold, bound)
+}
