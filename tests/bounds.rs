@@ -1,0 +1,342 @@
+//! The paper's time bounds as certificates (issue: bounds), on their own and
+//! on the Section 5 runs.
+
+use asv_fixed_time::bounds::*;
+use asv_fixed_time::control::*;
+use asv_fixed_time::fixed_time::{lemma1_growth, observer_growth};
+use asv_fixed_time::report::metrics::measure;
+use asv_fixed_time::scenario::Scenario;
+use asv_fixed_time::sim::{
+    integrate_adaptive_until, lyapunov_monitor, settling_time, AdaptiveTolerances,
+};
+use nalgebra::{SVector, Vector3};
+use proptest::prelude::*;
+
+fn section5_reaching() -> [ReachingGains; 3] {
+    [
+        ReachingGains {
+            xi_1: 3.0,
+            xi_2: 3.0,
+            alpha: 0.5,
+            beta: 2.0,
+        },
+        ReachingGains {
+            xi_1: 4.0,
+            xi_2: 4.0,
+            alpha: 0.5,
+            beta: 2.0,
+        },
+        ReachingGains {
+            xi_1: 4.0,
+            xi_2: 4.0,
+            alpha: 0.1,
+            beta: 2.0,
+        },
+    ]
+}
+
+/// Time for the scalar (25) to bring |s| below 1e-10 from s0 (adaptive pair).
+fn integrated_reaching_time(g: &ReachingGains, s0: f64) -> f64 {
+    let law = ReachingLaw::new(*g).unwrap();
+    let f = |_t: f64, s: &SVector<f64, 1>| {
+        SVector::<f64, 1>::new(-law.term(&Vector3::new(s[0], 0.0, 0.0))[0])
+    };
+    let norm = |s: &SVector<f64, 1>| s[0].abs();
+    let tol = AdaptiveTolerances {
+        rtol: 1e-10,
+        atol: 1e-13,
+        max_step: 0.01,
+    };
+    let sol = integrate_adaptive_until(
+        f,
+        0.0,
+        5.0,
+        SVector::<f64, 1>::new(s0),
+        0.001,
+        tol,
+        Some((&norm, 1e-10)),
+    )
+    .unwrap();
+    assert!(
+        sol.y.last().unwrap()[0].abs() <= 1.01e-10,
+        "s0 = {s0}: not reached by 5 s"
+    );
+    *sol.t.last().unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn every_component_of_s_reaches_zero_before_t0(exponent in -6.0_f64..6.0, negative in any::<bool>(), which in 0usize..3) {
+        // Lemma 2 on (27) per component: the reaching time from any s(0) is below T₀.
+        let g = section5_reaching()[which];
+        let s0 = if negative { -1.0 } else { 1.0 } * 10f64.powf(exponent);
+        let t0 = reaching_time_bound(&g);
+        let exact = exact_reaching_time(&g, s0);
+        let integrated = integrated_reaching_time(&g, s0);
+        prop_assert!(integrated <= t0, "s0 = {s0:e}: reached at {integrated} > T0 = {t0}");
+        prop_assert!(exact <= t0, "s0 = {s0:e}: exact time {exact} > T0 = {t0}");
+        // The quadrature and the integration agree (the last 1e-10 costs < 1e-3 s).
+        prop_assert!((exact - integrated).abs() < 2e-3 + 1e-4 * exact, "quadrature {exact} vs integration {integrated}");
+    }
+
+    #[test]
+    fn t0_bounds_the_exact_reaching_time_for_any_gains(alpha in 0.05_f64..0.95, beta in 1.05_f64..4.0, xi_1 in 0.5_f64..10.0, xi_2 in 0.5_f64..10.0, exponent in -6.0_f64..6.0) {
+        let g = ReachingGains { xi_1, xi_2, alpha, beta };
+        let t = exact_reaching_time(&g, 10f64.powf(exponent));
+        prop_assert!(t <= reaching_time_supremum(&g) * (1.0 + 1e-9));
+        prop_assert!(reaching_time_supremum(&g) <= reaching_time_bound(&g), "sup {} > T0 {}", reaching_time_supremum(&g), reaching_time_bound(&g));
+    }
+}
+
+#[test]
+fn t0_of_the_section_5_gains() {
+    // T₀ = 1/(2^((α−1)/2) ξ₁(1−α)) + 1/(2^((β−1)/2) ξ₂(β−1)), by hand:
+    let by_hand = |xi: f64, a: f64| {
+        1.0 / (2f64.powf((a - 1.0) / 2.0) * xi * (1.0 - a)) + 1.0 / (2f64.sqrt() * xi)
+    };
+    let [a, b, c] = section5_reaching();
+    assert!((reaching_time_bound(&a) - by_hand(3.0, 0.5)).abs() < 1e-14);
+    assert!((reaching_time_bound(&a) - 1.0286).abs() < 1e-4);
+    assert!((reaching_time_bound(&b) - 0.7714).abs() < 1e-4);
+    assert!((reaching_time_bound(&c) - 0.5563).abs() < 1e-4);
+}
+
+#[test]
+fn lemma1_certificate_matches_bi_limit_homogeneity() {
+    // The far-field increment ratio per decade is ≈ 10^(−κ∞), κ∞ = (1−ϱ)/(2−ϱ).
+    for (rho, expected_bound) in [(0.7, 9.15), (0.3, 5.54)] {
+        let law = FixedTimeLaw::new(FixedTimeGains::uniform(rho, 5.0)).unwrap();
+        let cert = asv_fixed_time::report::certificate(&law);
+        let kappa_inf = (1.0 - rho) / (2.0 - rho);
+        let q = 10f64.powf(-kappa_inf);
+        assert!(
+            (cert.tail_ratio - q).abs() < 0.15 * q,
+            "rho {rho}: measured ratio {} vs 10^-kappa_inf = {q}",
+            cert.tail_ratio
+        );
+        assert!(
+            (cert.bound - expected_bound).abs() < 0.05,
+            "rho {rho}: t_f = {}",
+            cert.bound
+        );
+        assert!(cert.bound >= cert.grid_supremum);
+        // The supremum is found in the far field, not at a small state.
+        assert!(
+            cert.argmax.0.hypot(cert.argmax.1) >= 1e5,
+            "{:?}",
+            cert.argmax
+        );
+    }
+}
+
+#[test]
+fn printed_lemma1_is_not_fixed_time_and_corrected_is() {
+    // SPEC §5 item 1: without the ϱ' terms the settling time keeps growing by a
+    // constant ≈ ln 10 / 1.38 s per decade (the linear terms dominate far away).
+    let law = FixedTimeLaw::new(FixedTimeGains::uniform(0.7, 5.0)).unwrap();
+    let corrected = lemma1_growth(&law, -2, 6, 1e-4, 40.0, Some(9.15));
+    let printed = lemma1_growth(&law.with_form(Lemma1Form::Printed), -2, 6, 1e-4, 60.0, None);
+    assert_eq!(corrected.verdict, "holds", "{}", corrected.evidence);
+    assert_eq!(printed.verdict, "fails", "{}", printed.evidence);
+    let last = |g: &asv_fixed_time::fixed_time::Growth| g.times.last().unwrap().unwrap();
+    assert!(
+        last(&printed) > 15.0 && last(&corrected) < 9.15,
+        "printed {} corrected {}",
+        last(&printed),
+        last(&corrected)
+    );
+    let n = printed.times.len();
+    let increment = printed.times[n - 1].unwrap() - printed.times[n - 2].unwrap();
+    assert!(
+        (increment - 10f64.ln() / 1.382).abs() < 0.2,
+        "printed increment per decade {increment}"
+    );
+}
+
+#[test]
+fn observer_bound_is_undefined_for_the_papers_gamma_and_defined_above_one() {
+    let kappa = Vector3::new(0.9, 1.8, 0.6) * std::f64::consts::PI;
+    for b in observer_time_bounds(&ObserverGains::section_5_2(), &kappa) {
+        assert!(
+            matches!(b, Err(ObserverBoundUndefined::GammaNotAboveOne(_))),
+            "{b:?}"
+        );
+    }
+    // γ = 1.5: minimise the printed bound over ε by scanning, independently of
+    // the closed-form ε* the library uses.
+    let (l1, l2, g, beta, k) = (6.0, 6.0, 1.5, 9.0, kappa[0]);
+    let bound = observer_time_bound(l1, l2, g, beta, k).unwrap();
+    let (big_m, m) = (beta - k, beta + k);
+    let h = 1.0 / l1 + (2.0 * std::f64::consts::E / (m * l1)).cbrt();
+    let factor = 1.0 + 1.0 / (m * (1.0 / big_m - h / l1));
+    let scanned = (1..20000)
+        .map(|i| 10f64.powf(-4.0 + 8.0 * i as f64 / 20000.0))
+        .map(|e| (1.0 / (l2 * (g - 1.0) * e.powf(g - 1.0)) + 2.0 * e.sqrt() / l1) * factor)
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        (bound - scanned).abs() < 1e-6 * scanned,
+        "{bound} vs scanned minimum {scanned}"
+    );
+    assert!((bound - 1.555).abs() < 0.01, "{bound}");
+    // β ≤ κ: undefined, named.
+    assert!(matches!(
+        observer_time_bound(6.0, 6.0, 1.5, 4.0, 4.35),
+        Err(ObserverBoundUndefined::GainNotAboveRateBound { .. })
+    ));
+}
+
+#[test]
+fn the_observer_error_time_grows_with_the_initial_error() {
+    // Finding: (30)/(38) are not fixed-time in χ₁: |χ₁| can fall only at rate ≤ β + κ,
+    // so the time grows like |χ₁(0)|/β, whatever γ (measured: 1.56, 10.8, 111.6 s
+    // for χ₁(0) = 10, 100, 1000 on axis 1 of 5.2).
+    for gamma in [0.3, 1.5] {
+        let g = observer_growth(
+            6.0,
+            6.0,
+            gamma,
+            9.0,
+            0.9 * std::f64::consts::PI,
+            0.1 * std::f64::consts::PI,
+            0,
+            3,
+            0.2,
+            1e-4,
+            None,
+        );
+        assert_eq!(g.verdict, "fails", "{}", g.evidence);
+        let t: Vec<f64> = g.times.iter().map(|t| t.unwrap()).collect();
+        assert!(
+            t[3] > 100.0 && (t[3] / t[2] - 10.0).abs() < 1.0,
+            "gamma {gamma}: {t:?}"
+        );
+        // The γ = 1.5 bound (≈ 1.56 s) is exceeded from χ₁(0) = 100 on.
+        assert!(
+            t[2] > observer_time_bound(6.0, 6.0, 1.5, 9.0, 0.9 * std::f64::consts::PI).unwrap()
+        );
+    }
+}
+
+#[test]
+fn section5_ismc_runs_reach_the_surface_by_t0_and_settle_by_tf1() {
+    let law = FixedTimeLaw::new(FixedTimeGains::uniform(0.7, 5.0)).unwrap();
+    let t_f = asv_fixed_time::report::certificate(&law).bound;
+    for name in ["ismc-case1", "ismc-case2"] {
+        let sc = Scenario::preset(name).unwrap();
+        let trace = sc.run().unwrap();
+        let m = measure(&trace, None);
+        let t0 = reaching_time_bound(&sc.reaching);
+        assert!(
+            m.surface_time.unwrap() <= t0,
+            "{name}: s below 1e-3 from {:?}, T0 = {t0}",
+            m.surface_time
+        );
+        for k in ["1e-2", "1e-3", "1e-4"] {
+            let t = m.settling_time.eta[k]
+                .unwrap()
+                .max(m.settling_time.sigma[k].unwrap());
+            assert!(
+                t <= t0 + t_f,
+                "{name}: settles to {k} at {t} > T_f1 = {}",
+                t0 + t_f
+            );
+        }
+        // Lyapunov (27): V̇ = −ξ₁Σ|sᵢ|^(α+1) − ξ₂Σ|sᵢ|^(β+1) ≤ 0 at every recorded point.
+        for p in lyapunov_monitor(&trace, &ReachingLaw::new(sc.reaching).unwrap()) {
+            assert!(
+                p.v_dot <= 1e-12
+                    && (p.v_dot - p.reaching_rate).abs() <= 1e-9 * (1.0 + p.reaching_rate.abs()),
+                "{name}: {p:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn section5_observer_runs_reach_the_band_surface_after_the_observer_time() {
+    // With the observers the estimation error settles to a band B (the RK4
+    // discretisation of sign()), not to 0, so s settles where the reaching law
+    // balances it, ξ₁|s|^α + ξ₂|s|^β = 2B, or at the RK4 chatter of the reaching
+    // law itself, |s| ≈ (ξ₁h)^(1/(1−α)) (where one step of ξ₁|s|^α overshoots |s|),
+    // whichever is larger: 0.027 for 5.2 (α = 0.5), 2·2.2e-3 for 5.3 (α = 0.1).
+    // Checked: after t_obs + T₀ every |sᵢ| stays below that level, and V̇ − (27) is
+    // the estimation term (33)/(41), bounded by Σ|sᵢ|·2Bᵢ, after t_obs.
+    for name in ["ftdo-ismc", "ftuo-ismc"] {
+        let sc = Scenario::preset(name).unwrap();
+        let trace = sc.run().unwrap();
+        let gains = sc.observer.unwrap();
+        let m = measure(&trace, Some(gains.beta));
+        let o = m.observer.as_ref().unwrap();
+        let t_obs = o
+            .convergence_time
+            .iter()
+            .map(|t| t.unwrap())
+            .fold(0.0, f64::max);
+        let t0 = reaching_time_bound(&sc.reaching);
+        let level = |b: f64| {
+            // Solve ξ₁ s^α + ξ₂ s^β = 2B for s by bisection.
+            let g = &sc.reaching;
+            let (mut lo, mut hi) = (0.0_f64, 10.0_f64);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if g.xi_1 * mid.powf(g.alpha) + g.xi_2 * mid.powf(g.beta) < 2.0 * b {
+                    lo = mid
+                } else {
+                    hi = mid
+                }
+            }
+            let chatter = 2.0 * (g.xi_1 * sc.sim.step).powf(1.0 / (1.0 - g.alpha));
+            hi.max(chatter)
+        };
+        let times: Vec<f64> = trace.samples.iter().map(|p| p.t).collect();
+        for i in 0..3 {
+            let s: Vec<f64> = trace.samples.iter().map(|p| p.s[i]).collect();
+            let reached = settling_time(&times, &s, level(o.band[i])).unwrap_or(f64::INFINITY);
+            assert!(
+                reached <= t_obs + t0,
+                "{name} axis {i}: |s| below {:e} from {reached} > t_obs + T0 = {}",
+                level(o.band[i]),
+                t_obs + t0
+            );
+        }
+        let law = ReachingLaw::new(sc.reaching).unwrap();
+        for (p, q) in lyapunov_monitor(&trace, &law)
+            .iter()
+            .zip(&trace.samples)
+            .filter(|(p, _)| p.t >= t_obs)
+        {
+            let allowed: f64 = (0..3).map(|i| q.s[i].abs() * 2.0 * o.band[i]).sum();
+            assert!(
+                (p.v_dot - p.reaching_rate).abs() <= allowed + 1e-9,
+                "{name} t = {}: {p:?}",
+                p.t
+            );
+        }
+    }
+}
+
+#[test]
+fn assumptions_1_and_2_measured_along_the_runs() {
+    // Assumption 1 holds for (42): sup|ḋ| = [0.9π, 1.8π, 0.6π] < β = [9, 6, 3].
+    let sc = Scenario::preset("ftdo-ismc").unwrap();
+    let m = measure(&sc.run().unwrap(), Some(sc.observer.unwrap().beta));
+    let a = m.assumption.unwrap();
+    assert_eq!(a.holds, [true, true, true]);
+    for (got, want) in a.sup_rate.iter().zip([0.9, 1.8, 0.6]) {
+        assert!((got - want * std::f64::consts::PI).abs() < 1e-3, "{got}");
+    }
+    // Finding: along the 5.3 run sup|Φ̇₃| = 4.35 exceeds β₃ = 4, so Assumption 2
+    // (|Φ̇| ≤ h₀ < β) does not hold there; axes 1 and 2 keep it.
+    let sc = Scenario::preset("ftuo-ismc").unwrap();
+    let m = measure(&sc.run().unwrap(), Some(sc.observer.unwrap().beta));
+    let a = m.assumption.unwrap();
+    assert_eq!(
+        a.holds,
+        [true, true, false],
+        "sup |dPhi/dt| = {:?}",
+        a.sup_rate
+    );
+    assert!((a.sup_rate[2] - 4.35).abs() < 0.05, "{:?}", a.sup_rate);
+}
