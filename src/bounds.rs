@@ -1,7 +1,8 @@
 //! The paper's time bounds as computable certificates: the reaching time T₀
 //! of Lemma 2 applied to (27), the Lemma 1 settling time t_f (numerical
 //! certificate; the paper gives no formula), the observer time bound after
-//! (30), and the measured checks of Assumptions 1 and 2.
+//! (30). The measured checks of Assumptions 1 and 2 are in
+//! [`crate::report::metrics::AssumptionCheck`].
 
 use nalgebra::Vector3;
 

@@ -113,7 +113,7 @@ fn decades(lo: i32, hi: i32) -> Vec<f64> {
     (lo..=hi).map(|d| 10f64.powi(d)).collect()
 }
 
-/// Settling time of the Lemma 1 double integrator from x(0) = scale·direction
+/// Settling time of the Lemma 1 double integrator (1)–(2) from x(0) = `x0`
 /// to |x|∞ < `threshold` (adaptive pair; see `bounds::lemma1_settling_certificate`
 /// for the early stop).
 pub fn lemma1_settling_time(

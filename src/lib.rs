@@ -6,10 +6,18 @@
 //!
 //! | module | paper |
 //! |---|---|
-//! | [`vessel`] | Section 3: M (10), C(ν) (11), D(ν) (12), plant (6)–(7) |
-//! | [`kinematics`] | eqs. (8)–(9), Section 4.1: σ = Rν (15), (16), Θ (17) |
+//! | [`vessel`] | Section 3: M (10), C(ν) (11), D(ν) (12), plant (6)–(7), passivity (SPEC §6) |
+//! | [`kinematics`] | eqs. (8)–(9), Section 4.1: σ = Rν (15), (16), Θ (17), (19) |
 //! | [`scalar`] | ⌈x⌋^a of Lemma 1, parameter conversion |
-//! | [`error`] | parameter and run errors |
+//! | [`reference`] | desired trajectory (13)–(14), τ_d of Section 5 |
+//! | [`disturbance`] | d(t) of (7) and (42), Assumption 1 |
+//! | [`control`] | Section 4: Lemma 1 (2)–(3), (22)–(24), FTDO (29)–(31), FTUO (36)–(39) |
+//! | [`sim`] | closed loop of (6)–(7), (13)–(14) and the controller states; RK4, DOPRI5; Lyapunov monitor (26)–(27) |
+//! | [`bounds`] | T₀ of Lemma 2 on (27), Lemma 1 t_f certificate, observer time after (30) |
+//! | [`fixed_time`] | fixed-time claims tested over decades of initial error |
+//! | [`scenario`] | Section 5 presets (SPEC §4), scenario files |
+//! | [`report`] | Section 5 traces, Figures 1–17, claims-vs-measured report |
+//! | [`error`] | parameter errors naming the field |
 //!
 //! Equation numbers are the paper's; where the printed paper is wrong the
 //! code follows the reading of the project's SPEC §5, and each such place says so.

@@ -88,17 +88,17 @@ pub struct Scenario {
     pub name: String,
     /// The law.
     pub law: Law,
-    /// The plant's parameters (and the controller's model; CyberShip II by default).
+    /// The plant's parameters of (10)–(12) (and the controller's model; CyberShip II by default).
     #[serde(default)]
     pub vessel: VesselParams,
     /// Lemma 1 gains of u_n (23).
     pub fixed_time: FixedTimeGains,
     /// Reaching-law gains of (24).
     pub reaching: ReachingGains,
-    /// Observer gains (FTDO-ISMC and FTUO-ISMC only).
+    /// Observer gains of (29) or (37) (FTDO-ISMC and FTUO-ISMC only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub observer: Option<ObserverGains>,
-    /// Initial conditions.
+    /// Initial conditions (Section 5, cases 1 and 2).
     pub initial: InitialConditions,
     /// d(t).
     pub disturbance: DisturbanceSpec,

@@ -19,7 +19,8 @@ pub enum Lemma1Form {
     /// The corrected law: k₁⌈x₁⌋^ϱ₁ + k₁'x₁ + k₁''⌈x₁⌋^ϱ₁' + (same in x₂).
     #[default]
     Corrected,
-    /// The law as printed in (2): the ϱ' terms replaced by a second ϱ term.
+    /// The law as printed in (2): k₂''⌈x₁⌋^ϱ₁ and k₂''⌈x₂⌋^ϱ₂ in place of the
+    /// ϱ' terms (SPEC §5 item 1).
     Printed,
 }
 
@@ -129,18 +130,31 @@ impl FixedTimeLaw {
         self.form
     }
 
+    /// Exponents (x₁ first, x₁ third, x₂ first, x₂ third term) and the gain of
+    /// the third x₁ term: (ϱ₁, ϱ₁', ϱ₂, ϱ₂', k₁'') corrected, (ϱ₁, ϱ₁, ϱ₂, ϱ₂, k₂'')
+    /// as printed in (2).
+    fn third_terms(&self) -> (f64, f64, f64, f64, f64) {
+        let e = &self.exponents;
+        match self.form {
+            Lemma1Form::Corrected => (
+                e.rho1,
+                e.rho1_prime,
+                e.rho2,
+                e.rho2_prime,
+                self.gains.k1_double_prime,
+            ),
+            Lemma1Form::Printed => (e.rho1, e.rho1, e.rho2, e.rho2, self.gains.k2_double_prime),
+        }
+    }
+
     /// The scalar law of (2) without its leading minus sign, so that the closed
     /// loop is ẋ₁ = x₂, ẋ₂ = −u(x₁, x₂).
     pub fn scalar<T: RealField + Copy>(&self, x1: T, x2: T) -> T {
         let g = &self.gains;
-        let e = &self.exponents;
-        let (p1, p1b, p2, p2b) = match self.form {
-            Lemma1Form::Corrected => (e.rho1, e.rho1_prime, e.rho2, e.rho2_prime),
-            Lemma1Form::Printed => (e.rho1, e.rho1, e.rho2, e.rho2),
-        };
+        let (p1, p1b, p2, p2b, k1b) = self.third_terms();
         cst::<T>(g.k1) * signed_power(x1, cst(p1))
             + cst::<T>(g.k1_prime) * x1
-            + cst::<T>(g.k1_double_prime) * signed_power(x1, cst(p1b))
+            + cst::<T>(k1b) * signed_power(x1, cst(p1b))
             + cst::<T>(g.k2) * signed_power(x2, cst(p2))
             + cst::<T>(g.k2_prime) * x2
             + cst::<T>(g.k2_double_prime) * signed_power(x2, cst(p2b))
@@ -155,18 +169,14 @@ impl FixedTimeLaw {
         Vector3::from_fn(|i, _| self.scalar(eta_e[i], sigma_e[i]))
     }
 
-    /// Explicit partial derivatives (∂u/∂x₁, ∂u/∂x₂) of the scalar law, using
+    /// Explicit partial derivatives (∂u/∂x₁, ∂u/∂x₂) of the scalar law (2), using
     /// d⌈x⌋^a/dx = a|x|^(a−1) (valid for x ≠ 0).
     pub fn scalar_gradient(&self, x1: f64, x2: f64) -> (f64, f64) {
         let g = &self.gains;
-        let e = &self.exponents;
-        let (p1, p1b, p2, p2b) = match self.form {
-            Lemma1Form::Corrected => (e.rho1, e.rho1_prime, e.rho2, e.rho2_prime),
-            Lemma1Form::Printed => (e.rho1, e.rho1, e.rho2, e.rho2),
-        };
+        let (p1, p1b, p2, p2b, k1b) = self.third_terms();
         let d = |a: f64, x: f64| a * x.abs().powf(a - 1.0);
         (
-            g.k1 * d(p1, x1) + g.k1_prime + g.k1_double_prime * d(p1b, x1),
+            g.k1 * d(p1, x1) + g.k1_prime + k1b * d(p1b, x1),
             g.k2 * d(p2, x2) + g.k2_prime + g.k2_double_prime * d(p2b, x2),
         )
     }

@@ -29,11 +29,11 @@ impl InertiaModel {
             mass_inverse: vessel.mass_matrix_inverse(),
         }
     }
-    /// M in the scalar `T`.
+    /// M of eq. (10) in the scalar `T`.
     pub fn mass<T: RealField + Copy>(&self) -> Matrix3<T> {
         self.mass.map(crate::scalar::cst)
     }
-    /// M⁻¹ in the scalar `T`.
+    /// M⁻¹ of eq. (10) in the scalar `T`.
     pub fn mass_inverse<T: RealField + Copy>(&self) -> Matrix3<T> {
         self.mass_inverse.map(crate::scalar::cst)
     }

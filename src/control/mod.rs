@@ -137,11 +137,11 @@ pub enum EstimateKind {
 pub trait Controller {
     /// A short name ("ismc", "ftdo-ismc", "ftuo-ismc").
     fn name(&self) -> &'static str;
-    /// Initial state x_c(0) (z(0) = 0, observer state = σ_e(0), estimate 0).
+    /// Initial state x_c(0): z(0) = 0 (22), χ(0) or e(0) = σ_e(0) and d̂(0) or Φ̂(0) = 0 ((29), (37)).
     fn initial_state(&self, y: &Measurement, yd: &Desired) -> ControllerState;
-    /// The output map τ = h(t, x_c, y, y_d).
+    /// The output map τ = h(t, x_c, y, y_d): eq. (24), (31) or (39).
     fn output(&self, t: f64, xc: &ControllerState, y: &Measurement, yd: &Desired) -> Vector3<f64>;
-    /// The state derivative ẋ_c = f(t, x_c, y, y_d, τ).
+    /// The state derivative ẋ_c = f(t, x_c, y, y_d, τ): ż = u_n (22) and the observer (29) or (37).
     fn derivative(
         &self,
         t: f64,

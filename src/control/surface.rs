@@ -60,7 +60,7 @@ impl ReachingLaw {
             + signed_power_vec(s, cst(g.beta)) * cst::<T>(g.xi_2)
     }
 
-    /// ∂(ξ₁⌈s⌋^α + ξ₂⌈s⌋^β)/∂s, diagonal: ξ₁α|sᵢ|^(α−1) + ξ₂β|sᵢ|^(β−1) (sᵢ ≠ 0).
+    /// ∂(ξ₁⌈s⌋^α + ξ₂⌈s⌋^β)/∂s of the term of (24), diagonal: ξ₁α|sᵢ|^(α−1) + ξ₂β|sᵢ|^(β−1) (sᵢ ≠ 0).
     pub fn term_jacobian(&self, s: &Vector3<f64>) -> Matrix3<f64> {
         let g = &self.gains;
         Matrix3::from_diagonal(&s.map(|x| {

@@ -310,7 +310,7 @@ pub const CERTIFICATE_TOLERANCE: f64 = 1e-4;
 /// Directions of the certificate grid over [0, π) (the law is odd, so x and −x settle alike).
 pub const CERTIFICATE_DIRECTIONS: usize = 24;
 
-/// The Lemma 1 certificate for `rho` with the report's grid.
+/// The Lemma 1 t_f certificate for `law` on the report's grid.
 pub fn certificate(law: &FixedTimeLaw) -> SettlingCertificate {
     lemma1_settling_certificate(
         law,
@@ -538,7 +538,7 @@ pub fn judge(runs: &BTreeMap<String, RunSummary>) -> Vec<Claim> {
         claims.push(Claim {
             id: format!("{id}-fixed-time-observer"),
             source: "after (30) / (38)".into(),
-            claim: "the observer error is zero after the fixed time t1 (t2)".into(),
+            claim: format!("{}: the observer error is zero after the fixed time t1 (t2)", id.to_uppercase()),
             verdict: if undefined.is_empty() { "holds".into() } else { "not checkable".into() },
             evidence: if undefined.is_empty() {
                 format!("bounds {:?}", r.bounds.observer)
@@ -565,7 +565,7 @@ pub fn judge(runs: &BTreeMap<String, RunSummary>) -> Vec<Claim> {
         claims.push(Claim {
             id: format!("{id}-ismc-tracking"),
             source: source.into(),
-            claim: "tracks the desired trajectory under the disturbance".into(),
+            claim: format!("{}-ISMC tracks the desired trajectory under the disturbance", id.to_uppercase()),
             verdict: verdict(tracked.is_some()),
             evidence: format!("|eta_e|, |sigma_e| < 1e-3 from {}; final |eta_e| = {:.2e}, against {ref_final:.2e} for the ISMC with the same gains and no estimate", fmt_opt(tracked), r.metrics.final_error["eta"]),
         });
@@ -573,9 +573,44 @@ pub fn judge(runs: &BTreeMap<String, RunSummary>) -> Vec<Claim> {
         claims.push(Claim {
             id: format!("{id}-chattering-free"),
             source: "Abstract, Section 4.3".into(),
-            claim: "the control input is chattering-free".into(),
+            claim: format!("{}-ISMC: the control input is chattering-free", id.to_uppercase()),
             verdict: verdict(chat.iter().all(|&c| c < 2.0)),
             evidence: format!("TV(tau_i) / TV(0.5 s moving average of tau_i) over [10 s, end] = [{:.1}, {:.1}, {:.1}] (1 for a smooth input; < 2 required); total variation [{:.0}, {:.0}, {:.0}]", chat[0], chat[1], chat[2], r.metrics.total_variation_tau[0], r.metrics.total_variation_tau[1], r.metrics.total_variation_tau[2]),
+        });
+    }
+    claims
+}
+
+/// A Markdown table cell: `|` escaped.
+fn cell(text: &str) -> String {
+    text.replace('|', "\\|")
+}
+
+/// Claims of fixed-time convergence judged on the decade sweeps: the laws
+/// (Lemma 1, reaching law, closed loop) and the observers (30)/(38).
+pub fn fixed_time_claims(evidence: &[crate::fixed_time::Growth]) -> Vec<Claim> {
+    let mut claims = Vec::new();
+    for (id, source, claim, pick) in [
+        ("laws-fixed-time", "Lemma 1, Lemma 2, Theorem 1", "the convergence time of the corrected Lemma 1 law, the reaching law and the ISMC closed loop stays bounded as the initial error grows", &|c: &str| !c.contains("printed") && !c.contains("observer")),
+        ("observers-fixed-time", "after (30) and (38), Theorems 2-3", "the observer errors vanish in a time independent of the initial estimation error", &|c: &str| c.contains("observer error")),
+        ("printed-lemma1", "(2) as printed (SPEC 5 item 1)", "the printed law (2) is fixed-time", &|c: &str| c.contains("printed")),
+    ] as [(&str, &str, &str, &dyn Fn(&str) -> bool); 3]
+    {
+        let picked: Vec<&crate::fixed_time::Growth> = evidence.iter().filter(|g| pick(&g.claim)).collect();
+        if picked.is_empty() {
+            continue;
+        }
+        let failing: Vec<String> = picked.iter().filter(|g| g.verdict != "holds").map(|g| format!("{}: {}", g.claim, g.evidence)).collect();
+        claims.push(Claim {
+            id: id.into(),
+            source: source.into(),
+            claim: claim.into(),
+            verdict: verdict(failing.is_empty()),
+            evidence: if failing.is_empty() {
+                format!("{} sweeps over decades of initial error, all within their bounds (see Fixed-time section)", picked.len())
+            } else {
+                format!("{} of {} sweeps grow: {}", failing.len(), picked.len(), failing.join("; "))
+            },
         });
     }
     claims
@@ -597,7 +632,10 @@ pub fn markdown(summary: &Summary) -> String {
     for c in &summary.claims {
         md.push_str(&format!(
             "| {} | {} | **{}** | {} |\n",
-            c.claim, c.source, c.verdict, c.evidence
+            cell(&c.claim),
+            cell(&c.source),
+            c.verdict,
+            cell(&c.evidence)
         ));
     }
     md.push_str("\n## Runs\n\n| run | law | settle ‖η_e‖∞ 1e-2 / 1e-3 / 1e-4 (s) | settle ‖σ_e‖∞ 1e-3 (s) | ‖s‖∞ < 1e-3 from (s) | T₀ (s) | t_f (s) | T_f (s) | peak \\|τ\\| | step-halving Δ |\n|---|---|---|---|---|---|---|---|---|---|\n");
@@ -662,14 +700,14 @@ pub fn markdown(summary: &Summary) -> String {
                 .collect();
             md.push_str(&format!(
                 "| {} | {:e} | {} | {} | **{}** | {} |\n",
-                g.claim,
+                cell(&g.claim),
                 g.threshold,
                 times.join(", "),
                 g.bound
                     .map(|b| format!("{b:.2}"))
                     .unwrap_or_else(|| "—".into()),
                 g.verdict,
-                g.evidence
+                cell(&g.evidence)
             ));
         }
     }
@@ -947,7 +985,7 @@ pub fn run_all(
             .iter()
             .map(|(k, c)| (k.clone(), CertificateSummary::from(c)))
             .collect(),
-        claims: judge(&runs),
+        claims: [judge(&runs), fixed_time_claims(&fixed_time)].concat(),
         runs,
         fixed_time,
         observer_variants,

@@ -128,9 +128,9 @@ impl SimConfig {
 pub struct Sample {
     /// Time t.
     pub t: f64,
-    /// η.
+    /// η of (6).
     pub eta: Vector3<f64>,
-    /// ν.
+    /// ν of (6)–(7).
     pub nu: Vector3<f64>,
     /// η_d.
     pub eta_d: Vector3<f64>,
@@ -142,9 +142,9 @@ pub struct Sample {
     pub sigma_e: Vector3<f64>,
     /// s = σ_e + z (22).
     pub s: Vector3<f64>,
-    /// ṡ evaluated from the closed-loop right-hand side.
+    /// ṡ evaluated from the closed-loop right-hand side ((25), (32), (40)).
     pub s_dot: Vector3<f64>,
-    /// τ, the output map at this state.
+    /// τ, the output map at this state ((24), (31), (39)).
     pub tau: Vector3<f64>,
     /// d(t), eq. (7).
     pub disturbance: Vector3<f64>,
@@ -276,7 +276,8 @@ impl ClosedLoop<'_> {
         x
     }
 
-    /// The closed-loop right-hand side ẋ = f(t, x) and the thrust τ it applied.
+    /// The closed-loop right-hand side ẋ = f(t, x) of (6)–(7), (13)–(14) and the
+    /// controller's state, with the thrust τ it applied.
     pub fn rhs(&self, t: f64, x: &ClosedLoopState) -> (ClosedLoopState, Vector3<f64>) {
         let (y, yd, xc) = self.unpack(t, x);
         let tau = self.controller.output(t, &xc, &y, &yd);
@@ -301,7 +302,7 @@ impl ClosedLoop<'_> {
         rk4_step(|t, x| self.rhs(t, x).0, t, x, h)
     }
 
-    /// The recorded quantities at (t, x).
+    /// The recorded quantities at (t, x): errors (20), s (22), ṡ, τ, d and Φ (36).
     pub fn sample(&self, t: f64, x: &ClosedLoopState) -> Sample {
         let (y, yd, xc) = self.unpack(t, x);
         let (dx, tau) = self.rhs(t, x);

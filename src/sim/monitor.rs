@@ -13,7 +13,7 @@ pub struct LyapunovPoint {
     pub t: f64,
     /// V = ½sᵀs (26).
     pub v: f64,
-    /// V̇ = sᵀṡ measured on the closed loop.
+    /// V̇ = sᵀṡ measured on the closed loop, to compare with (27), (33), (41).
     pub v_dot: f64,
     /// −ξ₁Σ|sᵢ|^(α+1) − ξ₂Σ|sᵢ|^(β+1) (27)/(34).
     pub reaching_rate: f64,

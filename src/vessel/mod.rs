@@ -70,7 +70,7 @@ impl Vessel {
         self.mass
     }
 
-    /// M⁻¹, computed once at construction.
+    /// M⁻¹ of eq. (10), computed once at construction.
     pub fn mass_matrix_inverse(&self) -> Matrix3<f64> {
         self.mass_inverse
     }
@@ -80,7 +80,7 @@ impl Vessel {
         self.mass.map(cst)
     }
 
-    /// M⁻¹ in the scalar `T`.
+    /// M⁻¹ of eq. (10) in the scalar `T`.
     pub fn mass_matrix_inverse_as<T: RealField + Copy>(&self) -> Matrix3<T> {
         self.mass_inverse.map(cst)
     }
