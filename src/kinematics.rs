@@ -43,12 +43,23 @@ pub fn earth_velocity_jacobian<T: RealField + Copy>(phi: T, nu: &Vector3<T>) -> 
     jac
 }
 
+/// S(σ₃)σ, the rotation part of Θ in (17) (and of (35), which the FTUO keeps).
+pub fn skew_product<T: RealField + Copy>(sigma: &Vector3<T>) -> Vector3<T> {
+    skew(sigma[2]) * sigma
+}
+
+/// ∂(S(σ₃)σ)/∂σ = [[0, −σ₃, −σ₂], [σ₃, 0, σ₁], [0, 0, 0]].
+pub fn skew_product_jacobian<T: RealField + Copy>(sigma: &Vector3<T>) -> Matrix3<T> {
+    let o = T::zero();
+    Matrix3::new(o, -sigma[2], -sigma[1], sigma[2], o, sigma[0], o, o, o)
+}
+
 /// Θ(η, σ) = S(σ₃)σ − R M⁻¹ (C(Rᵀσ) + D(Rᵀσ)) Rᵀσ, eq. (17) with g(η) = 0.
 /// Θ depends on η only through φ = η₃. With the desired state it is Θ_d of (19).
 pub fn theta<T: RealField + Copy>(vessel: &Vessel, phi: T, sigma: &Vector3<T>) -> Vector3<T> {
     let r = rotation(phi);
     let nu = r.transpose() * sigma;
-    skew(sigma[2]) * sigma
+    skew_product(sigma)
         - r * (vessel.mass_matrix_inverse_as::<T>() * vessel.hydrodynamic_force(&nu))
 }
 
@@ -68,13 +79,7 @@ pub fn theta_jacobian<T: RealField + Copy>(
     let force = vessel.hydrodynamic_force(&nu);
     let force_jac = vessel.hydrodynamic_force_jacobian(&nu);
     let d_phi = -(r * s1 * m_inv * force) + r * m_inv * force_jac * (s1 * nu);
-    let o = T::zero();
-    let skew_term = Matrix3::new(
-        o, -sigma[2], -sigma[1], //
-        sigma[2], o, sigma[0], //
-        o, o, o,
-    );
-    let d_sigma = skew_term - r * m_inv * force_jac * r.transpose();
+    let d_sigma = skew_product_jacobian(sigma) - r * m_inv * force_jac * r.transpose();
     let mut jac = Matrix3x4::zeros();
     jac.set_column(0, &d_phi);
     jac.fixed_view_mut::<3, 3>(0, 1).copy_from(&d_sigma);

@@ -19,6 +19,21 @@
 //! | [`report`] | Section 5 traces, Figures 1–17, claims-vs-measured report |
 //! | [`error`] | parameter errors naming the field |
 //!
+//! ## Example
+//!
+//! Track the paper's case 1 with the ISMC of eq. (24) for 10 s:
+//!
+//! ```
+//! use asv_fixed_time::scenario::Scenario;
+//! use asv_fixed_time::sim::SimConfig;
+//!
+//! let scenario = Scenario::preset("ismc-case1").unwrap();
+//! let config = SimConfig { horizon: 10.0, ..scenario.sim };
+//! let trace = scenario.run_with(&config).unwrap();
+//! let last = trace.samples.last().unwrap();
+//! assert!(last.eta_e.amax() < 1e-4); // η − η_d, eq. (20)
+//! ```
+//!
 //! Equation numbers are the paper's; where the printed paper is wrong the
 //! code follows the reading of the project's SPEC §5, and each such place says so.
 #![warn(missing_docs)]

@@ -11,7 +11,7 @@ use super::{
     SlidingObserver, TrackingErrors,
 };
 use crate::error::ParameterError;
-use crate::kinematics::{skew, theta};
+use crate::kinematics::{skew_product, skew_product_jacobian, theta};
 use crate::vessel::Vessel;
 
 /// What the FTUO side knows of the plant: its inertia M (10) and M⁻¹, nothing else.
@@ -37,11 +37,6 @@ impl InertiaModel {
     pub fn mass_inverse<T: RealField + Copy>(&self) -> Matrix3<T> {
         self.mass_inverse.map(crate::scalar::cst)
     }
-}
-
-/// S(σ₃)σ, the known part of Θ that the FTUO keeps (35).
-fn skew_product<T: RealField + Copy>(sigma: &Vector3<T>) -> Vector3<T> {
-    skew(sigma[2]) * sigma
 }
 
 /// FTUO, eq. (37): e₀ = σ_e − e, ė = R M⁻¹τ − R_d M⁻¹τ_d − Θ_d + S(σ₃)σ + Φ̂ + ψ(e₀),
@@ -187,9 +182,7 @@ impl FtuoIsmc {
         let (e, b) = self.bracket(y, yd, z, phi_hat);
         let s = sliding_surface(&e.sigma_e, z);
         let (un_eta, un_sigma) = self.fixed_time.jacobian(&e.eta_e, &e.sigma_e);
-        let sg = &e.sigma;
-        let skew_jac = Matrix3::new(0.0, -sg[2], -sg[1], sg[2], 0.0, sg[0], 0.0, 0.0, 0.0);
-        let d_sigma = -skew_jac - un_sigma - self.reaching.term_jacobian(&s);
+        let d_sigma = -skew_product_jacobian(&e.sigma) - un_sigma - self.reaching.term_jacobian(&s);
         thrust_jacobian(&self.inertia.mass, &e.rotation, &b, &(-un_eta), &d_sigma)
     }
 }
