@@ -83,6 +83,31 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - 0.06 * span, hi + 0.06 * span)
 }
 
+/// The corner whose box (35 % of the width, 30 % of the height) holds the
+/// fewest data points, so the legend covers as little of the data as possible.
+fn legend_corner(panel: &Panel, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> SeriesLabelPosition {
+    let (w, h) = (x1 - x0, y1 - y0);
+    let corners = [
+        (SeriesLabelPosition::UpperRight, x1 - 0.35 * w, y1 - 0.3 * h),
+        (SeriesLabelPosition::LowerRight, x1 - 0.35 * w, y0),
+        (SeriesLabelPosition::UpperLeft, x0, y1 - 0.3 * h),
+        (SeriesLabelPosition::LowerLeft, x0, y0),
+    ];
+    let count = |bx: f64, by: f64| {
+        panel
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter())
+            .filter(|p| p.0 >= bx && p.0 <= bx + 0.35 * w && p.1 >= by && p.1 <= by + 0.3 * h)
+            .count()
+    };
+    corners
+        .into_iter()
+        .min_by_key(|(_, bx, by)| count(*bx, *by))
+        .map(|(pos, _, _)| pos)
+        .unwrap_or(SeriesLabelPosition::UpperRight)
+}
+
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     panel: &Panel,
@@ -177,7 +202,7 @@ fn draw_panel<DB: DrawingBackend>(
         .label_font(("sans-serif", 13))
         .background_style(WHITE.mix(0.85))
         .border_style(RGBColor(160, 160, 160))
-        .position(SeriesLabelPosition::UpperRight)
+        .position(legend_corner(panel, (x0, x1), (y0, y1)))
         .draw()
         .map_err(err)?;
     Ok(())
