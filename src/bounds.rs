@@ -78,6 +78,8 @@ pub struct SettlingCertificate {
     pub tail_ratio: f64,
     /// Settling threshold on |x|∞.
     pub tolerance: f64,
+    /// The gains of the law certified.
+    pub gains: crate::control::FixedTimeGains,
 }
 
 /// Numerical certificate for t_f of Lemma 1 (the paper gives no bound, SPEC
@@ -154,6 +156,7 @@ pub fn lemma1_settling_certificate(
         decade_times,
         tail_ratio,
         tolerance,
+        gains: *law.gains(),
     }
 }
 

@@ -56,10 +56,14 @@ pub fn assess(
     let all = finite.len() == times.len();
     let worst = finite.iter().copied().fold(0.0, f64::max);
     let increments: Vec<f64> = finite.windows(2).map(|w| w[1] - w[0]).collect();
+    // Bounded time: over the last three decades each increment is at most 0.8 of
+    // the one before, up to the 0.01 s resolution of the recorded times (so a
+    // saturated time, increments ≈ 0, counts as bounded).
+    let resolution = 0.02;
     let shrinking = increments.len() >= 3
-        && increments[increments.len() - 2..]
+        && increments[increments.len() - 3..]
             .windows(2)
-            .all(|w| w[1] <= 0.8 * w[0].max(0.0));
+            .all(|w| w[1] <= 0.8 * w[0].max(0.0) + resolution);
     let (ok, evidence) = match bound {
         Some(b) => (
             all && worst <= b,
@@ -140,22 +144,31 @@ pub fn lemma1_settling_time(
     }
 }
 
-/// Lemma 1 settling times from x(0) = 10^k·(1, 0), k = `lo`..=`hi`.
+/// Lemma 1 settling times from x(0) = r·(cos θ, sin θ) for r = 10^(k + `offset`),
+/// k = `lo`..=`hi`. With θ and `offset` off the certificate's grid (directions
+/// kπ/24, whole decades), the sweep tests the certificate out of sample.
+#[allow(clippy::too_many_arguments)] // one sweep: law, direction, decades and offset, threshold, horizon, bound
 pub fn lemma1_growth(
     law: &FixedTimeLaw,
+    angle: f64,
     lo: i32,
     hi: i32,
+    offset: f64,
     threshold: f64,
     horizon: f64,
     bound: Option<f64>,
 ) -> Growth {
-    let scales = decades(lo, hi);
+    let scales: Vec<f64> = (lo..=hi).map(|d| 10f64.powf(d as f64 + offset)).collect();
+    let (s, c) = angle.sin_cos();
     let times = scales
         .iter()
-        .map(|&s| lemma1_settling_time(law, Vector2::new(s, 0.0), threshold, horizon))
+        .map(|&r| lemma1_settling_time(law, Vector2::new(r * c, r * s), threshold, horizon))
         .collect();
     assess(
-        &format!("Lemma 1 law ({:?} form of (2)), x(0) = (r, 0)", law.form()),
+        &format!(
+            "Lemma 1 law ({:?} form of (2)), x(0) = r(cos {angle:.4}, sin {angle:.4})",
+            law.form()
+        ),
         scales,
         times,
         threshold,
@@ -176,17 +189,17 @@ pub fn reaching_growth(gains: &ReachingGains, lo: i32, hi: i32, t0: f64) -> Grow
 /// Which part of the state the initial error is put in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum ErrorKind {
-    /// η(0) = η_d(0) + r·(1, −1, 0.5), ν(0) = 0.
+    /// η(0) = η_d(0) + r·(1, −1, 0.5), ν(0) = ν_d(0).
     Position,
-    /// η(0) = η_d(0), ν(0) = r·(1, 0.5, −0.2).
+    /// η(0) = η_d(0), ν(0) = ν_d(0) + r·(1, 0.5, −0.2).
     Velocity,
 }
 
 /// Closed-loop settling times of max(‖η_e‖∞, ‖σ_e‖∞) below `threshold` from
 /// initial errors 10^k (k = `lo`..=`hi`) on top of the scenario's desired
 /// initial state. `step = None` uses the adaptive pair (for laws without
-/// switching); `Some(h)` fixed-step RK4 (observer laws, whose sign() terms
-/// defeat step-size control).
+/// switching); `Some(h)` fixed-step RK4 at min(h, 0.2/r) (observer laws, whose
+/// sign() terms defeat step-size control).
 #[allow(clippy::too_many_arguments)] // one sweep: scenario, error kind, decades, threshold, horizon, integrator, bound
 pub fn closed_loop_growth(
     scenario: &Scenario,
@@ -243,7 +256,10 @@ pub fn closed_loop_growth(
                     .ok()?;
                     (sol.t.clone(), sol.y.iter().map(err).collect())
                 }
-                Some(h) => {
+                Some(h_max) => {
+                    // The stiffness of the ϱ' terms grows with the error: RK4 at
+                    // 1e-4 s diverges from r = 1e4 (measured), so h = min(h_max, 0.2/r).
+                    let h = h_max.min(0.2 / r);
                     let n = (horizon / h).round() as usize;
                     let stride = ((0.01 / h).round() as usize).max(1);
                     let mut x = x0;

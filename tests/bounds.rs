@@ -136,8 +136,21 @@ fn printed_lemma1_is_not_fixed_time_and_corrected_is() {
     // SPEC §5 item 1: without the ϱ' terms the settling time keeps growing by a
     // constant ≈ ln 10 / 1.38 s per decade (the linear terms dominate far away).
     let law = FixedTimeLaw::new(FixedTimeGains::uniform(0.7, 5.0)).unwrap();
-    let corrected = lemma1_growth(&law, -2, 6, 1e-4, 40.0, Some(9.15));
-    let printed = lemma1_growth(&law.with_form(Lemma1Form::Printed), -2, 6, 1e-4, 60.0, None);
+    // Off the certificate's grid (direction π/48, half decades out to 10^7.5):
+    // the corrected law stays below the certified t_f.
+    let t_f = asv_fixed_time::report::certificate(&law).bound;
+    let angle = std::f64::consts::PI / 48.0;
+    let corrected = lemma1_growth(&law, angle, -2, 7, 0.5, 1e-4, 40.0, Some(t_f));
+    let printed = lemma1_growth(
+        &law.with_form(Lemma1Form::Printed),
+        angle,
+        -2,
+        7,
+        0.5,
+        1e-4,
+        60.0,
+        None,
+    );
     assert_eq!(corrected.verdict, "holds", "{}", corrected.evidence);
     assert_eq!(printed.verdict, "fails", "{}", printed.evidence);
     let last = |g: &asv_fixed_time::fixed_time::Growth| g.times.last().unwrap().unwrap();
@@ -327,16 +340,53 @@ fn assumptions_1_and_2_measured_along_the_runs() {
     for (got, want) in a.sup_rate.iter().zip([0.9, 1.8, 0.6]) {
         assert!((got - want * std::f64::consts::PI).abs() < 1e-3, "{got}");
     }
-    // Finding: along the 5.3 run sup|Φ̇₃| = 4.35 exceeds β₃ = 4, so Assumption 2
-    // (|Φ̇| ≤ h₀ < β) does not hold there; axes 1 and 2 keep it.
+    // Finding: along the 5.3 run Φ̇ (evaluated exactly at every recorded point)
+    // reaches [5.64, 9.49, 7.50] against β = [9, 7, 4], so Assumption 2
+    // (|Φ̇| ≤ h₀ < β) does not hold on axes 2 and 3.
     let sc = Scenario::preset("ftuo-ismc").unwrap();
     let m = measure(&sc.run().unwrap(), Some(sc.observer.unwrap().beta));
     let a = m.assumption.unwrap();
     assert_eq!(
         a.holds,
-        [true, true, false],
+        [true, false, false],
         "sup |dPhi/dt| = {:?}",
         a.sup_rate
     );
-    assert!((a.sup_rate[2] - 4.35).abs() < 0.05, "{:?}", a.sup_rate);
+    for (got, want) in a.sup_rate.iter().zip([5.64, 9.49, 7.50]) {
+        assert!((got - want).abs() < 0.05, "{:?}", a.sup_rate);
+    }
+}
+
+#[test]
+fn the_exact_lumped_disturbance_rate_matches_finite_differences() {
+    // Φ̇ of `Sample` (Φ of (36) differentiated along (6)–(7)) against a central
+    // difference of Φ along the same velocity field, φ ± δr, ν ± δν̇, t ± δ, at
+    // every recorded point of the 5.3 run after 0.1 s (away from ν = 0).
+    use asv_fixed_time::disturbance::{Disturbance, SinusoidalDisturbance};
+    use asv_fixed_time::kinematics::rotation;
+    use asv_fixed_time::vessel::Vessel;
+    let vessel = Vessel::cybership2();
+    let d = SinusoidalDisturbance::paper();
+    let phi_of = |phi: f64, nu: &Vector3<f64>, t: f64| {
+        -(rotation(phi) * (vessel.mass_matrix_inverse() * vessel.hydrodynamic_force(nu)))
+            + d.value(t)
+    };
+    let sc = Scenario::preset("ftuo-ismc").unwrap();
+    let trace = sc.run().unwrap();
+    let delta = 1e-6;
+    let mut worst = 0.0_f64;
+    for p in trace
+        .samples
+        .iter()
+        .filter(|p| p.t >= 0.1 && p.nu.iter().all(|v| v.abs() > 1e-3))
+    {
+        assert!((phi_of(p.eta[2], &p.nu, p.t) - p.lumped_disturbance).amax() < 1e-12);
+        let nu_dot = vessel.acceleration(p.eta[2], &p.nu, &p.tau, &p.disturbance);
+        let r = p.nu[2];
+        let fd = (phi_of(p.eta[2] + delta * r, &(p.nu + nu_dot * delta), p.t + delta)
+            - phi_of(p.eta[2] - delta * r, &(p.nu - nu_dot * delta), p.t - delta))
+            / (2.0 * delta);
+        worst = worst.max((fd - p.lumped_disturbance_rate).amax() / (1.0 + fd.amax()));
+    }
+    assert!(worst < 1e-6, "max relative |FD − exact| = {worst:e}");
 }

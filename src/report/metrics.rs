@@ -27,7 +27,8 @@ pub struct ObserverMetrics {
     pub estimates: String,
     /// Per axis: max |x − x̂| over the second half of the run.
     pub band: [f64; 3],
-    /// Per axis: the time after which |x − x̂| stays ≤ 2 × band.
+    /// Per axis: the time after which |x − x̂| stays ≤ 2 × band, counted only
+    /// where the band is at most 10 % of the peak |x| (`None`: not converged).
     pub convergence_time: [Option<f64>; 3],
     /// Per axis: max |x| over the run, for scale.
     pub peak_truth: [f64; 3],
@@ -38,7 +39,8 @@ pub struct ObserverMetrics {
 pub struct AssumptionCheck {
     /// "1" (d) or "2" (Phi).
     pub assumption: String,
-    /// Per axis: sup over the run of |ḋᵢ| (analytic) or |Φ̇ᵢ| (central differences at the record interval).
+    /// Per axis: sup over the recorded points of |ḋᵢ| or |Φ̇ᵢ|, both evaluated
+    /// exactly (Φ̇ from (36) differentiated along (6)–(7)).
     pub sup_rate: [f64; 3],
     /// βᵢ.
     pub beta: [f64; 3],
@@ -55,11 +57,12 @@ pub struct RunMetrics {
     pub surface_time: Option<f64>,
     /// ‖η_e‖∞, ‖σ_e‖∞ and ‖s‖∞ at the horizon.
     pub final_error: BTreeMap<String, f64>,
-    /// Per axis: max |τᵢ|.
+    /// Per axis: max |τᵢ| over every RK4 step.
     pub peak_tau: [f64; 3],
-    /// Per axis: total variation Σ|Δτᵢ| over the run (chattering index).
+    /// Per axis: total variation Σ|Δτᵢ| over every RK4 step of the run (chattering index).
     pub total_variation_tau: [f64; 3],
-    /// Per axis: TV(τᵢ) / TV(0.5 s moving average of τᵢ) over [10 s, horizon]:
+    /// Per axis: TV(τᵢ) / TV(0.5 s moving average of τᵢ) over [10 s, horizon]
+    /// (the whole run if shorter), τ taken at every RK4 step:
     /// ≈ 1 for a smooth input, ≫ 1 for a chattering one.
     pub chattering_ratio: [f64; 3],
     /// Observer convergence, for the observer laws.
@@ -72,13 +75,19 @@ fn column(trace: &Trace, f: impl Fn(&crate::sim::Sample) -> f64) -> Vec<f64> {
     trace.samples.iter().map(f).collect()
 }
 
+/// Centred moving average over `window` samples (prefix sums, O(n)).
 fn moving_average(values: &[f64], window: usize) -> Vec<f64> {
     let half = window / 2;
+    let mut prefix = Vec::with_capacity(values.len() + 1);
+    prefix.push(0.0);
+    for v in values {
+        prefix.push(prefix.last().copied().unwrap_or(0.0) + v);
+    }
     (0..values.len())
         .map(|i| {
             let lo = i.saturating_sub(half);
             let hi = (i + half + 1).min(values.len());
-            values[lo..hi].iter().sum::<f64>() / (hi - lo) as f64
+            (prefix[hi] - prefix[lo]) / (hi - lo) as f64
         })
         .collect()
 }
@@ -96,10 +105,21 @@ pub fn measure(trace: &Trace, beta: Option<[f64; 3]>) -> RunMetrics {
             .collect()
     };
     let last = trace.samples.last().expect("a trace has samples");
-    let tau: [Vec<f64>; 3] = core::array::from_fn(|i| column(trace, |p| p.tau[i]));
-    let interval = trace.config.record_interval;
-    let window = ((0.5 / interval).round() as usize).max(1);
-    let from = t.iter().position(|&x| x >= 10.0).unwrap_or(0);
+    let tau: [Vec<f64>; 3] = core::array::from_fn(|i| {
+        if trace.step_tau.is_empty() {
+            column(trace, |p| p.tau[i])
+        } else {
+            trace.step_tau.iter().map(|v| v[i]).collect()
+        }
+    });
+    let dt = if trace.step_tau.is_empty() {
+        trace.config.record_interval
+    } else {
+        trace.config.step
+    };
+    let window = ((0.5 / dt).round() as usize).max(1);
+    let from = ((10.0 / dt).round() as usize).min(tau[0].len().saturating_sub(2));
+    let from = if trace.config.horizon > 10.0 { from } else { 0 };
     let chattering_ratio = core::array::from_fn(|i| {
         let late = &tau[i][from..];
         let smooth = total_variation(&moving_average(late, window));
@@ -119,17 +139,22 @@ pub fn measure(trace: &Trace, beta: Option<[f64; 3]>) -> RunMetrics {
             let band: [f64; 3] = core::array::from_fn(|i| {
                 err[i][half..].iter().fold(0.0_f64, |m, v| m.max(v.abs()))
             });
-            let convergence_time = core::array::from_fn(|i| {
-                settling_time(&t, &err[i], 2.0 * band[i] + f64::MIN_POSITIVE)
-            });
-            let peak_truth =
+            let peak_truth: [f64; 3] =
                 core::array::from_fn(|i| truth[i].iter().fold(0.0_f64, |m, v| m.max(v.abs())));
+            let convergence_time = core::array::from_fn(|i| {
+                if band[i] <= 0.1 * peak_truth[i] {
+                    settling_time(&t, &err[i], 2.0 * band[i] + f64::MIN_POSITIVE)
+                } else {
+                    None
+                }
+            });
             let lumped = kind == crate::control::EstimateKind::LumpedDisturbance;
             let sup_rate: [f64; 3] = core::array::from_fn(|i| {
                 if lumped {
-                    truth[i]
-                        .windows(3)
-                        .map(|w| ((w[2] - w[0]) / (2.0 * interval)).abs())
+                    trace
+                        .samples
+                        .iter()
+                        .map(|p| p.lumped_disturbance_rate[i].abs())
                         .fold(0.0, f64::max)
                 } else {
                     trace

@@ -213,26 +213,42 @@ pub fn fixed_time_evidence(
     certificates: &BTreeMap<String, SettlingCertificate>,
     runs: &BTreeMap<String, RunSummary>,
 ) -> Vec<crate::fixed_time::Growth> {
-    use crate::control::{FixedTimeGains, Lemma1Form};
+    use crate::control::Lemma1Form;
     use crate::fixed_time::{
         closed_loop_growth, lemma1_growth, observer_growth, reaching_growth, ErrorKind,
     };
     let mut out = Vec::new();
-    for (rho, cert) in certificates {
-        let rho: f64 = rho.parse().expect("rho key");
-        let law = FixedTimeLaw::new(FixedTimeGains::uniform(rho, 5.0)).expect("Section 5 gains");
-        let mut g = lemma1_growth(&law, -2, 6, CERTIFICATE_TOLERANCE, 40.0, Some(cert.bound));
-        g.claim = format!("Lemma 1 (corrected (2)), rho = {rho}: x(0) = (r, 0)");
-        out.push(g);
+    // Out of sample: a direction between the certificate's grid directions
+    // (kπ/24) and radii at half decades, out to 10^7.5, past the grid's 1e6.
+    let angle = core::f64::consts::PI / 48.0;
+    for cert in certificates.values() {
+        let law = FixedTimeLaw::new(cert.gains).expect("certified gains are valid");
+        let rho = cert.gains.rho;
         let mut g = lemma1_growth(
-            &law.with_form(Lemma1Form::Printed),
+            &law,
+            angle,
             -2,
-            6,
+            7,
+            0.5,
+            CERTIFICATE_TOLERANCE,
+            40.0,
+            Some(cert.bound),
+        );
+        g.claim = format!("Lemma 1 (corrected (2)), rho = {rho}: x(0) = r(cos pi/48, sin pi/48), off the certificate grid");
+        out.push(g);
+        let printed = law.with_form(Lemma1Form::Printed);
+        let mut g = lemma1_growth(
+            &printed,
+            angle,
+            -2,
+            7,
+            0.5,
             CERTIFICATE_TOLERANCE,
             60.0,
             None,
         );
-        g.claim = format!("Lemma 1 as printed in (2) (no rho' terms), rho = {rho}: x(0) = (r, 0)");
+        g.claim =
+            format!("Lemma 1 as printed in (2) (no rho' terms), rho = {rho}: same initial states");
         out.push(g);
     }
     for name in ["ismc-case1", "ftuo-ismc"] {
@@ -264,7 +280,7 @@ pub fn fixed_time_evidence(
             &sc,
             ErrorKind::Position,
             -2,
-            2,
+            4,
             1e-2,
             20.0,
             Some(1e-4),
@@ -362,7 +378,12 @@ pub fn run_scenario(
     let beta = controller.observer_gains().map(|g| g.beta);
     let metrics = measure(&trace, beta);
     let reaching = reaching_time_bound(controller.reaching_law().gains());
-    let key = format!("{}", scenario.fixed_time.rho);
+    let gains = scenario.fixed_time;
+    let key = if gains == crate::control::FixedTimeGains::uniform(gains.rho, 5.0) {
+        format!("{}", gains.rho)
+    } else {
+        format!("{} {:?}", gains.rho, gains)
+    };
     let cert = certificates
         .entry(key)
         .or_insert_with(|| certificate(controller.fixed_time_law()));
@@ -539,9 +560,19 @@ pub fn judge(runs: &BTreeMap<String, RunSummary>) -> Vec<Claim> {
             id: format!("{id}-fixed-time-observer"),
             source: "after (30) / (38)".into(),
             claim: format!("{}: the observer error is zero after the fixed time t1 (t2)", id.to_uppercase()),
-            verdict: if undefined.is_empty() { "holds".into() } else { "not checkable".into() },
+            verdict: if !undefined.is_empty() {
+                "not checkable".into()
+            } else {
+                // Defined on every axis: compare the measured convergence with it.
+                let bounds = r.bounds.observer.unwrap_or([None; 3]);
+                verdict((0..3).all(|i| matches!((o.convergence_time[i], bounds[i]), (Some(t), Some(b)) if t <= b)))
+            },
             evidence: if undefined.is_empty() {
-                format!("bounds {:?}", r.bounds.observer)
+                format!(
+                    "measured convergence (|x - x_hat| <= 2 x band) [{}, {}, {}] against the bounds [{}, {}, {}]",
+                    fmt_opt(o.convergence_time[0]), fmt_opt(o.convergence_time[1]), fmt_opt(o.convergence_time[2]),
+                    fmt_opt(r.bounds.observer.and_then(|b| b[0])), fmt_opt(r.bounds.observer.and_then(|b| b[1])), fmt_opt(r.bounds.observer.and_then(|b| b[2]))
+                )
             } else {
                 format!("the bound is undefined for the paper's own gains: {}; the guarantee needs gamma > 1 (SPEC 5 item 8)", undefined.join("; "))
             },
@@ -558,16 +589,23 @@ pub fn judge(runs: &BTreeMap<String, RunSummary>) -> Vec<Claim> {
             ),
         });
         let tracked = st(r, "1e-3");
-        let ref_final = runs
+        let comparison = runs
             .get(reference)
-            .map(|q| q.metrics.final_error["eta"])
-            .unwrap_or(f64::NAN);
+            .map(|q| format!(", against {:.2e} for {reference} (the ISMC of 5.2: rho = 0.7, alpha = 0.5, no estimate)", q.metrics.final_error["eta"]))
+            .unwrap_or_default();
         claims.push(Claim {
             id: format!("{id}-ismc-tracking"),
             source: source.into(),
-            claim: format!("{}-ISMC tracks the desired trajectory under the disturbance", id.to_uppercase()),
+            claim: format!(
+                "{}-ISMC tracks the desired trajectory under the disturbance",
+                id.to_uppercase()
+            ),
             verdict: verdict(tracked.is_some()),
-            evidence: format!("|eta_e|, |sigma_e| < 1e-3 from {}; final |eta_e| = {:.2e}, against {ref_final:.2e} for the ISMC with the same gains and no estimate", fmt_opt(tracked), r.metrics.final_error["eta"]),
+            evidence: format!(
+                "|eta_e|, |sigma_e| < 1e-3 from {}; final |eta_e| = {:.2e}{comparison}",
+                fmt_opt(tracked),
+                r.metrics.final_error["eta"]
+            ),
         });
         let chat = r.metrics.chattering_ratio;
         claims.push(Claim {
@@ -591,7 +629,7 @@ fn cell(text: &str) -> String {
 pub fn fixed_time_claims(evidence: &[crate::fixed_time::Growth]) -> Vec<Claim> {
     let mut claims = Vec::new();
     for (id, source, claim, pick) in [
-        ("laws-fixed-time", "Lemma 1, Lemma 2, Theorem 1", "the convergence time of the corrected Lemma 1 law, the reaching law and the ISMC closed loop stays bounded as the initial error grows", &|c: &str| !c.contains("printed") && !c.contains("observer")),
+        ("laws-fixed-time", "Lemma 1, Lemma 2, Theorems 1-2", "the convergence time of the corrected Lemma 1 law, the reaching law and the ISMC and FTDO-ISMC closed loops stays bounded as the initial error grows", &|c: &str| !c.contains("printed") && !c.contains("observer")),
         ("observers-fixed-time", "after (30) and (38), Theorems 2-3", "the observer errors vanish in a time independent of the initial estimation error", &|c: &str| c.contains("observer error")),
         ("printed-lemma1", "(2) as printed (SPEC 5 item 1)", "the printed law (2) is fixed-time", &|c: &str| c.contains("printed")),
     ] as [(&str, &str, &str, &dyn Fn(&str) -> bool); 3]

@@ -150,6 +150,9 @@ pub struct Sample {
     pub disturbance: Vector3<f64>,
     /// Φ of eq. (36), from the plant's own C and D.
     pub lumped_disturbance: Vector3<f64>,
+    /// Φ̇ = −R S(r) M⁻¹N(ν) − R M⁻¹ (∂N/∂ν) ν̇ + ḋ, exactly, with ν̇ of (7)
+    /// (Assumption 2).
+    pub lumped_disturbance_rate: Vector3<f64>,
     /// ḋ(t) (Assumption 1).
     pub disturbance_rate: Vector3<f64>,
     /// The controller state x_c.
@@ -177,6 +180,9 @@ pub struct Trace {
     pub config: SimConfig,
     /// Samples every `config.record_interval`, from t = 0 to the horizon.
     pub samples: Vec<Sample>,
+    /// τ at the start of every RK4 step (its first stage), t = k·step: the
+    /// input at full time resolution, for the chattering measures.
+    pub step_tau: Vec<[f64; 3]>,
 }
 
 /// A run that could not finish.
@@ -313,8 +319,13 @@ impl ClosedLoop<'_> {
         let sigma_e_dot =
             r * (skew(y.nu[2]) * y.nu + v3(&dx, 3)) - rd * (skew(yd.nu[2]) * yd.nu + v3(&dx, 9));
         let d = self.disturbance.value(t);
-        let lumped =
-            -(r * (self.plant.mass_matrix_inverse() * self.plant.hydrodynamic_force(&y.nu))) + d;
+        let m_inv = self.plant.mass_matrix_inverse();
+        let force = self.plant.hydrodynamic_force(&y.nu);
+        let lumped = -(r * (m_inv * force)) + d;
+        let d_rate = self.disturbance.rate(t);
+        let lumped_rate = -(r * skew(y.nu[2]) * (m_inv * force))
+            - r * (m_inv * (self.plant.hydrodynamic_force_jacobian(&y.nu) * v3(&dx, 3)))
+            + d_rate;
         Sample {
             t,
             eta: y.eta,
@@ -328,7 +339,8 @@ impl ClosedLoop<'_> {
             tau,
             disturbance: d,
             lumped_disturbance: lumped,
-            disturbance_rate: self.disturbance.rate(t),
+            lumped_disturbance_rate: lumped_rate,
+            disturbance_rate: d_rate,
             controller: xc,
         }
     }
@@ -368,12 +380,20 @@ impl ClosedLoop<'_> {
         ic.validate()?;
         let (steps, stride) = config.steps()?;
         let mut samples = Vec::with_capacity(steps / stride + 1);
+        let mut step_tau = Vec::with_capacity(steps);
         let mut x = self.initial_state(ic);
         self.check(0.0, &x, config.divergence_bound)?;
         samples.push(self.sample(0.0, &x));
+        let h = config.step;
         for k in 0..steps {
-            let t = k as f64 * config.step;
-            x = self.step(t, &x, config.step);
+            let t = k as f64 * h;
+            // Classical RK4, its first stage kept for the applied τ.
+            let (k1, tau) = self.rhs(t, &x);
+            step_tau.push([tau[0], tau[1], tau[2]]);
+            let k2 = self.rhs(t + 0.5 * h, &(x + k1 * (0.5 * h))).0;
+            let k3 = self.rhs(t + 0.5 * h, &(x + k2 * (0.5 * h))).0;
+            let k4 = self.rhs(t + h, &(x + k3 * h)).0;
+            x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
             let t_next = (k + 1) as f64 * config.step;
             self.check(t_next, &x, config.divergence_bound)?;
             if (k + 1) % stride == 0 {
@@ -385,6 +405,7 @@ impl ClosedLoop<'_> {
             estimate_kind: self.controller.estimate_kind(),
             config: *config,
             samples,
+            step_tau,
         })
     }
 }

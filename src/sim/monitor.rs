@@ -17,7 +17,8 @@ pub struct LyapunovPoint {
     pub v_dot: f64,
     /// −ξ₁Σ|sᵢ|^(α+1) − ξ₂Σ|sᵢ|^(β+1) (27)/(34).
     pub reaching_rate: f64,
-    /// sᵀ(x − x̂), the estimation-error term of (33)/(41) (0 without observer).
+    /// sᵀ(x − x̂), the estimation-error term of (33)/(41); sᵀd for a law
+    /// without observer (0 when d = 0).
     pub estimation_term: f64,
 }
 
@@ -27,10 +28,12 @@ pub fn lyapunov_monitor(trace: &Trace, reaching: &ReachingLaw) -> Vec<LyapunovPo
         .samples
         .iter()
         .map(|p| {
-            let estimation_term = p
-                .estimated_truth(trace.estimate_kind)
-                .map(|truth| p.s.dot(&(truth - p.controller.estimate)))
-                .unwrap_or(0.0);
+            // The unmatched term of ṡ: x − x̂ for the observer laws ((32), (40)),
+            // d itself for a law without observer under a disturbance.
+            let estimation_term = match p.estimated_truth(trace.estimate_kind) {
+                Some(truth) => p.s.dot(&(truth - p.controller.estimate)),
+                None => p.s.dot(&p.disturbance),
+            };
             LyapunovPoint {
                 t: p.t,
                 v: lyapunov_function(&p.s),
