@@ -288,7 +288,8 @@ pub fn fixed_time_evidence(
         ));
     }
     // The observer error dynamics (30)/(38): chi_1(0) is the initial estimation error.
-    for (run, axis) in [("ftdo-ismc", 0usize), ("ftdo-ismc", 1), ("ftuo-ismc", 1)] {
+    // (FTUO axis 1: on axes 2 and 3 the measured sup|Φ̇| exceeds β, Assumption 2 fails.)
+    for (run, axis) in [("ftdo-ismc", 0usize), ("ftdo-ismc", 1), ("ftuo-ismc", 0)] {
         let Some(r) = runs.get(run) else { continue };
         let sc = Scenario::preset(run).expect("preset");
         let g = sc.observer.expect("observer gains");
