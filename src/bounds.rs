@@ -193,6 +193,8 @@ impl core::fmt::Display for ObserverBoundUndefined {
 /// t ≤ (1/(λ₂(γ−1)ε^(γ−1)) + 2ε^(1/2)/λ₁)(1 + 1/(m(1/M − h(λ₁)/λ₁))),
 /// h(λ₁) = 1/λ₁ + (2e/(mλ₁))^(1/3), minimised over ε > 0 (the paper leaves
 /// ε free). Source: the formula as printed after (30), from refs. [36], [37].
+/// The printed "1/m(1/M − h(λ₁)/λ₁)" is read as 1/(m·(1/M − h(λ₁)/λ₁)); the
+/// typesetting leaves this open and SPEC does not settle it.
 pub fn observer_time_bound(
     lambda_1: f64,
     lambda_2: f64,

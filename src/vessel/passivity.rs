@@ -85,6 +85,9 @@ fn largest_failing_speed(vessel: &Vessel, w: &Vector3<f64>) -> Option<f64> {
         } else {
             Some(((-b + disc.sqrt()) / (2.0 * c)).max(0.0))
         }
+    } else if c < -tiny {
+        // The quadratic is negative for all large ρ: dissipation fails at unbounded speed.
+        None
     } else if b > tiny {
         Some((-a / b).max(0.0))
     } else if a > 0.0 && b >= -tiny {
