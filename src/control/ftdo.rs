@@ -5,9 +5,9 @@
 use nalgebra::{Matrix3x6, RealField, Vector3};
 
 use super::{
-    thrust_from_bracket, thrust_jacobian, Controller, ControllerState, Desired, EstimateKind,
-    FixedTimeLaw, Ismc, Measurement, ObserverGains, ObserverWarning, ReachingLaw, SlidingObserver,
-    TrackingErrors,
+    observer_initial_state, thrust_from_bracket, thrust_jacobian, Controller, ControllerState,
+    Desired, EstimateKind, FixedTimeLaw, Ismc, Measurement, ObserverGains, ObserverWarning,
+    ReachingLaw, SlidingObserver, TrackingErrors,
 };
 use crate::error::ParameterError;
 
@@ -116,10 +116,7 @@ impl Controller for FtdoIsmc {
         "ftdo-ismc"
     }
     fn initial_state(&self, y: &Measurement, yd: &Desired) -> ControllerState {
-        ControllerState {
-            observer: TrackingErrors::new(y, yd).sigma_e,
-            ..ControllerState::default()
-        }
+        observer_initial_state(y, yd)
     }
     fn output(&self, _t: f64, xc: &ControllerState, y: &Measurement, yd: &Desired) -> Vector3<f64> {
         self.thrust(y, yd, &xc.z, &xc.estimate)

@@ -6,9 +6,9 @@
 use nalgebra::{Matrix3, Matrix3x6, RealField, Vector3};
 
 use super::{
-    sliding_surface, thrust_from_bracket, thrust_jacobian, Controller, ControllerState, Desired,
-    EstimateKind, FixedTimeLaw, Measurement, ObserverGains, ObserverWarning, ReachingLaw,
-    SlidingObserver, TrackingErrors,
+    observer_initial_state, sliding_surface, thrust_from_bracket, thrust_jacobian, Controller,
+    ControllerState, Desired, EstimateKind, FixedTimeLaw, Measurement, ObserverGains,
+    ObserverWarning, ReachingLaw, SlidingObserver, TrackingErrors,
 };
 use crate::error::ParameterError;
 use crate::kinematics::{skew_product, skew_product_jacobian, theta};
@@ -192,10 +192,7 @@ impl Controller for FtuoIsmc {
         "ftuo-ismc"
     }
     fn initial_state(&self, y: &Measurement, yd: &Desired) -> ControllerState {
-        ControllerState {
-            observer: TrackingErrors::new(y, yd).sigma_e,
-            ..ControllerState::default()
-        }
+        observer_initial_state(y, yd)
     }
     fn output(&self, _t: f64, xc: &ControllerState, y: &Measurement, yd: &Desired) -> Vector3<f64> {
         self.thrust(y, yd, &xc.z, &xc.estimate)

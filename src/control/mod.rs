@@ -168,6 +168,15 @@ pub trait Controller {
     }
 }
 
+/// x_c(0) of the observer laws: z(0) = 0 (22), χ(0) = σ_e(0) (29) or
+/// e(0) = σ_e(0) (37), and a zero estimate d̂(0) = 0 or Φ̂(0) = 0.
+pub(crate) fn observer_initial_state(y: &Measurement, yd: &Desired) -> ControllerState {
+    ControllerState {
+        observer: TrackingErrors::new(y, yd).sigma_e,
+        ..ControllerState::default()
+    }
+}
+
 /// τ = M R(φ)ᵀ b: the common output map of (24), (31), (39), where b is the
 /// bracket of the law (the paper writes R⁻¹ = Rᵀ).
 pub(crate) fn thrust_from_bracket<T: RealField + Copy>(
