@@ -2,6 +2,7 @@
 
 mod alloc_counter;
 mod bounds;
+mod cli;
 mod common;
 mod control;
 mod golden;
