@@ -15,6 +15,14 @@ fn preset(name: &str) -> Scenario {
     Scenario::preset(name).unwrap()
 }
 
+/// The scenario with a shorter horizon (same step and recording).
+fn with_horizon(sc: Scenario, horizon: f64) -> Scenario {
+    Scenario {
+        sim: SimConfig { horizon, ..sc.sim },
+        ..sc
+    }
+}
+
 /// The scalar reaching dynamics ṡ = −ξ₁⌈s⌋^α − ξ₂⌈s⌋^β of (25), solved
 /// independently by the adaptive pair at tight tolerance.
 fn reaching_solution(law: &ReachingLaw, s0: f64, t1: f64, dt: f64) -> Vec<f64> {
@@ -41,13 +49,7 @@ fn reaching_solution(law: &ReachingLaw, s0: f64, t1: f64, dt: f64) -> Vec<f64> {
 fn surface_follows_eq_25_under_ismc() {
     // Case 2 starts off the surface (s(0) = σ_e(0) ≠ 0): each sᵢ(t) of the closed
     // loop must be the solution of the scalar ODE (25) from sᵢ(0).
-    let sc = Scenario {
-        sim: SimConfig {
-            horizon: 3.0,
-            ..preset("ismc-case2").sim
-        },
-        ..preset("ismc-case2")
-    };
+    let sc = with_horizon(preset("ismc-case2"), 3.0);
     let trace = sc.run().unwrap();
     let law = ReachingLaw::new(sc.reaching).unwrap();
     let s0 = trace.samples[0].s;
@@ -83,13 +85,7 @@ fn surface_follows_eq_32_and_40_under_the_observer_laws() {
     // point of the paper's runs; the Lyapunov identity (33)/(41) with it.
     for name in ["ftdo-ismc", "ftuo-ismc"] {
         let sc = preset(name);
-        let sc = Scenario {
-            sim: SimConfig {
-                horizon: 10.0,
-                ..sc.sim
-            },
-            ..sc
-        };
+        let sc = with_horizon(sc, 10.0);
         let trace = sc.run().unwrap();
         let law = ReachingLaw::new(sc.reaching).unwrap();
         for p in &trace.samples {
@@ -125,13 +121,7 @@ fn ftdo_without_disturbance_stays_near_zero_and_surface_follows_eq_25() {
         observer: Some(ObserverGains::section_5_2()),
         ..preset("ismc-case2")
     };
-    let sc = Scenario {
-        sim: SimConfig {
-            horizon: 10.0,
-            ..sc.sim
-        },
-        ..sc
-    };
+    let sc = with_horizon(sc, 10.0);
     let trace = sc.run().unwrap();
     let law = ReachingLaw::new(sc.reaching).unwrap();
     let switching_step = 9.0 * sc.sim.step;
