@@ -8,7 +8,7 @@ use nalgebra::Vector3;
 
 use crate::control::{FixedTimeLaw, ObserverGains, ReachingGains};
 
-/// T₀ of Theorem 1, Lemma 2 applied per component to V = sᵢ²/2 (SPEC §5 item 6):
+/// T₀ of Theorem 1, Lemma 2 applied per component to V = sᵢ²/2 (errata E6):
 /// V̇ = −2^((α+1)/2)ξ₁V^((α+1)/2) − 2^((β+1)/2)ξ₂V^((β+1)/2), so
 /// T₀ = 1/(2^((α−1)/2) ξ₁(1−α)) + 1/(2^((β−1)/2) ξ₂(β−1)).
 /// The same formula is T₁ of Theorem 2 and T₂ of Theorem 3.
@@ -82,13 +82,13 @@ pub struct SettlingCertificate {
     pub gains: crate::control::FixedTimeGains,
 }
 
-/// Numerical certificate for t_f of Lemma 1 (the paper gives no bound, SPEC
-/// §5 item 15). For initial states on a grid of `directions` angles × the
+/// Numerical certificate for t_f of Lemma 1 (the paper gives no bound, errata
+/// E15). For initial states on a grid of `directions` angles × the
 /// decades 10^`min_decade` … 10^`max_decade` in radius, the settling time to
 /// |x|∞ < `tolerance` is measured with the adaptive pair.
 ///
 /// Why the grid supremum bounds all states: the closed loop is bi-limit
-/// homogeneous (SPEC §6; Andrieu, Praly and Astolfi, SIAM J. Control Optim.
+/// homogeneous (errata R6; Andrieu, Praly and Astolfi, SIAM J. Control Optim.
 /// 47(4), 2008, and ref. [33]): its ϱ' part has degree κ∞ = (1−ϱ)/(2−ϱ) > 0,
 /// so far from the origin the time to cross a decade of radius shrinks by
 /// ≈ q = 10^(−κ∞) per decade. The certificate measures q on the outermost
@@ -163,7 +163,7 @@ pub fn lemma1_settling_certificate(
 /// Why the observer time bound after (30) is not defined.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ObserverBoundUndefined {
-    /// γᵢ ≤ 1: the term 1/(λ₂(γ−1)ε^(γ−1)) is not a positive time (SPEC §5 item 8).
+    /// γᵢ ≤ 1: the term 1/(λ₂(γ−1)ε^(γ−1)) is not a positive time (errata E8).
     GammaNotAboveOne(f64),
     /// βᵢ ≤ κᵢ: M = β − κ ≤ 0 (Assumption 1 or 2 fails).
     GainNotAboveRateBound {
@@ -189,12 +189,12 @@ impl core::fmt::Display for ObserverBoundUndefined {
 }
 
 /// The observer time bound after (30) (and (38) with κ = h₀), for one axis,
-/// with SPEC §5 item 9's reading (M = β − κ, m = β + κ, β the switching gain):
+/// with the reading of errata E9 (M = β − κ, m = β + κ, β the switching gain):
 /// t ≤ (1/(λ₂(γ−1)ε^(γ−1)) + 2ε^(1/2)/λ₁)(1 + 1/(m(1/M − h(λ₁)/λ₁))),
 /// h(λ₁) = 1/λ₁ + (2e/(mλ₁))^(1/3), minimised over ε > 0 (the paper leaves
 /// ε free). Source: the formula as printed after (30), from refs. [36], [37].
 /// The printed "1/m(1/M − h(λ₁)/λ₁)" is read as 1/(m·(1/M − h(λ₁)/λ₁)); the
-/// typesetting leaves this open and SPEC does not settle it.
+/// typesetting leaves this open (errata E9).
 pub fn observer_time_bound(
     lambda_1: f64,
     lambda_2: f64,

@@ -82,7 +82,7 @@ impl Disturbance for SinusoidalDisturbance {
                 * (self.angular_frequency[i] * t + self.phase[i]).cos()
         })
     }
-    /// κᵢ = |aᵢ ωᵢ|; for (42), κ = [0.9π, 1.8π, 0.6π] (SPEC §5 item 10).
+    /// κᵢ = |aᵢ ωᵢ|; for (42), κ = [0.9π, 1.8π, 0.6π] (errata E10).
     fn rate_bound(&self) -> Option<Vector3<f64>> {
         Some(Vector3::from_fn(|i, _| {
             (self.amplitude[i] * self.angular_frequency[i]).abs()

@@ -6,7 +6,7 @@
 //!
 //! | module | paper |
 //! |---|---|
-//! | [`vessel`] | Section 3: M (10), C(ν) (11), D(ν) (12), plant (6)–(7), passivity (SPEC §6) |
+//! | [`vessel`] | Section 3: M (10), C(ν) (11), D(ν) (12), plant (6)–(7), passivity (errata R5) |
 //! | [`kinematics`] | eqs. (8)–(9), Section 4.1: σ = Rν (15), (16), Θ (17), (19) |
 //! | [`scalar`] | ⌈x⌋^a of Lemma 1, parameter conversion |
 //! | [`reference`] | desired trajectory (13)–(14), τ_d of Section 5 |
@@ -15,7 +15,7 @@
 //! | [`sim`] | closed loop of (6)–(7), (13)–(14) and the controller states; RK4, DOPRI5; Lyapunov monitor (26)–(27) |
 //! | [`bounds`] | T₀ of Lemma 2 on (27), Lemma 1 t_f certificate, observer time after (30) |
 //! | [`fixed_time`] | fixed-time claims tested over decades of initial error |
-//! | [`scenario`] | Section 5 presets (SPEC §4), scenario files |
+//! | [`scenario`] | Section 5 presets (errata R3), scenario files |
 //! | [`report`] | Section 5 traces, Figures 1–17, claims-vs-measured report |
 //! | [`error`] | parameter errors naming the field |
 //!
@@ -35,7 +35,8 @@
 //! ```
 //!
 //! Equation numbers are the paper's; where the printed paper is wrong the
-//! code follows the reading of the project's SPEC §5, and each such place says so.
+//! code follows the reading in `docs/errata.md` of this repository, and each such
+//! place cites its entry (`errata E1` … `E17` for misprints, `R1` … `R7` for readings).
 #![warn(missing_docs)]
 
 pub mod bounds;

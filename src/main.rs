@@ -66,7 +66,7 @@ fn run(args: &[String]) -> Result<(), String> {
             for name in SECTION5_RUNS {
                 let path = out.join(format!("{name}.toml"));
                 let text = format!(
-                    "# Section 5 preset `{name}` of Cui & Sun (2020); see SPEC §4.\n{}",
+                    "# Section 5 preset `{name}` of Cui & Sun (2020); see docs/errata.md#r3.\n{}",
                     Scenario::preset(name).expect("preset").to_toml()
                 );
                 std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;

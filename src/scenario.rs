@@ -1,4 +1,4 @@
-//! Scenarios: the Section 5 presets (SPEC §4) and user scenario files in TOML.
+//! Scenarios: the Section 5 presets (errata R3) and user scenario files in TOML.
 //!
 //! A scenario names the law, its gains, the vessel, the initial conditions,
 //! the disturbance, τ_d and the integration settings. Parsing rejects an

@@ -133,7 +133,7 @@ fn lemma1_certificate_matches_bi_limit_homogeneity() {
 
 #[test]
 fn printed_lemma1_is_not_fixed_time_and_corrected_is() {
-    // SPEC §5 item 1: without the ϱ' terms the settling time keeps growing by a
+    // errata E1: without the ϱ' terms the settling time keeps growing by a
     // constant ≈ ln 10 / 1.38 s per decade (the linear terms dominate far away).
     let law = FixedTimeLaw::new(FixedTimeGains::uniform(0.7, 5.0)).unwrap();
     // Off the certificate's grid (direction π/48, half decades out to 10^7.5):

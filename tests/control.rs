@@ -234,7 +234,7 @@ fn invalid_gains_name_their_parameter() {
 
 #[test]
 fn gamma_below_one_is_accepted_with_a_readable_warning() {
-    // The paper's own runs use γ = 0.3–0.8 (SPEC §5 item 8).
+    // The paper's own runs use γ = 0.3–0.8 (errata E8).
     let law = FtdoIsmc::new(
         Ismc::new(Vessel::cybership2(), fixed_time(0.7), reaching(0.5)),
         Ftdo::new(ObserverGains::section_5_2()).unwrap(),

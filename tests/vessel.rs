@@ -132,7 +132,7 @@ fn damping_is_not_dissipative_at_low_speed() {
     assert!(!is_dissipative(&vessel, &(direction * 1e-3)));
     // … but pure surge always dissipates.
     assert!(is_dissipative(&vessel, &Vector3::new(1e-3, 0.0, 0.0)));
-    // The SPEC §6 numbers: d23 + d32 ≈ 7.2 at ν = 0 while d22 d33 ≈ 1.7.
+    // The numbers of errata R5: d23 + d32 ≈ 7.2 at ν = 0 while d22 d33 ≈ 1.7.
     let d0 = vessel.damping(&Vector3::<f64>::zeros());
     assert!((d0[(1, 2)] + d0[(2, 1)] - 7.2187).abs() < 1e-3);
     assert!((d0[(1, 1)] * d0[(2, 2)] - 1.6903).abs() < 1e-3);

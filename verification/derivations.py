@@ -1,4 +1,4 @@
-"""Symbolic checks of Cui & Sun (2020) against SPEC.md.  Builds derivations.json records.
+"""Symbolic checks of Cui & Sun (2020) against docs/errata.md.  Builds derivations.json records.
 
 Every verdict is computed: "holds" means SymPy reduced (lhs − rhs) to 0; "fails" means
 a substitution (recorded in "detail") makes lhs − rhs non-zero (evaluated to 30 digits).
@@ -298,13 +298,13 @@ def check_damping():
            "D(nu) nu = -(sum of the CyberShip II hydrodynamic damping terms); printed d22 = -Y_v - Y_|v|v |v| "
            "(no -Y_|r|v |r|), corrected d22 = -Y_v - Y_|v|v |v| - Y_|r|v |r|",
            p_, c_, "reference force terms " + ", ".join(used) + "; " + det)
-    # SPEC §6: D is not positive definite at low speed
+    # errata R5: D is not positive definite at low speed
     D0 = M.damping([0, 0, 0], P).xreplace(PSUBS)
     Hs = (D0 + D0.T)[1:, 1:]
     eps = sp.Rational(1, 100)
     nu_c = [0, eps, -eps]
     q = (sp.Matrix(nu_c).T * M.damping(nu_c, P).xreplace(PSUBS) * sp.Matrix(nu_c))[0]
-    record("fact-damping-not-passive", "(12), SPEC 6",
+    record("fact-damping-not-passive", "(12), errata R5",
            "For CyberShip II, D(nu) is not positive definite at low speed: nu^T D(nu) nu < 0 for some nu",
            None, "holds" if (Hs.det() < 0 and q < 0) else "fails",
            f"D(0) = {D0.tolist()}; the (v, r) block of D(0) + D(0)^T has det {Hs.det()} < 0 "
@@ -518,7 +518,7 @@ def check_lyapunov():
     p_printed = (alpha + half).subs(alpha, half)
     record("eq-27-lyapunov-power-form", "(27)",
            "Second line of (27): printed -2^(alpha+1/2) xi_1 V^(alpha+1/2) - 2^(beta+1/2) xi_2 V^(beta+1); "
-           "corrected (SPEC 5 item 6) -2^((alpha+1)/2) xi_1 V^((alpha+1)/2) - 2^((beta+1)/2) xi_2 V^((beta+1)/2)",
+           "corrected (errata E6) -2^((alpha+1)/2) xi_1 V^((alpha+1)/2) - 2^((beta+1)/2) xi_2 V^((beta+1)/2)",
            printed[0], corrected[0],
            "printed: " + printed[1] + f"; reading the printed 2^(alpha+1/2) as 2^((alpha+1)/2) but keeping V^(beta+1) also {charitable[0]} ({charitable[1]}); "
            f"the printed exponent p = alpha + 1/2 equals {p_printed} at the alpha = 1/2 of Section 5.1, outside Lemma 2's 0 < p < 1. "
@@ -550,7 +550,7 @@ def check_lyapunov():
 
 
 def check_vector_bound():
-    """SPEC §5 item 6, vector case: V = ½ sᵀs, n = 3."""
+    """errata E6, vector case: V = ½ sᵀs, n = 3."""
     n = 3
     q = (beta + 1) / 2
     ones = [sp.Integer(1)] * n
@@ -584,9 +584,9 @@ def check_vector_bound():
     ok = convex and injective and grad_ok and minval == 0 and tight == 0 and worst >= 0
     # alpha term: x -> x^p, p = (alpha+1)/2 < 1, is concave: no factor is needed
     concave = sp.simplify(sp.diff(xx ** ((2 - tt / (1 + tt)) / 2), xx, 2)).is_negative
-    record("eq-27-vector-bound", "(26)-(27), SPEC 5 item 6",
+    record("eq-27-vector-bound", "(26)-(27), errata E6",
            "For the vector s in R^3 with V = s^T s/2: sum |s_i|^(beta+1) >= 2^((beta+1)/2) V^((beta+1)/2) (the scalar coefficient, printed reading) "
-           "fails; the bound holds with the factor n^((1-beta)/2) (SPEC), or per component as in the scalar checks",
+           "fails; the bound holds with the factor n^((1-beta)/2) (errata E6), or per component as in the scalar checks",
            scal[0], "holds" if ok else "fails",
            "printed: at s = (1,1,1), beta = 2: sum |s_i|^3 = 3 < 2^(3/2) (3/2)^(3/2) = 3^(3/2): " + scal[1]
            + f". corrected: x^q convex for q = (beta+1)/2 > 1: {convex}; q x^(q-1) increasing: {injective}; "
@@ -775,32 +775,32 @@ def check_observer_conditions():
         kappa.append(sp.sqrt(amp2))
     beta52 = [9, 6, 3]
     ok = all(k < b for k, b in zip(kappa, beta52))
-    record("assumption-1-kappa", "Assumption 1, (42), SPEC 5 item 10",
+    record("assumption-1-kappa", "Assumption 1, (42), errata E10",
            "For d(t) of (42), kappa_i = sup |d_i_dot| = [0.9 pi, 1.8 pi, 0.6 pi] and kappa_i < beta_i = [9, 6, 3] of Section 5.2",
            None, "holds" if (ok and [sp.simplify(k - e) for k, e in zip(kappa, [9 * pi / 10, 9 * pi / 5, 3 * pi / 5])] == [0, 0, 0]) else "fails",
            f"sup|d_dot| from d_dot^2 + (d_ddot/omega)^2 = const: kappa = {kappa} = {[str(sp.N(k, 6)) for k in kappa]}; "
            f"margins beta - kappa = {[str(sp.N(b - k, 6)) for k, b in zip(kappa, beta52)]}")
     g52, g53 = [sp.Rational(3, 10), sp.Rational(3, 10), sp.Rational(4, 5)], [sp.Rational(3, 10), sp.Rational(3, 10), sp.Rational(3, 5)]
     met = [bool(g > 1) for g in g52 + g53]
-    record("observer-gamma-condition", "(29), (37), Section 5, SPEC 5 item 8",
+    record("observer-gamma-condition", "(29), (37), Section 5, errata E8",
            "The observers require gamma_i > 1; printed claim: the simulations (gamma = [0.3, 0.3, 0.8] in 5.2, "
-           "[0.3, 0.3, 0.6] in 5.3) meet it; SPEC reading: they do not, so the fixed-time observer guarantee does not formally apply",
+           "[0.3, 0.3, 0.6] in 5.3) meet it; errata E8 reading: they do not, so the fixed-time observer guarantee does not formally apply",
            "holds" if all(met) else "fails", "holds" if not any(met) else "fails",
            f"gamma_i > 1 for 5.2 then 5.3: {met}; the first factor of the t_1 bound, 1/(lambda_2 (gamma-1) eps^(gamma-1)), "
            f"is then negative (at gamma = 0.3, lambda_2 = 6, eps = 1: {sp.N(1 / (6 * (sp.Rational(3, 10) - 1)), 6)})")
-    # SPEC §5 item 9: M = α − κ, m = α + κ after (30); α must be the observer gain β_i
+    # errata E9: M = α − κ, m = α + κ after (30); α must be the observer gain β_i
     alpha52 = sp.Rational(1, 2)
     M_pr = [alpha52 - k for k in kappa]
     M_co = [b - k for k, b in zip(kappa, beta52)]
-    record("t1-bound-gain-reading", "after (30), SPEC 5 item 9",
+    record("t1-bound-gain-reading", "after (30), errata E9",
            "In the t_1 bound, M = alpha - kappa and m = alpha + kappa need M > 0; read with the controller's alpha = 0.5 (Section 5.2) "
            "M < 0 (printed); read with alpha = the observer gain beta_i, M = beta_i - kappa_i > 0 (corrected)",
            "holds" if all(mm > 0 for mm in M_pr) else "fails", "holds" if all(mm > 0 for mm in M_co) else "fails",
            f"alpha = 1/2: M = {[str(sp.N(mm, 6)) for mm in M_pr]}; alpha = beta_i = {beta52}: M = {[str(sp.N(mm, 6)) for mm in M_co]}")
-    # SPEC §5 item 12: Section 5.1 "k_i = k'_i = k'_i = 5"
+    # errata E12: Section 5.1 "k_i = k'_i = k'_i = 5"
     printed_chain = ["k_i", "k'_i", "k'_i"]
     needed = {"k_i", "k'_i", "k''_i"}
-    record("sec-5-1-gain-assignment", "Section 5.1, SPEC 5 item 12",
+    record("sec-5-1-gain-assignment", "Section 5.1, errata E12",
            "Section 5.1 sets all Lemma 1 gains: printed 'k_i = k'_i = k'_i = 5', corrected k = k' = k'' = 5 (as in 5.2, 5.3)",
            "holds" if set(printed_chain) >= needed else "fails",
            "holds" if set(["k_i", "k'_i", "k''_i"]) >= needed else "fails",
@@ -815,12 +815,12 @@ DEFINES = {
     "(40)": {"s_dot"},
 }
 CITATIONS = [
-    ("cite-thm2-ftdo", "Theorem 2", "'with d_hat estimated by FTDO (30)'", "(30)", "(29)", "d_hat_dot", "SPEC 5 item 11"),
-    ("cite-thm3-ftuo", "Theorem 3", "'with Phi_hat estimated by FTUO (40)'", "(40)", "(37)", "Phi_hat_dot", "SPEC 5 item 11"),
-    ("cite-thm3-lyapunov", "proof of Theorem 3", "'the derivation of Lyapunov function (25)'", "(25)", "(26)", "V", "SPEC 5 item 11"),
-    ("cite-after30-observer-error", "after (30)", "'observer error system (18) is fixed-time stable'", "(18)", "(30)", "chi0_dot", "not in SPEC"),
-    ("cite-thm2-proof-surface", "proof of Theorem 2", "'The derivative of ISM surface (13)'", "(13)", "(22)", "s", "not in SPEC"),
-    ("cite-remark4-law", "Remark 4", "'under control law (40)'", "(40)", "(39)", "tau", "not in SPEC"),
+    ("cite-thm2-ftdo", "Theorem 2", "'with d_hat estimated by FTDO (30)'", "(30)", "(29)", "d_hat_dot", "errata E11"),
+    ("cite-thm3-ftuo", "Theorem 3", "'with Phi_hat estimated by FTUO (40)'", "(40)", "(37)", "Phi_hat_dot", "errata E11"),
+    ("cite-thm3-lyapunov", "proof of Theorem 3", "'the derivation of Lyapunov function (25)'", "(25)", "(26)", "V", "errata E11"),
+    ("cite-after30-observer-error", "after (30)", "'observer error system (18) is fixed-time stable'", "(18)", "(30)", "chi0_dot", "errata E16"),
+    ("cite-thm2-proof-surface", "proof of Theorem 2", "'The derivative of ISM surface (13)'", "(13)", "(22)", "s", "errata E16"),
+    ("cite-remark4-law", "Remark 4", "'under control law (40)'", "(40)", "(39)", "tau", "errata E16"),
 ]
 
 

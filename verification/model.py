@@ -1,4 +1,4 @@
-"""Symbolic model of Cui & Sun (2020) as read by /work/shared/SPEC.md.
+"""Symbolic model of Cui & Sun (2020) as read by docs/errata.md of this repository.
 
 Every function works on SymPy objects: pass symbols to derive, or SymPy Floats /
 Rationals to evaluate (vectors.py).  Variants named "printed" reproduce the paper's
@@ -14,7 +14,8 @@ PARAM_KEYS = [
     "n_v", "n_abs_v_v", "n_abs_r_v", "n_r", "n_abs_v_r", "n_abs_r_r",
 ]
 
-# SPEC §1 (CyberShip II, Skjetne, Smogeli & Fossen 2004), exact decimal strings.
+# CyberShip II: R. Skjetne, Ø. N. Smogeli and T. I. Fossen, "A nonlinear ship manoeuvering model: Identification and adaptive control with experiments for a model ship", Modeling, Identification and Control 25(1), 3–27, 2004 (doi:10.4173/mic.2004.1.1).
+# Values as in docs/errata.md R1, as exact decimal strings.
 CYBERSHIP_II = {
     "m": "23.8", "i_z": "1.76", "x_g": "0.046",
     "x_u_dot": "-2.0", "y_v_dot": "-10.0", "y_r_dot": "0.0", "n_v_dot": "0.0", "n_r_dot": "-1.0",
@@ -90,7 +91,7 @@ def mass_matrix(p):
 
 def coriolis(nu, p, variant="corrected"):
     u, v, r = nu
-    if variant == "corrected":      # SPEC §1 / §5 item 3
+    if variant == "corrected":      # errata E3 (values: errata R1)
         c13 = -(p["m"] - p["y_v_dot"]) * v - (p["m"] * p["x_g"] - p["y_r_dot"]) * r
     elif variant == "printed":      # (11)-(12) as printed: X_udot v + Y_r r (damping Y_r)
         c13 = -p["m"] * (p["x_g"] * r + v) + p["x_u_dot"] * v + p["y_r"] * r
@@ -105,7 +106,7 @@ def damping(nu, p, variant="corrected"):
     au, av, ar = sp.Abs(u), sp.Abs(v), sp.Abs(r)
     d11 = -p["x_u"] - p["x_abs_u_u"] * au - p["x_uuu"] * u ** 2
     d22 = -p["y_v"] - p["y_abs_v_v"] * av
-    if variant == "corrected":      # SPEC §5 item 4
+    if variant == "corrected":      # errata E4
         d22 = d22 - p["y_abs_r_v"] * ar
     elif variant != "printed":
         raise ValueError(variant)
@@ -245,7 +246,7 @@ def ftdo_ismc(eta, nu, eta_d, nu_d, z, tau_d, d_hat, rho, k, xi_1, xi_2, alpha, 
 
 def ftuo_ismc(eta, nu, eta_d, nu_d, z, tau_d, phi_hat, rho, k, xi_1, xi_2, alpha, beta, p,
               variant="completed"):
-    """(39), completed (SPEC §3) or as printed."""
+    """(39), completed (errata E11) or as printed."""
     X = ftuo_bracket(eta, nu, eta_d, nu_d, z, tau_d, phi_hat, rho, k, xi_1, xi_2, alpha, beta,
                      p, variant=variant)
     return mass_matrix(p) * rotation(eta[2]).T * X
@@ -301,6 +302,6 @@ def lemma2_tmax(a, b, p_exp, q_exp):
 
 
 def reaching_time_bound(xi_1, xi_2, alpha, beta):
-    """T₀ of Theorem 1 (SPEC §3)."""
+    """T₀ of Theorem 1 (errata E17)."""
     return (1 / (2 ** ((alpha - 1) / 2) * xi_1 * (1 - alpha))
             + 1 / (2 ** ((beta - 1) / 2) * xi_2 * (beta - 1)))

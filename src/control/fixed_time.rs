@@ -2,7 +2,7 @@
 //! u_n in eq. (23).
 //!
 //! Printed (2) has `k₂''⌈x₁⌋^ϱ₁` and `k₂''⌈x₂⌋^ϱ₂` where `k₁''⌈x₁⌋^ϱ₁'` and
-//! `k₂''⌈x₂⌋^ϱ₂'` belong (SPEC §5 item 1); without the ϱ' terms the law is
+//! `k₂''⌈x₂⌋^ϱ₂'` belong (errata E1); without the ϱ' terms the law is
 //! only finite-time. [`Lemma1Form::Printed`] keeps the printed form so tests
 //! can show the difference.
 
@@ -20,7 +20,7 @@ pub enum Lemma1Form {
     #[default]
     Corrected,
     /// The law as printed in (2): k₂''⌈x₁⌋^ϱ₁ and k₂''⌈x₂⌋^ϱ₂ in place of the
-    /// ϱ' terms (SPEC §5 item 1).
+    /// ϱ' terms (errata E1).
     Printed,
 }
 

@@ -1,5 +1,5 @@
 //! The fixed-time disturbance observer (29) with the corrected auxiliary
-//! variable χ₀ = σ_e − χ (SPEC §5 item 7), and the FTDO-ISMC law (31)
+//! variable χ₀ = σ_e − χ (errata E7), and the FTDO-ISMC law (31)
 //! (Theorem 2).
 
 use nalgebra::{Matrix3x6, RealField, Vector3};

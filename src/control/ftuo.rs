@@ -1,6 +1,6 @@
 //! The fixed-time unknown observer (37) of the lumped disturbance Φ (36),
-//! with e₀ = σ_e − e (SPEC §5 item 7), and the FTUO-ISMC law (39) completed
-//! as SPEC §3 reads it (Theorem 3). Neither can reach the plant's C and D:
+//! with e₀ = σ_e − e (errata E7), and the FTUO-ISMC law (39) completed
+//! as errata E11 reads it (Theorem 3). Neither can reach the plant's C and D:
 //! they hold only the inertia M and the desired-trajectory model (13)–(14).
 
 use nalgebra::{Matrix3, Matrix3x6, RealField, Vector3};
@@ -94,11 +94,11 @@ pub enum Law39Form {
     /// Completed: M Rᵀ (R_d M⁻¹ τ_d + Θ_d − S(σ₃)σ − Φ̂ − u_n − ξ₁⌈s⌋^α − ξ₂⌈s⌋^β).
     #[default]
     Completed,
-    /// As printed: M Rᵀ (R_d M⁻¹ τ_d + Θ_d − S(σ₃)σ) (SPEC §5 item 11).
+    /// As printed: M Rᵀ (R_d M⁻¹ τ_d + Θ_d − S(σ₃)σ) (errata E11).
     Printed,
 }
 
-/// FTUO-ISMC, eq. (39) completed as SPEC §3 reads it.
+/// FTUO-ISMC, eq. (39) completed as errata E11 reads it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FtuoIsmc {
     inertia: InertiaModel,

@@ -1,6 +1,6 @@
 //! The sliding-mode observer core shared by the FTDO (29) and the FTUO (37):
 //! the correction ψᵢ = λ₁ᵢ⌈x₀ᵢ⌋^(1/2) + λ₂ᵢ⌈x₀ᵢ⌋^γᵢ and the estimate's
-//! derivative βᵢ sign(x₀ᵢ), with x₀ = σ_e − (observer state) as SPEC §5 item 7
+//! derivative βᵢ sign(x₀ᵢ), with x₀ = σ_e − (observer state) as errata E7
 //! corrects it (the printed χ₀ = σ − χ does not give the error dynamics (30)).
 
 use nalgebra::{RealField, Vector3};
@@ -46,7 +46,7 @@ impl ObserverGains {
     }
 
     /// Validates every gain > 0 and reports the γᵢ ≤ 1 that void the
-    /// fixed-time observer guarantee (SPEC §5 item 8) as warnings.
+    /// fixed-time observer guarantee (errata E8) as warnings.
     pub fn validate(&self) -> Result<Vec<ObserverWarning>, ParameterError> {
         let mut warnings = Vec::new();
         for i in 0..3 {

@@ -575,7 +575,7 @@ pub fn judge(runs: &BTreeMap<String, RunSummary>) -> Vec<Claim> {
                     fmt_opt(r.bounds.observer.and_then(|b| b[0])), fmt_opt(r.bounds.observer.and_then(|b| b[1])), fmt_opt(r.bounds.observer.and_then(|b| b[2]))
                 )
             } else {
-                format!("the bound is undefined for the paper's own gains: {}; the guarantee needs gamma > 1 (SPEC 5 item 8)", undefined.join("; "))
+                format!("the bound is undefined for the paper's own gains: {}; the guarantee needs gamma > 1 (errata E8)", undefined.join("; "))
             },
         });
         let a = r.metrics.assumption.as_ref().unwrap();
@@ -632,7 +632,7 @@ pub fn fixed_time_claims(evidence: &[crate::fixed_time::Growth]) -> Vec<Claim> {
     for (id, source, claim, pick) in [
         ("laws-fixed-time", "Lemma 1, Lemma 2, Theorems 1-2", "the convergence time of the corrected Lemma 1 law, the reaching law and the ISMC and FTDO-ISMC closed loops stays bounded as the initial error grows", &|c: &str| !c.contains("printed") && !c.contains("observer")),
         ("observers-fixed-time", "after (30) and (38), Theorems 2-3", "the observer errors vanish in a time independent of the initial estimation error", &|c: &str| c.contains("observer error")),
-        ("printed-lemma1", "(2) as printed (SPEC 5 item 1)", "the printed law (2) is fixed-time", &|c: &str| c.contains("printed")),
+        ("printed-lemma1", "(2) as printed (errata E1)", "the printed law (2) is fixed-time", &|c: &str| c.contains("printed")),
     ] as [(&str, &str, &str, &dyn Fn(&str) -> bool); 3]
     {
         let picked: Vec<&crate::fixed_time::Growth> = evidence.iter().filter(|g| pick(&g.claim)).collect();
@@ -717,12 +717,12 @@ pub fn markdown(summary: &Summary) -> String {
     }
     md.push_str(concat!(
         "\n## Bounds and their sources\n\n",
-        "- T₀ (= T₁ of Theorem 2, T₂ of Theorem 3): Lemma 2 (ref. [34]) applied per component to V = sᵢ²/2 with (27) as corrected in SPEC §5 item 6: ",
+        "- T₀ (= T₁ of Theorem 2, T₂ of Theorem 3): Lemma 2 (ref. [34]) applied per component to V = sᵢ²/2 with (27) as corrected in errata E6: ",
         "T₀ = 1/(2^((α−1)/2) ξ₁(1−α)) + 1/(2^((β−1)/2) ξ₂(β−1)) (`bounds::reaching_time_bound`).\n",
-        "- t_f: the paper names it (Lemma 1, ref. [33]) without a formula (SPEC §5 item 15); here a numerical certificate (`bounds::lemma1_settling_certificate`), below.\n",
+        "- t_f: the paper names it (Lemma 1, ref. [33]) without a formula (errata E15); here a numerical certificate (`bounds::lemma1_settling_certificate`), below.\n",
         "- T_f1 = T₀ + t_f (Theorem 1); not defined for the ISMC under a disturbance (Theorem 1 assumes d = 0).\n",
-        "- t₁, t₂: the formula printed after (30) and (38) (refs. [36], [37]) with M = β − κ, m = β + κ (SPEC §5 item 9), minimised over ε (`bounds::observer_time_bound`); ",
-        "undefined for γ ≤ 1 (the paper's own runs, SPEC §5 item 8), for β ≤ κ, or where 1/M − h(λ₁)/λ₁ ≤ 0. κ is |aᵢωᵢ| of (42) for the FTDO (Assumption 1) and the measured sup|Φ̇ᵢ| for the FTUO (Assumption 2).\n",
+        "- t₁, t₂: the formula printed after (30) and (38) (refs. [36], [37]) with M = β − κ, m = β + κ (errata E9), minimised over ε (`bounds::observer_time_bound`); ",
+        "undefined for γ ≤ 1 (the paper's own runs, errata E8), for β ≤ κ, or where 1/M − h(λ₁)/λ₁ ≤ 0. κ is |aᵢωᵢ| of (42) for the FTDO (Assumption 1) and the measured sup|Φ̇ᵢ| for the FTUO (Assumption 2).\n",
         "- T_f2 = t₁ + T₁ + t_f, T_f3 = t₂ + T₂ + t_f (Theorems 2, 3): defined only where every axis' observer bound is.\n",
     ));
     md.push_str("\n## Lemma 1 settling time t_f (numerical certificate)\n\n");

@@ -1,6 +1,6 @@
 //! The CyberShip II vessel model of Section 3: inertia M (10), Coriolis C(ν)
 //! (11), damping D(ν) (12), and the plant (6)–(7), with explicit Jacobians and
-//! the passivity finding of SPEC §6.
+//! the passivity finding of errata R5.
 //!
 //! Every function a simulation step calls is generic over the scalar
 //! `T: RealField + Copy`, so the very same code is evaluated in `f64` by the
@@ -55,7 +55,7 @@ impl Vessel {
         })
     }
 
-    /// CyberShip II with the parameters of SPEC §1.
+    /// CyberShip II with the parameters of errata R1.
     pub fn cybership2() -> Self {
         Self::new(VesselParams::cybership2()).expect("CyberShip II parameters are valid")
     }
@@ -86,7 +86,7 @@ impl Vessel {
     }
 
     /// Coriolis and centripetal matrix C(ν) of eq. (11), with the corrected
-    /// c13 = −(m − Y_v̇)v − (m x_g − Y_ṙ)r (SPEC §5 item 3) and c23 = (m − X_u̇)u.
+    /// c13 = −(m − Y_v̇)v − (m x_g − Y_ṙ)r (errata E3) and c23 = (m − X_u̇)u.
     pub fn coriolis<T: RealField + Copy>(&self, nu: &Vector3<T>) -> Matrix3<T> {
         let (c13, c23) = self.coriolis_entries(nu);
         let o = T::zero();
@@ -101,7 +101,7 @@ impl Vessel {
     }
 
     /// Damping matrix D(ν) of eq. (12), with −Y_|r|v |r| in d22 as the
-    /// CyberShip II model has it (SPEC §5 item 4).
+    /// CyberShip II model has it (errata E4).
     pub fn damping<T: RealField + Copy>(&self, nu: &Vector3<T>) -> Matrix3<T> {
         let p = &self.params;
         let (u, v, r) = (nu[0], nu[1], nu[2]);

@@ -1,5 +1,7 @@
 //! Hydrodynamic parameters of the 3-DOF surface vessel, Section 3 eqs. (10)–(12),
-//! with CyberShip II (Skjetne, Fossen and Kokotović 2005, ref. [38]) as default.
+//! with CyberShip II (named in Section 5 with ref. [38]) as default.
+//!
+//! CyberShip II: R. Skjetne, Ø. N. Smogeli and T. I. Fossen, "A nonlinear ship manoeuvering model: Identification and adaptive control with experiments for a model ship", Modeling, Identification and Control 25(1), 3–27, 2004 (doi:10.4173/mic.2004.1.1).
 
 use serde::{Deserialize, Serialize};
 
@@ -61,7 +63,7 @@ pub struct VesselParams {
 
 impl VesselParams {
     /// CyberShip II, the 1:70 supply-ship model of ref. [38], with the values of
-    /// SPEC §1 (the paper itself does not list them).
+    /// errata R1 (the paper itself does not list them).
     pub const fn cybership2() -> Self {
         Self {
             m: 23.8,
@@ -128,7 +130,7 @@ impl VesselParams {
         require_positive("m", self.m)?;
         require_positive("i_z", self.i_z)?;
         // Symmetry of (10) needs m x_g − Y_ṙ = m x_g − N_v̇, i.e. Y_ṙ = N_v̇
-        // (SPEC §5 item 2: the paper's "Y_i = N_i").
+        // (errata E2: the paper's "Y_i = N_i").
         if self.y_r_dot != self.n_v_dot {
             return Err(ParameterError::new(
                 "n_v_dot",

@@ -1,4 +1,4 @@
-//! The passivity finding of SPEC §6: for CyberShip II the damping D(ν) of
+//! The passivity finding of errata R5: for CyberShip II the damping D(ν) of
 //! eq. (12) is not positive definite at low speed, so νᵀD(ν)ν > 0 (the
 //! dissipativity a passivity argument would need) fails in part of the
 //! velocity space.
