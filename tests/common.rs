@@ -71,3 +71,130 @@ pub const AD_TOLERANCE: f64 = 1e-12;
 /// Relative tolerance of the central finite-difference checks (truncation
 /// error O(h²) with h = 1e-6 plus rounding O(ε/h)).
 pub const FD_TOLERANCE: f64 = 1e-6;
+
+/// One row of a golden trace `golden/<run>.csv`, read with the csv crate by
+/// column name (the observer columns are absent from the ISMC runs).
+#[derive(Debug, Clone, Copy, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GoldenRow {
+    pub t: f64,
+    pub x: f64,
+    pub y: f64,
+    pub phi: f64,
+    pub u: f64,
+    pub v: f64,
+    pub r: f64,
+    pub x_d: f64,
+    pub y_d: f64,
+    pub phi_d: f64,
+    pub u_d: f64,
+    pub v_d: f64,
+    pub r_d: f64,
+    pub s_1: f64,
+    pub s_2: f64,
+    pub s_3: f64,
+    pub tau_1: f64,
+    pub tau_2: f64,
+    pub tau_3: f64,
+    #[serde(default)]
+    pub true_1: Option<f64>,
+    #[serde(default)]
+    pub true_2: Option<f64>,
+    #[serde(default)]
+    pub true_3: Option<f64>,
+    #[serde(default)]
+    pub est_1: Option<f64>,
+    #[serde(default)]
+    pub est_2: Option<f64>,
+    #[serde(default)]
+    pub est_3: Option<f64>,
+    /// Mean τ over the 0.1 s before this row, from τ at every RK4 step: the
+    /// impulse per interval, insensitive to the phase of a chattering input.
+    pub tau_mean_1: f64,
+    /// As `tau_mean_1`, sway.
+    pub tau_mean_2: f64,
+    /// As `tau_mean_1`, yaw.
+    pub tau_mean_3: f64,
+}
+
+impl GoldenRow {
+    /// η = (x, y, φ).
+    pub fn eta(&self) -> Vector3<f64> {
+        Vector3::new(self.x, self.y, self.phi)
+    }
+    /// η_d.
+    pub fn eta_d(&self) -> Vector3<f64> {
+        Vector3::new(self.x_d, self.y_d, self.phi_d)
+    }
+    /// s of (22).
+    pub fn s(&self) -> Vector3<f64> {
+        Vector3::new(self.s_1, self.s_2, self.s_3)
+    }
+    /// η_e = η − η_d (20).
+    pub fn eta_e(&self) -> Vector3<f64> {
+        self.eta() - self.eta_d()
+    }
+    /// σ_e = R(φ)ν − R(φ_d)ν_d (15), (20), written out here with cos and sin
+    /// rather than through the library's rotation.
+    pub fn sigma_e(&self) -> Vector3<f64> {
+        let earth = |phi: f64, u: f64, v: f64, r: f64| {
+            Vector3::new(
+                phi.cos() * u - phi.sin() * v,
+                phi.sin() * u + phi.cos() * v,
+                r,
+            )
+        };
+        earth(self.phi, self.u, self.v, self.r) - earth(self.phi_d, self.u_d, self.v_d, self.r_d)
+    }
+    /// The observed quantity minus its estimate, x − x̂ (observer runs only).
+    pub fn estimation_error(&self) -> Option<Vector3<f64>> {
+        Some(Vector3::new(
+            self.true_1? - self.est_1?,
+            self.true_2? - self.est_2?,
+            self.true_3? - self.est_3?,
+        ))
+    }
+}
+
+/// The committed golden trace of `run`, parsed by column name.
+pub fn golden_rows(run: &str) -> Vec<GoldenRow> {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("golden")
+        .join(format!("{run}.csv"));
+    let mut reader = csv::Reader::from_path(&path)
+        .unwrap_or_else(|e| panic!("{}: {e} (regenerate with UPDATE_GOLDEN=1)", path.display()));
+    reader
+        .deserialize()
+        .map(|row| row.unwrap_or_else(|e| panic!("{}: {e}", path.display())))
+        .collect()
+}
+
+/// The Lemma 1 t_f certificate of the report's grid for the Section 5 gains
+/// (k = 5, `rho` = 0.7 or 0.3), computed once per test binary.
+pub fn section5_certificate(rho: f64) -> &'static asv_fixed_time::bounds::SettlingCertificate {
+    use asv_fixed_time::control::{FixedTimeGains, FixedTimeLaw};
+    use std::sync::OnceLock;
+    static CERTIFICATES: [OnceLock<asv_fixed_time::bounds::SettlingCertificate>; 2] =
+        [OnceLock::new(), OnceLock::new()];
+    let slot = match rho {
+        0.7 => 0,
+        0.3 => 1,
+        _ => panic!("no Section 5 run has rho = {rho}"),
+    };
+    CERTIFICATES[slot].get_or_init(|| {
+        let law = FixedTimeLaw::new(FixedTimeGains::uniform(rho, 5.0)).unwrap();
+        asv_fixed_time::report::certificate(&law)
+    })
+}
+
+/// The last recorded time at which `value` is at or above `level` (`None`
+/// if never). A bound T on the time after which `value` stays below `level`
+/// is refuted by the record exactly when this is ≥ T: no grid slack is needed.
+pub fn last_time_at_or_above(times: &[f64], values: &[f64], level: f64) -> Option<f64> {
+    times
+        .iter()
+        .zip(values)
+        .filter(|(_, v)| v.is_nan() || v.abs() >= level)
+        .map(|(t, _)| *t)
+        .next_back()
+}

@@ -1,7 +1,17 @@
-//! Golden traces of the five Section 5 runs, decimated to 0.1 s, kept twice:
-//! full-precision CSV in `golden/` compared with the tolerances of
-//! `golden/tolerances.toml`, and insta snapshots of rounded values in
-//! `golden/snapshots/` for review (`cargo insta review`).
+//! Golden traces of the five Section 5 runs, decimated to 0.1 s.
+//!
+//! - **What decides:** the full-precision CSV in `golden/`, compared per
+//!   column group with the tolerances of `golden/tolerances.toml`, on every
+//!   platform ([`golden_traces_match`]).
+//! - **What is for review:** the insta snapshots of rounded values in
+//!   `golden/snapshots/` (`cargo insta review`). They are written beside the
+//!   CSV but never fail a test (`.config/insta.yaml` sets `force_pass`): the
+//!   rounded observer runs differ in their last digit between platforms.
+//! - **Where the tolerances come from:** [`golden_tolerances_are_measured`]
+//!   perturbs one input by one ulp and prints the largest differences it
+//!   makes; each tolerance must lie above them and below what a 1 % change
+//!   of every gain group makes against the committed files
+//!   ([`a_one_percent_change_of_every_gain_group_is_caught`]).
 //!
 //! Regenerate both: `UPDATE_GOLDEN=1 INSTA_UPDATE=always cargo test --test suite golden`.
 
@@ -9,20 +19,44 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use asv_fixed_time::report::csv::trace_csv;
-use asv_fixed_time::scenario::{Scenario, SECTION5_RUNS};
+use asv_fixed_time::scenario::{DisturbanceSpec, Scenario, SECTION5_RUNS};
 use asv_fixed_time::sim::Trace;
 use serde::Deserialize;
+
+use crate::common::{golden_rows, GoldenRow};
 
 /// Recorded every 0.01 s; golden keeps every 10th sample.
 const GOLDEN_STRIDE: usize = 10;
 
+/// The column groups compared.
+const GROUPS: [&str; 5] = ["state", "surface", "thrust", "thrust_mean", "estimate"];
+
+/// One run's tolerances: a number decides; `"unguarded"` means the group is
+/// compared for the record only, with the reason in `golden/tolerances.toml`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Tolerance {
     state: f64,
-    surface: f64,
-    thrust: f64,
+    surface: Option<f64>,
+    thrust: Option<f64>,
+    thrust_mean: Option<f64>,
     estimate: Option<f64>,
+    /// Gain groups whose 1 % change this run cannot see, with why.
+    #[serde(default)]
+    blind_to: BTreeMap<String, String>,
+}
+
+impl Tolerance {
+    fn of(&self, group: &str) -> Option<f64> {
+        match group {
+            "state" => Some(self.state),
+            "surface" => self.surface,
+            "thrust" => self.thrust,
+            "thrust_mean" => self.thrust_mean,
+            "estimate" => self.estimate,
+            _ => unreachable!("group {group}"),
+        }
+    }
 }
 
 fn golden_dir() -> PathBuf {
@@ -30,60 +64,97 @@ fn golden_dir() -> PathBuf {
 }
 
 fn tolerances() -> BTreeMap<String, Tolerance> {
-    toml::from_str(&std::fs::read_to_string(golden_dir().join("tolerances.toml")).unwrap())
-        .expect("golden/tolerances.toml parses")
+    let path = golden_dir().join("tolerances.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    toml::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-fn parse(text: &str) -> (String, Vec<Vec<f64>>) {
-    let mut lines = text.lines();
-    let header = lines.next().unwrap().to_string();
-    (
-        header,
-        lines
-            .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
-            .collect(),
-    )
-}
-
-/// Column groups: 0 = t, 1..=12 state, 13..=15 surface, 16..=18 thrust, 19.. estimate.
-fn group(column: usize) -> &'static str {
-    match column {
-        0 => "t",
-        1..=12 => "state",
-        13..=15 => "surface",
-        16..=18 => "thrust",
-        _ => "estimate",
+/// The values of one column group in a row.
+fn group_values(row: &GoldenRow, group: &str) -> Vec<f64> {
+    match group {
+        "state" => vec![
+            row.x, row.y, row.phi, row.u, row.v, row.r, row.x_d, row.y_d, row.phi_d, row.u_d,
+            row.v_d, row.r_d,
+        ],
+        "surface" => vec![row.s_1, row.s_2, row.s_3],
+        "thrust" => vec![row.tau_1, row.tau_2, row.tau_3],
+        "thrust_mean" => vec![row.tau_mean_1, row.tau_mean_2, row.tau_mean_3],
+        "estimate" => [
+            row.true_1, row.true_2, row.true_3, row.est_1, row.est_2, row.est_3,
+        ]
+        .iter()
+        .flatten()
+        .copied()
+        .collect(),
+        _ => unreachable!(),
     }
 }
 
-/// Max |a − b| per group.
-fn differences(a: &[Vec<f64>], b: &[Vec<f64>]) -> BTreeMap<&'static str, (f64, f64, usize)> {
-    let mut worst: BTreeMap<&'static str, (f64, f64, usize)> = BTreeMap::new();
+/// The golden file of a trace: the trace file's columns every 0.1 s, plus
+/// the mean τ over each 0.1 s interval (τ at every RK4 step), written with
+/// the csv crate; values keep their shortest round-trip decimal form.
+fn golden_csv(trace: &Trace) -> String {
+    let text = trace_csv(trace, GOLDEN_STRIDE);
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let mut writer = csv::Writer::from_writer(Vec::new());
+    let mut header = reader.headers().unwrap().clone();
+    header.extend(["tau_mean_1", "tau_mean_2", "tau_mean_3"]);
+    writer.write_record(&header).unwrap();
+    let per_row =
+        GOLDEN_STRIDE * (trace.config.record_interval / trace.config.step).round() as usize;
+    for (k, record) in reader.records().enumerate() {
+        let mut record = record.unwrap();
+        let window = if k == 0 {
+            &trace.step_tau[..1]
+        } else {
+            &trace.step_tau[(k - 1) * per_row..k * per_row]
+        };
+        for i in 0..3 {
+            let mean = window.iter().map(|v| v[i]).sum::<f64>() / window.len() as f64;
+            record.push_field(&mean.to_string());
+        }
+        writer.write_record(&record).unwrap();
+    }
+    String::from_utf8(writer.into_inner().unwrap()).unwrap()
+}
+
+/// The rows of a fresh trace, through the same CSV writer and reader as the
+/// committed files.
+fn rows_of(trace: &Trace) -> Vec<GoldenRow> {
+    csv::Reader::from_reader(golden_csv(trace).as_bytes())
+        .deserialize()
+        .collect::<Result<_, _>>()
+        .unwrap()
+}
+
+/// Max |a − b| per group, with the time and column of the worst.
+fn differences(a: &[GoldenRow], b: &[GoldenRow]) -> BTreeMap<&'static str, (f64, f64)> {
+    assert_eq!(a.len(), b.len(), "row counts differ");
+    let mut worst = BTreeMap::new();
     for (ra, rb) in a.iter().zip(b) {
-        for (c, (x, y)) in ra.iter().zip(rb).enumerate() {
-            let e = worst.entry(group(c)).or_insert((0.0, 0.0, c));
-            if (x - y).abs() > e.0 {
-                *e = ((x - y).abs(), ra[0], c);
+        assert_eq!(ra.t, rb.t, "time columns differ");
+        for group in GROUPS {
+            let e = worst.entry(group).or_insert((0.0_f64, 0.0_f64));
+            for (x, y) in group_values(ra, group).iter().zip(group_values(rb, group)) {
+                if (x - y).abs() > e.0 {
+                    *e = ((x - y).abs(), ra.t);
+                }
             }
         }
     }
     worst
 }
 
-fn allowed(tol: &Tolerance, group: &str) -> f64 {
-    match group {
-        "t" => 1e-12,
-        "state" => tol.state,
-        "surface" => tol.surface,
-        "thrust" => tol.thrust,
-        _ => tol
-            .estimate
-            .expect("estimate tolerance for an observer run"),
-    }
+/// Largest |value| of a group over a trace: a tolerance at or above it could
+/// never fail.
+fn magnitude(rows: &[GoldenRow], group: &str) -> f64 {
+    rows.iter()
+        .flat_map(|r| group_values(r, group))
+        .fold(0.0, |m, v| m.max(v.abs()))
 }
 
-fn run(name: &str) -> Trace {
-    Scenario::preset(name).unwrap().run().unwrap()
+fn run(sc: &Scenario) -> Trace {
+    sc.run().unwrap()
 }
 
 /// Rounded values for the insta snapshot: what a reviewer reads.
@@ -124,38 +195,37 @@ fn rounded(trace: &Trace) -> String {
     out
 }
 
+/// The groups of `diff` that exceed their deciding tolerance.
+fn exceeded(tol: &Tolerance, diff: &BTreeMap<&'static str, (f64, f64)>) -> Vec<String> {
+    GROUPS
+        .iter()
+        .filter_map(|g| {
+            let allowed = tol.of(g)?;
+            let (d, t) = diff[g];
+            (d > allowed).then(|| format!("{g} differs by {d:e} at t = {t} > {allowed:e}"))
+        })
+        .collect()
+}
+
 #[test]
 fn golden_traces_match() {
     let tolerances = tolerances();
-    let update = std::env::var_os("UPDATE_GOLDEN").is_some();
+    let update = std::env::var("UPDATE_GOLDEN").as_deref() == Ok("1");
     let mut failures = Vec::new();
     for name in SECTION5_RUNS {
-        let trace = run(name);
-        let csv = trace_csv(&trace, GOLDEN_STRIDE);
+        let trace = run(&Scenario::preset(name).unwrap());
         let path = golden_dir().join(format!("{name}.csv"));
         if update {
-            std::fs::write(&path, &csv).unwrap();
+            std::fs::write(&path, golden_csv(&trace)).unwrap();
         }
-        let golden = std::fs::read_to_string(&path).unwrap_or_else(|_| {
-            panic!(
-                "{} missing: regenerate with UPDATE_GOLDEN=1",
-                path.display()
-            )
-        });
-        let (h_new, rows_new) = parse(&csv);
-        let (h_old, rows_old) = parse(&golden);
-        assert_eq!(h_new, h_old, "{name}: header changed");
-        assert_eq!(rows_new.len(), rows_old.len(), "{name}: row count changed");
-        assert_eq!(rows_new.len(), 501, "{name}: 0 to 50 s every 0.1 s");
+        let fresh = rows_of(&trace);
+        let golden = golden_rows(name);
+        assert_eq!(golden.len(), 501, "{name}: 0 to 50 s every 0.1 s");
         let tol = &tolerances[name];
-        for (group, (diff, t, column)) in differences(&rows_new, &rows_old) {
-            if diff > allowed(tol, group) {
-                failures.push(format!(
-                    "{name}: {group} differs by {diff:e} (column {column}, t = {t}) > {:e}",
-                    allowed(tol, group)
-                ));
-            }
+        for f in exceeded(tol, &differences(&fresh, &golden)) {
+            failures.push(format!("{name}: {f}"));
         }
+        // For review only (force_pass): `cargo insta review` shows what moved.
         insta::with_settings!({ snapshot_path => "../golden/snapshots", prepend_module_to_snapshot => false }, {
             insta::assert_snapshot!(name.to_string(), rounded(&trace));
         });
@@ -167,21 +237,152 @@ fn golden_traces_match() {
     );
 }
 
-#[test]
-fn golden_tolerances_catch_a_one_percent_gain_change() {
-    // A real change: k1 × 1.01 moves the state of every run past its tolerance
-    // (compared with the unchanged run computed here, so that this test does not
-    // depend on the golden files being current).
-    let tolerances = tolerances();
-    for name in SECTION5_RUNS {
-        let mut sc = Scenario::preset(name).unwrap();
-        sc.fixed_time.k1 *= 1.01;
-        let changed = parse(&trace_csv(&sc.run().unwrap(), GOLDEN_STRIDE)).1;
-        let golden = parse(&trace_csv(&run(name), GOLDEN_STRIDE)).1;
-        let state = differences(&changed, &golden)["state"].0;
-        assert!(
-            state > tolerances[name].state,
-            "{name}: k1 × 1.01 changes the state by only {state:e}"
-        );
+/// The scenario with one input moved by one ulp (`up`: next float up, else down).
+fn last_bit(name: &str, input: &str, up: bool) -> Scenario {
+    let mut sc = Scenario::preset(name).unwrap();
+    let nudge = |x: &mut f64| *x = if up { x.next_up() } else { x.next_down() };
+    match input {
+        "x(0)" => nudge(&mut sc.initial.eta[0]),
+        "phi(0)" => nudge(&mut sc.initial.eta[2]),
+        "x_d(0)" => nudge(&mut sc.initial.eta_d[0]),
+        "tau_d surge" => nudge(&mut sc.reference.surge),
+        "m" => nudge(&mut sc.vessel.m),
+        _ => unreachable!(),
     }
+    sc
+}
+
+#[test]
+fn golden_tolerances_are_measured() {
+    // The method of golden/tolerances.toml, as a test: one input moved by one
+    // ulp stands for what a different libm's sin/cos/powf does. Prints the
+    // table of largest differences per group; every deciding tolerance must be
+    // at least 3× the largest (no false alarm across platforms) and below the
+    // group's own magnitude (else it could never fail).
+    let tolerances = tolerances();
+    let inputs = ["x(0)", "phi(0)", "x_d(0)", "tau_d surge", "m"];
+    let mut failures = Vec::new();
+    println!("last-bit differences [state, surface, thrust, mean thrust, estimate], max over {inputs:?} up and down:");
+    for name in SECTION5_RUNS {
+        let reference = rows_of(&run(&Scenario::preset(name).unwrap()));
+        let mut worst: BTreeMap<&str, f64> = GROUPS.iter().map(|g| (*g, 0.0)).collect();
+        for input in inputs {
+            for up in [true, false] {
+                let perturbed = rows_of(&run(&last_bit(name, input, up)));
+                for (g, (d, _)) in differences(&perturbed, &reference) {
+                    let w = worst.get_mut(g).unwrap();
+                    *w = w.max(d);
+                }
+            }
+        }
+        println!(
+            "  {name:15} [{:.1e}, {:.1e}, {:.1e}, {:.1e}, {:.1e}] (magnitudes [{:.1e}, {:.1e}, {:.1e}, {:.1e}, {:.1e}])",
+            worst["state"], worst["surface"], worst["thrust"], worst["thrust_mean"], worst["estimate"],
+            magnitude(&reference, "state"), magnitude(&reference, "surface"),
+            magnitude(&reference, "thrust"), magnitude(&reference, "thrust_mean"), magnitude(&reference, "estimate")
+        );
+        let tol = &tolerances[name];
+        for g in GROUPS {
+            let size = magnitude(&reference, g);
+            let Some(allowed) = tol.of(g) else { continue };
+            if allowed < 3.0 * worst[g] {
+                failures.push(format!(
+                    "{name}: {g} tolerance {allowed:e} < 3 × last-bit difference {:e}",
+                    worst[g]
+                ));
+            }
+            if allowed >= size {
+                failures.push(format!(
+                    "{name}: {g} tolerance {allowed:e} ≥ the group's magnitude {size:e}: it cannot fail"
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The run with one gain group scaled by 1.01, or `None` where the run has no
+/// such group.
+fn one_percent(name: &str, group: &str) -> Option<Scenario> {
+    let mut sc = Scenario::preset(name).unwrap();
+    let f = 1.01;
+    match group {
+        "k" => {
+            let k = &mut sc.fixed_time;
+            for g in [
+                &mut k.k1,
+                &mut k.k1_prime,
+                &mut k.k1_double_prime,
+                &mut k.k2,
+                &mut k.k2_prime,
+                &mut k.k2_double_prime,
+            ] {
+                *g *= f;
+            }
+        }
+        "xi" => {
+            sc.reaching.xi_1 *= f;
+            sc.reaching.xi_2 *= f;
+        }
+        "lambda" => {
+            let o = sc.observer.as_mut()?;
+            o.lambda_1 = o.lambda_1.map(|v| v * f);
+            o.lambda_2 = o.lambda_2.map(|v| v * f);
+        }
+        "beta" => {
+            let o = sc.observer.as_mut()?;
+            o.beta = o.beta.map(|v| v * f);
+        }
+        "disturbance" => match &mut sc.disturbance {
+            DisturbanceSpec::Sinusoidal { amplitude, .. } => *amplitude = amplitude.map(|v| v * f),
+            DisturbanceSpec::None => return None,
+        },
+        _ => unreachable!(),
+    }
+    Some(sc)
+}
+
+#[test]
+fn a_one_percent_change_of_every_gain_group_is_caught() {
+    // Against the committed golden files (not a fresh run): each applicable
+    // gain group × 1.01 must exceed a deciding tolerance, except where
+    // golden/tolerances.toml names the run blind to it, with why — and then
+    // the blindness is asserted too, so the file stays true.
+    let tolerances = tolerances();
+    let mut table = Vec::new();
+    let mut failures = Vec::new();
+    for name in SECTION5_RUNS {
+        let golden = golden_rows(name);
+        let tol = &tolerances[name];
+        for group in ["k", "xi", "lambda", "beta", "disturbance"] {
+            let Some(sc) = one_percent(name, group) else {
+                continue;
+            };
+            let diff = differences(&rows_of(&run(&sc)), &golden);
+            let caught = exceeded(tol, &diff);
+            table.push(format!(
+                "  {name:15} {group:12} state {:.1e}  surface {:.1e}  thrust {:.1e}  mean thrust {:.1e}  estimate {:.1e}: {}",
+                diff["state"].0,
+                diff["surface"].0,
+                diff["thrust"].0,
+                diff["thrust_mean"].0,
+                diff["estimate"].0,
+                if caught.is_empty() { "not caught" } else { "caught" }
+            ));
+            match tol.blind_to.get(group) {
+                None if caught.is_empty() => failures.push(format!(
+                    "{name}: {group} × 1.01 passes the golden comparison: {diff:?}"
+                )),
+                Some(why) if !caught.is_empty() => failures.push(format!(
+                    "{name}: said to be blind to {group} ({why}), but caught: {caught:?}"
+                )),
+                _ => {}
+            }
+        }
+    }
+    println!(
+        "1 % gain changes against the golden files:\n{}",
+        table.join("\n")
+    );
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

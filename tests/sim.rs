@@ -290,7 +290,45 @@ fn step_halving_traces_agree() {
             e2 < e1,
             "{name}: halving the step again did not reduce the difference ({e1:e} → {e2:e})"
         );
+        // The observed order, asserted: RK4's 4 is not reachable here (|·|^a,
+        // a < 1, and sign() are not smooth at 0), but convergence must stay above
+        // first order for the ISMC (Hölder-continuous right-hand side, measured
+        // 1.6–1.9) and above ½ for the sign() observers (measured ≈ 0.7), the
+        // order of a first-order method at a discontinuity. An Euler-like or
+        // inconsistent stepper falls below these.
+        let minimum = if name.starts_with("ismc") { 1.0 } else { 0.5 };
+        assert!(
+            order > minimum,
+            "{name}: observed order {order:.2} <= {minimum}"
+        );
     }
+}
+
+#[test]
+fn rk4_has_order_four_on_a_smooth_problem() {
+    // ẋ = cos(t)·x, x(0) = 1: x(t) = exp(sin t), smooth and non-autonomous, so
+    // a stage evaluated at the wrong time loses the order. Steps 0.2/2^k over
+    // [0, 4]; observed order = mean log2 of successive error ratios
+    // (DiffEqDevTools-style), asserted within 0.2 of 4.
+    let f = |t: f64, x: &SVector<f64, 1>| x * t.cos();
+    let errors: Vec<f64> = (0..5)
+        .map(|k| {
+            let h = 0.2 / 2f64.powi(k);
+            let n = (4.0 / h).round() as usize;
+            let mut x = SVector::<f64, 1>::new(1.0);
+            for i in 0..n {
+                x = rk4_step(f, i as f64 * h, &x, h);
+            }
+            (x[0] - 4f64.sin().exp()).abs()
+        })
+        .collect();
+    let orders: Vec<f64> = errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    let mean = orders.iter().sum::<f64>() / orders.len() as f64;
+    println!("rk4: errors {errors:?}, orders {orders:.3?}, mean {mean:.3}");
+    assert!(
+        (mean - 4.0).abs() < 0.2,
+        "observed order {mean} (errors {errors:?})"
+    );
 }
 
 #[test]

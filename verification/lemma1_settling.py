@@ -5,7 +5,7 @@
     python3 verification/lemma1_settling.py --check    # regenerate in memory, exit 1 if stale
     python3 verification/lemma1_settling.py --check --quick  # only the argmax states (a few s)
 
-Closed loop (eq. (2) with the rho' terms restored: SPEC section 5 item 1, errata E1):
+Closed loop (eq. (2) with the rho' terms restored: errata E1 of docs/errata.md):
     x1' = x2,  x2' = -u,
     u = k1[x1]^r1 + k1' x1 + k1''[x1]^r1' + k2[x2]^r2 + k2' x2 + k2''[x2]^r2',
     [x]^a = |x|^a sign(x),  r1 = p/(2-p), r2 = p, r1' = (4-3p)/(2-p), r2' = (4-3p)/(3-2p).
