@@ -2,6 +2,7 @@
 
 mod alloc_counter;
 mod bounds;
+mod certificate;
 mod cli;
 mod common;
 mod control;
@@ -13,4 +14,5 @@ mod scenario;
 mod sim;
 mod tmax;
 mod vectors;
+mod verification;
 mod vessel;

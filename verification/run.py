@@ -1,9 +1,15 @@
 #!/usr/bin/env python3
 """Regenerate verification/derivations.json and verification/vectors.json.
 
-    python3 verification/run.py          # write both files
+    python3 verification/run.py          # write both files and sources.json
     python3 verification/run.py --check  # regenerate in memory, exit 1 if the files are stale
+
+sources.json records the SHA-256 of every script and of every committed output
+(derivations.json, vectors.json, lemma1_settling.json), so that `cargo test`
+(tests/verification.rs) fails when a script or an output was changed without
+rerunning the scripts, on a machine without Python.
 """
+import hashlib
 import json
 import os
 import sys
@@ -26,6 +32,28 @@ def dumps(obj):
     return json.dumps(obj, indent=1, sort_keys=True) + "\n"
 
 
+SOURCES = ["run.py", "derivations.py", "model.py", "vectors.py", "lemma1_settling.py"]
+OUTPUTS = ["derivations.json", "vectors.json", "lemma1_settling.json"]
+
+
+def sha256_of(name, text=None):
+    if text is None:
+        with open(os.path.join(HERE, name), "rb") as fh:
+            data = fh.read()
+    else:
+        data = text.encode("utf-8")
+    return hashlib.sha256(data).hexdigest()
+
+
+def sources_json(outputs):
+    """The hashes of the scripts and outputs; `outputs` overrides files on disk."""
+    return dumps({
+        "sources": {n: sha256_of(n) for n in SOURCES},
+        "outputs": {n: sha256_of(n, outputs.get(n)) for n in OUTPUTS},
+        "note": "written by verification/run.py; checked by tests/verification.rs",
+    })
+
+
 def main(argv):
     check = "--check" in argv[1:]
     unknown = [a for a in argv[1:] if a != "--check"]
@@ -42,6 +70,7 @@ def main(argv):
     vecs = vectors.build()
     t2 = time.time()
     outputs = {"derivations.json": dumps(records), "vectors.json": dumps(vecs)}
+    outputs["sources.json"] = sources_json(outputs)
     bad = [r["id"] for r in records if r["corrected"] != "holds"]
     summary = (f"{len(records)} derivation records ({t1 - t0:.1f} s), "
                f"{len(vecs['cases'])} vector cases ({t2 - t1:.1f} s)")
@@ -68,7 +97,7 @@ def main(argv):
     for name, text in outputs.items():
         with open(os.path.join(HERE, name), "w", encoding="utf-8", newline="\n") as fh:
             fh.write(text)
-    print("wrote verification/derivations.json, verification/vectors.json: " + summary)
+    print("wrote verification/derivations.json, vectors.json, sources.json: " + summary)
     return 0
 
 

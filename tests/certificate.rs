@@ -1,0 +1,126 @@
+//! The Lemma 1 t_f certificate against a second implementation that shares
+//! no code with it: `verification/lemma1_settling.py` (SciPy DOP853 at rtol
+//! 1e-11, the settling time as the exact last crossing of |x|∞ = 1e-4,
+//! committed as `verification/lemma1_settling.json`; CI regenerates it).
+//!
+//! The Rust settling time is the first output sample (every 0.01 s) after
+//! the last one at or above the threshold. It can be late by up to one
+//! spacing, and early by up to one where |x|∞ rises above the threshold for
+//! less than a spacing between two samples below it (measured: 7e-3 s early
+//! at ϱ = 0.3, x0 = 1e-3(cos π/6, sin π/6), an excursion the samples miss):
+//! [`AGREEMENT`] states that window.
+
+use asv_fixed_time::control::{FixedTimeGains, FixedTimeLaw};
+use asv_fixed_time::fixed_time::lemma1_settling_time;
+use asv_fixed_time::report::{CERTIFICATE_DIRECTIONS, CERTIFICATE_TOLERANCE};
+use nalgebra::Vector2;
+use serde::Deserialize;
+
+use crate::common::section5_certificate;
+
+/// t_rust − t_independent must lie in this window (s): one 0.01 s output
+/// spacing of the Rust record either way, plus 1e-4 s for its rtol 1e-8.
+const AGREEMENT: (f64, f64) = (-0.01 - 1e-4, 0.01 + 1e-4);
+
+#[derive(Deserialize)]
+struct Independent {
+    grid: Grid,
+    laws: Vec<Law>,
+}
+
+#[derive(Deserialize)]
+struct Grid {
+    directions: usize,
+    decades: Vec<i32>,
+    tolerance: f64,
+    horizon: f64,
+}
+
+#[derive(Deserialize)]
+struct Law {
+    gains: FixedTimeGains,
+    settling_times: Vec<Vec<Option<f64>>>,
+    grid_supremum: f64,
+    argmax: (f64, f64),
+    tail_ratio: f64,
+}
+
+fn independent() -> Independent {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/verification/lemma1_settling.json"
+    );
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn every_grid_settling_time_agrees_with_the_independent_implementation() {
+    let data = independent();
+    // The same grid as the report's certificate.
+    assert_eq!(data.grid.directions, CERTIFICATE_DIRECTIONS);
+    assert_eq!(data.grid.decades, (-3..=6).collect::<Vec<_>>());
+    assert_eq!(data.grid.tolerance, CERTIFICATE_TOLERANCE);
+    assert_eq!(data.laws.len(), 2);
+    for law in &data.laws {
+        let rust = FixedTimeLaw::new(law.gains).unwrap();
+        let mut worst = (f64::INFINITY, f64::NEG_INFINITY);
+        for (k, row) in law.settling_times.iter().enumerate() {
+            let angle = std::f64::consts::PI * k as f64 / data.grid.directions as f64;
+            for (j, expected) in row.iter().enumerate() {
+                let r = 10f64.powi(data.grid.decades[j]);
+                let x0 = Vector2::new(r * angle.cos(), r * angle.sin());
+                let got = lemma1_settling_time(&rust, x0, data.grid.tolerance, data.grid.horizon);
+                let (got, expected) = match (got, expected) {
+                    (Some(a), Some(b)) => (a, *b),
+                    (a, b) => panic!(
+                        "rho {}: x0 = {x0:?}: Rust {a:?}, independent {b:?}",
+                        law.gains.rho
+                    ),
+                };
+                let d = got - expected;
+                worst = (worst.0.min(d), worst.1.max(d));
+                assert!(
+                    d >= AGREEMENT.0 && d <= AGREEMENT.1,
+                    "rho {}: x0 = ({:e}, {:e}): Rust {got} vs independent {expected}",
+                    law.gains.rho,
+                    x0[0],
+                    x0[1]
+                );
+            }
+        }
+        println!(
+            "rho {}: t_rust − t_independent in [{:.2e}, {:.2e}] over {} states",
+            law.gains.rho,
+            worst.0,
+            worst.1,
+            law.settling_times.len() * data.grid.decades.len()
+        );
+    }
+}
+
+#[test]
+fn the_certificate_agrees_with_the_independent_supremum() {
+    for law in independent().laws {
+        let cert = section5_certificate(law.gains.rho);
+        assert_eq!(cert.gains, law.gains);
+        assert_eq!(cert.argmax, law.argmax, "rho {}", law.gains.rho);
+        let d = cert.grid_supremum - law.grid_supremum;
+        assert!(
+            d >= AGREEMENT.0 && d <= AGREEMENT.1,
+            "rho {}: grid supremum {} vs independent {}",
+            law.gains.rho,
+            cert.grid_supremum,
+            law.grid_supremum
+        );
+        // The bound adds the far-field tail to the supremum: it must cover the
+        // independent supremum, and the measured tail ratios agree.
+        assert!(cert.bound >= law.grid_supremum);
+        assert!(
+            (cert.tail_ratio - law.tail_ratio).abs() < 0.02,
+            "rho {}: tail ratio {} vs independent {}",
+            law.gains.rho,
+            cert.tail_ratio,
+            law.tail_ratio
+        );
+    }
+}
