@@ -133,6 +133,7 @@ pub fn lemma1_settling_time(
         rtol: 1e-8,
         atol: 1e-12,
         max_step: 0.01,
+        ..AdaptiveTolerances::default()
     };
     let sol = integrate_adaptive_until(f, 0.0, horizon, x0, 0.01, tolerances, Some((&norm, stop)))
         .ok()?;
@@ -243,6 +244,7 @@ pub fn closed_loop_growth(
                         rtol: 1e-8,
                         atol: 1e-10,
                         max_step: 0.01,
+                        ..AdaptiveTolerances::default()
                     };
                     let sol = integrate_adaptive_until(
                         |t, x| cl.rhs(t, x).0,

@@ -46,6 +46,7 @@ fn integrated_reaching_time(g: &ReachingGains, s0: f64) -> f64 {
         rtol: 1e-10,
         atol: 1e-13,
         max_step: 0.01,
+        ..AdaptiveTolerances::default()
     };
     let sol = integrate_adaptive_until(
         f,

@@ -36,6 +36,7 @@ fn reaching_solution(law: &ReachingLaw, s0: f64, t1: f64, dt: f64) -> Vec<f64> {
         rtol: 1e-12,
         atol: 1e-10,
         max_step: 1e-3,
+        ..AdaptiveTolerances::default()
     };
     integrate_adaptive(f, 0.0, t1, SVector::<f64, 1>::new(s0), dt, tol)
         .unwrap()
@@ -221,6 +222,7 @@ fn lemma1_converges_from_many_decades_with_the_adaptive_pair() {
         rtol: 1e-8,
         atol: 1e-12,
         max_step: 0.01,
+        ..AdaptiveTolerances::default()
     };
     let mut worst: f64 = 0.0;
     for dir in [
@@ -479,4 +481,50 @@ fn a_closed_loop_step_does_not_allocate() {
     });
     assert_eq!(count, 0, "1000 closed-loop steps allocated {count} times");
     let _ = NoDisturbance;
+}
+
+#[test]
+fn an_integration_past_its_step_budget_is_an_error_naming_it() {
+    // A wrong law must fail a test, not hang it: a stiff ẋ = −1e7 x forces
+    // explicit steps of ~1e-7 s, so 1 s needs ~1e7 steps, far past the budget.
+    let f = |_t: f64, x: &SVector<f64, 1>| x * -1e7;
+    let tolerances = AdaptiveTolerances {
+        max_steps: 10_000,
+        ..AdaptiveTolerances::default()
+    };
+    let err =
+        integrate_adaptive(f, 0.0, 1.0, SVector::<f64, 1>::new(1.0), 0.1, tolerances).unwrap_err();
+    match &err {
+        SimulationError::StepBudgetExceeded { budget, time, .. } => {
+            assert_eq!(*budget, 10_000);
+            assert!(*time > 0.0 && *time < 1.0, "{err}");
+        }
+        other => panic!("expected a budget error, got {other}"),
+    }
+    assert!(err.to_string().contains("10000 steps"), "{err}");
+    // The Lemma 1 certificate's hardest state stays well inside the default budget.
+    let law = FixedTimeLaw::new(FixedTimeGains::uniform(0.7, 5.0)).unwrap();
+    let g = |_t: f64, x: &SVector<f64, 2>| Vector2::new(x[1], -law.scalar(x[0], x[1]));
+    let tol = AdaptiveTolerances {
+        rtol: 1e-8,
+        atol: 1e-12,
+        max_step: 0.01,
+        ..AdaptiveTolerances::default()
+    };
+    // With the certificate's early stop at |x|∞ < 1e-7 (without it the error
+    // control grinds on at x ≈ 0, for about 5e4 steps).
+    let norm = |x: &SVector<f64, 2>| x.amax();
+    let sol = integrate_adaptive_until(
+        g,
+        0.0,
+        20.0,
+        Vector2::new(1e6, 0.0),
+        0.01,
+        tol,
+        Some((&norm, 1e-7)),
+    )
+    .unwrap();
+    let steps = sol.accepted_steps + sol.rejected_steps;
+    println!("Lemma 1 from (1e6, 0) to 1e-7: {steps} steps");
+    assert!(steps * 10 < DEFAULT_STEP_BUDGET, "{steps} steps");
 }

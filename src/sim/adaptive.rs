@@ -18,7 +18,17 @@ pub struct AdaptiveTolerances {
     pub atol: f64,
     /// Largest step allowed.
     pub max_step: f64,
+    /// Step budget: an integration that needs more steps (accepted or
+    /// rejected) ends with [`SimulationError::StepBudgetExceeded`] instead of
+    /// grinding on, so that a wrong law fails a test rather than hanging it.
+    pub max_steps: usize,
 }
+
+/// The default step budget of the adaptive pair. Measured on the Lemma 1
+/// certificate's hardest state, x(0) = (1e6, 0) over 20 s at rtol 1e-8:
+/// 1.1e3 steps with its early stop, 5.1e4 without (the error control grinds
+/// at x ≈ 0); the budget is 4× the latter.
+pub const DEFAULT_STEP_BUDGET: usize = 200_000;
 
 impl Default for AdaptiveTolerances {
     fn default() -> Self {
@@ -26,6 +36,7 @@ impl Default for AdaptiveTolerances {
             rtol: 1e-9,
             atol: 1e-12,
             max_step: 0.05,
+            max_steps: DEFAULT_STEP_BUDGET,
         }
     }
 }
@@ -115,8 +126,17 @@ pub fn integrate_adaptive_until<const N: usize>(
         .rtol(tolerances.rtol)
         .atol(tolerances.atol)
         .h_max(tolerances.max_step)
-        .max_steps(10_000_000);
-    let fail = |e| diverged(t1, &y0, format!("adaptive solver failed: {e:?}"));
+        .max_steps(tolerances.max_steps);
+    let fail = |e: differential_equations::error::Error<f64, SVector<f64, N>>| match e {
+        differential_equations::error::Error::MaxSteps { t, .. } => {
+            SimulationError::StepBudgetExceeded {
+                integrator: "adaptive Dormand-Prince 5(4)",
+                budget: tolerances.max_steps,
+                time: t,
+            }
+        }
+        e => diverged(t1, &y0, format!("adaptive solver failed: {e:?}")),
+    };
     let problem = IVP::ode(&ode, t0, t1, y0).even(output_interval);
     let solution = match stop {
         None => problem.method(method).solve().map_err(fail)?,

@@ -201,6 +201,16 @@ pub enum SimulationError {
         /// The offending state [η, ν, η_d, ν_d, z, observer, estimate].
         state: Box<[f64; STATE_DIM]>,
     },
+    /// An integration used up its step budget before its end time.
+    #[error("{integrator} used its budget of {budget} steps by t = {time} s without reaching the end time")]
+    StepBudgetExceeded {
+        /// Which integrator.
+        integrator: &'static str,
+        /// The budget (steps).
+        budget: usize,
+        /// Where the budget ran out.
+        time: f64,
+    },
 }
 
 fn describe_state(x: &[f64; STATE_DIM]) -> String {

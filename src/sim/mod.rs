@@ -11,6 +11,7 @@ mod monitor;
 
 pub use adaptive::{
     integrate_adaptive, integrate_adaptive_until, AdaptiveSolution, AdaptiveTolerances, StopRule,
+    DEFAULT_STEP_BUDGET,
 };
 pub use closed_loop::{
     rk4_step, ClosedLoop, ClosedLoopState, InitialConditions, Sample, SimConfig, SimulationError,
