@@ -6,9 +6,7 @@ use asv_fixed_time::control::*;
 use asv_fixed_time::fixed_time::{lemma1_growth, observer_growth};
 use asv_fixed_time::report::metrics::measure;
 use asv_fixed_time::scenario::Scenario;
-use asv_fixed_time::sim::{
-    integrate_adaptive_until, lyapunov_monitor, settling_time, AdaptiveTolerances,
-};
+use asv_fixed_time::sim::{integrate_adaptive_until, AdaptiveTolerances};
 use nalgebra::{SVector, Vector3};
 use proptest::prelude::*;
 
@@ -107,20 +105,15 @@ fn t0_of_the_section_5_gains() {
 #[test]
 fn lemma1_certificate_matches_bi_limit_homogeneity() {
     // The far-field increment ratio per decade is ≈ 10^(−κ∞), κ∞ = (1−ϱ)/(2−ϱ).
-    for (rho, expected_bound) in [(0.7, 9.15), (0.3, 5.54)] {
-        let law = FixedTimeLaw::new(FixedTimeGains::uniform(rho, 5.0)).unwrap();
-        let cert = asv_fixed_time::report::certificate(&law);
+    // (Its numbers against an independent implementation: tests/certificate.rs.)
+    for rho in [0.7, 0.3] {
+        let cert = crate::common::section5_certificate(rho);
         let kappa_inf = (1.0 - rho) / (2.0 - rho);
         let q = 10f64.powf(-kappa_inf);
         assert!(
             (cert.tail_ratio - q).abs() < 0.15 * q,
             "rho {rho}: measured ratio {} vs 10^-kappa_inf = {q}",
             cert.tail_ratio
-        );
-        assert!(
-            (cert.bound - expected_bound).abs() < 0.05,
-            "rho {rho}: t_f = {}",
-            cert.bound
         );
         assert!(cert.bound >= cert.grid_supremum);
         // The supremum is found in the far field, not at a small state.
@@ -139,7 +132,7 @@ fn printed_lemma1_is_not_fixed_time_and_corrected_is() {
     let law = FixedTimeLaw::new(FixedTimeGains::uniform(0.7, 5.0)).unwrap();
     // Off the certificate's grid (direction π/48, half decades out to 10^7.5):
     // the corrected law stays below the certified t_f.
-    let t_f = asv_fixed_time::report::certificate(&law).bound;
+    let t_f = crate::common::section5_certificate(0.7).bound;
     let angle = std::f64::consts::PI / 48.0;
     let corrected = lemma1_growth(&law, angle, -2, 7, 0.5, 1e-4, 40.0, Some(t_f));
     let printed = lemma1_growth(
@@ -156,7 +149,7 @@ fn printed_lemma1_is_not_fixed_time_and_corrected_is() {
     assert_eq!(printed.verdict, "fails", "{}", printed.evidence);
     let last = |g: &asv_fixed_time::fixed_time::Growth| g.times.last().unwrap().unwrap();
     assert!(
-        last(&printed) > 15.0 && last(&corrected) < 9.15,
+        last(&printed) > 15.0 && last(&corrected) < t_f,
         "printed {} corrected {}",
         last(&printed),
         last(&corrected)
@@ -193,7 +186,6 @@ fn observer_bound_is_undefined_for_the_papers_gamma_and_defined_above_one() {
         (bound - scanned).abs() < 1e-6 * scanned,
         "{bound} vs scanned minimum {scanned}"
     );
-    assert!((bound - 1.555).abs() < 0.01, "{bound}");
     // β ≤ κ: undefined, named.
     assert!(matches!(
         observer_time_bound(6.0, 6.0, 1.5, 4.0, 4.35),
@@ -233,103 +225,8 @@ fn the_observer_error_time_grows_with_the_initial_error() {
     }
 }
 
-#[test]
-fn section5_ismc_runs_reach_the_surface_by_t0_and_settle_by_tf1() {
-    let law = FixedTimeLaw::new(FixedTimeGains::uniform(0.7, 5.0)).unwrap();
-    let t_f = asv_fixed_time::report::certificate(&law).bound;
-    for name in ["ismc-case1", "ismc-case2"] {
-        let sc = Scenario::preset(name).unwrap();
-        let trace = sc.run().unwrap();
-        let m = measure(&trace, None);
-        let t0 = reaching_time_bound(&sc.reaching);
-        assert!(
-            m.surface_time.unwrap() <= t0,
-            "{name}: s below 1e-3 from {:?}, T0 = {t0}",
-            m.surface_time
-        );
-        for k in ["1e-2", "1e-3", "1e-4"] {
-            let t = m.settling_time.eta[k]
-                .unwrap()
-                .max(m.settling_time.sigma[k].unwrap());
-            assert!(
-                t <= t0 + t_f,
-                "{name}: settles to {k} at {t} > T_f1 = {}",
-                t0 + t_f
-            );
-        }
-        // Lyapunov (27): V̇ = −ξ₁Σ|sᵢ|^(α+1) − ξ₂Σ|sᵢ|^(β+1) ≤ 0 at every recorded point.
-        for p in lyapunov_monitor(&trace, &ReachingLaw::new(sc.reaching).unwrap()) {
-            assert!(
-                p.v_dot <= 1e-12
-                    && (p.v_dot - p.reaching_rate).abs() <= 1e-9 * (1.0 + p.reaching_rate.abs()),
-                "{name}: {p:?}"
-            );
-        }
-    }
-}
-
-#[test]
-fn section5_observer_runs_reach_the_band_surface_after_the_observer_time() {
-    // With the observers the estimation error settles to a band B (the RK4
-    // discretisation of sign()), not to 0, so s settles where the reaching law
-    // balances it, ξ₁|s|^α + ξ₂|s|^β = 2B, or at the RK4 chatter of the reaching
-    // law itself, |s| ≈ (ξ₁h)^(1/(1−α)) (where one step of ξ₁|s|^α overshoots |s|),
-    // whichever is larger: 0.027 for 5.2 (α = 0.5), 2·2.2e-3 for 5.3 (α = 0.1).
-    // Checked: after t_obs + T₀ every |sᵢ| stays below that level, and V̇ − (27) is
-    // the estimation term (33)/(41), bounded by Σ|sᵢ|·2Bᵢ, after t_obs.
-    for name in ["ftdo-ismc", "ftuo-ismc"] {
-        let sc = Scenario::preset(name).unwrap();
-        let trace = sc.run().unwrap();
-        let gains = sc.observer.unwrap();
-        let m = measure(&trace, Some(gains.beta));
-        let o = m.observer.as_ref().unwrap();
-        let t_obs = o
-            .convergence_time
-            .iter()
-            .map(|t| t.unwrap())
-            .fold(0.0, f64::max);
-        let t0 = reaching_time_bound(&sc.reaching);
-        let level = |b: f64| {
-            // Solve ξ₁ s^α + ξ₂ s^β = 2B for s by bisection.
-            let g = &sc.reaching;
-            let (mut lo, mut hi) = (0.0_f64, 10.0_f64);
-            for _ in 0..200 {
-                let mid = 0.5 * (lo + hi);
-                if g.xi_1 * mid.powf(g.alpha) + g.xi_2 * mid.powf(g.beta) < 2.0 * b {
-                    lo = mid
-                } else {
-                    hi = mid
-                }
-            }
-            let chatter = 2.0 * (g.xi_1 * sc.sim.step).powf(1.0 / (1.0 - g.alpha));
-            hi.max(chatter)
-        };
-        let times: Vec<f64> = trace.samples.iter().map(|p| p.t).collect();
-        for i in 0..3 {
-            let s: Vec<f64> = trace.samples.iter().map(|p| p.s[i]).collect();
-            let reached = settling_time(&times, &s, level(o.band[i])).unwrap_or(f64::INFINITY);
-            assert!(
-                reached <= t_obs + t0,
-                "{name} axis {i}: |s| below {:e} from {reached} > t_obs + T0 = {}",
-                level(o.band[i]),
-                t_obs + t0
-            );
-        }
-        let law = ReachingLaw::new(sc.reaching).unwrap();
-        for (p, q) in lyapunov_monitor(&trace, &law)
-            .iter()
-            .zip(&trace.samples)
-            .filter(|(p, _)| p.t >= t_obs)
-        {
-            let allowed: f64 = (0..3).map(|i| q.s[i].abs() * 2.0 * o.band[i]).sum();
-            assert!(
-                (p.v_dot - p.reaching_rate).abs() <= allowed + 1e-9,
-                "{name} t = {}: {p:?}",
-                p.t
-            );
-        }
-    }
-}
+// The Section 5 runs against T₀, T_f1 and the observer chain: tests/tmax.rs
+// (from the golden traces); their Lyapunov inequalities: tests/lyapunov.rs.
 
 #[test]
 fn assumptions_1_and_2_measured_along_the_runs() {

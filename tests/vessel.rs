@@ -103,9 +103,51 @@ proptest! {
     }
 }
 
-/// The boundary speed the direction scan finds for CyberShip II, written in the
-/// doc comment of `vessel::passivity`.
+/// The boundary speed for CyberShip II, computed here without `Vessel`: D is
+/// block-diagonal and its surge entry −X_u − X_|u|u|u| − X_uuu u² is positive,
+/// so the worst directions have u = 0. With ν = ρ(0, cos θ, sin θ),
+/// νᵀD(ν)ν = ρ²q₂(θ) + ρ³q₃(θ) from the coefficients of (12) (errata E4), and
+/// where q₂ < 0 < q₃ damping dissipates from ρ = −q₂/q₃ on; the boundary is the
+/// sup of that over θ (2·10⁵ angles).
+fn independent_passivity_boundary() -> f64 {
+    let p = asv_fixed_time::vessel::VesselParams::cybership2();
+    (0..200_000)
+        .map(|k| {
+            let th = std::f64::consts::PI * k as f64 / 200_000.0;
+            let (s, c) = th.sin_cos();
+            let q2 = -p.y_v * c * c - (p.y_r + p.n_v) * c * s - p.n_r * s * s;
+            let q3 = -(p.y_abs_v_v * c.abs() + p.y_abs_r_v * s.abs()) * c * c
+                - (p.y_abs_v_r * c.abs()
+                    + p.y_abs_r_r * s.abs()
+                    + p.n_abs_v_v * c.abs()
+                    + p.n_abs_r_v * s.abs())
+                    * c
+                    * s
+                - (p.n_abs_v_r * c.abs() + p.n_abs_r_r * s.abs()) * s * s;
+            match (q2 < 0.0, q3 > 0.0) {
+                (false, _) => 0.0,
+                (true, true) => -q2 / q3,
+                (true, false) => f64::INFINITY,
+            }
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The boundary speed (regression guard: the value both scans give, 0.3894,
+/// also written in the doc comment of `vessel::passivity`).
 const CYBERSHIP2_PASSIVITY_BOUNDARY: f64 = 0.3894;
+
+#[test]
+fn the_passivity_boundary_agrees_with_a_closed_form_per_direction() {
+    let independent = independent_passivity_boundary();
+    let (scanned, _) = passivity_boundary_speed(&Vessel::cybership2(), 400);
+    let scanned = scanned.unwrap();
+    assert!(
+        (independent - scanned).abs() < 5e-4,
+        "closed form {independent} vs the library's scan {scanned}"
+    );
+    assert!((independent - CYBERSHIP2_PASSIVITY_BOUNDARY).abs() < 5e-4);
+}
 
 #[test]
 fn damping_is_not_dissipative_at_low_speed() {
