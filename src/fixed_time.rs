@@ -23,10 +23,14 @@ use crate::sim::{
     integrate_adaptive_until, rk4_step, settling_time, AdaptiveTolerances, ClosedLoopState,
     InitialConditions,
 };
+use crate::verdict::{bounded_growth, Criteria, Verdict};
 
 /// Convergence time per initial-error scale.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Growth {
+    /// The id of the report's claim this sweep is evidence for (set by the
+    /// report; empty for a sweep run on its own).
+    pub claim_id: String,
     /// What was measured.
     pub claim: String,
     /// Initial-error scales (one per decade).
@@ -37,14 +41,14 @@ pub struct Growth {
     pub threshold: f64,
     /// The theoretical fixed-time bound, where the paper gives or implies one.
     pub bound: Option<f64>,
-    /// "holds" (every time finite and within the bound, or, with no bound,
-    /// decade increments shrinking by at least 0.8), or "fails".
-    pub verdict: String,
+    /// [`bounded_growth`] with [`Criteria::REPORT`]'s shrink factor and resolution.
+    pub verdict: Verdict,
     /// Why, in numbers.
     pub evidence: String,
 }
 
-/// Judges `times` against `bound` (or against shrinking increments).
+/// Judges `times` against `bound` (or, with none, against shrinking
+/// increments), by [`bounded_growth`] with the report's criteria.
 pub fn assess(
     claim: &str,
     scales: Vec<f64>,
@@ -52,42 +56,35 @@ pub fn assess(
     threshold: f64,
     bound: Option<f64>,
 ) -> Growth {
+    let criteria = Criteria::REPORT;
+    let verdict = bounded_growth(
+        &times,
+        bound,
+        criteria.growth_shrink_factor,
+        criteria.growth_time_resolution,
+    );
     let finite: Vec<f64> = times.iter().flatten().copied().collect();
     let all = finite.len() == times.len();
     let worst = finite.iter().copied().fold(0.0, f64::max);
     let increments: Vec<f64> = finite.windows(2).map(|w| w[1] - w[0]).collect();
-    // Bounded time: over the last three decades each increment is at most 0.8 of
-    // the one before, up to the 0.01 s resolution of the recorded times (so a
-    // saturated time, increments ≈ 0, counts as bounded).
-    let resolution = 0.02;
-    let shrinking = increments.len() >= 3
-        && increments[increments.len() - 3..]
-            .windows(2)
-            .all(|w| w[1] <= 0.8 * w[0].max(0.0) + resolution);
-    let (ok, evidence) = match bound {
-        Some(b) => (
-            all && worst <= b,
-            format!(
-                "max time {worst:.3} s over scales {:e}..{:e} against the bound {b:.3} s",
-                scales[0],
-                scales[scales.len() - 1]
-            ),
+    let evidence = match bound {
+        Some(b) => format!(
+            "max time {worst:.3} s over scales {:e}..{:e} against the bound {b:.3} s",
+            scales[0],
+            scales[scales.len() - 1]
         ),
-        None => (
-            all && shrinking,
-            format!(
-                "decade increments {}: {}",
-                increments
-                    .iter()
-                    .map(|d| format!("{d:.3}"))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-                if shrinking {
-                    "shrinking (bounded time)"
-                } else {
-                    "not shrinking: the time grows with the initial error"
-                }
-            ),
+        None => format!(
+            "decade increments {}: {}",
+            increments
+                .iter()
+                .map(|d| format!("{d:.3}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            match verdict {
+                Verdict::Holds => "shrinking (bounded time)",
+                Verdict::Fails => "not shrinking: the time grows with the initial error",
+                Verdict::NotCheckable => "too few decades to show a trend",
+            }
         ),
     };
     let ratio = match (finite.first(), finite.last()) {
@@ -99,12 +96,13 @@ pub fn assess(
         _ => String::new(),
     };
     Growth {
+        claim_id: String::new(),
         claim: claim.into(),
         scales,
         times,
         threshold,
         bound,
-        verdict: if ok { "holds" } else { "fails" }.into(),
+        verdict,
         evidence: if all {
             evidence + &ratio
         } else {

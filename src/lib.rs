@@ -14,6 +14,7 @@
 //! | [`control`] | Section 4: Lemma 1 (2)–(3), (22)–(24), FTDO (29)–(31), FTUO (36)–(39) |
 //! | [`sim`] | closed loop of (6)–(7), (13)–(14) and the controller states; RK4, DOPRI5; Lyapunov monitor (26)–(27) |
 //! | [`bounds`] | T₀ of Lemma 2 on (27), Lemma 1 t_f certificate, observer time after (30) |
+//! | [`verdict`] | verdicts, the report's criteria, the functions that decide them |
 //! | [`fixed_time`] | fixed-time claims tested over decades of initial error |
 //! | [`scenario`] | Section 5 presets (errata R3), scenario files |
 //! | [`report`] | Section 5 traces, Figures 1–17, claims-vs-measured report |
@@ -50,4 +51,5 @@ pub mod report;
 pub mod scalar;
 pub mod scenario;
 pub mod sim;
+pub mod verdict;
 pub mod vessel;

@@ -145,8 +145,18 @@ fn printed_lemma1_is_not_fixed_time_and_corrected_is() {
         60.0,
         None,
     );
-    assert_eq!(corrected.verdict, "holds", "{}", corrected.evidence);
-    assert_eq!(printed.verdict, "fails", "{}", printed.evidence);
+    assert_eq!(
+        corrected.verdict,
+        asv_fixed_time::verdict::Verdict::Holds,
+        "{}",
+        corrected.evidence
+    );
+    assert_eq!(
+        printed.verdict,
+        asv_fixed_time::verdict::Verdict::Fails,
+        "{}",
+        printed.evidence
+    );
     let last = |g: &asv_fixed_time::fixed_time::Growth| g.times.last().unwrap().unwrap();
     assert!(
         last(&printed) > 15.0 && last(&corrected) < t_f,
@@ -212,7 +222,12 @@ fn the_observer_error_time_grows_with_the_initial_error() {
             1e-4,
             None,
         );
-        assert_eq!(g.verdict, "fails", "{}", g.evidence);
+        assert_eq!(
+            g.verdict,
+            asv_fixed_time::verdict::Verdict::Fails,
+            "{}",
+            g.evidence
+        );
         let t: Vec<f64> = g.times.iter().map(|t| t.unwrap()).collect();
         assert!(
             t[3] > 100.0 && (t[3] / t[2] - 10.0).abs() < 1.0,

@@ -3,6 +3,7 @@
 mod alloc_counter;
 mod bounds;
 mod certificate;
+mod claims;
 mod cli;
 mod common;
 mod control;

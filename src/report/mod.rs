@@ -1,6 +1,7 @@
 //! Section 5 reproduced: traces, the 17 figures, and a report that puts each
 //! claim of the paper beside what was measured (`report.md`, `summary.json`).
 
+pub mod claims;
 pub mod csv;
 pub mod figures;
 pub mod metrics;
@@ -17,6 +18,8 @@ use crate::bounds::{
 use crate::control::FixedTimeLaw;
 use crate::scenario::{Law, Scenario, SECTION5_RUNS};
 use crate::sim::{SimConfig, SimulationError, Trace};
+use crate::verdict::{within, Criteria, Verdict};
+pub use claims::{fixed_time_claims, judge};
 use metrics::{measure, RunMetrics};
 use paper_figures::{Drawn, FIRST, SECOND};
 
@@ -100,8 +103,8 @@ pub struct Claim {
     pub source: String,
     /// The claim.
     pub claim: String,
-    /// "holds", "fails" or "not checkable".
-    pub verdict: String,
+    /// The verdict.
+    pub verdict: Verdict,
     /// The numbers behind it.
     pub evidence: String,
 }
@@ -113,6 +116,8 @@ pub struct Summary {
     pub schema: u32,
     /// Integration method and settings.
     pub integration: BTreeMap<String, serde_json::Value>,
+    /// Every threshold the verdicts use.
+    pub criteria: Criteria,
     /// Lemma 1 certificates by ϱ.
     pub lemma1: BTreeMap<String, CertificateSummary>,
     /// Per run.
@@ -171,8 +176,8 @@ pub struct ObserverVariant {
     pub bound: [Result<f64, String>; 3],
     /// Per axis measured convergence time (|x − x̂| ≤ 2 × band).
     pub measured: [Option<f64>; 3],
-    /// Per axis: measured ≤ bound.
-    pub verdict: [String; 3],
+    /// Per axis: measured ≤ bound; not checkable where the bound is undefined.
+    pub verdict: [Verdict; 3],
 }
 
 /// Runs the γ = 1.5 variant of `run` and checks its observer times against the bound.
@@ -194,11 +199,7 @@ pub fn observer_variant(run: &str) -> Result<ObserverVariant, SimulationError> {
     let bound: [Result<f64, String>; 3] =
         core::array::from_fn(|i| b[i].clone().map_err(|e| e.to_string()));
     let measured = m.observer.expect("observer run").convergence_time;
-    let verdict = core::array::from_fn(|i| match (&bound[i], measured[i]) {
-        (Ok(b), Some(t)) => verdict(t <= *b),
-        (Err(_), _) => "not checkable".to_string(),
-        (Ok(_), None) => "fails".to_string(),
-    });
+    let verdict = core::array::from_fn(|i| within(measured[i], bound[i].as_ref().ok().copied()));
     Ok(ObserverVariant {
         run: run.into(),
         gamma,
@@ -218,6 +219,10 @@ pub fn fixed_time_evidence(
         closed_loop_growth, lemma1_growth, observer_growth, reaching_growth, ErrorKind,
     };
     let mut out = Vec::new();
+    let laws = |mut g: crate::fixed_time::Growth| {
+        g.claim_id = "laws-fixed-time".into();
+        g
+    };
     // Out of sample: a direction between the certificate's grid directions
     // (kπ/24) and radii at half decades, out to 10^7.5, past the grid's 1e6.
     let angle = core::f64::consts::PI / 48.0;
@@ -235,6 +240,7 @@ pub fn fixed_time_evidence(
             Some(cert.bound),
         );
         g.claim = format!("Lemma 1 (corrected (2)), rho = {rho}: x(0) = r(cos pi/48, sin pi/48), off the certificate grid");
+        g.claim_id = "laws-fixed-time".into();
         out.push(g);
         let printed = law.with_form(Lemma1Form::Printed);
         let mut g = lemma1_growth(
@@ -249,6 +255,7 @@ pub fn fixed_time_evidence(
         );
         g.claim =
             format!("Lemma 1 as printed in (2) (no rho' terms), rho = {rho}: same initial states");
+        g.claim_id = "printed-lemma1".into();
         out.push(g);
     }
     for name in ["ismc-case1", "ftuo-ismc"] {
@@ -256,13 +263,14 @@ pub fn fixed_time_evidence(
             let sc = Scenario::preset(name).expect("preset");
             let mut g = reaching_growth(&sc.reaching, -6, 6, r.bounds.reaching);
             g.claim = format!("reaching law (25) with the gains of {name}: s(0) = r, against T0");
+            g.claim_id = "laws-fixed-time".into();
             out.push(g);
         }
     }
     if let Some(r) = runs.get("ismc-case1") {
         let sc = Scenario::preset("ismc-case1").expect("preset");
         for kind in [ErrorKind::Position, ErrorKind::Velocity] {
-            out.push(closed_loop_growth(
+            out.push(laws(closed_loop_growth(
                 &sc,
                 kind,
                 -2,
@@ -271,12 +279,12 @@ pub fn fixed_time_evidence(
                 30.0,
                 None,
                 r.bounds.total,
-            ));
+            )));
         }
     }
     if runs.contains_key("ftdo-ismc") {
         let sc = Scenario::preset("ftdo-ismc").expect("preset");
-        out.push(closed_loop_growth(
+        out.push(laws(closed_loop_growth(
             &sc,
             ErrorKind::Position,
             -2,
@@ -285,7 +293,7 @@ pub fn fixed_time_evidence(
             20.0,
             Some(1e-4),
             None,
-        ));
+        )));
     }
     // The observer error dynamics (30)/(38): chi_1(0) is the initial estimation error.
     // (FTUO axis 1: on axes 2 and 3 the measured sup|Φ̇| exceeds β, Assumption 2 fails.)
@@ -315,6 +323,7 @@ pub fn fixed_time_evidence(
                 None,
             );
             e.claim = format!("{run} observer error, axis {}: {}", axis + 1, e.claim);
+            e.claim_id = "observers-fixed-time".into();
             out.push(e);
         }
     }
@@ -454,205 +463,9 @@ pub fn run_scenario(
     })
 }
 
-fn fmt_opt(t: Option<f64>) -> String {
-    t.map(|v| format!("{v:.2} s"))
-        .unwrap_or_else(|| "not settled".into())
-}
-
-fn verdict(ok: bool) -> String {
-    if ok { "holds" } else { "fails" }.into()
-}
-
-/// The claims of the paper, judged on the Section 5 runs.
-pub fn judge(runs: &BTreeMap<String, RunSummary>) -> Vec<Claim> {
-    let mut claims = Vec::new();
-    // Both ‖η_e‖∞ and ‖σ_e‖∞ settled below the threshold: the later of the two times.
-    let st = |r: &RunSummary, k: &str| match (
-        r.metrics.settling_time.eta[k],
-        r.metrics.settling_time.sigma[k],
-    ) {
-        (Some(a), Some(b)) => Some(a.max(b)),
-        _ => None,
-    };
-    if let (Some(c1), Some(c2)) = (runs.get("ismc-case1"), runs.get("ismc-case2")) {
-        let t0 = c1.bounds.reaching;
-        let ok = [c1, c2]
-            .iter()
-            .all(|r| r.metrics.surface_time.is_some_and(|t| t <= t0));
-        claims.push(Claim {
-            id: "ismc-reaching".into(),
-            source: "Theorem 1, (25)-(27), Lemma 2".into(),
-            claim: "ISMC brings s to 0 within T0".into(),
-            verdict: verdict(ok),
-            evidence: format!(
-                "|s|inf < 1e-3 from {} (case 1, s(0) = 0 exactly) and {} (case 2); T0 = {t0:.3} s",
-                fmt_opt(c1.metrics.surface_time),
-                fmt_opt(c2.metrics.surface_time)
-            ),
-        });
-        let tf1 = c1.bounds.total.unwrap_or(f64::INFINITY);
-        let (a, b) = (st(c1, "1e-4"), st(c2, "1e-4"));
-        let ok = a.is_some_and(|t| t <= tf1) && b.is_some_and(|t| t <= tf1);
-        claims.push(Claim {
-            id: "ismc-fixed-time".into(),
-            source: "Theorem 1".into(),
-            claim: "eta_e and sigma_e converge within T_f1 = T0 + t_f".into(),
-            verdict: verdict(ok),
-            evidence: format!("|eta_e|, |sigma_e| < 1e-4 from {} (case 1) and {} (case 2); T_f1 = {:.3} + {:.3} = {tf1:.3} s", fmt_opt(a), fmt_opt(b), c1.bounds.reaching, c1.bounds.lemma1),
-        });
-        let ok = match (a, b) {
-            (Some(a), Some(b)) => (a - b).abs() <= 0.1 * a.max(b) && a.max(b) <= tf1,
-            _ => false,
-        };
-        claims.push(Claim {
-            id: "initial-condition-independence".into(),
-            source: "Section 5.1, Figures 4-5".into(),
-            claim: "the convergence time is similar for different initial states".into(),
-            verdict: verdict(ok),
-            evidence: format!(
-                "settling to 1e-4: {} vs {} (within 10% and both below T_f1 = {tf1:.2} s required)",
-                fmt_opt(a),
-                fmt_opt(b)
-            ),
-        });
-    }
-    for (run, id, source, what, reference) in [
-        (
-            "ftdo-ismc",
-            "ftdo",
-            "Section 5.2, Figure 12; Theorem 2",
-            "the FTDO estimates d(t) accurately",
-            "ismc-disturbed",
-        ),
-        (
-            "ftuo-ismc",
-            "ftuo",
-            "Section 5.3, Figure 17; Theorem 3",
-            "the FTUO estimates the lumped disturbance Phi",
-            "ismc-disturbed",
-        ),
-    ] {
-        let Some(r) = runs.get(run) else { continue };
-        let Some(o) = &r.metrics.observer else {
-            continue;
-        };
-        let rel: Vec<f64> = (0..3)
-            .map(|i| o.band[i] / o.peak_truth[i].max(1e-12))
-            .collect();
-        let ok = rel.iter().all(|&x| x < 0.1);
-        claims.push(Claim {
-            id: format!("{id}-estimation"),
-            source: source.into(),
-            claim: what.into(),
-            verdict: verdict(ok),
-            evidence: format!(
-                "post-convergence band |x - x_hat| = [{:.3}, {:.3}, {:.4}] ({:.1}%, {:.1}%, {:.2}% of peak |x|), reached by [{}, {}, {}]; the band is the RK4 discretisation of the sign() switching and shrinks with the step (h^0.5 on the gamma = 0.3 axes)",
-                o.band[0], o.band[1], o.band[2], 100.0 * rel[0], 100.0 * rel[1], 100.0 * rel[2],
-                fmt_opt(o.convergence_time[0]), fmt_opt(o.convergence_time[1]), fmt_opt(o.convergence_time[2])
-            ),
-        });
-        let undefined = r
-            .bounds
-            .observer_undefined
-            .as_ref()
-            .map(|w| w.iter().flatten().cloned().collect::<Vec<_>>())
-            .unwrap_or_default();
-        claims.push(Claim {
-            id: format!("{id}-fixed-time-observer"),
-            source: "after (30) / (38)".into(),
-            claim: format!("{}: the observer error is zero after the fixed time t1 (t2)", id.to_uppercase()),
-            verdict: if !undefined.is_empty() {
-                "not checkable".into()
-            } else {
-                // Defined on every axis: compare the measured convergence with it.
-                let bounds = r.bounds.observer.unwrap_or([None; 3]);
-                verdict((0..3).all(|i| matches!((o.convergence_time[i], bounds[i]), (Some(t), Some(b)) if t <= b)))
-            },
-            evidence: if undefined.is_empty() {
-                format!(
-                    "measured convergence (|x - x_hat| <= 2 x band) [{}, {}, {}] against the bounds [{}, {}, {}]",
-                    fmt_opt(o.convergence_time[0]), fmt_opt(o.convergence_time[1]), fmt_opt(o.convergence_time[2]),
-                    fmt_opt(r.bounds.observer.and_then(|b| b[0])), fmt_opt(r.bounds.observer.and_then(|b| b[1])), fmt_opt(r.bounds.observer.and_then(|b| b[2]))
-                )
-            } else {
-                format!("the bound is undefined for the paper's own gains: {}; the guarantee needs gamma > 1 (errata E8)", undefined.join("; "))
-            },
-        });
-        let a = r.metrics.assumption.as_ref().unwrap();
-        claims.push(Claim {
-            id: format!("{id}-assumption-{}", a.assumption),
-            source: format!("Assumption {}", a.assumption),
-            claim: format!("sup |d/dt {}_i| < beta_i", o.estimates),
-            verdict: verdict(a.holds.iter().all(|&h| h)),
-            evidence: format!(
-                "sup rate [{:.3}, {:.3}, {:.3}] vs beta [{}, {}, {}]",
-                a.sup_rate[0], a.sup_rate[1], a.sup_rate[2], a.beta[0], a.beta[1], a.beta[2]
-            ),
-        });
-        let tracked = st(r, "1e-3");
-        let comparison = runs
-            .get(reference)
-            .map(|q| format!(", against {:.2e} for {reference} (the ISMC of 5.2: rho = 0.7, alpha = 0.5, no estimate)", q.metrics.final_error["eta"]))
-            .unwrap_or_default();
-        claims.push(Claim {
-            id: format!("{id}-ismc-tracking"),
-            source: source.into(),
-            claim: format!(
-                "{}-ISMC tracks the desired trajectory under the disturbance",
-                id.to_uppercase()
-            ),
-            verdict: verdict(tracked.is_some()),
-            evidence: format!(
-                "|eta_e|, |sigma_e| < 1e-3 from {}; final |eta_e| = {:.2e}{comparison}",
-                fmt_opt(tracked),
-                r.metrics.final_error["eta"]
-            ),
-        });
-        let chat = r.metrics.chattering_ratio;
-        claims.push(Claim {
-            id: format!("{id}-chattering-free"),
-            source: "Abstract, Section 4.3".into(),
-            claim: format!("{}-ISMC: the control input is chattering-free", id.to_uppercase()),
-            verdict: verdict(chat.iter().all(|&c| c < 2.0)),
-            evidence: format!("TV(tau_i) / TV(0.5 s moving average of tau_i) over [10 s, end] = [{:.1}, {:.1}, {:.1}] (1 for a smooth input; < 2 required); total variation [{:.0}, {:.0}, {:.0}]", chat[0], chat[1], chat[2], r.metrics.total_variation_tau[0], r.metrics.total_variation_tau[1], r.metrics.total_variation_tau[2]),
-        });
-    }
-    claims
-}
-
 /// A Markdown table cell: `|` escaped.
 fn cell(text: &str) -> String {
     text.replace('|', "\\|")
-}
-
-/// Claims of fixed-time convergence judged on the decade sweeps: the laws
-/// (Lemma 1, reaching law, closed loop) and the observers (30)/(38).
-pub fn fixed_time_claims(evidence: &[crate::fixed_time::Growth]) -> Vec<Claim> {
-    let mut claims = Vec::new();
-    for (id, source, claim, pick) in [
-        ("laws-fixed-time", "Lemma 1, Lemma 2, Theorems 1-2", "the convergence time of the corrected Lemma 1 law, the reaching law and the ISMC and FTDO-ISMC closed loops stays bounded as the initial error grows", &|c: &str| !c.contains("printed") && !c.contains("observer")),
-        ("observers-fixed-time", "after (30) and (38), Theorems 2-3", "the observer errors vanish in a time independent of the initial estimation error", &|c: &str| c.contains("observer error")),
-        ("printed-lemma1", "(2) as printed (errata E1)", "the printed law (2) is fixed-time", &|c: &str| c.contains("printed")),
-    ] as [(&str, &str, &str, &dyn Fn(&str) -> bool); 3]
-    {
-        let picked: Vec<&crate::fixed_time::Growth> = evidence.iter().filter(|g| pick(&g.claim)).collect();
-        if picked.is_empty() {
-            continue;
-        }
-        let failing: Vec<String> = picked.iter().filter(|g| g.verdict != "holds").map(|g| format!("{}: {}", g.claim, g.evidence)).collect();
-        claims.push(Claim {
-            id: id.into(),
-            source: source.into(),
-            claim: claim.into(),
-            verdict: verdict(failing.is_empty()),
-            evidence: if failing.is_empty() {
-                format!("{} sweeps over decades of initial error, all within their bounds (see Fixed-time section)", picked.len())
-            } else {
-                format!("{} of {} sweeps grow: {}", failing.len(), picked.len(), failing.join("; "))
-            },
-        });
-    }
-    claims
 }
 
 /// The report as Markdown.
@@ -1034,7 +847,12 @@ pub fn run_all(
             .iter()
             .map(|(k, c)| (k.clone(), CertificateSummary::from(c)))
             .collect(),
-        claims: [judge(&runs), fixed_time_claims(&fixed_time)].concat(),
+        claims: [
+            judge(&runs, &Criteria::REPORT),
+            fixed_time_claims(&fixed_time),
+        ]
+        .concat(),
+        criteria: Criteria::REPORT,
         runs,
         fixed_time,
         observer_variants,

@@ -1,0 +1,217 @@
+//! Claim judging: each claim of the paper, its verdict computed from the
+//! measured runs and sweeps by the functions of [`crate::verdict`], with the
+//! thresholds of one [`Criteria`], and its evidence in numbers.
+
+use std::collections::BTreeMap;
+
+use super::{Claim, RunSummary};
+use crate::fixed_time::Growth;
+use crate::verdict::{all_below, similar, within, Criteria, Verdict};
+
+/// The key of a settling level in `summary.json` (`1e-4` → "1e-4").
+pub fn level_key(level: f64) -> String {
+    format!("{level:e}")
+}
+
+/// Settling time of both ‖η_e‖∞ and ‖σ_e‖∞ below `level`: the later of the
+/// two, `None` if either did not settle or the level was not measured.
+pub fn tracking_time(run: &RunSummary, level: f64) -> Option<f64> {
+    let k = level_key(level);
+    let eta = run.metrics.settling_time.eta.get(&k).copied().flatten()?;
+    let sigma = run.metrics.settling_time.sigma.get(&k).copied().flatten()?;
+    Some(eta.max(sigma))
+}
+
+fn fmt_opt(t: Option<f64>) -> String {
+    t.map(|v| format!("{v:.2} s"))
+        .unwrap_or_else(|| "not settled".into())
+}
+
+/// The claims of the paper, judged on the Section 5 runs.
+pub fn judge(runs: &BTreeMap<String, RunSummary>, criteria: &Criteria) -> Vec<Claim> {
+    let mut claims = Vec::new();
+    if let (Some(c1), Some(c2)) = (runs.get("ismc-case1"), runs.get("ismc-case2")) {
+        let t0 = c1.bounds.reaching;
+        let reached = Verdict::all([c1, c2].map(|r| within(r.metrics.surface_time, Some(t0))));
+        claims.push(Claim {
+            id: "ismc-reaching".into(),
+            source: "Theorem 1, (25)-(27), Lemma 2".into(),
+            claim: "ISMC brings s to 0 within T0".into(),
+            verdict: reached,
+            evidence: format!(
+                "|s|inf < {:e} from {} (case 1, s(0) = 0 exactly) and {} (case 2); T0 = {t0:.3} s",
+                criteria.surface_level,
+                fmt_opt(c1.metrics.surface_time),
+                fmt_opt(c2.metrics.surface_time)
+            ),
+        });
+        let level = criteria.ismc_tracking_level;
+        let tf1 = c1.bounds.total;
+        let (a, b) = (tracking_time(c1, level), tracking_time(c2, level));
+        let converged = Verdict::all([within(a, tf1), within(b, tf1)]);
+        let tf1 = tf1.unwrap_or(f64::INFINITY);
+        claims.push(Claim {
+            id: "ismc-fixed-time".into(),
+            source: "Theorem 1".into(),
+            claim: "eta_e and sigma_e converge within T_f1 = T0 + t_f".into(),
+            verdict: converged,
+            evidence: format!("|eta_e|, |sigma_e| < {level:e} from {} (case 1) and {} (case 2); T_f1 = {:.3} + {:.3} = {tf1:.3} s", fmt_opt(a), fmt_opt(b), c1.bounds.reaching, c1.bounds.lemma1),
+        });
+        let alike = Verdict::all([similar(a, b, criteria.similarity_fraction), converged]);
+        claims.push(Claim {
+            id: "initial-condition-independence".into(),
+            source: "Section 5.1, Figures 4-5".into(),
+            claim: "the convergence time is similar for different initial states".into(),
+            verdict: alike,
+            evidence: format!(
+                "settling to {level:e}: {} vs {} (within {:.0}% and both below T_f1 = {tf1:.2} s required)",
+                fmt_opt(a),
+                fmt_opt(b),
+                100.0 * criteria.similarity_fraction
+            ),
+        });
+    }
+    for (run, id, source, what, reference) in [
+        (
+            "ftdo-ismc",
+            "ftdo",
+            "Section 5.2, Figure 12; Theorem 2",
+            "the FTDO estimates d(t) accurately",
+            "ismc-disturbed",
+        ),
+        (
+            "ftuo-ismc",
+            "ftuo",
+            "Section 5.3, Figure 17; Theorem 3",
+            "the FTUO estimates the lumped disturbance Phi",
+            "ismc-disturbed",
+        ),
+    ] {
+        let Some(r) = runs.get(run) else { continue };
+        let Some(o) = &r.metrics.observer else {
+            continue;
+        };
+        let rel: Vec<f64> = (0..3)
+            .map(|i| o.band[i] / o.peak_truth[i].max(1e-12))
+            .collect();
+        let accurate = all_below(&rel, &[criteria.estimation_band_fraction; 3]);
+        claims.push(Claim {
+            id: format!("{id}-estimation"),
+            source: source.into(),
+            claim: what.into(),
+            verdict: accurate,
+            evidence: format!(
+                "post-convergence band |x - x_hat| = [{:.3}, {:.3}, {:.4}] ({:.1}%, {:.1}%, {:.2}% of peak |x|), reached by [{}, {}, {}]; the band is the RK4 discretisation of the sign() switching and shrinks with the step (h^0.5 on the gamma = 0.3 axes)",
+                o.band[0], o.band[1], o.band[2], 100.0 * rel[0], 100.0 * rel[1], 100.0 * rel[2],
+                fmt_opt(o.convergence_time[0]), fmt_opt(o.convergence_time[1]), fmt_opt(o.convergence_time[2])
+            ),
+        });
+        let undefined = r
+            .bounds
+            .observer_undefined
+            .as_ref()
+            .map(|w| w.iter().flatten().cloned().collect::<Vec<_>>())
+            .unwrap_or_default();
+        claims.push(Claim {
+            id: format!("{id}-fixed-time-observer"),
+            source: "after (30) / (38)".into(),
+            claim: format!("{}: the observer error is zero after the fixed time t1 (t2)", id.to_uppercase()),
+            // Per axis: measured within the bound, not checkable where it is
+            // undefined; a defined axis that fails fails the claim.
+            verdict: {
+                let bounds = r.bounds.observer.unwrap_or([None; 3]);
+                Verdict::all((0..3).map(|i| within(o.convergence_time[i], bounds[i])))
+            },
+            evidence: if undefined.is_empty() {
+                format!(
+                    "measured convergence (|x - x_hat| <= 2 x band) [{}, {}, {}] against the bounds [{}, {}, {}]",
+                    fmt_opt(o.convergence_time[0]), fmt_opt(o.convergence_time[1]), fmt_opt(o.convergence_time[2]),
+                    fmt_opt(r.bounds.observer.and_then(|b| b[0])), fmt_opt(r.bounds.observer.and_then(|b| b[1])), fmt_opt(r.bounds.observer.and_then(|b| b[2]))
+                )
+            } else {
+                format!("the bound is undefined for the paper's own gains: {}; the guarantee needs gamma > 1 (errata E8)", undefined.join("; "))
+            },
+        });
+        let a = r.metrics.assumption.as_ref().unwrap();
+        claims.push(Claim {
+            id: format!("{id}-assumption-{}", a.assumption),
+            source: format!("Assumption {}", a.assumption),
+            claim: format!("sup |d/dt {}_i| < beta_i", o.estimates),
+            verdict: all_below(&a.sup_rate, &a.beta),
+            evidence: format!(
+                "sup rate [{:.3}, {:.3}, {:.3}] vs beta [{}, {}, {}]",
+                a.sup_rate[0], a.sup_rate[1], a.sup_rate[2], a.beta[0], a.beta[1], a.beta[2]
+            ),
+        });
+        let level = criteria.observer_tracking_level;
+        let tracked = tracking_time(r, level);
+        let comparison = runs
+            .get(reference)
+            .map(|q| format!(", against {:.2e} for {reference} (the ISMC of 5.2: rho = 0.7, alpha = 0.5, no estimate)", q.metrics.final_error.get("eta").copied().unwrap_or(f64::NAN)))
+            .unwrap_or_default();
+        claims.push(Claim {
+            id: format!("{id}-ismc-tracking"),
+            source: source.into(),
+            claim: format!(
+                "{}-ISMC tracks the desired trajectory under the disturbance",
+                id.to_uppercase()
+            ),
+            verdict: Verdict::from_bool(tracked.is_some()),
+            evidence: format!(
+                "|eta_e|, |sigma_e| < {level:e} from {}; final |eta_e| = {:.2e}{comparison}",
+                fmt_opt(tracked),
+                r.metrics
+                    .final_error
+                    .get("eta")
+                    .copied()
+                    .unwrap_or(f64::NAN)
+            ),
+        });
+        let chat = r.metrics.chattering_ratio;
+        claims.push(Claim {
+            id: format!("{id}-chattering-free"),
+            source: "Abstract, Section 4.3".into(),
+            claim: format!("{}-ISMC: the control input is chattering-free", id.to_uppercase()),
+            verdict: all_below(&chat, &[criteria.chattering_ratio_limit; 3]),
+            evidence: format!("TV(tau_i) / TV(0.5 s moving average of tau_i) over [10 s, end] = [{:.1}, {:.1}, {:.1}] (1 for a smooth input; < {} required); total variation [{:.0}, {:.0}, {:.0}]", chat[0], chat[1], chat[2], criteria.chattering_ratio_limit, r.metrics.total_variation_tau[0], r.metrics.total_variation_tau[1], r.metrics.total_variation_tau[2]),
+        });
+    }
+    claims
+}
+
+/// The fixed-time claims (id, source, claim); a sweep is evidence for the
+/// claim whose id its `claim_id` names.
+pub const FIXED_TIME_CLAIMS: [(&str, &str, &str); 3] = [
+    ("laws-fixed-time", "Lemma 1, Lemma 2, Theorems 1-2", "the convergence time of the corrected Lemma 1 law, the reaching law and the ISMC and FTDO-ISMC closed loops stays bounded as the initial error grows"),
+    ("observers-fixed-time", "after (30) and (38), Theorems 2-3", "the observer errors vanish in a time independent of the initial estimation error"),
+    ("printed-lemma1", "(2) as printed (errata E1)", "the printed law (2) is fixed-time"),
+];
+
+/// Claims of fixed-time convergence judged on the decade sweeps: the laws
+/// (Lemma 1, reaching law, closed loop) and the observers (30)/(38).
+pub fn fixed_time_claims(evidence: &[Growth]) -> Vec<Claim> {
+    let mut claims = Vec::new();
+    for (id, source, claim) in FIXED_TIME_CLAIMS {
+        let picked: Vec<&Growth> = evidence.iter().filter(|g| g.claim_id == id).collect();
+        if picked.is_empty() {
+            continue;
+        }
+        let failing: Vec<String> = picked
+            .iter()
+            .filter(|g| g.verdict != Verdict::Holds)
+            .map(|g| format!("{}: {}", g.claim, g.evidence))
+            .collect();
+        claims.push(Claim {
+            id: id.into(),
+            source: source.into(),
+            claim: claim.into(),
+            verdict: Verdict::all(picked.iter().map(|g| g.verdict)),
+            evidence: if failing.is_empty() {
+                format!("{} sweeps over decades of initial error, all within their bounds (see Fixed-time section)", picked.len())
+            } else {
+                format!("{} of {} sweeps grow: {}", failing.len(), picked.len(), failing.join("; "))
+            },
+        });
+    }
+    claims
+}

@@ -1,0 +1,329 @@
+//! Verdict logic fed synthetic measurements: each decision function at its
+//! boundary (a time equal to its bound holds, one ulp above fails; a value
+//! equal to a strict limit fails), and the report's claims judged on
+//! hand-built run summaries, so that a wrong threshold, an inverted
+//! comparison or evidence picked for the wrong claim fails here.
+
+use std::collections::BTreeMap;
+
+use asv_fixed_time::fixed_time::{assess, Growth};
+use asv_fixed_time::report::metrics::{
+    AssumptionCheck, ObserverMetrics, RunMetrics, SettlingTimes,
+};
+use asv_fixed_time::report::{fixed_time_claims, judge, Claim, RunBounds, RunSummary, StepHalving};
+use asv_fixed_time::scenario::Law;
+use asv_fixed_time::verdict::*;
+
+use Verdict::{Fails, Holds, NotCheckable};
+
+#[test]
+fn within_is_inclusive_at_the_bound_and_needs_a_bound() {
+    assert_eq!(within(Some(2.0), Some(2.0)), Holds);
+    assert_eq!(within(Some(2f64.next_up()), Some(2.0)), Fails);
+    assert_eq!(within(None, Some(2.0)), Fails, "not settled is a failure");
+    assert_eq!(within(Some(1.0), None), NotCheckable);
+    assert_eq!(within(None, None), NotCheckable);
+}
+
+#[test]
+fn a_conjunction_fails_on_any_failure_and_is_unknown_on_any_unknown() {
+    assert_eq!(Verdict::all([Holds, Holds]), Holds);
+    assert_eq!(Verdict::all([Holds, NotCheckable]), NotCheckable);
+    assert_eq!(Verdict::all([NotCheckable, Fails, Holds]), Fails);
+    assert_eq!(Verdict::all([]), NotCheckable, "nothing measured");
+    assert_eq!(Verdict::from_bool(true), Holds);
+    assert_eq!(Verdict::from_bool(false), Fails);
+    assert_eq!(format!("{:<6}|", Holds), "holds |");
+    assert_eq!(
+        serde_json::to_string(&NotCheckable).unwrap(),
+        "\"not checkable\""
+    );
+}
+
+#[test]
+fn similarity_and_strict_limits_at_their_boundaries() {
+    assert_eq!(
+        similar(Some(0.5), Some(1.0), 0.5),
+        Holds,
+        "|a − b| = fraction × max"
+    );
+    assert_eq!(similar(Some(0.5 - 1e-12), Some(1.0), 0.5), Fails);
+    assert_eq!(similar(Some(1.0), None, 0.5), Fails);
+    assert_eq!(all_below(&[1.0, 2.0], &[1.5, 2.5]), Holds);
+    assert_eq!(all_below(&[1.0, 2.5], &[1.5, 2.5]), Fails, "strict");
+}
+
+#[test]
+fn bounded_growth_with_and_without_a_bound() {
+    let t = |v: &[f64]| v.iter().map(|&x| Some(x)).collect::<Vec<_>>();
+    // With a bound: every time at most it, every time present.
+    assert_eq!(
+        bounded_growth(&t(&[1.0, 2.0, 3.0]), Some(3.0), 0.8, 0.0),
+        Holds
+    );
+    assert_eq!(
+        bounded_growth(&t(&[1.0, 2.0, 3.0]), Some(2.999), 0.8, 0.0),
+        Fails
+    );
+    assert_eq!(
+        bounded_growth(&[Some(1.0), None, Some(2.0)], Some(10.0), 0.8, 0.0),
+        Fails
+    );
+    // Without: the last three increments shrink by the factor (here exact in binary).
+    let halving = t(&[0.0, 1.0, 1.5, 1.75, 1.875]);
+    assert_eq!(
+        bounded_growth(&halving, None, 0.5, 0.0),
+        Holds,
+        "ratio = 0.5 exactly"
+    );
+    assert_eq!(bounded_growth(&halving, None, 0.49, 0.0), Fails);
+    assert_eq!(
+        bounded_growth(&halving, None, 0.49, 0.02),
+        Holds,
+        "within resolution"
+    );
+    // A constant increment per decade (the printed (2)) grows without end.
+    assert_eq!(
+        bounded_growth(&t(&[1.0, 2.67, 4.34, 6.01, 7.68]), None, 0.8, 0.02),
+        Fails
+    );
+    // Saturated times (increments ≈ 0) count as bounded.
+    assert_eq!(
+        bounded_growth(&t(&[8.0, 8.7, 8.7, 8.7, 8.7]), None, 0.8, 0.02),
+        Holds
+    );
+    // Too few decades for a trend.
+    assert_eq!(
+        bounded_growth(&t(&[1.0, 2.0, 2.1]), None, 0.8, 0.02),
+        NotCheckable
+    );
+}
+
+#[test]
+fn assess_uses_the_report_criteria() {
+    let c = Criteria::REPORT;
+    let scales = vec![1.0, 10.0, 100.0, 1e3, 1e4];
+    // Increments 1, 0.8, 0.64, 0.512: exactly the shrink factor (within resolution).
+    let g = assess(
+        "x",
+        scales.clone(),
+        vec![Some(0.0), Some(1.0), Some(1.8), Some(2.44), Some(2.952)],
+        1e-3,
+        None,
+    );
+    assert_eq!(g.verdict, Holds, "{}", g.evidence);
+    // Increments 1, 0.9, 0.81: above 0.8 by more than the resolution.
+    let g = assess(
+        "x",
+        scales.clone(),
+        vec![Some(0.0), Some(1.0), Some(1.9), Some(2.71), Some(3.439)],
+        1e-3,
+        None,
+    );
+    assert_eq!(g.verdict, Fails, "{}", g.evidence);
+    assert_eq!(c.growth_shrink_factor, 0.8);
+    let g = assess("x", scales, vec![Some(1.0); 5], 1e-3, Some(1.0));
+    assert_eq!(g.verdict, Holds);
+    assert!(
+        g.claim_id.is_empty(),
+        "the report, not the sweep, names the claim"
+    );
+}
+
+/// A run summary with the given times; everything else neutral.
+fn run(
+    surface: Option<f64>,
+    tracking: BTreeMap<&str, Option<f64>>,
+    total: Option<f64>,
+) -> RunSummary {
+    let map: BTreeMap<String, Option<f64>> =
+        tracking.iter().map(|(k, v)| (k.to_string(), *v)).collect();
+    RunSummary {
+        law: Law::Ismc,
+        section: "5.1".into(),
+        metrics: RunMetrics {
+            settling_time: SettlingTimes {
+                eta: map.clone(),
+                sigma: map,
+            },
+            surface_time: surface,
+            final_error: [("eta".to_string(), 1e-6)].into_iter().collect(),
+            peak_tau: [1.0; 3],
+            total_variation_tau: [1.0; 3],
+            chattering_ratio: [1.0; 3],
+            observer: None,
+            assumption: None,
+        },
+        bounds: RunBounds {
+            reaching: 1.0,
+            lemma1: 9.0,
+            observer: None,
+            observer_undefined: None,
+            total,
+            total_undefined: None,
+        },
+        step_halving: StepHalving {
+            step: 1e-3,
+            max_state_difference: 0.0,
+            max_input_difference: 0.0,
+        },
+        warnings: Vec::new(),
+    }
+}
+
+fn claim<'a>(claims: &'a [Claim], id: &str) -> &'a Claim {
+    claims
+        .iter()
+        .find(|c| c.id == id)
+        .unwrap_or_else(|| panic!("no claim {id}"))
+}
+
+fn ismc_runs(case1: RunSummary, case2: RunSummary) -> BTreeMap<String, RunSummary> {
+    [
+        ("ismc-case1".to_string(), case1),
+        ("ismc-case2".to_string(), case2),
+    ]
+    .into_iter()
+    .collect()
+}
+
+#[test]
+fn the_ismc_claims_at_their_boundaries() {
+    let c = Criteria::REPORT;
+    let at = |t: f64| BTreeMap::from([("1e-4", Some(t))]);
+    // Surface reached exactly at T₀ = 1, tracking exactly at T_f1 = 10: holds.
+    let claims = judge(
+        &ismc_runs(
+            run(Some(1.0), at(10.0), Some(10.0)),
+            run(Some(0.5), at(9.5), Some(10.0)),
+        ),
+        &c,
+    );
+    assert_eq!(claim(&claims, "ismc-reaching").verdict, Holds);
+    assert_eq!(claim(&claims, "ismc-fixed-time").verdict, Holds);
+    assert_eq!(
+        claim(&claims, "initial-condition-independence").verdict,
+        Holds,
+        "0.5 ≤ 0.1 × 10"
+    );
+    // One ulp late on the surface, or on tracking: fails.
+    let claims = judge(
+        &ismc_runs(
+            run(Some(1f64.next_up()), at(10f64.next_up()), Some(10.0)),
+            run(Some(0.5), at(8.0), Some(10.0)),
+        ),
+        &c,
+    );
+    assert_eq!(claim(&claims, "ismc-reaching").verdict, Fails);
+    assert_eq!(claim(&claims, "ismc-fixed-time").verdict, Fails);
+    assert_eq!(
+        claim(&claims, "initial-condition-independence").verdict,
+        Fails,
+        "2 > 0.1 × 10"
+    );
+    // The level the criteria name is the one read: a run measured only at
+    // 1e-3 has no 1e-4 time, which fails instead of panicking.
+    let only_1e3 = || run(Some(0.5), BTreeMap::from([("1e-3", Some(3.0))]), Some(10.0));
+    let claims = judge(&ismc_runs(only_1e3(), only_1e3()), &c);
+    assert_eq!(claim(&claims, "ismc-fixed-time").verdict, Fails);
+    // No T_f1 (undefined): not checkable.
+    let claims = judge(
+        &ismc_runs(run(Some(0.5), at(3.0), None), run(Some(0.5), at(3.0), None)),
+        &c,
+    );
+    assert_eq!(claim(&claims, "ismc-fixed-time").verdict, NotCheckable);
+}
+
+fn observer_run(
+    bounds: [Option<f64>; 3],
+    converged: [Option<f64>; 3],
+    chattering: f64,
+) -> RunSummary {
+    let mut r = run(Some(1.0), BTreeMap::from([("1e-3", Some(4.0))]), None);
+    r.law = Law::FtdoIsmc;
+    r.metrics.chattering_ratio = [chattering; 3];
+    r.metrics.observer = Some(ObserverMetrics {
+        estimates: "d".into(),
+        band: [0.1; 3],
+        convergence_time: converged,
+        peak_truth: [1.0 + 1e-12; 3],
+    });
+    r.metrics.assumption = Some(AssumptionCheck {
+        assumption: "1".into(),
+        sup_rate: [2.0, 5.0, 1.0],
+        beta: [9.0, 5.0, 3.0],
+        holds: [true, false, true],
+    });
+    r.bounds.observer = Some(bounds);
+    r.bounds.observer_undefined = Some(core::array::from_fn(|i| {
+        bounds[i].is_none().then(|| "gamma <= 1".to_string())
+    }));
+    r
+}
+
+#[test]
+fn the_observer_claims_at_their_boundaries() {
+    let c = Criteria::REPORT;
+    let judge_one = |r: RunSummary| judge(&BTreeMap::from([("ftdo-ismc".to_string(), r)]), &c);
+    // Undefined bounds on every axis: not checkable; band 0.1 of a peak just
+    // above 1: below the 10 % criterion; sup rate 5 = β on axis 2: fails
+    // (strict); chattering ratio exactly 2: fails (strict).
+    let claims = judge_one(observer_run([None; 3], [Some(1.0); 3], 2.0));
+    assert_eq!(
+        claim(&claims, "ftdo-fixed-time-observer").verdict,
+        NotCheckable
+    );
+    assert_eq!(claim(&claims, "ftdo-estimation").verdict, Holds);
+    assert_eq!(claim(&claims, "ftdo-assumption-1").verdict, Fails);
+    assert_eq!(claim(&claims, "ftdo-chattering-free").verdict, Fails);
+    assert_eq!(claim(&claims, "ftdo-ismc-tracking").verdict, Holds);
+    // One defined axis exceeded fails the claim, whatever the others.
+    let claims = judge_one(observer_run(
+        [Some(1.0), None, None],
+        [Some(1.5), Some(0.1), Some(0.1)],
+        1.0,
+    ));
+    assert_eq!(claim(&claims, "ftdo-fixed-time-observer").verdict, Fails);
+    assert_eq!(claim(&claims, "ftdo-chattering-free").verdict, Holds);
+    // Defined everywhere and met (at equality): holds.
+    let claims = judge_one(observer_run([Some(1.0); 3], [Some(1.0); 3], 1.0));
+    assert_eq!(claim(&claims, "ftdo-fixed-time-observer").verdict, Holds);
+}
+
+fn growth(id: &str, claim: &str, verdict: Verdict) -> Growth {
+    let mut g = assess(
+        claim,
+        vec![1.0, 10.0],
+        vec![Some(1.0), Some(1.0)],
+        1e-3,
+        Some(2.0),
+    );
+    g.claim_id = id.into();
+    g.verdict = verdict;
+    g
+}
+
+#[test]
+fn fixed_time_claims_take_their_evidence_by_id_not_by_prose() {
+    // The prose says "printed" and "observer error", the ids say otherwise.
+    let evidence = [
+        growth("laws-fixed-time", "printed observer error sweep", Holds),
+        growth("laws-fixed-time", "another", Holds),
+        growth("printed-lemma1", "corrected law", Fails),
+    ];
+    let claims = fixed_time_claims(&evidence);
+    assert_eq!(claim(&claims, "laws-fixed-time").verdict, Holds);
+    assert_eq!(claim(&claims, "printed-lemma1").verdict, Fails);
+    assert!(
+        claims.iter().all(|c| c.id != "observers-fixed-time"),
+        "no evidence, no claim"
+    );
+    let with_failure = [
+        growth("laws-fixed-time", "x", Holds),
+        growth("laws-fixed-time", "y", Fails),
+    ];
+    assert_eq!(
+        claim(&fixed_time_claims(&with_failure), "laws-fixed-time").verdict,
+        Fails
+    );
+}
