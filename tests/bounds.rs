@@ -6,7 +6,7 @@ use asv_fixed_time::control::*;
 use asv_fixed_time::fixed_time::{lemma1_growth, observer_growth};
 use asv_fixed_time::report::metrics::measure;
 use asv_fixed_time::scenario::Scenario;
-use asv_fixed_time::sim::{integrate_adaptive_until, AdaptiveTolerances};
+use asv_fixed_time::sim::{integrate_adaptive_until, AdaptiveTolerances, StepSeries};
 use nalgebra::{SVector, Vector3};
 use proptest::prelude::*;
 
@@ -253,20 +253,62 @@ fn assumptions_1_and_2_measured_along_the_runs() {
     for (got, want) in a.sup_rate.iter().zip([0.9, 1.8, 0.6]) {
         assert!((got - want * std::f64::consts::PI).abs() < 1e-3, "{got}");
     }
-    // Finding: along the 5.3 run Φ̇ (evaluated exactly at every recorded point)
-    // reaches [5.64, 9.49, 7.50] against β = [9, 7, 4], so Assumption 2
-    // (|Φ̇| ≤ h₀ < β) does not hold on axes 2 and 3.
+    // Finding: along the 5.3 run Φ̇ (evaluated exactly at every recorded
+    // point) exceeds β = [9, 7, 4] on axes 2 and 3, so Assumption 2
+    // (|Φ̇| ≤ h₀ < β) does not hold. sup|Φ̇| depends on the step (the switching
+    // of ν̇ at step level inflates it): measured at h, h/2, h/4, the verdict is
+    // taken from the h → 0 estimate (or the h/4 value where the differences do
+    // not shrink geometrically), which must still exceed β there.
     let sc = Scenario::preset("ftuo-ismc").unwrap();
-    let m = measure(&sc.run().unwrap(), Some(sc.observer.unwrap().beta));
-    let a = m.assumption.unwrap();
-    assert_eq!(
-        a.holds,
-        [true, false, false],
-        "sup |dPhi/dt| = {:?}",
-        a.sup_rate
+    let beta = sc.observer.unwrap().beta;
+    let rates: Vec<[f64; 3]> = [1e-3, 5e-4, 2.5e-4]
+        .iter()
+        .map(|&h| {
+            let trace = sc
+                .run_with(&asv_fixed_time::sim::SimConfig { step: h, ..sc.sim })
+                .unwrap();
+            measure(&trace, Some(beta)).assumption.unwrap().sup_rate
+        })
+        .collect();
+    let series: [StepSeries; 3] = core::array::from_fn(|i| {
+        StepSeries::from_halvings([rates[0][i], rates[1][i], rates[2][i]])
+    });
+    println!("sup |dPhi/dt| at h, h/2, h/4 and h -> 0: {series:?}");
+    // Refining the step never raises the sup (it removes switching spikes).
+    for (i, x) in series.iter().enumerate() {
+        assert!(
+            x.values[1] <= x.values[0] * (1.0 + 1e-9) && x.values[2] <= x.values[1] * (1.0 + 1e-9),
+            "axis {i}: {:?}",
+            x.values
+        );
+    }
+    let converged = series.map(|x| x.converged());
+    assert!(converged[0] < beta[0], "{converged:?}");
+    assert!(
+        converged[1] > beta[1] && converged[2] > beta[2],
+        "{converged:?}"
     );
-    for (got, want) in a.sup_rate.iter().zip([5.64, 9.49, 7.50]) {
-        assert!((got - want).abs() < 0.05, "{:?}", a.sup_rate);
+}
+
+#[test]
+fn step_series_recovers_order_and_limit_of_a_power_law() {
+    // X(h) = X₀ + C h^p exactly: Richardson gives p and X₀ back.
+    for (x0, c, p) in [(5.0, 2.0, 0.5), (-1.0, 0.3, 1.0), (7.8, -4.0, 2.0)] {
+        let x = |h: f64| x0 + c * h.powf(p);
+        let s = StepSeries::from_halvings([x(1e-3), x(5e-4), x(2.5e-4)]);
+        assert!((s.order.unwrap() - p).abs() < 1e-9, "{s:?}");
+        assert!(
+            (s.extrapolated.unwrap() - x0).abs() < 1e-9 * (1.0 + x0.abs()),
+            "{s:?}"
+        );
+        assert_eq!(s.converged(), s.extrapolated.unwrap());
+    }
+    // Not in the asymptotic range (growing or sign-changing differences): no order,
+    // and the verdict value is the finest step's.
+    for values in [[1.0, 1.0, 1.0], [1.0, 2.0, 1.5], [3.0, 2.9, 2.5]] {
+        let s = StepSeries::from_halvings(values);
+        assert_eq!(s.order, None, "{values:?}");
+        assert_eq!(s.converged(), values[2]);
     }
 }
 

@@ -167,6 +167,7 @@ fn run(
             max_state_difference: 0.0,
             max_input_difference: 0.0,
         },
+        step_convergence: None,
         warnings: Vec::new(),
     }
 }

@@ -132,15 +132,43 @@ pub fn judge(runs: &BTreeMap<String, RunSummary>, criteria: &Criteria) -> Vec<Cl
                 format!("the bound is undefined for the paper's own gains: {}; the guarantee needs gamma > 1 (errata E8)", undefined.join("; "))
             },
         });
-        let a = r.metrics.assumption.as_ref().unwrap();
+        let Some(a) = r.metrics.assumption.as_ref() else {
+            continue;
+        };
+        // The verdict from the step-converged sup rate where it was measured
+        // at h, h/2, h/4 (the switching at step level inflates it), else at h.
+        let (rate, how) = match &r.step_convergence {
+            Some(c) => (
+                c.sup_rate.map(|x| x.converged()),
+                format!(
+                    "; at h = {:e}, h/2, h/4: {}; h -> 0 estimate (Richardson, observed order {})",
+                    c.steps[0],
+                    (0..3)
+                        .map(|k| format!(
+                            "[{:.3}, {:.3}, {:.3}]",
+                            c.sup_rate[0].values[k],
+                            c.sup_rate[1].values[k],
+                            c.sup_rate[2].values[k]
+                        ))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    c.sup_rate
+                        .iter()
+                        .map(|x| x.order.map_or("none".to_string(), |p| format!("{p:.2}")))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            ),
+            None => (a.sup_rate, String::new()),
+        };
         claims.push(Claim {
             id: format!("{id}-assumption-{}", a.assumption),
             source: format!("Assumption {}", a.assumption),
             claim: format!("sup |d/dt {}_i| < beta_i", o.estimates),
-            verdict: all_below(&a.sup_rate, &a.beta),
+            verdict: all_below(&rate, &a.beta),
             evidence: format!(
-                "sup rate [{:.3}, {:.3}, {:.3}] vs beta [{}, {}, {}]",
-                a.sup_rate[0], a.sup_rate[1], a.sup_rate[2], a.beta[0], a.beta[1], a.beta[2]
+                "sup rate [{:.3}, {:.3}, {:.3}] vs beta [{}, {}, {}]{how}",
+                rate[0], rate[1], rate[2], a.beta[0], a.beta[1], a.beta[2]
             ),
         });
         let level = criteria.observer_tracking_level;

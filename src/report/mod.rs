@@ -17,7 +17,7 @@ use crate::bounds::{
 };
 use crate::control::FixedTimeLaw;
 use crate::scenario::{Law, Scenario, SECTION5_RUNS};
-use crate::sim::{SimConfig, SimulationError, Trace};
+use crate::sim::{SimConfig, SimulationError, StepSeries, Trace};
 use crate::verdict::{within, Criteria, Verdict};
 pub use claims::{fixed_time_claims, judge};
 use metrics::{measure, RunMetrics};
@@ -59,6 +59,19 @@ pub struct StepHalving {
     pub max_input_difference: f64,
 }
 
+/// The observer run's step-dependent numbers at h, h/2, h/4 (the sign()
+/// switching at step level inflates them), with observed order and h → 0
+/// estimate per axis.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StepConvergence {
+    /// h, h/2, h/4.
+    pub steps: [f64; 3],
+    /// Post-convergence band of |x − x̂| per axis.
+    pub band: [StepSeries; 3],
+    /// sup|ḋᵢ| or sup|Φ̇ᵢ| (Assumption 1 or 2) per axis.
+    pub sup_rate: [StepSeries; 3],
+}
+
 /// The theoretical times of one run (s); `None` where undefined, with why.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RunBounds {
@@ -90,6 +103,8 @@ pub struct RunSummary {
     pub bounds: RunBounds,
     /// Step-halving evidence.
     pub step_halving: StepHalving,
+    /// For the observer runs: band and assumption rate at h, h/2, h/4.
+    pub step_convergence: Option<StepConvergence>,
     /// Warnings of the law's parameters (γ ≤ 1).
     pub warnings: Vec<String>,
 }
@@ -387,6 +402,36 @@ pub fn run_scenario(
     let controller = built.controller.as_ref();
     let beta = controller.observer_gains().map(|g| g.beta);
     let metrics = measure(&trace, beta);
+    let step_convergence = match beta {
+        None => None,
+        Some(_) => {
+            let quarter = SimConfig {
+                step: scenario.sim.step / 4.0,
+                ..scenario.sim
+            };
+            let finest = built.closed_loop().run(&scenario.initial, &quarter)?;
+            let by_step = [&metrics, &measure(&fine, beta), &measure(&finest, beta)];
+            let series =
+                |pick: &dyn Fn(&RunMetrics) -> Option<[f64; 3]>| -> Option<[StepSeries; 3]> {
+                    let v: Vec<[f64; 3]> =
+                        by_step.iter().map(|m| pick(m)).collect::<Option<_>>()?;
+                    Some(core::array::from_fn(|i| {
+                        StepSeries::from_halvings([v[0][i], v[1][i], v[2][i]])
+                    }))
+                };
+            match (
+                series(&|m| m.observer.as_ref().map(|o| o.band)),
+                series(&|m| m.assumption.as_ref().map(|a| a.sup_rate)),
+            ) {
+                (Some(band), Some(sup_rate)) => Some(StepConvergence {
+                    steps: [scenario.sim.step, half.step, quarter.step],
+                    band,
+                    sup_rate,
+                }),
+                _ => None,
+            }
+        }
+    };
     let reaching = reaching_time_bound(controller.reaching_law().gains());
     let gains = scenario.fixed_time;
     let key = if gains == crate::control::FixedTimeGains::uniform(gains.rho, 5.0) {
@@ -450,6 +495,7 @@ pub fn run_scenario(
             max_state_difference: ds,
             max_input_difference: dt,
         },
+        step_convergence,
         warnings: controller
             .warnings()
             .iter()
@@ -526,6 +572,35 @@ pub fn markdown(summary: &Summary) -> String {
                 b.join("; "),
                 a.sup_rate[0], a.sup_rate[1], a.sup_rate[2], a.beta[0], a.beta[1], a.beta[2]
             ));
+        }
+    }
+    let convergence: Vec<(&String, &StepConvergence)> = summary
+        .runs
+        .iter()
+        .filter_map(|(n, r)| r.step_convergence.as_ref().map(|c| (n, c)))
+        .collect();
+    if !convergence.is_empty() {
+        md.push_str("
+Both the band and the sup rate depend on the step (the sign() switching acts at step level). At h, h/2, h/4, with the observed order p = log₂ of the ratio of successive differences and the Richardson estimate for h → 0 (the Assumption verdicts use it; `—`: the differences do not shrink geometrically, the h/4 value is used). The bands tend to 0: a small negative estimate is 0 within the extrapolation's error.
+
+| run | quantity | axis | h | h/2 | h/4 | p | h → 0 |
+|---|---|---|---|---|---|---|---|
+");
+        for (name, c) in convergence {
+            for (what, series) in [("band", &c.band), ("sup rate", &c.sup_rate)] {
+                for (i, x) in series.iter().enumerate() {
+                    md.push_str(&format!(
+                        "| {name} | {what} | {} | {:.4} | {:.4} | {:.4} | {} | {} |\n",
+                        i + 1,
+                        x.values[0],
+                        x.values[1],
+                        x.values[2],
+                        x.order.map_or("—".to_string(), |p| format!("{p:.2}")),
+                        x.extrapolated
+                            .map_or("—".to_string(), |v| format!("{v:.4}")),
+                    ));
+                }
+            }
         }
     }
     md.push_str(concat!(

@@ -17,5 +17,5 @@ pub use closed_loop::{
     rk4_step, ClosedLoop, ClosedLoopState, InitialConditions, Sample, SimConfig, SimulationError,
     Trace, STATE_DIM,
 };
-pub use metrics::{settling_time, total_variation};
+pub use metrics::{settling_time, total_variation, StepSeries};
 pub use monitor::{lyapunov_monitor, LyapunovPoint};
