@@ -916,7 +916,7 @@ pub fn run_all(
         (Vec::new(), Vec::new())
     };
     let summary = Summary {
-        schema: 1,
+        schema: 2,
         integration: integration(&scenarios[0].sim),
         lemma1: certificates
             .iter()
