@@ -1,39 +1,92 @@
-//! Command-line front end of asv-fixed-time: parses arguments, calls the
-//! library, prints progress and errors.
+//! Command-line front end of asv-fixed-time: parses arguments (clap), calls
+//! the library, shows progress (indicatif) and prints errors with their
+//! causes (anyhow). Bad arguments exit with code 2 and a usage message;
+//! failures of a run or a file exit with code 1.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
+use anyhow::{Context, Result};
 use asv_fixed_time::report;
 use asv_fixed_time::scenario::{Scenario, SECTION5_RUNS};
+use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-const USAGE: &str = "usage:
-  asv-fixed-time reproduce [--out DIR]            run Section 5 (5 runs), write traces/, figures/, report.md, summary.json (default DIR: out)
-  asv-fixed-time simulate SCENARIO.toml --out DIR run one scenario file and write the same outputs
-  asv-fixed-time presets --out DIR                write the five Section 5 scenario files";
+/// Fixed-time trajectory tracking of a surface vessel (Cui & Sun, Complexity
+/// 2020), reproduced and verified.
+#[derive(Parser)]
+#[command(version, about)]
+struct Cli {
+    /// No progress display (it is also hidden when stderr is not a terminal).
+    #[arg(long, short, global = true)]
+    quiet: bool,
+    #[command(subcommand)]
+    command: Command,
+}
 
-fn out_dir(args: &[String]) -> Result<Option<PathBuf>, String> {
-    match args.iter().position(|a| a == "--out") {
-        None => Ok(None),
-        Some(i) => args
-            .get(i + 1)
-            .map(|d| Some(PathBuf::from(d)))
-            .ok_or_else(|| "--out needs a directory".to_string()),
+#[derive(Subcommand)]
+enum Command {
+    /// Run Section 5 (five runs, sweeps, certificates) and write traces/,
+    /// figures/, report.md and summary.json.
+    Reproduce {
+        /// Output directory.
+        #[arg(long, value_name = "DIR", default_value = "out")]
+        out: PathBuf,
+    },
+    /// Run one scenario file and write the same outputs for it.
+    Simulate {
+        /// The scenario file (TOML; see scenarios/ for the presets).
+        scenario: PathBuf,
+        /// Output directory.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+    },
+    /// Write the five Section 5 scenario files.
+    Presets {
+        /// Output directory.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+    },
+}
+
+/// A spinner on stderr showing the current phase and the elapsed time;
+/// hidden with `--quiet` or when stderr is not a terminal.
+fn spinner(quiet: bool) -> ProgressBar {
+    let bar = ProgressBar::new_spinner();
+    if quiet {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
     }
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {msg}")
+            .expect("a valid template"),
+    );
+    bar.enable_steady_tick(Duration::from_millis(120));
+    bar
 }
 
-fn progress(start: Instant) -> impl FnMut(&str) {
-    move |msg: &str| eprintln!("[{:6.2} s] {msg}", start.elapsed().as_secs_f64())
+fn write_presets(out: &Path) -> Result<()> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    for name in SECTION5_RUNS {
+        let path = out.join(format!("{name}.toml"));
+        let scenario = Scenario::preset(name).with_context(|| format!("preset {name}"))?;
+        let text = format!(
+            "# Section 5 preset `{name}` of Cui & Sun (2020); see docs/errata.md#r3.\n{}",
+            scenario.to_toml()
+        );
+        std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(())
 }
 
-fn run(args: &[String]) -> Result<(), String> {
+fn run(cli: Cli) -> Result<()> {
     let start = Instant::now();
-    match args.first().map(String::as_str) {
-        Some("reproduce") => {
-            let out = out_dir(args)?.unwrap_or_else(|| PathBuf::from("out"));
-            let summary =
-                report::reproduce(&out, &mut progress(start)).map_err(|e| e.to_string())?;
+    let bar = spinner(cli.quiet);
+    let mut progress = |msg: &str| bar.set_message(msg.to_string());
+    match cli.command {
+        Command::Reproduce { out } => {
+            let summary = report::reproduce(&out, &mut progress)?;
+            bar.finish_and_clear();
             for c in &summary.claims {
                 eprintln!("  {:<14} {}", c.verdict, c.claim);
             }
@@ -42,51 +95,35 @@ fn run(args: &[String]) -> Result<(), String> {
                 out.display(),
                 start.elapsed().as_secs_f64()
             );
-            Ok(())
         }
-        Some("simulate") => {
-            let file = args
-                .get(1)
-                .filter(|a| !a.starts_with("--"))
-                .ok_or("simulate needs a scenario file")?;
-            let out = out_dir(args)?.ok_or("simulate needs --out DIR")?;
-            let text = std::fs::read_to_string(file).map_err(|e| format!("{file}: {e}"))?;
-            let scenario = Scenario::from_toml(&text).map_err(|e| format!("{file}: {e}"))?;
-            report::simulate(&scenario, &out, &mut progress(start)).map_err(|e| e.to_string())?;
+        Command::Simulate { scenario, out } => {
+            let text = std::fs::read_to_string(&scenario)
+                .with_context(|| format!("reading {}", scenario.display()))?;
+            let parsed = Scenario::from_toml(&text)
+                .with_context(|| format!("scenario file {}", scenario.display()))?;
+            report::simulate(&parsed, &out, &mut progress)?;
+            bar.finish_and_clear();
             eprintln!(
                 "wrote {} in {:.1} s",
                 out.display(),
                 start.elapsed().as_secs_f64()
             );
-            Ok(())
         }
-        Some("presets") => {
-            let out = out_dir(args)?.ok_or("presets needs --out DIR")?;
-            std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-            for name in SECTION5_RUNS {
-                let path = out.join(format!("{name}.toml"));
-                let text = format!(
-                    "# Section 5 preset `{name}` of Cui & Sun (2020); see docs/errata.md#r3.\n{}",
-                    Scenario::preset(name).expect("preset").to_toml()
-                );
-                std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
-            }
-            Ok(())
+        Command::Presets { out } => {
+            write_presets(&out)?;
+            bar.finish_and_clear();
         }
-        Some("--help") | Some("-h") | Some("help") => {
-            println!("{USAGE}");
-            Ok(())
-        }
-        _ => Err(USAGE.to_string()),
     }
+    Ok(())
 }
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match run(&args) {
+    // clap prints usage and exits with code 2 on a bad argument, 0 on --help.
+    let cli = Cli::parse();
+    match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            eprintln!("error: {e:#}");
             ExitCode::FAILURE
         }
     }

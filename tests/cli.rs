@@ -1,4 +1,5 @@
-//! The command-line tool on bad input: a clear error and exit code 1, never a panic.
+//! The command-line tool on bad input: a clear error, exit code 1 for a bad
+//! file or run and 2 for bad arguments (with usage), never a panic.
 
 use std::process::Command;
 
@@ -43,11 +44,45 @@ fn bad_scenarios_and_arguments_give_errors_not_panics() {
         out.to_str().unwrap(),
     ]);
     assert!(code == 1 && err.contains("no-such-file.toml"), "{err}");
-    let (code, err) = run(&["simulate", bad.to_str().unwrap()]);
-    assert!(code == 1 && err.contains("--out"), "{err}");
-    let (code, err) = run(&["fly"]);
-    assert!(code == 1 && err.contains("usage"), "{err}");
-    let (code, _) = run(&["--help"]);
-    assert_eq!(code, 0);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_arguments_are_refused_with_usage_and_exit_code_2() {
+    // A mistyped flag must not fall back to a default: `--outt` once wrote
+    // into ./out without a word.
+    let (code, err) = run(&["reproduce", "--outt", "somewhere"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--outt") && err.contains("Usage"), "{err}");
+    let (code, err) = run(&["simulate", "x.toml"]);
+    assert!(code == 2 && err.contains("--out"), "missing value: {err}");
+    let (code, err) = run(&["reproduce", "--out"]);
+    assert!(
+        code == 2 && err.contains("--out"),
+        "flag without value: {err}"
+    );
+    let (code, err) = run(&["fly"]);
+    assert!(code == 2 && err.contains("Usage"), "{err}");
+    for args in [
+        &["--help"][..],
+        &["simulate", "--help"],
+        &["reproduce", "--help"],
+        &["presets", "--help"],
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_asv-fixed-time"))
+            .args(args)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(0), "{args:?}");
+        assert!(
+            String::from_utf8_lossy(&out.stdout).contains("Usage"),
+            "{args:?}"
+        );
+    }
+    let out = Command::new(env!("CARGO_BIN_EXE_asv-fixed-time"))
+        .arg("--version")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&out.stdout).contains(env!("CARGO_PKG_VERSION")));
 }
