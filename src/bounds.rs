@@ -2,11 +2,11 @@
 //! of Lemma 2 applied to (27), the Lemma 1 settling time t_f (numerical
 //! certificate; the paper gives no formula), the observer time bound after
 //! (30). The measured checks of Assumptions 1 and 2 are in
-//! [`crate::report::metrics::AssumptionCheck`].
+//! [`crate::report::measurement::AssumptionCheck`].
 
 use nalgebra::Vector3;
 
-use crate::control::{FixedTimeLaw, ObserverGains, ReachingGains};
+use crate::control::{ObserverGains, ReachingGains};
 
 /// T₀ of Theorem 1, Lemma 2 applied per component to V = sᵢ²/2 (errata E6):
 /// V̇ = −2^((α+1)/2)ξ₁V^((α+1)/2) − 2^((β+1)/2)ξ₂V^((β+1)/2), so
@@ -59,105 +59,6 @@ pub fn exact_reaching_time(g: &ReachingGains, s0: f64) -> f64 {
 pub fn reaching_time_supremum(g: &ReachingGains) -> f64 {
     let big = 1e12_f64;
     exact_reaching_time(g, big) + big.powf(1.0 - g.beta) / (g.xi_2 * (g.beta - 1.0))
-}
-
-/// A numerical certificate for the Lemma 1 settling time t_f.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SettlingCertificate {
-    /// The largest measured settling time over the grid.
-    pub grid_supremum: f64,
-    /// The initial state (x₁, x₂) where it was measured.
-    pub argmax: (f64, f64),
-    /// The bound t_f: the grid supremum plus the geometric tail beyond the
-    /// grid's largest radius (see [`lemma1_settling_certificate`]).
-    pub bound: f64,
-    /// Settling times along the radius, one per decade, for the direction of
-    /// the argmax (how the time grows with the initial state).
-    pub decade_times: Vec<(f64, f64)>,
-    /// The ratio q of successive per-decade increments in the far field.
-    pub tail_ratio: f64,
-    /// Settling threshold on |x|∞.
-    pub tolerance: f64,
-    /// The gains of the law certified.
-    pub gains: crate::control::FixedTimeGains,
-}
-
-/// Numerical certificate for t_f of Lemma 1 (the paper gives no bound, errata
-/// E15). For initial states on a grid of `directions` angles × the
-/// decades 10^`min_decade` … 10^`max_decade` in radius, the settling time to
-/// |x|∞ < `tolerance` is measured with the adaptive pair.
-///
-/// Why the grid supremum bounds all states: the closed loop is bi-limit
-/// homogeneous (errata R6; Andrieu, Praly and Astolfi, SIAM J. Control Optim.
-/// 47(4), 2008, and ref. [33]): its ϱ' part has degree κ∞ = (1−ϱ)/(2−ϱ) > 0,
-/// so far from the origin the time to cross a decade of radius shrinks by
-/// ≈ q = 10^(−κ∞) per decade. The certificate measures q on the outermost
-/// decades and adds the geometric tail Δ·q/(1−q) of the last increment Δ; it is
-/// a numerical certificate, not a proof, and says so.
-pub fn lemma1_settling_certificate(
-    law: &FixedTimeLaw,
-    directions: usize,
-    min_decade: i32,
-    max_decade: i32,
-    tolerance: f64,
-    horizon: f64,
-) -> SettlingCertificate {
-    // Each run stops once |x|∞ < tolerance·1e-3: near the origin the ϱ₁, ϱ₂
-    // part is homogeneous of negative degree, so a trajectory from a ball of
-    // radius r stays within c·r with c independent of r and does not return above
-    // the tolerance; without the stop the error control grinds on at x ≈ 0.
-    let settle = |x1: f64, x2: f64| -> f64 {
-        crate::fixed_time::lemma1_settling_time(
-            law,
-            nalgebra::Vector2::new(x1, x2),
-            tolerance,
-            horizon,
-        )
-        .unwrap_or(f64::INFINITY)
-    };
-    let mut best = (f64::NEG_INFINITY, (0.0, 0.0), 0usize);
-    for k in 0..directions {
-        let angle = core::f64::consts::PI * k as f64 / directions as f64;
-        let (s, c) = angle.sin_cos();
-        for decade in min_decade..=max_decade {
-            let r = 10f64.powi(decade);
-            // Both half-planes: the law is odd, so (−x) settles like x.
-            let t = settle(r * c, r * s);
-            if t > best.0 {
-                best = (t, (r * c, r * s), k);
-            }
-        }
-    }
-    let angle = core::f64::consts::PI * best.2 as f64 / directions as f64;
-    let (s, c) = angle.sin_cos();
-    let decade_times: Vec<(f64, f64)> = (min_decade..=max_decade)
-        .map(|d| {
-            let r = 10f64.powi(d);
-            (r, settle(r * c, r * s))
-        })
-        .collect();
-    let n = decade_times.len();
-    let (tail_ratio, last_increment) = if n >= 3 {
-        let d1 = decade_times[n - 2].1 - decade_times[n - 3].1;
-        let d2 = decade_times[n - 1].1 - decade_times[n - 2].1;
-        ((d2 / d1).clamp(0.0, 1.0), d2.max(0.0))
-    } else {
-        (1.0, f64::INFINITY)
-    };
-    let tail = if tail_ratio < 1.0 {
-        last_increment * tail_ratio / (1.0 - tail_ratio)
-    } else {
-        f64::INFINITY
-    };
-    SettlingCertificate {
-        grid_supremum: best.0,
-        argmax: best.1,
-        bound: best.0 + tail,
-        decade_times,
-        tail_ratio,
-        tolerance,
-        gains: *law.gains(),
-    }
 }
 
 /// Why the observer time bound after (30) is not defined.

@@ -4,21 +4,24 @@
 //! Tracking Control of Autonomous Surface Vehicle with Model Uncertainties and
 //! Disturbances", *Complexity* 2020, article 3281368.
 //!
-//! | module | paper |
-//! |---|---|
-//! | [`vessel`] | Section 3: M (10), C(ν) (11), D(ν) (12), plant (6)–(7), passivity (errata R5) |
-//! | [`kinematics`] | eqs. (8)–(9), Section 4.1: σ = Rν (15), (16), Θ (17), (19) |
-//! | [`scalar`] | ⌈x⌋^a of Lemma 1, parameter conversion |
-//! | [`reference`] | desired trajectory (13)–(14), τ_d of Section 5 |
-//! | [`disturbance`] | d(t) of (7) and (42), Assumption 1 |
-//! | [`control`] | Section 4: Lemma 1 (2)–(3), (22)–(24), FTDO (29)–(31), FTUO (36)–(39) |
-//! | [`sim`] | closed loop of (6)–(7), (13)–(14) and the controller states; RK4, DOPRI5; Lyapunov monitor (26)–(27) |
-//! | [`bounds`] | T₀ of Lemma 2 on (27), Lemma 1 t_f certificate, observer time after (30) |
-//! | [`verdict`] | verdicts, the report's criteria, the functions that decide them |
-//! | [`fixed_time`] | fixed-time claims tested over decades of initial error |
-//! | [`scenario`] | Section 5 presets (errata R3), scenario files |
-//! | [`report`] | Section 5 traces, Figures 1–17, claims-vs-measured report |
-//! | [`error`] | parameter errors naming the field |
+//! Layers, bottom to top; each module imports only from the ones above it
+//! in this table (`tests/architecture.rs` checks it; `docs/architecture.md`
+//! draws it):
+//!
+//! | layer | module | paper |
+//! |---|---|---|
+//! | 0 | [`error`], [`scalar`] | parameter errors naming the field; ⌈x⌋^a of Lemma 1 |
+//! | 1 | [`geometry`] | R(φ), S(r) of eqs. (8)–(9), σ = Rν (15), S(σ₃)σ |
+//! | 2 | [`vessel`] | Section 3: M (10), C(ν) (11), D(ν) (12), plant (6)–(7), passivity (errata R5) |
+//! | 3 | [`transform`] | Section 4.1: Θ (17), (19), the transformed dynamics (16) |
+//! | 4 | [`reference`], [`disturbance`] | desired trajectory (13)–(14); d(t) of (7) and (42) |
+//! | 5 | [`control`] | Section 4: Lemma 1 (2)–(3), (22)–(24), FTDO (29)–(31), FTUO (36)–(39) |
+//! | 6 | [`sim`] | closed loop of (6)–(7), (13)–(14) and the controller states; RK4, DOPRI5 |
+//! | 7 | [`bounds`] | T₀ of Lemma 2 on (27), the exact reaching time, the observer time after (30) |
+//! | 8 | [`certificate`], [`verdict`] | the Lemma 1 t_f certificate; verdicts and their criteria |
+//! | 9 | [`studies`] | fixed-time claims tested over decades of initial error |
+//! | 10 | [`scenario`] | Section 5 presets (errata R3), scenario files |
+//! | 11 | [`report`] | Section 5 traces, Figures 1–17, claims-vs-measured report |
 //!
 //! ## Example
 //!
@@ -41,15 +44,17 @@
 #![warn(missing_docs)]
 
 pub mod bounds;
+pub mod certificate;
 pub mod control;
 pub mod disturbance;
 pub mod error;
-pub mod fixed_time;
-pub mod kinematics;
+pub mod geometry;
 pub mod reference;
 pub mod report;
 pub mod scalar;
 pub mod scenario;
 pub mod sim;
+pub mod studies;
+pub mod transform;
 pub mod verdict;
 pub mod vessel;

@@ -3,10 +3,10 @@
 
 use asv_fixed_time::bounds::*;
 use asv_fixed_time::control::*;
-use asv_fixed_time::fixed_time::{lemma1_growth, observer_growth};
-use asv_fixed_time::report::metrics::measure;
+use asv_fixed_time::report::measurement::measure;
 use asv_fixed_time::scenario::Scenario;
 use asv_fixed_time::sim::{integrate_adaptive_until, AdaptiveTolerances, StepSeries};
+use asv_fixed_time::studies::{lemma1_growth, observer_growth, Lemma1Sweep, ObserverErrorSweep};
 use nalgebra::{SVector, Vector3};
 use proptest::prelude::*;
 
@@ -134,16 +134,22 @@ fn printed_lemma1_is_not_fixed_time_and_corrected_is() {
     // the corrected law stays below the certified t_f.
     let t_f = crate::common::section5_certificate(0.7).bound;
     let angle = std::f64::consts::PI / 48.0;
-    let corrected = lemma1_growth(&law, angle, -2, 7, 0.5, 1e-4, 40.0, Some(t_f));
+    let sweep = Lemma1Sweep {
+        angle,
+        decades: (-2, 7),
+        offset: 0.5,
+        threshold: 1e-4,
+        horizon: 40.0,
+        bound: Some(t_f),
+    };
+    let corrected = lemma1_growth(&law, &sweep);
     let printed = lemma1_growth(
         &law.with_form(Lemma1Form::Printed),
-        angle,
-        -2,
-        7,
-        0.5,
-        1e-4,
-        60.0,
-        None,
+        &Lemma1Sweep {
+            horizon: 60.0,
+            bound: None,
+            ..sweep
+        },
     );
     assert_eq!(
         corrected.verdict,
@@ -157,7 +163,7 @@ fn printed_lemma1_is_not_fixed_time_and_corrected_is() {
         "{}",
         printed.evidence
     );
-    let last = |g: &asv_fixed_time::fixed_time::Growth| g.times.last().unwrap().unwrap();
+    let last = |g: &asv_fixed_time::studies::Growth| g.times.last().unwrap().unwrap();
     assert!(
         last(&printed) > 15.0 && last(&corrected) < t_f,
         "printed {} corrected {}",
@@ -209,19 +215,18 @@ fn the_observer_error_time_grows_with_the_initial_error() {
     // so the time grows like |χ₁(0)|/β, whatever γ (measured: 1.56, 10.8, 111.6 s
     // for χ₁(0) = 10, 100, 1000 on axis 1 of 5.2).
     for gamma in [0.3, 1.5] {
-        let g = observer_growth(
-            6.0,
-            6.0,
+        let g = observer_growth(&ObserverErrorSweep {
+            lambda_1: 6.0,
+            lambda_2: 6.0,
             gamma,
-            9.0,
-            0.9 * std::f64::consts::PI,
-            0.1 * std::f64::consts::PI,
-            0,
-            3,
-            0.2,
-            1e-4,
-            None,
-        );
+            beta: 9.0,
+            kappa: 0.9 * std::f64::consts::PI,
+            omega: 0.1 * std::f64::consts::PI,
+            decades: (0, 3),
+            threshold: 0.2,
+            step: 1e-4,
+            bound: None,
+        });
         assert_eq!(
             g.verdict,
             asv_fixed_time::verdict::Verdict::Fails,
@@ -318,7 +323,7 @@ fn the_exact_lumped_disturbance_rate_matches_finite_differences() {
     // difference of Φ along the same velocity field, φ ± δr, ν ± δν̇, t ± δ, at
     // every recorded point of the 5.3 run after 0.1 s (away from ν = 0).
     use asv_fixed_time::disturbance::{Disturbance, SinusoidalDisturbance};
-    use asv_fixed_time::kinematics::rotation;
+    use asv_fixed_time::geometry::rotation;
     use asv_fixed_time::vessel::Vessel;
     let vessel = Vessel::cybership2();
     let d = SinusoidalDisturbance::paper();

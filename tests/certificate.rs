@@ -10,8 +10,8 @@
 //! at ϱ = 0.3, x0 = 1e-3(cos π/6, sin π/6), an excursion the samples miss):
 //! [`AGREEMENT`] states that window.
 
+use asv_fixed_time::certificate::lemma1_settling_time;
 use asv_fixed_time::control::{FixedTimeGains, FixedTimeLaw};
-use asv_fixed_time::fixed_time::lemma1_settling_time;
 use asv_fixed_time::report::{CERTIFICATE_DIRECTIONS, CERTIFICATE_TOLERANCE};
 use nalgebra::Vector2;
 use serde::Deserialize;

@@ -171,10 +171,10 @@ pub fn golden_rows(run: &str) -> Vec<GoldenRow> {
 
 /// The Lemma 1 t_f certificate of the report's grid for the Section 5 gains
 /// (k = 5, `rho` = 0.7 or 0.3), computed once per test binary.
-pub fn section5_certificate(rho: f64) -> &'static asv_fixed_time::bounds::SettlingCertificate {
+pub fn section5_certificate(rho: f64) -> &'static asv_fixed_time::certificate::SettlingCertificate {
     use asv_fixed_time::control::{FixedTimeGains, FixedTimeLaw};
     use std::sync::OnceLock;
-    static CERTIFICATES: [OnceLock<asv_fixed_time::bounds::SettlingCertificate>; 2] =
+    static CERTIFICATES: [OnceLock<asv_fixed_time::certificate::SettlingCertificate>; 2] =
         [OnceLock::new(), OnceLock::new()];
     let slot = match rho {
         0.7 => 0,

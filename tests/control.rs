@@ -2,7 +2,7 @@
 //! warnings, and the discrete-time (sampled) use.
 
 use asv_fixed_time::control::*;
-use asv_fixed_time::kinematics::{earth_velocity, rotation};
+use asv_fixed_time::geometry::{earth_velocity, rotation};
 use asv_fixed_time::vessel::Vessel;
 use nalgebra::{Matrix3x6, SVector, Vector3};
 use num_dual::{jacobian, DualSVec64};

@@ -94,7 +94,7 @@ fn group_values(row: &GoldenRow, group: &str) -> Vec<f64> {
 /// the mean τ over each 0.1 s interval (τ at every RK4 step), written with
 /// the csv crate; values keep their shortest round-trip decimal form.
 fn golden_csv(trace: &Trace) -> String {
-    let text = trace_csv(trace, GOLDEN_STRIDE);
+    let text = trace_csv(trace, GOLDEN_STRIDE).unwrap();
     let mut reader = csv::Reader::from_reader(text.as_bytes());
     let mut writer = csv::Writer::from_writer(Vec::new());
     let mut header = reader.headers().unwrap().clone();

@@ -4,7 +4,8 @@
 
 use asv_fixed_time::bounds::reaching_time_bound;
 use asv_fixed_time::control::*;
-use asv_fixed_time::kinematics::{rotation, skew, theta};
+use asv_fixed_time::geometry::{rotation, skew};
+use asv_fixed_time::transform::theta;
 use asv_fixed_time::vessel::{Vessel, VesselParams};
 use nalgebra::{Matrix3, Vector3};
 use serde_json::Value;

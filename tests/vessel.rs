@@ -89,7 +89,7 @@ proptest! {
         let m = vessel.mass_matrix();
         let nu_dot = vessel.acceleration(phi, &nu, &tau, &d);
         let power = nu.dot(&(m * nu_dot));
-        let r = asv_fixed_time::kinematics::rotation(phi);
+        let r = asv_fixed_time::geometry::rotation(phi);
         let balance = nu.dot(&tau) - dissipated_power(&vessel, &nu) + nu.dot(&(m * r.transpose() * d));
         prop_assert!((power - balance).abs() <= 1e-11 * (1.0 + balance.abs()), "{power} vs {balance}");
     }
@@ -287,7 +287,7 @@ fn the_plant_step_does_not_allocate() {
             let (a, b) = vessel.plant_rhs(&eta, &nu, &tau, &d);
             acc += a.sum() + b.sum();
             acc += vessel.plant_jacobian(&eta, &nu, &d).sum();
-            acc += asv_fixed_time::kinematics::theta(&vessel, eta[2], &nu).sum();
+            acc += asv_fixed_time::transform::theta(&vessel, eta[2], &nu).sum();
         }
         acc
     });

@@ -11,7 +11,8 @@ use super::{
     ObserverWarning, ReachingLaw, SlidingObserver, TrackingErrors,
 };
 use crate::error::ParameterError;
-use crate::kinematics::{skew_product, skew_product_jacobian, theta};
+use crate::geometry::{skew_product, skew_product_jacobian};
+use crate::transform::theta;
 use crate::vessel::Vessel;
 
 /// What the FTUO side knows of the plant: its inertia M (10) and M⁻¹, nothing else.

@@ -7,7 +7,7 @@ use super::{
     sliding_surface, thrust_from_bracket, thrust_jacobian, Controller, ControllerState, Desired,
     FixedTimeLaw, Measurement, ReachingLaw, TrackingErrors,
 };
-use crate::kinematics::{theta, theta_jacobian};
+use crate::transform::{theta, theta_jacobian};
 use crate::vessel::Vessel;
 
 /// ISMC, eq. (24): τ = M Rᵀ (R_d M⁻¹ τ_d − Θ_e − u_n − ξ₁⌈s⌋^α − ξ₂⌈s⌋^β).

@@ -13,25 +13,25 @@
 //! a state derivative ẋ_c = f(t, x_c, y, y_d, τ), so the closed loop
 //! integrates its state in the same Runge–Kutta stages as the plant.
 
-mod fixed_time;
 mod ftdo;
 mod ftuo;
 mod ismc;
+mod lemma1;
 mod observer;
 mod sampled;
 mod surface;
 
-pub use fixed_time::{FixedTimeGains, FixedTimeLaw, Lemma1Exponents, Lemma1Form};
 pub use ftdo::{Ftdo, FtdoIsmc};
 pub use ftuo::{Ftuo, FtuoIsmc, InertiaModel, Law39Form};
 pub use ismc::Ismc;
+pub use lemma1::{FixedTimeGains, FixedTimeLaw, Lemma1Exponents, Lemma1Form};
 pub use observer::{ObserverGains, ObserverWarning, SlidingObserver};
 pub use sampled::SampledController;
 pub use surface::{lyapunov_function, sliding_surface, ReachingGains, ReachingLaw};
 
 use nalgebra::{Matrix3, RealField, Vector3};
 
-use crate::kinematics::rotation;
+use crate::geometry::rotation;
 
 /// The measured plant state y = (η, ν) of (6)–(7).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -198,7 +198,7 @@ pub(crate) fn thrust_jacobian(
 ) -> nalgebra::Matrix3x6<f64> {
     let rt = rotation.transpose();
     let mut d_eta = mass * rt * bracket_d_eta;
-    let d_phi = -(mass * crate::kinematics::skew(1.0) * rt * bracket);
+    let d_phi = -(mass * crate::geometry::skew(1.0) * rt * bracket);
     for i in 0..3 {
         d_eta[(i, 2)] += d_phi[i];
     }

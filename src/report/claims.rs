@@ -5,7 +5,7 @@
 use std::collections::BTreeMap;
 
 use super::{Claim, RunSummary};
-use crate::fixed_time::Growth;
+use crate::studies::Growth;
 use crate::verdict::{all_below, similar, within, Criteria, Verdict};
 
 /// The key of a settling level in `summary.json` (`1e-4` → "1e-4").

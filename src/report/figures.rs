@@ -235,12 +235,28 @@ pub fn size(figure: &Figure) -> (u32, u32) {
     }
 }
 
+/// A figure that could not be drawn or written, with the file and plotters' message.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("figure {path}: {message}")]
+pub struct FigureError {
+    /// The file being written.
+    pub path: std::path::PathBuf,
+    /// What plotters reported (its error type is generic over the backend).
+    pub message: String,
+}
+
 /// Writes `figNN.svg` and `figNN.png` into `dir`.
-pub fn write_figure(dir: &Path, figure: &Figure) -> Result<(), String> {
+pub fn write_figure(dir: &Path, figure: &Figure) -> Result<(), FigureError> {
     register_fonts();
     let dims = size(figure);
     let svg = dir.join(format!("fig{:02}.svg", figure.number));
-    draw(SVGBackend::new(&svg, dims).into_drawing_area(), figure)?;
+    draw(SVGBackend::new(&svg, dims).into_drawing_area(), figure).map_err(|message| {
+        FigureError {
+            path: svg.clone(),
+            message,
+        }
+    })?;
     let png = dir.join(format!("fig{:02}.png", figure.number));
     draw(BitMapBackend::new(&png, dims).into_drawing_area(), figure)
+        .map_err(|message| FigureError { path: png, message })
 }

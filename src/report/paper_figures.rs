@@ -2,6 +2,11 @@
 //! and 11 are missing from the paper's text but implied (position tracking on
 //! ISMC, velocity tracking errors on ISMC and FTDO-ISMC).
 
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use super::figures::{write_figure, FigureError};
+use super::schema::RunOutcome;
 use plotters::style::RGBColor;
 
 use super::figures::{Figure, Panel, Series, BLUE, GREEN, ORANGE, PURPLE};
@@ -288,3 +293,141 @@ pub fn estimate(
 pub const FIRST: RGBColor = BLUE;
 /// Second run colour.
 pub const SECOND: RGBColor = ORANGE;
+
+/// Writes the paper's 17 figures of the Section 5 runs.
+pub fn write_paper_figures(
+    dir: &Path,
+    runs: &BTreeMap<String, RunOutcome>,
+) -> Result<(), FigureError> {
+    let get = |n: &str| {
+        runs.get(n).ok_or_else(|| FigureError {
+            path: dir.to_path_buf(),
+            message: format!("the figures of Section 5 need run {n}, which was not run"),
+        })
+    };
+    let (c1, c2, dist, ftdo, ftuo) = (
+        get("ismc-case1")?,
+        get("ismc-case2")?,
+        get("ismc-disturbed")?,
+        get("ftdo-ismc")?,
+        get("ftuo-ismc")?,
+    );
+    fn dr<'a>(r: &'a RunOutcome, name: &'a str, color: plotters::style::RGBColor) -> Drawn<'a> {
+        Drawn {
+            trace: &r.trace,
+            name,
+            color,
+        }
+    }
+    let tf = |r: &RunOutcome| -> Vec<(f64, String)> {
+        match r.summary.bounds.total {
+            Some(t) => vec![
+                (t, format!("T_f = {t:.2} s")),
+                (
+                    r.summary.bounds.reaching,
+                    format!("T₀ = {:.2} s", r.summary.bounds.reaching),
+                ),
+            ],
+            None => vec![(
+                r.summary.bounds.reaching + r.summary.bounds.lemma1,
+                format!(
+                    "T₁ + t_f = {:.2} s (t₁ undefined, γ ≤ 1)",
+                    r.summary.bounds.reaching + r.summary.bounds.lemma1
+                ),
+            )],
+        }
+    };
+    let window = (0.0, 15.0);
+    let figs = vec![
+        planar(
+            1,
+            "Planar trajectory tracking on ISMC",
+            &[dr(c1, "ISMC", FIRST)],
+        ),
+        position(2, "Position tracking on ISMC", &[dr(c1, "ISMC", FIRST)]),
+        velocity(3, "Velocity tracking on ISMC", &[dr(c1, "ISMC", FIRST)]),
+        position_errors(
+            4,
+            "Position tracking errors on ISMC with different conditions",
+            &[dr(c1, "case 1", FIRST), dr(c2, "case 2", SECOND)],
+            &tf(c1),
+            window,
+        ),
+        velocity_errors(
+            5,
+            "Velocity tracking errors on ISMC with different conditions",
+            &[dr(c1, "case 1", FIRST), dr(c2, "case 2", SECOND)],
+            &tf(c1),
+            window,
+        ),
+        input(6, "Control input on ISMC", &dr(c1, "ISMC", FIRST), window),
+        planar(
+            7,
+            "Planar trajectory tracking on ISMC and FTDO-ISMC",
+            &[dr(dist, "ISMC", FIRST), dr(ftdo, "FTDO-ISMC", SECOND)],
+        ),
+        position(
+            8,
+            "Position tracking on ISMC and FTDO-ISMC",
+            &[dr(dist, "ISMC", FIRST), dr(ftdo, "FTDO-ISMC", SECOND)],
+        ),
+        velocity(
+            9,
+            "Velocity tracking on ISMC and FTDO-ISMC",
+            &[dr(dist, "ISMC", FIRST), dr(ftdo, "FTDO-ISMC", SECOND)],
+        ),
+        position_errors(
+            10,
+            "Position tracking errors on ISMC and FTDO-ISMC",
+            &[dr(dist, "ISMC", FIRST), dr(ftdo, "FTDO-ISMC", SECOND)],
+            &tf(ftdo),
+            window,
+        ),
+        velocity_errors(
+            11,
+            "Velocity tracking errors on ISMC and FTDO-ISMC",
+            &[dr(dist, "ISMC", FIRST), dr(ftdo, "FTDO-ISMC", SECOND)],
+            &tf(ftdo),
+            window,
+        ),
+        estimate(
+            12,
+            "External disturbances and their estimations on FTDO-ISMC",
+            &dr(ftdo, "FTDO-ISMC", SECOND),
+            "d",
+            &[],
+        ),
+        input(
+            13,
+            "Control input under FTDO-ISMC",
+            &dr(ftdo, "FTDO-ISMC", SECOND),
+            window,
+        ),
+        planar(
+            14,
+            "Planar trajectory tracking",
+            &[dr(ftuo, "FTUO-ISMC", FIRST)],
+        ),
+        position(
+            15,
+            "Position tracking on FTUO-ISMC",
+            &[dr(ftuo, "FTUO-ISMC", FIRST)],
+        ),
+        velocity(
+            16,
+            "Velocity tracking on FTUO-ISMC",
+            &[dr(ftuo, "FTUO-ISMC", FIRST)],
+        ),
+        estimate(
+            17,
+            "Unknown disturbance and its estimation on FTUO-ISMC",
+            &dr(ftuo, "FTUO-ISMC", FIRST),
+            "Φ",
+            &[],
+        ),
+    ];
+    for f in &figs {
+        write_figure(dir, f)?;
+    }
+    Ok(())
+}

@@ -9,7 +9,7 @@ use crate::control::{
 };
 use crate::disturbance::Disturbance;
 use crate::error::{require_finite, require_positive, ParameterError};
-use crate::kinematics::{rotation, skew};
+use crate::geometry::{rotation, skew};
 use crate::reference::ReferenceThrust;
 use crate::vessel::Vessel;
 

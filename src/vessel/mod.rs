@@ -16,7 +16,7 @@ pub use passivity::{dissipated_power, is_dissipative, passivity_boundary_speed};
 use nalgebra::{Matrix3, Matrix6, RealField, Vector3};
 
 use crate::error::ParameterError;
-use crate::kinematics::{rotation, rotation_derivative, skew};
+use crate::geometry::{rotation, rotation_derivative, skew};
 use crate::scalar::cst;
 
 /// A validated vessel: its parameters, and M, M⁻¹ of eq. (10) computed once.

@@ -1,7 +1,8 @@
 //! Kinematics and transform of Section 4.1: eqs. (8)–(9), (15)–(17).
 
 use approx::assert_relative_eq;
-use asv_fixed_time::kinematics::*;
+use asv_fixed_time::geometry::*;
+use asv_fixed_time::transform::*;
 use asv_fixed_time::vessel::Vessel;
 use nalgebra::{Matrix3, Matrix3x4, SVector, Vector3, Vector4};
 use num_dual::{first_derivative, jacobian, Dual64, DualSVec64};

@@ -10,18 +10,22 @@
 //! | reaching law | (25), Lemma 2 | [`reaching_growth`] |
 //! | closed loop under a law | Theorems 1–3 | [`closed_loop_growth`] |
 //! | observer error dynamics | (30), (38) | [`observer_growth`] |
+//!
+//! This layer sits above the simulator, the bounds and the certificate and
+//! below scenarios and the report: a sweep takes a built closed loop, not a
+//! scenario.
 
 use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 
 use crate::bounds::exact_reaching_time;
+use crate::certificate::lemma1_settling_time;
 use crate::control::{FixedTimeLaw, ReachingGains};
-use crate::kinematics::rotation;
+use crate::geometry::rotation;
 use crate::scalar::{sign, signed_power};
-use crate::scenario::Scenario;
 use crate::sim::{
-    integrate_adaptive_until, rk4_step, settling_time, AdaptiveTolerances, ClosedLoopState,
-    InitialConditions,
+    integrate_adaptive_until, rk4_step, settling_time, AdaptiveTolerances, ClosedLoop,
+    ClosedLoopState, InitialConditions,
 };
 use crate::verdict::{bounded_growth, Criteria, Verdict};
 
@@ -115,53 +119,44 @@ fn decades(lo: i32, hi: i32) -> Vec<f64> {
     (lo..=hi).map(|d| 10f64.powi(d)).collect()
 }
 
-/// Settling time of the Lemma 1 double integrator (1)–(2) from x(0) = `x0`
-/// to |x|∞ < `threshold` (adaptive pair; see `bounds::lemma1_settling_certificate`
-/// for the early stop).
-pub fn lemma1_settling_time(
-    law: &FixedTimeLaw,
-    x0: Vector2<f64>,
-    threshold: f64,
-    horizon: f64,
-) -> Option<f64> {
-    let f = |_t: f64, x: &Vector2<f64>| Vector2::new(x[1], -law.scalar(x[0], x[1]));
-    let norm = |y: &Vector2<f64>| y.amax();
-    let stop = threshold * 1e-3;
-    let tolerances = AdaptiveTolerances {
-        rtol: 1e-8,
-        atol: 1e-12,
-        max_step: 0.01,
-        ..AdaptiveTolerances::default()
-    };
-    let sol = integrate_adaptive_until(f, 0.0, horizon, x0, 0.01, tolerances, Some((&norm, stop)))
-        .ok()?;
-    let norms: Vec<f64> = sol.y.iter().map(|y| y.amax()).collect();
-    if norms.last().is_some_and(|&n| n <= stop * 1.01) {
-        settling_time(&sol.t, &norms, threshold)
-    } else {
-        None
-    }
+/// A decade sweep of the Lemma 1 law: x(0) = r·(cos θ, sin θ) for
+/// r = 10^(k + `offset`), k = `decades.0`..=`decades.1`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lemma1Sweep {
+    /// θ (rad).
+    pub angle: f64,
+    /// Lowest and highest decade k.
+    pub decades: (i32, i32),
+    /// Offset of the radii in decades (0.5: half decades).
+    pub offset: f64,
+    /// Settling threshold on |x|∞.
+    pub threshold: f64,
+    /// Longest time integrated (s).
+    pub horizon: f64,
+    /// The bound to judge against, if any.
+    pub bound: Option<f64>,
 }
 
-/// Lemma 1 settling times from x(0) = r·(cos θ, sin θ) for r = 10^(k + `offset`),
-/// k = `lo`..=`hi`. With θ and `offset` off the certificate's grid (directions
-/// kπ/24, whole decades), the sweep tests the certificate out of sample.
-#[allow(clippy::too_many_arguments)] // one sweep: law, direction, decades and offset, threshold, horizon, bound
-pub fn lemma1_growth(
-    law: &FixedTimeLaw,
-    angle: f64,
-    lo: i32,
-    hi: i32,
-    offset: f64,
-    threshold: f64,
-    horizon: f64,
-    bound: Option<f64>,
-) -> Growth {
-    let scales: Vec<f64> = (lo..=hi).map(|d| 10f64.powf(d as f64 + offset)).collect();
+/// Lemma 1 settling times over `sweep`. With θ and the offset off the
+/// certificate's grid (directions kπ/24, whole decades), the sweep tests the
+/// certificate out of sample.
+pub fn lemma1_growth(law: &FixedTimeLaw, sweep: &Lemma1Sweep) -> Growth {
+    let (lo, hi) = sweep.decades;
+    let scales: Vec<f64> = (lo..=hi)
+        .map(|d| 10f64.powf(d as f64 + sweep.offset))
+        .collect();
+    let angle = sweep.angle;
     let (s, c) = angle.sin_cos();
     let times = scales
         .iter()
-        .map(|&r| lemma1_settling_time(law, Vector2::new(r * c, r * s), threshold, horizon))
+        .map(|&r| {
+            lemma1_settling_time(
+                law,
+                Vector2::new(r * c, r * s),
+                sweep.threshold,
+                sweep.horizon,
+            )
+        })
         .collect();
     assess(
         &format!(
@@ -170,8 +165,8 @@ pub fn lemma1_growth(
         ),
         scales,
         times,
-        threshold,
-        bound,
+        sweep.threshold,
+        sweep.bound,
     )
 }
 
@@ -194,30 +189,47 @@ pub enum ErrorKind {
     Velocity,
 }
 
-/// Closed-loop settling times of max(‖η_e‖∞, ‖σ_e‖∞) below `threshold` from
-/// initial errors 10^k (k = `lo`..=`hi`) on top of the scenario's desired
-/// initial state. `step = None` uses the adaptive pair (for laws without
-/// switching); `Some(h)` fixed-step RK4 at min(h, 0.2/r) (observer laws, whose
-/// sign() terms defeat step-size control).
-#[allow(clippy::too_many_arguments)] // one sweep: scenario, error kind, decades, threshold, horizon, integrator, bound
+/// A decade sweep of a closed loop: initial errors 10^k of `kind` on top
+/// of the run's desired initial state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClosedLoopSweep {
+    /// Where the initial error is put.
+    pub kind: ErrorKind,
+    /// Lowest and highest decade k.
+    pub decades: (i32, i32),
+    /// Settling threshold on max(‖η_e‖∞, ‖σ_e‖∞).
+    pub threshold: f64,
+    /// Longest time integrated (s).
+    pub horizon: f64,
+    /// `None`: the adaptive pair (laws without switching); `Some(h)`:
+    /// fixed-step RK4 at min(h, 0.2/r) (observer laws, whose sign() terms
+    /// defeat step-size control).
+    pub step: Option<f64>,
+    /// The bound to judge against, if any.
+    pub bound: Option<f64>,
+}
+
+/// Closed-loop settling times of max(‖η_e‖∞, ‖σ_e‖∞) below the threshold
+/// over `sweep`, for the closed loop `cl` of the run `name` from `initial`.
 pub fn closed_loop_growth(
-    scenario: &Scenario,
-    kind: ErrorKind,
-    lo: i32,
-    hi: i32,
-    threshold: f64,
-    horizon: f64,
-    step: Option<f64>,
-    bound: Option<f64>,
+    name: &str,
+    cl: &ClosedLoop<'_>,
+    initial: &InitialConditions,
+    sweep: &ClosedLoopSweep,
 ) -> Growth {
+    let ClosedLoopSweep {
+        kind,
+        decades: (lo, hi),
+        threshold,
+        horizon,
+        step,
+        bound,
+    } = *sweep;
     let scales = decades(lo, hi);
     let times = scales
         .iter()
         .map(|&r| {
-            let built = scenario.build().ok()?;
-            let cl = built.closed_loop();
-            let mut ic: InitialConditions = scenario.initial;
-            ic.nu_d = scenario.initial.nu_d;
+            let mut ic: InitialConditions = *initial;
             for i in 0..3 {
                 match kind {
                     ErrorKind::Position => {
@@ -281,7 +293,7 @@ pub fn closed_loop_growth(
         })
         .collect();
     assess(
-        &format!("{} closed loop, {kind:?} error of size r", scenario.name),
+        &format!("{name} closed loop, {kind:?} error of size r"),
         scales,
         times,
         threshold,
@@ -289,24 +301,48 @@ pub fn closed_loop_growth(
     )
 }
 
-/// The observer error dynamics (30) (and (38), which has the same form) on
-/// one axis: χ̇₀ = χ₁ − λ₁⌈χ₀⌋^(1/2) − λ₂⌈χ₀⌋^γ, χ̇₁ = −β sign(χ₀) + ḋ(t) with
-/// ḋ = κ cos(ωt), from χ₀(0) = 0, χ₁(0) = 10^k; the time after which
-/// |χ₁| stays below `threshold` (fixed-step RK4 at `step`).
-#[allow(clippy::too_many_arguments)]
-pub fn observer_growth(
-    lambda_1: f64,
-    lambda_2: f64,
-    gamma: f64,
-    beta: f64,
-    kappa: f64,
-    omega: f64,
-    lo: i32,
-    hi: i32,
-    threshold: f64,
-    step: f64,
-    bound: Option<f64>,
-) -> Growth {
+/// A decade sweep of the observer error dynamics (30) (and (38), which has
+/// the same form) on one axis: χ̇₀ = χ₁ − λ₁⌈χ₀⌋^(1/2) − λ₂⌈χ₀⌋^γ,
+/// χ̇₁ = −β sign(χ₀) + ḋ(t) with ḋ = κ cos(ωt), from χ₀(0) = 0, χ₁(0) = 10^k.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ObserverErrorSweep {
+    /// λ₁.
+    pub lambda_1: f64,
+    /// λ₂.
+    pub lambda_2: f64,
+    /// γ.
+    pub gamma: f64,
+    /// β, the switching gain.
+    pub beta: f64,
+    /// κ, the amplitude of ḋ.
+    pub kappa: f64,
+    /// ω of ḋ (rad/s).
+    pub omega: f64,
+    /// Lowest and highest decade k.
+    pub decades: (i32, i32),
+    /// |χ₁| below this counts as converged.
+    pub threshold: f64,
+    /// Fixed RK4 step (s).
+    pub step: f64,
+    /// The bound to judge against, if any.
+    pub bound: Option<f64>,
+}
+
+/// The time after which |χ₁| stays below the threshold, per decade of
+/// `sweep` (fixed-step RK4; a non-finite state counts as not converged).
+pub fn observer_growth(sweep: &ObserverErrorSweep) -> Growth {
+    let ObserverErrorSweep {
+        lambda_1,
+        lambda_2,
+        gamma,
+        beta,
+        kappa,
+        omega,
+        decades: (lo, hi),
+        threshold,
+        step,
+        bound,
+    } = *sweep;
     let scales = decades(lo, hi);
     let f = |t: f64, x: &Vector2<f64>| {
         Vector2::new(
@@ -325,6 +361,9 @@ pub fn observer_growth(
             let mut last_above = 0.0;
             for k in 0..n {
                 x = rk4_step(f, k as f64 * step, &x, step);
+                if !x.iter().all(|v| v.is_finite()) {
+                    return None;
+                }
                 if x[1].abs() >= threshold {
                     last_above = (k + 1) as f64 * step;
                 }

@@ -1,0 +1,370 @@
+//! The experiments behind the report: each Section 5 run with its step
+//! twins and bounds, the γ = 1.5 observer variants, the Lemma 1 certificate
+//! and the decade sweeps of the fixed-time claims.
+
+use std::collections::BTreeMap;
+
+use super::measurement::{measure, AssumptionCheck, RunMetrics};
+use super::schema::{
+    ObserverVariant, RunBounds, RunOutcome, RunSummary, StepConvergence, StepHalving,
+};
+use crate::bounds::{observer_time_bounds, reaching_time_bound};
+use crate::certificate::{lemma1_settling_certificate, SettlingCertificate};
+use crate::control::{FixedTimeLaw, Lemma1Form};
+use crate::error::ParameterError;
+use crate::scenario::{Law, Scenario};
+use crate::sim::{SimConfig, SimulationError, StepSeries};
+use crate::studies::{
+    closed_loop_growth, lemma1_growth, observer_growth, reaching_growth, ClosedLoopSweep,
+    ErrorKind, Growth, Lemma1Sweep, ObserverErrorSweep,
+};
+use crate::verdict::within;
+
+/// κ of the observer bound after (30)/(38) for one run: |aᵢωᵢ| of the
+/// disturbance model for the FTDO (Assumption 1), where the model gives it;
+/// otherwise (the FTUO's Φ, Assumption 2) the measured sup rate.
+fn observer_rate_bound(
+    law: Law,
+    model_bound: Option<nalgebra::Vector3<f64>>,
+    measured: &AssumptionCheck,
+) -> nalgebra::Vector3<f64> {
+    match (law, model_bound) {
+        (Law::FtdoIsmc, Some(k)) => k,
+        _ => nalgebra::Vector3::from(measured.sup_rate),
+    }
+}
+
+/// The error of an experiment that needs an observer run and got another.
+fn not_an_observer_run(name: &str) -> SimulationError {
+    SimulationError::Parameter(ParameterError::new(
+        "observer",
+        f64::NAN,
+        format!("run {name} has no observer: the experiment needs FTDO-ISMC or FTUO-ISMC"),
+    ))
+}
+
+/// Runs the γ = 1.5 variant of an observer run and checks its observer times
+/// against the bound after (30)/(38), defined there.
+pub fn observer_variant(scenario: &Scenario) -> Result<ObserverVariant, SimulationError> {
+    let mut sc = scenario.clone();
+    let gamma = [1.5; 3];
+    let gains = sc
+        .observer
+        .as_mut()
+        .ok_or_else(|| not_an_observer_run(&scenario.name))?;
+    gains.gamma = gamma;
+    let gains = *gains;
+    let built = sc.build()?;
+    let trace = built.closed_loop().run(&sc.initial, &sc.sim)?;
+    let m = measure(&trace, Some(gains.beta));
+    let (Some(assumption), Some(observer)) = (m.assumption.as_ref(), m.observer.as_ref()) else {
+        return Err(not_an_observer_run(&scenario.name));
+    };
+    let kappa = observer_rate_bound(sc.law, built.disturbance.rate_bound(), assumption);
+    let b = observer_time_bounds(&gains, &kappa);
+    let bound: [Result<f64, String>; 3] =
+        core::array::from_fn(|i| b[i].clone().map_err(|e| e.to_string()));
+    let measured = observer.convergence_time;
+    let verdict = core::array::from_fn(|i| within(measured[i], bound[i].as_ref().ok().copied()));
+    Ok(ObserverVariant {
+        run: scenario.name.clone(),
+        gamma,
+        bound,
+        measured,
+        verdict,
+    })
+}
+
+/// The fixed-time claims tested over decades of initial error, on the runs
+/// of `outcomes` (their scenarios, not presets looked up by name); `progress`
+/// is told of each sweep.
+pub fn fixed_time_evidence(
+    certificates: &BTreeMap<String, SettlingCertificate>,
+    outcomes: &BTreeMap<String, RunOutcome>,
+    progress: &mut dyn FnMut(&str),
+) -> Result<Vec<Growth>, SimulationError> {
+    let mut out = Vec::new();
+    let tagged = |mut g: Growth, id: &str| {
+        g.claim_id = id.into();
+        g
+    };
+    // Out of sample: a direction between the certificate's grid directions
+    // (kπ/24) and radii at half decades, out to 10^7.5, past the grid's 1e6.
+    let angle = core::f64::consts::PI / 48.0;
+    for cert in certificates.values() {
+        let law = FixedTimeLaw::new(cert.gains)?;
+        let rho = cert.gains.rho;
+        progress(&format!(
+            "Lemma 1 sweeps, rho = {rho}: corrected and printed (2), 10 half-decades"
+        ));
+        let sweep = Lemma1Sweep {
+            angle,
+            decades: (-2, 7),
+            offset: 0.5,
+            threshold: CERTIFICATE_TOLERANCE,
+            horizon: 40.0,
+            bound: Some(cert.bound),
+        };
+        let mut g = tagged(lemma1_growth(&law, &sweep), "laws-fixed-time");
+        g.claim = format!("Lemma 1 (corrected (2)), rho = {rho}: x(0) = r(cos pi/48, sin pi/48), off the certificate grid");
+        out.push(g);
+        let printed = law.with_form(Lemma1Form::Printed);
+        let sweep = Lemma1Sweep {
+            horizon: 60.0,
+            bound: None,
+            ..sweep
+        };
+        let mut g = tagged(lemma1_growth(&printed, &sweep), "printed-lemma1");
+        g.claim =
+            format!("Lemma 1 as printed in (2) (no rho' terms), rho = {rho}: same initial states");
+        out.push(g);
+    }
+    for name in ["ismc-case1", "ftuo-ismc"] {
+        if let Some(r) = outcomes.get(name) {
+            let mut g = tagged(
+                reaching_growth(&r.scenario.reaching, -6, 6, r.summary.bounds.reaching),
+                "laws-fixed-time",
+            );
+            g.claim = format!("reaching law (25) with the gains of {name}: s(0) = r, against T0");
+            out.push(g);
+        }
+    }
+    for (name, sweep) in [
+        (
+            "ismc-case1",
+            ClosedLoopSweep {
+                kind: ErrorKind::Position,
+                decades: (-2, 4),
+                threshold: CERTIFICATE_TOLERANCE,
+                horizon: 30.0,
+                step: None,
+                bound: None,
+            },
+        ),
+        (
+            "ismc-case1",
+            ClosedLoopSweep {
+                kind: ErrorKind::Velocity,
+                decades: (-2, 4),
+                threshold: CERTIFICATE_TOLERANCE,
+                horizon: 30.0,
+                step: None,
+                bound: None,
+            },
+        ),
+        (
+            "ftdo-ismc",
+            ClosedLoopSweep {
+                kind: ErrorKind::Position,
+                decades: (-2, 4),
+                threshold: 1e-2,
+                horizon: 20.0,
+                step: Some(1e-4),
+                bound: None,
+            },
+        ),
+    ] {
+        let Some(r) = outcomes.get(name) else {
+            continue;
+        };
+        progress(&format!(
+            "closed-loop sweep of {name}: {:?} errors 1e-2..1e4",
+            sweep.kind
+        ));
+        // Judged against the run's total bound: T_f1 for the ISMC; for the
+        // FTDO-ISMC it is undefined (γ ≤ 1) and the sweep is judged by its growth.
+        let sweep = ClosedLoopSweep {
+            bound: r.summary.bounds.total,
+            ..sweep
+        };
+        let built = r.scenario.build()?;
+        out.push(tagged(
+            closed_loop_growth(name, &built.closed_loop(), &r.scenario.initial, &sweep),
+            "laws-fixed-time",
+        ));
+    }
+    // The observer error dynamics (30)/(38): chi_1(0) is the initial estimation error.
+    // (FTUO axis 1: on axes 2 and 3 the measured sup|Φ̇| exceeds β, Assumption 2 fails.)
+    for (run, axis) in [("ftdo-ismc", 0usize), ("ftdo-ismc", 1), ("ftuo-ismc", 0)] {
+        let Some(r) = outcomes.get(run) else { continue };
+        let sc = &r.scenario;
+        let (Some(g), Some(a)) = (sc.observer, r.summary.metrics.assumption.as_ref()) else {
+            return Err(not_an_observer_run(run));
+        };
+        let omega = match sc.disturbance {
+            crate::scenario::DisturbanceSpec::Sinusoidal {
+                angular_frequency, ..
+            } => angular_frequency[axis],
+            crate::scenario::DisturbanceSpec::None => 0.0,
+        };
+        progress(&format!("observer error sweeps, {run} axis {}", axis + 1));
+        for gamma in [g.gamma[axis], 1.5] {
+            let sweep = ObserverErrorSweep {
+                lambda_1: g.lambda_1[axis],
+                lambda_2: g.lambda_2[axis],
+                gamma,
+                beta: g.beta[axis],
+                kappa: a.sup_rate[axis],
+                omega,
+                decades: (0, 3),
+                threshold: 0.2,
+                step: 1e-4,
+                bound: None,
+            };
+            let mut e = tagged(observer_growth(&sweep), "observers-fixed-time");
+            e.claim = format!("{run} observer error, axis {}: {}", axis + 1, e.claim);
+            out.push(e);
+        }
+    }
+    Ok(out)
+}
+
+/// Settling threshold of the Lemma 1 certificate, equal to the strictest settling threshold reported.
+pub const CERTIFICATE_TOLERANCE: f64 = 1e-4;
+
+/// Directions of the certificate grid over [0, π) (the law is odd, so x and −x settle alike).
+pub const CERTIFICATE_DIRECTIONS: usize = 24;
+
+/// The Lemma 1 t_f certificate for `law` on the report's grid.
+pub fn certificate(law: &FixedTimeLaw) -> SettlingCertificate {
+    lemma1_settling_certificate(
+        law,
+        CERTIFICATE_DIRECTIONS,
+        -3,
+        6,
+        CERTIFICATE_TOLERANCE,
+        20.0,
+    )
+}
+
+fn section(name: &str) -> &'static str {
+    match name {
+        "ismc-case1" | "ismc-case2" => "5.1",
+        "ismc-disturbed" | "ftdo-ismc" => "5.2",
+        "ftuo-ismc" => "5.3",
+        _ => "user scenario",
+    }
+}
+
+/// Runs one scenario, its step-halving twin, and measures it.
+pub fn run_scenario(
+    scenario: &Scenario,
+    certificates: &mut BTreeMap<String, SettlingCertificate>,
+) -> Result<RunOutcome, SimulationError> {
+    let built = scenario.build()?;
+    let trace = built.closed_loop().run(&scenario.initial, &scenario.sim)?;
+    let half = SimConfig {
+        step: scenario.sim.step / 2.0,
+        ..scenario.sim
+    };
+    let fine = built.closed_loop().run(&scenario.initial, &half)?;
+    let (mut ds, mut dt) = (0.0_f64, 0.0_f64);
+    for (p, q) in trace.samples.iter().zip(&fine.samples) {
+        ds = ds.max((p.eta - q.eta).amax()).max((p.nu - q.nu).amax());
+        dt = dt.max((p.tau - q.tau).amax());
+    }
+    let controller = built.controller.as_ref();
+    let beta = controller.observer_gains().map(|g| g.beta);
+    let metrics = measure(&trace, beta);
+    let step_convergence = match beta {
+        None => None,
+        Some(_) => {
+            let quarter = SimConfig {
+                step: scenario.sim.step / 4.0,
+                ..scenario.sim
+            };
+            let finest = built.closed_loop().run(&scenario.initial, &quarter)?;
+            let by_step = [&metrics, &measure(&fine, beta), &measure(&finest, beta)];
+            let series =
+                |pick: &dyn Fn(&RunMetrics) -> Option<[f64; 3]>| -> Option<[StepSeries; 3]> {
+                    let v: Vec<[f64; 3]> =
+                        by_step.iter().map(|m| pick(m)).collect::<Option<_>>()?;
+                    Some(core::array::from_fn(|i| {
+                        StepSeries::from_halvings([v[0][i], v[1][i], v[2][i]])
+                    }))
+                };
+            match (
+                series(&|m| m.observer.as_ref().map(|o| o.band)),
+                series(&|m| m.assumption.as_ref().map(|a| a.sup_rate)),
+            ) {
+                (Some(band), Some(sup_rate)) => Some(StepConvergence {
+                    steps: [scenario.sim.step, half.step, quarter.step],
+                    band,
+                    sup_rate,
+                }),
+                _ => None,
+            }
+        }
+    };
+    let reaching = reaching_time_bound(controller.reaching_law().gains());
+    let gains = scenario.fixed_time;
+    let key = if gains == crate::control::FixedTimeGains::uniform(gains.rho, 5.0) {
+        format!("{}", gains.rho)
+    } else {
+        format!("{} {:?}", gains.rho, gains)
+    };
+    let cert = certificates
+        .entry(key)
+        .or_insert_with(|| certificate(controller.fixed_time_law()));
+    let (observer, observer_undefined, observer_total) =
+        match (controller.observer_gains(), &metrics.assumption) {
+            (Some(g), Some(a)) => {
+                let kappa = observer_rate_bound(scenario.law, built.disturbance.rate_bound(), a);
+                let b = observer_time_bounds(g, &kappa);
+                let values: [Option<f64>; 3] =
+                    core::array::from_fn(|i| b[i].as_ref().ok().copied());
+                let why: [Option<String>; 3] =
+                    core::array::from_fn(|i| b[i].as_ref().err().map(|e| e.to_string()));
+                let total = values
+                    .iter()
+                    .all(|v| v.is_some())
+                    .then(|| values.iter().map(|v| v.unwrap()).fold(0.0, f64::max));
+                (Some(values), Some(why), total)
+            }
+            _ => (None, None, Some(0.0)),
+        };
+    let disturbed = scenario.disturbance != crate::scenario::DisturbanceSpec::None;
+    let (total, total_undefined) = if scenario.law == Law::Ismc && disturbed {
+        (
+            None,
+            Some("Theorem 1 assumes d = 0: no bound for the ISMC under a disturbance".to_string()),
+        )
+    } else if observer_total.is_none() {
+        (
+            None,
+            Some("an observer bound after (30)/(38) is undefined on some axis".to_string()),
+        )
+    } else {
+        (observer_total.map(|t| t + reaching + cert.bound), None)
+    };
+    let bounds = RunBounds {
+        reaching,
+        lemma1: cert.bound,
+        observer,
+        observer_undefined,
+        total,
+        total_undefined,
+    };
+    let summary = RunSummary {
+        law: scenario.law,
+        section: section(&scenario.name).into(),
+        metrics,
+        bounds,
+        step_halving: StepHalving {
+            step: scenario.sim.step,
+            max_state_difference: ds,
+            max_input_difference: dt,
+        },
+        step_convergence,
+        warnings: controller
+            .warnings()
+            .iter()
+            .map(|w| w.to_string())
+            .collect(),
+    };
+    Ok(RunOutcome {
+        scenario: scenario.clone(),
+        trace,
+        summary,
+    })
+}

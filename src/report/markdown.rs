@@ -1,0 +1,176 @@
+//! The report as Markdown: the claims beside their numbers, the runs, the
+//! observers with their step dependence, the bounds and their sources, the
+//! certificate, the sweeps, the variants and the derivation table.
+
+use super::schema::{StepConvergence, Summary};
+
+/// A Markdown table cell: `|` escaped.
+fn cell(text: &str) -> String {
+    text.replace('|', "\\|")
+}
+
+/// The report as Markdown.
+pub fn markdown(summary: &Summary) -> String {
+    let mut md = String::new();
+    md.push_str("# Section 5 of Cui & Sun (2020), reproduced\n\n");
+    md.push_str(&format!(
+        "Integration: {}, step {} s (step-halving check at {} s), horizon {} s, one record every {} s.\n\n",
+        summary.integration.method,
+        summary.integration.step,
+        summary.integration.step / 2.0,
+        summary.integration.horizon,
+        summary.integration.record_interval
+    ));
+    md.push_str("## Claims\n\n| claim | source | verdict | evidence |\n|---|---|---|---|\n");
+    for c in &summary.claims {
+        md.push_str(&format!(
+            "| {} | {} | **{}** | {} |\n",
+            cell(&c.claim),
+            cell(&c.source),
+            c.verdict,
+            cell(&c.evidence)
+        ));
+    }
+    md.push_str("\n## Runs\n\n| run | law | settle ‖η_e‖∞ 1e-2 / 1e-3 / 1e-4 (s) | settle ‖σ_e‖∞ 1e-3 (s) | ‖s‖∞ < 1e-3 from (s) | T₀ (s) | t_f (s) | T_f (s) | peak \\|τ\\| | step-halving Δ |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    let o = |t: Option<f64>| t.map(|v| format!("{v:.2}")).unwrap_or_else(|| "—".into());
+    for (name, r) in &summary.runs {
+        let e = &r.metrics.settling_time.eta;
+        md.push_str(&format!(
+            "| {name} | {:?} | {} / {} / {} | {} | {} | {:.3} | {:.2} | {} | [{:.0}, {:.0}, {:.1}] | {:.1e} |\n",
+            r.law,
+            o(e["1e-2"]), o(e["1e-3"]), o(e["1e-4"]),
+            o(r.metrics.settling_time.sigma["1e-3"]),
+            o(r.metrics.surface_time),
+            r.bounds.reaching,
+            r.bounds.lemma1,
+            r.bounds.total.map(|t| format!("{t:.2}")).unwrap_or_else(|| format!("undefined: {}", r.bounds.total_undefined.clone().unwrap_or_default())),
+            r.metrics.peak_tau[0], r.metrics.peak_tau[1], r.metrics.peak_tau[2],
+            r.step_halving.max_state_difference
+        ));
+    }
+    md.push_str("\n## Observers\n\n| run | estimates | band per axis | converged by (s) | observer bound per axis | sup rate vs β |\n|---|---|---|---|---|---|\n");
+    for (name, r) in &summary.runs {
+        if let (Some(ob), Some(a)) = (&r.metrics.observer, &r.metrics.assumption) {
+            let bounds = r.bounds.observer.as_ref().unwrap();
+            let why = r.bounds.observer_undefined.as_ref().unwrap();
+            let b: Vec<String> = (0..3)
+                .map(|i| {
+                    bounds[i].map(|v| format!("{v:.3} s")).unwrap_or_else(|| {
+                        format!("undefined ({})", why[i].clone().unwrap_or_default())
+                    })
+                })
+                .collect();
+            md.push_str(&format!(
+                "| {name} | {} | [{:.3}, {:.3}, {:.4}] | [{}, {}, {}] | {} | [{:.2}, {:.2}, {:.2}] vs [{}, {}, {}] |\n",
+                ob.estimates, ob.band[0], ob.band[1], ob.band[2],
+                o(ob.convergence_time[0]), o(ob.convergence_time[1]), o(ob.convergence_time[2]),
+                b.join("; "),
+                a.sup_rate[0], a.sup_rate[1], a.sup_rate[2], a.beta[0], a.beta[1], a.beta[2]
+            ));
+        }
+    }
+    let convergence: Vec<(&String, &StepConvergence)> = summary
+        .runs
+        .iter()
+        .filter_map(|(n, r)| r.step_convergence.as_ref().map(|c| (n, c)))
+        .collect();
+    if !convergence.is_empty() {
+        md.push_str("
+Both the band and the sup rate depend on the step (the sign() switching acts at step level). At h, h/2, h/4, with the observed order p = log₂ of the ratio of successive differences and the Richardson estimate for h → 0 (the Assumption verdicts use it; `—`: the differences do not shrink geometrically, the h/4 value is used). The bands tend to 0: a small negative estimate is 0 within the extrapolation's error.
+
+| run | quantity | axis | h | h/2 | h/4 | p | h → 0 |
+|---|---|---|---|---|---|---|---|
+");
+        for (name, c) in convergence {
+            for (what, series) in [("band", &c.band), ("sup rate", &c.sup_rate)] {
+                for (i, x) in series.iter().enumerate() {
+                    md.push_str(&format!(
+                        "| {name} | {what} | {} | {:.4} | {:.4} | {:.4} | {} | {} |\n",
+                        i + 1,
+                        x.values[0],
+                        x.values[1],
+                        x.values[2],
+                        x.order.map_or("—".to_string(), |p| format!("{p:.2}")),
+                        x.extrapolated
+                            .map_or("—".to_string(), |v| format!("{v:.4}")),
+                    ));
+                }
+            }
+        }
+    }
+    md.push_str(concat!(
+        "\n## Bounds and their sources\n\n",
+        "- T₀ (= T₁ of Theorem 2, T₂ of Theorem 3): Lemma 2 (ref. [34]) applied per component to V = sᵢ²/2 with (27) as corrected in errata E6: ",
+        "T₀ = 1/(2^((α−1)/2) ξ₁(1−α)) + 1/(2^((β−1)/2) ξ₂(β−1)) (`bounds::reaching_time_bound`).\n",
+        "- t_f: the paper names it (Lemma 1, ref. [33]) without a formula (errata E15); here a numerical certificate (`certificate::lemma1_settling_certificate`), below.\n",
+        "- T_f1 = T₀ + t_f (Theorem 1); not defined for the ISMC under a disturbance (Theorem 1 assumes d = 0).\n",
+        "- t₁, t₂: the formula printed after (30) and (38) (refs. [36], [37]) with M = β − κ, m = β + κ (errata E9), minimised over ε (`bounds::observer_time_bound`); ",
+        "undefined for γ ≤ 1 (the paper's own runs, errata E8), for β ≤ κ, or where 1/M − h(λ₁)/λ₁ ≤ 0. κ is |aᵢωᵢ| of (42) for the FTDO (Assumption 1) and the measured sup|Φ̇ᵢ| for the FTUO (Assumption 2).\n",
+        "- T_f2 = t₁ + T₁ + t_f, T_f3 = t₂ + T₂ + t_f (Theorems 2, 3): defined only where every axis' observer bound is.\n",
+    ));
+    md.push_str("\n## Lemma 1 settling time t_f (numerical certificate)\n\n");
+    for (rho, c) in &summary.lemma1 {
+        md.push_str(&format!(
+            "- ϱ = {rho}: t_f ≤ {:.3} s to |x|∞ < {:e}: grid supremum {:.3} s at x(0) = ({:.3e}, {:.3e}), far-field increment ratio per decade {:.3}; times per decade along that direction: {}\n",
+            c.bound, c.tolerance, c.grid_supremum, c.argmax.0, c.argmax.1, c.tail_ratio,
+            c.decade_times.iter().map(|(r, t)| format!("{r:e}: {t:.2}")).collect::<Vec<_>>().join(", ")
+        ));
+    }
+    if !summary.fixed_time.is_empty() {
+        md.push_str("\n## Fixed-time claims over decades of initial error\n\nThe definition of fixed-time stability: the convergence time stays below one bound however large the initial error. Times are to the threshold given; `—` = not converged.\n\n| claim | threshold | r → time (s) | bound (s) | verdict | evidence |\n|---|---|---|---|---|---|\n");
+        for g in &summary.fixed_time {
+            let times: Vec<String> = g
+                .scales
+                .iter()
+                .zip(&g.times)
+                .map(|(r, t)| {
+                    format!(
+                        "{r:.0e}: {}",
+                        t.map(|v| format!("{v:.2}")).unwrap_or_else(|| "—".into())
+                    )
+                })
+                .collect();
+            md.push_str(&format!(
+                "| {} | {:e} | {} | {} | **{}** | {} |\n",
+                cell(&g.claim),
+                g.threshold,
+                times.join(", "),
+                g.bound
+                    .map(|b| format!("{b:.2}"))
+                    .unwrap_or_else(|| "—".into()),
+                g.verdict,
+                cell(&g.evidence)
+            ));
+        }
+    }
+    if !summary.observer_variants.is_empty() {
+        md.push_str("\n## Observer time bound after (30)/(38) on γ = 1.5 variants\n\nThe paper's own γ (0.3–0.8) leave the bound undefined; with γ = 1.5 on every axis it is defined, and the measured convergence (|x − x̂| ≤ 2 × post-convergence band) is compared with it.\n\n| run | axis | bound (s) | measured (s) | verdict |\n|---|---|---|---|---|\n");
+        for v in &summary.observer_variants {
+            for i in 0..3 {
+                let b = match &v.bound[i] {
+                    Ok(b) => format!("{b:.3}"),
+                    Err(e) => format!("undefined: {e}"),
+                };
+                md.push_str(&format!(
+                    "| {} | {} | {} | {} | **{}** |\n",
+                    v.run,
+                    i + 1,
+                    b,
+                    o(v.measured[i]),
+                    v.verdict[i]
+                ));
+            }
+        }
+    }
+    md.push_str("\n## Derivations (SymPy, `verification/`)\n\n| equation | check | printed | corrected |\n|---|---|---|---|\n");
+    for d in &summary.derivations {
+        md.push_str(&format!(
+            "| {} | {} | {} | {} |\n",
+            d.equation,
+            d.statement.replace('|', "\\|"),
+            d.printed.clone().unwrap_or_else(|| "—".into()),
+            d.corrected
+        ));
+    }
+    md
+}

@@ -1,0 +1,252 @@
+//! Orchestration and output: the `reproduce` and `simulate` commands run the
+//! experiments, judge the claims and write traces, figures, `report.md` and
+//! `summary.json`.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use super::claims::{fixed_time_claims, judge};
+use super::csv;
+use super::experiments::{fixed_time_evidence, observer_variant, run_scenario};
+use super::figures::{self, FigureError};
+use super::markdown::markdown;
+use super::paper_figures::{self, write_paper_figures, Drawn, FIRST};
+use super::schema::{
+    derivations, CertificateSummary, Integration, RunOutcome, RunSummary, Summary,
+};
+use crate::scenario::{Law, Scenario, SECTION5_RUNS};
+use crate::sim::SimulationError;
+use crate::verdict::Criteria;
+
+/// Errors of the report commands.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// A run failed.
+    #[error("run {run}")]
+    Run {
+        /// Run name.
+        run: String,
+        /// The failure.
+        #[source]
+        error: SimulationError,
+    },
+    /// Writing a file or directory failed.
+    #[error("writing {}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What went wrong.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A trace could not be written as CSV.
+    #[error("writing the trace {}", path.display())]
+    Csv {
+        /// The file.
+        path: PathBuf,
+        /// What went wrong.
+        #[source]
+        source: ::csv::Error,
+    },
+    /// A figure could not be drawn.
+    #[error(transparent)]
+    Figure(#[from] FigureError),
+    /// The committed derivation table does not parse.
+    #[error("verification/derivations.json")]
+    Derivations(#[source] serde_json::Error),
+    /// A run the report needs is not a preset.
+    #[error("no Section 5 preset named {0}")]
+    MissingPreset(String),
+}
+
+fn write(path: &Path, text: &str) -> Result<(), ReportError> {
+    std::fs::write(path, text).map_err(|source| ReportError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+fn mkdir(path: &Path) -> Result<(), ReportError> {
+    std::fs::create_dir_all(path).map_err(|source| ReportError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Runs `scenarios`, writes traces, summary and report into `out`, and returns
+/// the outcomes. `progress` is told of each step.
+pub fn run_all(
+    scenarios: &[Scenario],
+    out: &Path,
+    progress: &mut dyn FnMut(&str),
+) -> Result<(BTreeMap<String, RunOutcome>, Summary), ReportError> {
+    mkdir(&out.join("traces"))?;
+    let mut certificates = BTreeMap::new();
+    let mut outcomes = BTreeMap::new();
+    for (k, sc) in scenarios.iter().enumerate() {
+        progress(&format!(
+            "[{}/{}] {}: {} s at step {} s, and at {} s for step halving",
+            k + 1,
+            scenarios.len(),
+            sc.name,
+            sc.sim.horizon,
+            sc.sim.step,
+            sc.sim.step / 2.0
+        ));
+        let outcome = run_scenario(sc, &mut certificates).map_err(|error| ReportError::Run {
+            run: sc.name.clone(),
+            error,
+        })?;
+        let path = out.join("traces").join(format!("{}.csv", sc.name));
+        let text = csv::trace_csv(&outcome.trace, 1).map_err(|source| ReportError::Csv {
+            path: path.clone(),
+            source,
+        })?;
+        write(&path, &text)?;
+        outcomes.insert(sc.name.clone(), outcome);
+    }
+    let runs: BTreeMap<String, RunSummary> = outcomes
+        .iter()
+        .map(|(k, v)| (k.clone(), v.summary.clone()))
+        .collect();
+    let paper = scenarios
+        .iter()
+        .all(|s| Scenario::preset(&s.name).as_ref() == Some(s));
+    let (fixed_time, observer_variants) = if paper && scenarios.len() > 1 {
+        let mut variants = Vec::new();
+        for outcome in outcomes.values().filter(|o| o.scenario.observer.is_some()) {
+            progress(&format!(
+                "{}: gamma = 1.5 observer variant",
+                outcome.scenario.name
+            ));
+            variants.push(observer_variant(&outcome.scenario).map_err(|error| {
+                ReportError::Run {
+                    run: format!("{} (gamma = 1.5)", outcome.scenario.name),
+                    error,
+                }
+            })?);
+        }
+        let evidence =
+            fixed_time_evidence(&certificates, &outcomes, progress).map_err(|error| {
+                ReportError::Run {
+                    run: "fixed-time sweeps".into(),
+                    error,
+                }
+            })?;
+        (evidence, variants)
+    } else {
+        (Vec::new(), Vec::new())
+    };
+    let summary = Summary {
+        schema: 2,
+        integration: Integration::of(&scenarios[0].sim),
+        lemma1: certificates
+            .iter()
+            .map(|(k, c)| (k.clone(), CertificateSummary::from(c)))
+            .collect(),
+        claims: [
+            judge(&runs, &Criteria::REPORT),
+            fixed_time_claims(&fixed_time),
+        ]
+        .concat(),
+        criteria: Criteria::REPORT,
+        runs,
+        fixed_time,
+        observer_variants,
+        derivations: derivations().map_err(ReportError::Derivations)?,
+    };
+    // Serialising plain structs of numbers and strings cannot fail; NaN is
+    // written as null by serde_json.
+    let json = serde_json::to_string_pretty(&summary).map_err(|e| ReportError::Io {
+        path: out.join("summary.json"),
+        source: e.into(),
+    })?;
+    write(&out.join("summary.json"), &(json + "\n"))?;
+    write(&out.join("report.md"), &markdown(&summary))?;
+    Ok((outcomes, summary))
+}
+
+/// `reproduce`: the five Section 5 runs, their 17 figures, report and summary.
+pub fn reproduce(out: &Path, progress: &mut dyn FnMut(&str)) -> Result<Summary, ReportError> {
+    let scenarios: Vec<Scenario> = SECTION5_RUNS
+        .iter()
+        .map(|n| Scenario::preset(n).ok_or_else(|| ReportError::MissingPreset(n.to_string())))
+        .collect::<Result<_, _>>()?;
+    let (outcomes, summary) = run_all(&scenarios, out, progress)?;
+    progress("figures 1-17 (SVG and PNG)");
+    let dir = out.join("figures");
+    mkdir(&dir)?;
+    write_paper_figures(&dir, &outcomes)?;
+    Ok(summary)
+}
+
+/// `simulate`: one user scenario, its trace, figures, report and summary.
+pub fn simulate(
+    scenario: &Scenario,
+    out: &Path,
+    progress: &mut dyn FnMut(&str),
+) -> Result<Summary, ReportError> {
+    let (outcomes, summary) = run_all(std::slice::from_ref(scenario), out, progress)?;
+    let run = &outcomes[&scenario.name];
+    let dir = out.join("figures");
+    mkdir(&dir)?;
+    let drawn = |n| Drawn {
+        trace: &run.trace,
+        name: n,
+        color: FIRST,
+    };
+    let bounds: Vec<(f64, String)> = run
+        .summary
+        .bounds
+        .total
+        .map(|t| vec![(t, format!("T_f = {t:.2} s"))])
+        .unwrap_or_default();
+    let mut figs = vec![
+        paper_figures::planar(
+            1,
+            "Planar trajectory tracking",
+            &[drawn(scenario.name.as_str())],
+        ),
+        paper_figures::position(2, "Position tracking", &[drawn(scenario.name.as_str())]),
+        paper_figures::velocity(3, "Velocity tracking", &[drawn(scenario.name.as_str())]),
+        paper_figures::position_errors(
+            4,
+            "Position tracking errors",
+            &[drawn(scenario.name.as_str())],
+            &bounds,
+            (0.0, scenario.sim.horizon),
+        ),
+        paper_figures::velocity_errors(
+            5,
+            "Velocity tracking errors",
+            &[drawn(scenario.name.as_str())],
+            &bounds,
+            (0.0, scenario.sim.horizon),
+        ),
+        paper_figures::input(
+            6,
+            "Control input",
+            &drawn(scenario.name.as_str()),
+            (0.0, scenario.sim.horizon),
+        ),
+    ];
+    if run.trace.estimate_kind.is_some() {
+        let symbol = if scenario.law == Law::FtuoIsmc {
+            "Φ"
+        } else {
+            "d"
+        };
+        figs.push(paper_figures::estimate(
+            7,
+            "Estimated disturbance",
+            &drawn(scenario.name.as_str()),
+            symbol,
+            &[],
+        ));
+    }
+    progress("figures (SVG and PNG)");
+    for f in &figs {
+        figures::write_figure(&dir, f)?;
+    }
+    Ok(summary)
+}

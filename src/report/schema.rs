@@ -1,0 +1,221 @@
+//! The report's data: every struct of `summary.json` (schema in
+//! `docs/summary.md`), typed, and the SymPy derivation table it embeds.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use super::experiments::CERTIFICATE_DIRECTIONS;
+use super::measurement::RunMetrics;
+use crate::certificate::SettlingCertificate;
+use crate::scenario::{Law, Scenario};
+use crate::sim::{SimConfig, StepSeries, Trace};
+use crate::verdict::{Criteria, Verdict};
+
+/// The SymPy derivation records of `verification/derivations.json`.
+pub const DERIVATIONS_JSON: &str = include_str!("../../verification/derivations.json");
+
+/// One record of the derivation table.
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+pub struct DerivationRecord {
+    /// Check id.
+    pub id: String,
+    /// The paper's equation(s).
+    pub equation: String,
+    /// What is checked.
+    pub statement: String,
+    /// Verdict on the printed form, where the paper misprints it.
+    pub printed: Option<String>,
+    /// Verdict on the corrected reading.
+    pub corrected: String,
+    /// How it was decided.
+    pub detail: String,
+}
+
+/// The derivation table (a parse error means the committed JSON is broken;
+/// `tests/verification.rs` checks it against its scripts).
+pub fn derivations() -> Result<Vec<DerivationRecord>, serde_json::Error> {
+    serde_json::from_str(DERIVATIONS_JSON)
+}
+
+/// Step-halving evidence for one run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StepHalving {
+    /// The run's step.
+    pub step: f64,
+    /// max over the record of max(|η_h − η_h/2|∞, |ν_h − ν_h/2|∞).
+    pub max_state_difference: f64,
+    /// max |τ_h − τ_h/2|∞.
+    pub max_input_difference: f64,
+}
+
+/// The observer run's step-dependent numbers at h, h/2, h/4 (the sign()
+/// switching at step level inflates them), with observed order and h → 0
+/// estimate per axis.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StepConvergence {
+    /// h, h/2, h/4.
+    pub steps: [f64; 3],
+    /// Post-convergence band of |x − x̂| per axis.
+    pub band: [StepSeries; 3],
+    /// sup|ḋᵢ| or sup|Φ̇ᵢ| (Assumption 1 or 2) per axis.
+    pub sup_rate: [StepSeries; 3],
+}
+
+/// The theoretical times of one run (s); `None` where undefined, with why.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunBounds {
+    /// T₀ (= T₁ = T₂), Lemma 2 on (27).
+    pub reaching: f64,
+    /// t_f, Lemma 1 settling time (numerical certificate, see `lemma1`).
+    pub lemma1: f64,
+    /// Per axis observer time after (30)/(38), where defined.
+    pub observer: Option<[Option<f64>; 3]>,
+    /// Why an observer bound is undefined, per axis.
+    pub observer_undefined: Option<[Option<String>; 3]>,
+    /// T_f1 = T₀ + t_f, or T_f2/T_f3 = t_obs + T₀ + t_f where every axis is defined.
+    pub total: Option<f64>,
+    /// Why `total` is absent, where it is.
+    pub total_undefined: Option<String>,
+}
+
+/// One run of the report.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunSummary {
+    /// The law.
+    pub law: Law,
+    /// The paper's section.
+    pub section: String,
+    /// Measurements.
+    #[serde(flatten)]
+    pub metrics: RunMetrics,
+    /// Theoretical times.
+    pub bounds: RunBounds,
+    /// Step-halving evidence.
+    pub step_halving: StepHalving,
+    /// For the observer runs: band and assumption rate at h, h/2, h/4.
+    pub step_convergence: Option<StepConvergence>,
+    /// Warnings of the law's parameters (γ ≤ 1).
+    pub warnings: Vec<String>,
+}
+
+/// A claim of the paper and its verdict.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Claim {
+    /// Short id.
+    pub id: String,
+    /// Where the paper makes it.
+    pub source: String,
+    /// The claim.
+    pub claim: String,
+    /// The verdict.
+    pub verdict: Verdict,
+    /// The numbers behind it.
+    pub evidence: String,
+}
+
+/// The whole report, as written to `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// Schema version of this file.
+    pub schema: u32,
+    /// Integration method and settings.
+    pub integration: Integration,
+    /// Every threshold the verdicts use.
+    pub criteria: Criteria,
+    /// Lemma 1 certificates by ϱ.
+    pub lemma1: BTreeMap<String, CertificateSummary>,
+    /// Per run.
+    pub runs: BTreeMap<String, RunSummary>,
+    /// Claims and verdicts.
+    pub claims: Vec<Claim>,
+    /// Fixed-time claims tested over decades of initial error.
+    pub fixed_time: Vec<crate::studies::Growth>,
+    /// Observer time bound after (30)/(38) checked on γ > 1 variants of 5.2 and 5.3.
+    pub observer_variants: Vec<ObserverVariant>,
+    /// The SymPy derivation table.
+    pub derivations: Vec<DerivationRecord>,
+}
+
+/// The integration method and settings of the runs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Integration {
+    /// The method, in words.
+    pub method: String,
+    /// RK4 step (s).
+    pub step: f64,
+    /// Final time (s).
+    pub horizon: f64,
+    /// Time between recorded samples (s).
+    pub record_interval: f64,
+}
+
+impl Integration {
+    /// The settings of `config`, integrated by fixed-step RK4.
+    pub fn of(config: &SimConfig) -> Self {
+        Self {
+            method: "classical RK4, fixed step, laws and observers evaluated in every stage".into(),
+            step: config.step,
+            horizon: config.horizon,
+            record_interval: config.record_interval,
+        }
+    }
+}
+
+/// The Lemma 1 settling-time certificate as reported.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CertificateSummary {
+    /// t_f bound (grid supremum + geometric tail).
+    pub bound: f64,
+    /// Largest settling time on the grid.
+    pub grid_supremum: f64,
+    /// Where it was reached.
+    pub argmax: (f64, f64),
+    /// (radius, settling time) per decade along the argmax direction.
+    pub decade_times: Vec<(f64, f64)>,
+    /// Ratio of successive far-field increments.
+    pub tail_ratio: f64,
+    /// Settling threshold on |x|∞.
+    pub tolerance: f64,
+    /// What kind of bound this is.
+    pub kind: String,
+}
+
+impl From<&SettlingCertificate> for CertificateSummary {
+    fn from(c: &SettlingCertificate) -> Self {
+        Self {
+            bound: c.bound,
+            grid_supremum: c.grid_supremum,
+            argmax: c.argmax,
+            decade_times: c.decade_times.clone(),
+            tail_ratio: c.tail_ratio,
+            tolerance: c.tolerance,
+            kind: format!("numerical certificate: sup of measured settling times over {CERTIFICATE_DIRECTIONS} directions x radii 1e-3..1e6 (one per decade), plus the geometric tail of the bi-limit homogeneous far field"),
+        }
+    }
+}
+
+/// A γ > 1 variant of an observer run, where the bound after (30)/(38) is defined.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ObserverVariant {
+    /// The run it varies.
+    pub run: String,
+    /// The γ used.
+    pub gamma: [f64; 3],
+    /// Per axis bound (s), or why undefined.
+    pub bound: [Result<f64, String>; 3],
+    /// Per axis measured convergence time (|x − x̂| ≤ 2 × band).
+    pub measured: [Option<f64>; 3],
+    /// Per axis: measured ≤ bound; not checkable where the bound is undefined.
+    pub verdict: [Verdict; 3],
+}
+
+/// A run with everything measured on it.
+pub struct RunOutcome {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// Its trace at the scenario's step.
+    pub trace: Trace,
+    /// Its summary.
+    pub summary: RunSummary,
+}
