@@ -1,8 +1,8 @@
-//! The paper's time bounds as computable certificates: the reaching time T₀
-//! of Lemma 2 applied to (27), the Lemma 1 settling time t_f (numerical
-//! certificate; the paper gives no formula), the observer time bound after
-//! (30). The measured checks of Assumptions 1 and 2 are in
-//! [`crate::report::measurement::AssumptionCheck`].
+//! The paper's time bounds as formulas: the reaching time T₀ of Lemma 2
+//! applied to (27), the exact reaching time of (25) and its supremum, and the
+//! observer time bound after (30). The Lemma 1 settling time t_f, for which
+//! the paper gives no formula, is a numerical certificate, one layer up
+//! (`certificate`); Assumptions 1 and 2 are measured along runs by the report.
 
 use nalgebra::Vector3;
 
