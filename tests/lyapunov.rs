@@ -249,3 +249,53 @@ fn the_observer_runs_satisfy_the_identity_with_the_recorded_estimation_error() {
         }
     }
 }
+
+#[test]
+fn the_lyapunov_monitor_reports_v_its_rate_and_the_estimation_term() {
+    // The public monitor of (26)–(27), (33), (41), field by field against the
+    // recorded samples, with the formulas written out here.
+    use asv_fixed_time::control::ReachingLaw;
+    use asv_fixed_time::sim::lyapunov_monitor;
+    for run in ["ismc-case2", "ftdo-ismc"] {
+        let sc = Scenario::preset(run).unwrap();
+        let g = sc.reaching;
+        let trace = sc
+            .run_with(&asv_fixed_time::sim::SimConfig {
+                horizon: 2.0,
+                ..sc.sim
+            })
+            .unwrap();
+        let points = lyapunov_monitor(&trace, &ReachingLaw::new(g).unwrap());
+        assert_eq!(points.len(), trace.samples.len());
+        for (m, p) in points.iter().zip(&trace.samples) {
+            let v = 0.5 * (p.s[0] * p.s[0] + p.s[1] * p.s[1] + p.s[2] * p.s[2]);
+            let rate: f64 = (0..3)
+                .map(|i| {
+                    -g.xi_1 * p.s[i].abs().powf(g.alpha + 1.0)
+                        - g.xi_2 * p.s[i].abs().powf(g.beta + 1.0)
+                })
+                .sum();
+            let unmatched = match p.estimated_truth(trace.estimate_kind) {
+                Some(truth) => truth - p.controller.estimate,
+                None => p.disturbance,
+            };
+            let scale = 1e-12 * (1.0 + v + rate.abs());
+            assert_eq!(m.t, p.t);
+            assert!(
+                (m.v - v).abs() <= scale,
+                "{run} t = {}: V = {} vs {v}",
+                p.t,
+                m.v
+            );
+            assert!((m.v_dot - p.s.dot(&p.s_dot)).abs() <= scale);
+            assert!(
+                (m.reaching_rate - rate).abs() <= scale,
+                "{run}: rate {} vs {rate}",
+                m.reaching_rate
+            );
+            assert!((m.estimation_term - p.s.dot(&unmatched)).abs() <= scale);
+        }
+        // Not vacuous: V is not identically 0 along these runs.
+        assert!(points.iter().any(|m| m.v > 1e-6), "{run}");
+    }
+}
