@@ -10,7 +10,7 @@
 //!
 //! | layer | module | paper |
 //! |---|---|---|
-//! | 0 | [`error`], [`scalar`] | parameter errors naming the field; ⌈x⌋^a of Lemma 1 |
+//! | 0 | [`error`], [`scalar`], [`ode`] | parameter errors naming the field; ⌈x⌋^a of Lemma 1; the RK4 stepper |
 //! | 1 | [`geometry`] | R(φ), S(r) of eqs. (8)–(9), σ = Rν (15), S(σ₃)σ |
 //! | 2 | [`vessel`] | Section 3: M (10), C(ν) (11), D(ν) (12), plant (6)–(7), passivity (errata R5) |
 //! | 3 | [`transform`] | Section 4.1: Θ (17), (19), the transformed dynamics (16) |
@@ -49,6 +49,7 @@ pub mod control;
 pub mod disturbance;
 pub mod error;
 pub mod geometry;
+pub mod ode;
 pub mod reference;
 pub mod report;
 pub mod scalar;

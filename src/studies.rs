@@ -22,10 +22,11 @@ use crate::bounds::exact_reaching_time;
 use crate::certificate::lemma1_settling_time;
 use crate::control::{FixedTimeLaw, ReachingGains};
 use crate::geometry::rotation;
+use crate::ode::rk4_step;
 use crate::scalar::{sign, signed_power};
 use crate::sim::{
-    integrate_adaptive_until, rk4_step, settling_time, AdaptiveTolerances, ClosedLoop,
-    ClosedLoopState, InitialConditions,
+    integrate_adaptive_until, settling_time, AdaptiveTolerances, ClosedLoop, ClosedLoopState,
+    InitialConditions,
 };
 use crate::verdict::{bounded_growth, Criteria, Verdict};
 

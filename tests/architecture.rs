@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 /// Bottom to top; a module may use only modules of lower layers.
 const LAYERS: [&[&str]; 12] = [
-    &["error", "scalar"],
+    &["error", "scalar", "ode"],
     &["geometry"],
     &["vessel"],
     &["transform"],

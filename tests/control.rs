@@ -260,8 +260,9 @@ fn gamma_below_one_is_accepted_with_a_readable_warning() {
 fn sampled_controller_holds_thrust_and_tracks() {
     // The ISMC at a 2 ms sampling period, plant integrated by RK4 at 0.5 ms with
     // τ held: tracking still converges (to the level the sampling allows).
+    use asv_fixed_time::ode::rk4_step;
     use asv_fixed_time::reference::{PeriodicThrust, ReferenceThrust};
-    use asv_fixed_time::sim::{rk4_step, InitialConditions};
+    use asv_fixed_time::sim::InitialConditions;
     let vessel = Vessel::cybership2();
     let law = Ismc::new(vessel, fixed_time(0.7), reaching(0.5));
     let mut sampled = SampledController::new(law, 2e-3).unwrap();

@@ -3,6 +3,7 @@
 
 use asv_fixed_time::control::*;
 use asv_fixed_time::disturbance::NoDisturbance;
+use asv_fixed_time::ode::{rk4_step, rk4_step_with};
 use asv_fixed_time::reference::PeriodicThrust;
 use asv_fixed_time::scenario::{DisturbanceSpec, Scenario};
 use asv_fixed_time::sim::*;

@@ -1,9 +1,12 @@
 //! Discrete-time use of any [`Controller`] for embedding in vessel software:
 //! measurements arrive every sampling period, τ is held between samples
 //! (zero-order hold), and the controller advances its own state x_c by one
-//! classical RK4 step over the period with the measurement held.
+//! classical RK4 step ([`crate::ode::rk4_step`]) over the period with the
+//! measurement held.
 
-use nalgebra::Vector3;
+use nalgebra::{SVector, Vector3};
+
+use crate::ode::rk4_step;
 
 use super::{Controller, ControllerState, Desired, Measurement};
 
@@ -49,27 +52,12 @@ impl<C: Controller> SampledController<C> {
         let c = &self.controller;
         let xc = *self.state.get_or_insert_with(|| c.initial_state(y, yd));
         let tau = c.output(t, &xc, y, yd);
-        let h = self.period;
-        let f = |t: f64, x: &ControllerState| -> [f64; 9] {
-            c.derivative(t, x, y, yd, &tau).to_array()
+        let f = |t: f64, x: &SVector<f64, { ControllerState::DIM }>| {
+            let xc = ControllerState::from_slice(x.as_slice());
+            SVector::from(c.derivative(t, &xc, y, yd, &tau).to_array())
         };
-        let x0 = xc.to_array();
-        let shift = |k: &[f64; 9], a: f64| {
-            let mut out = x0;
-            for i in 0..9 {
-                out[i] += a * k[i];
-            }
-            ControllerState::from_slice(&out)
-        };
-        let k1 = f(t, &xc);
-        let k2 = f(t + h / 2.0, &shift(&k1, h / 2.0));
-        let k3 = f(t + h / 2.0, &shift(&k2, h / 2.0));
-        let k4 = f(t + h, &shift(&k3, h));
-        let mut next = x0;
-        for i in 0..9 {
-            next[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        }
-        self.state = Some(ControllerState::from_slice(&next));
+        let next = rk4_step(f, t, &SVector::from(xc.to_array()), self.period);
+        self.state = Some(ControllerState::from_slice(next.as_slice()));
         self.held = tau;
         tau
     }

@@ -10,6 +10,7 @@ use crate::control::{
 use crate::disturbance::Disturbance;
 use crate::error::{require_finite, require_positive, ParameterError};
 use crate::geometry::{rotation, skew};
+use crate::ode::{rk4_step, rk4_step_with};
 use crate::reference::ReferenceThrust;
 use crate::vessel::Vessel;
 
@@ -244,20 +245,6 @@ pub struct ClosedLoop<'a> {
     pub controller: &'a dyn Controller,
 }
 
-/// One classical RK4 step of ẋ = f(t, x).
-pub fn rk4_step<const N: usize>(
-    f: impl Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
-    t: f64,
-    x: &SVector<f64, N>,
-    h: f64,
-) -> SVector<f64, N> {
-    let k1 = f(t, x);
-    let k2 = f(t + 0.5 * h, &(x + k1 * (0.5 * h)));
-    let k3 = f(t + 0.5 * h, &(x + k2 * (0.5 * h)));
-    let k4 = f(t + h, &(x + k3 * h));
-    x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
-}
-
 fn v3(x: &ClosedLoopState, offset: usize) -> Vector3<f64> {
     x.fixed_rows::<3>(offset).into_owned()
 }
@@ -398,12 +385,9 @@ impl ClosedLoop<'_> {
         for k in 0..steps {
             let t = k as f64 * h;
             // Classical RK4, its first stage kept for the applied τ.
-            let (k1, tau) = self.rhs(t, &x);
+            let (next, tau) = rk4_step_with(|t, x| self.rhs(t, x), t, &x, h);
             step_tau.push([tau[0], tau[1], tau[2]]);
-            let k2 = self.rhs(t + 0.5 * h, &(x + k1 * (0.5 * h))).0;
-            let k3 = self.rhs(t + 0.5 * h, &(x + k2 * (0.5 * h))).0;
-            let k4 = self.rhs(t + h, &(x + k3 * h)).0;
-            x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+            x = next;
             let t_next = (k + 1) as f64 * config.step;
             self.check(t_next, &x, config.divergence_bound)?;
             if (k + 1) % stride == 0 {

@@ -14,8 +14,8 @@ pub use adaptive::{
     DEFAULT_STEP_BUDGET,
 };
 pub use closed_loop::{
-    rk4_step, ClosedLoop, ClosedLoopState, InitialConditions, Sample, SimConfig, SimulationError,
-    Trace, STATE_DIM,
+    ClosedLoop, ClosedLoopState, InitialConditions, Sample, SimConfig, SimulationError, Trace,
+    STATE_DIM,
 };
 pub use metrics::{settling_time, total_variation, StepSeries};
 pub use monitor::{lyapunov_monitor, LyapunovPoint};

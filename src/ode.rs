@@ -1,0 +1,30 @@
+//! The one classical RK4 stepper of the crate, generic over the state: the
+//! closed loop, the sampled controller and the sweeps all advance with it.
+//! It sits at the bottom layer so that the control layer (the sampled
+//! controller) can use it without reaching up into the simulator.
+
+use core::ops::{Add, Mul};
+
+/// One classical RK4 step of ẋ = f(t, x) from (t, x) over h, also returning
+/// what `f` reported at the first stage (the closed loop keeps τ there):
+/// k₁ = f(t, x), k₂ = f(t + h/2, x + h/2·k₁), k₃ = f(t + h/2, x + h/2·k₂),
+/// k₄ = f(t + h, x + h·k₃), x' = x + h/6·(k₁ + 2k₂ + 2k₃ + k₄).
+pub fn rk4_step_with<S, A>(f: impl Fn(f64, &S) -> (S, A), t: f64, x: &S, h: f64) -> (S, A)
+where
+    S: Copy + Add<Output = S> + Mul<f64, Output = S>,
+{
+    let (k1, first) = f(t, x);
+    let k2 = f(t + 0.5 * h, &(*x + k1 * (0.5 * h))).0;
+    let k3 = f(t + 0.5 * h, &(*x + k2 * (0.5 * h))).0;
+    let k4 = f(t + h, &(*x + k3 * h)).0;
+    (*x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0), first)
+}
+
+/// One classical RK4 step of ẋ = f(t, x) ([`rk4_step_with`] without the
+/// first-stage output).
+pub fn rk4_step<S>(f: impl Fn(f64, &S) -> S, t: f64, x: &S, h: f64) -> S
+where
+    S: Copy + Add<Output = S> + Mul<f64, Output = S>,
+{
+    rk4_step_with(|t, x| (f(t, x), ()), t, x, h).0
+}
