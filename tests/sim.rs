@@ -332,6 +332,10 @@ fn rk4_has_order_four_on_a_smooth_problem() {
         (mean - 4.0).abs() < 0.2,
         "observed order {mean} (errors {errors:?})"
     );
+    // The first-stage output is f at (t, x) itself, not at a later stage.
+    let g = |t: f64, x: &SVector<f64, 1>| (x * t.cos(), t);
+    let (_, first) = rk4_step_with(g, 0.3, &SVector::<f64, 1>::new(1.0), 0.1);
+    assert_eq!(first, 0.3);
 }
 
 #[test]
