@@ -210,8 +210,7 @@ impl Scenario {
 
     /// Parses a scenario file; errors name the key and line.
     pub fn from_toml(text: &str) -> Result<Scenario, ScenarioError> {
-        let scenario: Scenario =
-            toml::from_str(text).map_err(|e| ScenarioError::Parse(e.to_string()))?;
+        let scenario: Scenario = toml::from_str(text).map_err(ScenarioError::Parse)?;
         if let Err(e) = scenario.validate() {
             let line = locate(text, &e.field);
             return Err(ScenarioError::Invalid { error: e, line });
@@ -319,7 +318,7 @@ impl Built {
 pub enum ScenarioError {
     /// Malformed TOML, an unknown key or a missing field (the message has the line).
     #[error("scenario file: {0}")]
-    Parse(String),
+    Parse(#[source] toml::de::Error),
     /// A value outside its domain.
     #[error("scenario file{}: {error}", line.map(|l| format!(", line {l}")).unwrap_or_default())]
     Invalid {
@@ -330,32 +329,33 @@ pub enum ScenarioError {
     },
 }
 
-/// The 1-based line where `table.key[...]` is set in a TOML text.
+/// The 1-based line where `table.key[i]` is set in a TOML text, from the
+/// spans of `toml_edit`'s parse (so `[table]` sections, inline tables,
+/// dotted keys and multi-line arrays all resolve). A key the file does not
+/// set (a default) resolves to the nearest enclosing table that it does.
 fn locate(text: &str, field: &str) -> Option<usize> {
-    let field = field.split('[').next().unwrap_or(field);
-    let (table, key) = match field.rsplit_once('.') {
-        Some((t, k)) => (t, k),
-        None => ("", field),
+    let doc = toml_edit::Document::parse(text).ok()?;
+    let (path, index) = match field.split_once('[') {
+        Some((p, rest)) => (p, rest.trim_end_matches(']').parse::<usize>().ok()),
+        None => (field, None),
     };
-    let mut current = String::new();
-    for (i, line) in text.lines().enumerate() {
-        let l = line.trim();
-        if l.starts_with('[') {
-            current = l.trim_matches(|c| c == '[' || c == ']').trim().to_string();
-            continue;
-        }
-        if let Some((k, _)) = l.split_once('=') {
-            if current == table && k.trim() == key {
-                return Some(i + 1);
+    let parts: Vec<&str> = path.split('.').collect();
+    let mut table: &dyn toml_edit::TableLike = doc.as_table();
+    let mut span = None;
+    for (k, part) in parts.iter().enumerate() {
+        let Some((key, item)) = table.get_key_value(part) else {
+            break;
+        };
+        span = key.span().or_else(|| item.span()).or(span);
+        if k + 1 < parts.len() {
+            match item.as_table_like() {
+                Some(t) => table = t,
+                None => break,
             }
+        } else if let Some(v) = index.and_then(|i| item.as_array().and_then(|a| a.get(i))) {
+            span = v.span().or(span);
         }
     }
-    (table.is_empty() || !text.contains(&format!("[{table}]")))
-        .then_some(None)
-        .flatten()
-        .or_else(|| {
-            text.lines()
-                .position(|l| l.trim() == format!("[{table}]"))
-                .map(|i| i + 1)
-        })
+    let offset = span?.start;
+    Some(text[..offset.min(text.len())].matches('\n').count() + 1)
 }

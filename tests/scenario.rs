@@ -110,3 +110,76 @@ fn malformed_toml_and_wrong_tables_are_errors_not_panics() {
     .to_string();
     assert!(err.contains("sim.horizon"), "{err}");
 }
+
+/// The line an invalid-value error reports for `text`.
+fn error_line(text: &str) -> (String, Option<usize>) {
+    match Scenario::from_toml(text) {
+        Err(ScenarioError::Invalid { error, line }) => (error.field, line),
+        other => panic!("expected an invalid value, got {other:?}"),
+    }
+}
+
+#[test]
+fn error_lines_come_from_toml_spans_for_inline_tables_dotted_keys_and_arrays() {
+    // The same scenario written three other ways TOML allows; the line of the
+    // offending key must follow it (the old hand re-parser found none of these).
+    let base = preset_file("ismc-case1");
+    let sc = Scenario::from_toml(&base).unwrap();
+    let g = sc.reaching;
+    // 1. [reaching] as an inline table on one line, with α out of its domain.
+    let inline = format!(
+        "reaching = {{ xi_1 = {}, xi_2 = {}, alpha = 1.5, beta = {} }}",
+        g.xi_1, g.xi_2, g.beta
+    );
+    let text = replace_table(&base, "reaching", &inline);
+    let expected = text
+        .lines()
+        .position(|l| l.starts_with("reaching = {"))
+        .unwrap()
+        + 1;
+    assert_eq!(error_line(&text), ("reaching.alpha".into(), Some(expected)));
+    // 2. Dotted keys at the top level: `fixed_time.rho = 1.5`.
+    let f = sc.fixed_time;
+    let dotted = format!(
+        "fixed_time.k1 = {}\nfixed_time.k1_prime = {}\nfixed_time.k1_double_prime = {}\nfixed_time.k2 = {}\nfixed_time.k2_prime = {}\nfixed_time.k2_double_prime = {}\nfixed_time.rho = 1.5",
+        f.k1, f.k1_prime, f.k1_double_prime, f.k2, f.k2_prime, f.k2_double_prime
+    );
+    let text = replace_table(&base, "fixed_time", &dotted);
+    let expected = text
+        .lines()
+        .position(|l| l.starts_with("fixed_time.rho"))
+        .unwrap()
+        + 1;
+    assert_eq!(error_line(&text), ("fixed_time.rho".into(), Some(expected)));
+    // 3. A multi-line array: the element's own line.
+    let ftdo = preset_file("ftdo-ismc");
+    let text = ftdo.replace(
+        "beta = [9.0, 6.0, 3.0]",
+        "beta = [\n    9.0,\n    -6.0,\n    3.0,\n]",
+    );
+    let expected = text.lines().position(|l| l.trim() == "-6.0,").unwrap() + 1;
+    assert_eq!(
+        error_line(&text),
+        ("observer.beta[1]".into(), Some(expected))
+    );
+}
+
+/// `text` with the `[name]` table (header to the next header) replaced by `with`,
+/// placed before the first table so top-level keys stay top-level.
+fn replace_table(text: &str, name: &str, with: &str) -> String {
+    let mut kept = Vec::new();
+    let mut skipping = false;
+    for line in text.lines() {
+        if line.starts_with('[') {
+            skipping = line.trim() == format!("[{name}]");
+        }
+        if !skipping {
+            kept.push(line);
+        }
+    }
+    let first_table = kept.iter().position(|l| l.starts_with('[')).unwrap();
+    let mut out: Vec<String> = kept[..first_table].iter().map(|s| s.to_string()).collect();
+    out.push(with.to_string());
+    out.extend(kept[first_table..].iter().map(|s| s.to_string()));
+    out.join("\n") + "\n"
+}
