@@ -8,7 +8,13 @@
 use nalgebra::Vector2;
 
 use crate::control::{FixedTimeGains, FixedTimeLaw};
-use crate::sim::{integrate_adaptive_until, settling_time, AdaptiveTolerances};
+use crate::sim::{integrate_adaptive_until, settling_time, AdaptiveTolerances, SimulationError};
+
+/// The spacing of the output samples a settling time is read from (s). A
+/// sampled settling time can be late by up to one spacing, and early by up
+/// to one where |x|∞ rises above the threshold between two samples below it;
+/// the certificate's bound adds it.
+pub const SETTLING_RESOLUTION: f64 = 1e-3;
 
 /// Settling time of the Lemma 1 double integrator (1)–(2) from x(0) = `x0`
 /// to |x|∞ < `threshold` (adaptive pair; see [`lemma1_settling_certificate`]
@@ -18,7 +24,7 @@ pub fn lemma1_settling_time(
     x0: Vector2<f64>,
     threshold: f64,
     horizon: f64,
-) -> Option<f64> {
+) -> Result<Option<f64>, SimulationError> {
     let f = |_t: f64, x: &Vector2<f64>| Vector2::new(x[1], -law.scalar(x[0], x[1]));
     let norm = |y: &Vector2<f64>| y.amax();
     let stop = threshold * 1e-3;
@@ -28,14 +34,21 @@ pub fn lemma1_settling_time(
         max_step: 0.01,
         ..AdaptiveTolerances::default()
     };
-    let sol = integrate_adaptive_until(f, 0.0, horizon, x0, 0.01, tolerances, Some((&norm, stop)))
-        .ok()?;
+    let sol = integrate_adaptive_until(
+        f,
+        0.0,
+        horizon,
+        x0,
+        SETTLING_RESOLUTION,
+        tolerances,
+        Some((&norm, stop)),
+    )?;
     let norms: Vec<f64> = sol.y.iter().map(|y| y.amax()).collect();
-    if norms.last().is_some_and(|&n| n <= stop * 1.01) {
+    Ok(if norms.last().is_some_and(|&n| n <= stop * 1.01) {
         settling_time(&sol.t, &norms, threshold)
     } else {
         None
-    }
+    })
 }
 
 /// A numerical certificate for the Lemma 1 settling time t_f.
@@ -46,7 +59,8 @@ pub struct SettlingCertificate {
     /// The initial state (x₁, x₂) where it was measured.
     pub argmax: (f64, f64),
     /// The bound t_f: the grid supremum plus the geometric tail beyond the
-    /// grid's largest radius (see [`lemma1_settling_certificate`]).
+    /// grid's largest radius plus [`SETTLING_RESOLUTION`] (see
+    /// [`lemma1_settling_certificate`]).
     pub bound: f64,
     /// Settling times along the radius, one per decade, for the direction of
     /// the argmax (how the time grows with the initial state).
@@ -70,7 +84,8 @@ pub struct SettlingCertificate {
 /// so far from the origin the time to cross a decade of radius shrinks by
 /// ≈ q = 10^(−κ∞) per decade. The certificate measures q on the outermost
 /// decades and adds the geometric tail Δ·q/(1−q) of the last increment Δ; it is
-/// a numerical certificate, not a proof, and says so.
+/// a numerical certificate, not a proof, and says so. An integration that
+/// exceeds its step budget is an error, not an infinite bound.
 pub fn lemma1_settling_certificate(
     law: &FixedTimeLaw,
     directions: usize,
@@ -78,14 +93,16 @@ pub fn lemma1_settling_certificate(
     max_decade: i32,
     tolerance: f64,
     horizon: f64,
-) -> SettlingCertificate {
+) -> Result<SettlingCertificate, SimulationError> {
     // Each run stops once |x|∞ < tolerance·1e-3: near the origin the ϱ₁, ϱ₂
     // part is homogeneous of negative degree, so a trajectory from a ball of
     // radius r stays within c·r with c independent of r and does not return above
     // the tolerance; without the stop the error control grinds on at x ≈ 0.
-    let settle = |x1: f64, x2: f64| -> f64 {
-        lemma1_settling_time(law, nalgebra::Vector2::new(x1, x2), tolerance, horizon)
-            .unwrap_or(f64::INFINITY)
+    let settle = |x1: f64, x2: f64| -> Result<f64, SimulationError> {
+        Ok(
+            lemma1_settling_time(law, nalgebra::Vector2::new(x1, x2), tolerance, horizon)?
+                .unwrap_or(f64::INFINITY),
+        )
     };
     let mut best = (f64::NEG_INFINITY, (0.0, 0.0), 0usize);
     for k in 0..directions {
@@ -94,7 +111,7 @@ pub fn lemma1_settling_certificate(
         for decade in min_decade..=max_decade {
             let r = 10f64.powi(decade);
             // Both half-planes: the law is odd, so (−x) settles like x.
-            let t = settle(r * c, r * s);
+            let t = settle(r * c, r * s)?;
             if t > best.0 {
                 best = (t, (r * c, r * s), k);
             }
@@ -105,9 +122,9 @@ pub fn lemma1_settling_certificate(
     let decade_times: Vec<(f64, f64)> = (min_decade..=max_decade)
         .map(|d| {
             let r = 10f64.powi(d);
-            (r, settle(r * c, r * s))
+            Ok((r, settle(r * c, r * s)?))
         })
-        .collect();
+        .collect::<Result<_, SimulationError>>()?;
     let n = decade_times.len();
     let (tail_ratio, last_increment) = if n >= 3 {
         let d1 = decade_times[n - 2].1 - decade_times[n - 3].1;
@@ -121,13 +138,13 @@ pub fn lemma1_settling_certificate(
     } else {
         f64::INFINITY
     };
-    SettlingCertificate {
+    Ok(SettlingCertificate {
         grid_supremum: best.0,
         argmax: best.1,
-        bound: best.0 + tail,
+        bound: best.0 + tail + SETTLING_RESOLUTION,
         decade_times,
         tail_ratio,
         tolerance,
         gains: *law.gains(),
-    }
+    })
 }

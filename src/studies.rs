@@ -26,7 +26,7 @@ use crate::ode::rk4_step;
 use crate::scalar::{sign, signed_power};
 use crate::sim::{
     integrate_adaptive_until, settling_time, AdaptiveTolerances, ClosedLoop, ClosedLoopState,
-    InitialConditions,
+    InitialConditions, SimulationError,
 };
 use crate::verdict::{bounded_growth, Criteria, Verdict};
 
@@ -141,7 +141,7 @@ pub struct Lemma1Sweep {
 /// Lemma 1 settling times over `sweep`. With θ and the offset off the
 /// certificate's grid (directions kπ/24, whole decades), the sweep tests the
 /// certificate out of sample.
-pub fn lemma1_growth(law: &FixedTimeLaw, sweep: &Lemma1Sweep) -> Growth {
+pub fn lemma1_growth(law: &FixedTimeLaw, sweep: &Lemma1Sweep) -> Result<Growth, SimulationError> {
     let (lo, hi) = sweep.decades;
     let scales: Vec<f64> = (lo..=hi)
         .map(|d| 10f64.powf(d as f64 + sweep.offset))
@@ -158,8 +158,8 @@ pub fn lemma1_growth(law: &FixedTimeLaw, sweep: &Lemma1Sweep) -> Growth {
                 sweep.horizon,
             )
         })
-        .collect();
-    assess(
+        .collect::<Result<_, _>>()?;
+    Ok(assess(
         &format!(
             "Lemma 1 law ({:?} form of (2)), x(0) = r(cos {angle:.4}, sin {angle:.4})",
             law.form()
@@ -168,7 +168,7 @@ pub fn lemma1_growth(law: &FixedTimeLaw, sweep: &Lemma1Sweep) -> Growth {
         times,
         sweep.threshold,
         sweep.bound,
-    )
+    ))
 }
 
 /// Exact reaching times of (25) from s(0) = 10^k, against T₀.
@@ -217,7 +217,7 @@ pub fn closed_loop_growth(
     cl: &ClosedLoop<'_>,
     initial: &InitialConditions,
     sweep: &ClosedLoopSweep,
-) -> Growth {
+) -> Result<Growth, SimulationError> {
     let ClosedLoopSweep {
         kind,
         decades: (lo, hi),
@@ -257,7 +257,7 @@ pub fn closed_loop_growth(
                         max_step: 0.01,
                         ..AdaptiveTolerances::default()
                     };
-                    let sol = integrate_adaptive_until(
+                    let sol = match integrate_adaptive_until(
                         |t, x| cl.rhs(t, x).0,
                         0.0,
                         horizon,
@@ -265,8 +265,13 @@ pub fn closed_loop_growth(
                         0.01,
                         tolerances,
                         Some((&err, threshold * 1e-3)),
-                    )
-                    .ok()?;
+                    ) {
+                        Ok(sol) => sol,
+                        // A budget is a limit of this study, named, not a result.
+                        Err(e @ SimulationError::StepBudgetExceeded { .. }) => return Err(e),
+                        // A diverging run did not converge: a measured outcome.
+                        Err(_) => return Ok(None),
+                    };
                     (sol.t.clone(), sol.y.iter().map(err).collect())
                 }
                 Some(h_max) => {
@@ -280,7 +285,7 @@ pub fn closed_loop_growth(
                     for k in 0..n {
                         x = cl.step(k as f64 * h, &x, h);
                         if x.iter().any(|v| !v.is_finite()) {
-                            return None;
+                            return Ok(None);
                         }
                         if (k + 1) % stride == 0 {
                             t.push((k + 1) as f64 * h);
@@ -290,16 +295,16 @@ pub fn closed_loop_growth(
                     (t, e)
                 }
             };
-            settling_time(&t, &e, threshold)
+            Ok(settling_time(&t, &e, threshold))
         })
-        .collect();
-    assess(
+        .collect::<Result<_, SimulationError>>()?;
+    Ok(assess(
         &format!("{name} closed loop, {kind:?} error of size r"),
         scales,
         times,
         threshold,
         bound,
-    )
+    ))
 }
 
 /// A decade sweep of the observer error dynamics (30) (and (38), which has

@@ -7,6 +7,8 @@ use core::fmt;
 
 use serde::Serialize;
 
+use crate::sim::StepSeries;
+
 /// The outcome of checking one claim.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum Verdict {
@@ -69,6 +71,18 @@ impl fmt::Display for Verdict {
 pub struct Criteria {
     /// ‖s‖∞ below this counts as on the surface (Theorem 1's reaching).
     pub surface_level: f64,
+    /// The levels at which settling times of ‖η_e‖∞ and ‖σ_e‖∞ are measured
+    /// (keys of `summary.json` as [`crate::verdict::level_key`] writes them).
+    pub settling_levels: [f64; 3],
+    /// An observer has converged once |x − x̂| stays within this multiple of
+    /// its post-convergence band …
+    pub observer_band_multiple: f64,
+    /// … the band being the max of |x − x̂| after this fraction of the run.
+    pub observer_band_from: f64,
+    /// The chattering ratio compares τ with its moving average over this window (s) …
+    pub chattering_window: f64,
+    /// … from this time on (s), past the transient.
+    pub chattering_from: f64,
     /// ‖η_e‖∞, ‖σ_e‖∞ below this counts as converged for the ISMC claims
     /// (the Lemma 1 certificate's own tolerance).
     pub ismc_tracking_level: f64,
@@ -92,6 +106,11 @@ impl Criteria {
     /// The criteria of the report.
     pub const REPORT: Criteria = Criteria {
         surface_level: 1e-3,
+        settling_levels: [1e-2, 1e-3, 1e-4],
+        observer_band_multiple: 2.0,
+        observer_band_from: 0.5,
+        chattering_window: 0.5,
+        chattering_from: 10.0,
         ismc_tracking_level: 1e-4,
         observer_tracking_level: 1e-3,
         estimation_band_fraction: 0.1,
@@ -160,4 +179,25 @@ pub fn bounded_growth(
             )
         }
     }
+}
+
+/// "The h → 0 value of a step-dependent sup is below `limit`": fails if a
+/// step-independent lower bound of it (its exact value at t = 0, say)
+/// already reaches the limit; otherwise decided only where the series is in
+/// its asymptotic range and the whole bracket [finest, extrapolated] lies on
+/// one side of the limit; not checkable where it is not.
+pub fn converged_below(series: &StepSeries, exact_lower_bound: f64, limit: f64) -> Verdict {
+    if exact_lower_bound >= limit {
+        return Verdict::Fails;
+    }
+    match series.bracket() {
+        Some((_, hi)) if hi < limit => Verdict::Holds,
+        Some((lo, _)) if lo >= limit => Verdict::Fails,
+        _ => Verdict::NotCheckable,
+    }
+}
+
+/// The key of a settling level in `summary.json` (`1e-4` → "1e-4").
+pub fn level_key(level: f64) -> String {
+    format!("{level:e}")
 }

@@ -5,7 +5,7 @@ use asv_fixed_time::bounds::*;
 use asv_fixed_time::control::*;
 use asv_fixed_time::report::measurement::measure;
 use asv_fixed_time::scenario::Scenario;
-use asv_fixed_time::sim::{integrate_adaptive_until, AdaptiveTolerances, StepSeries};
+use asv_fixed_time::sim::{integrate_adaptive_until, AdaptiveTolerances, StepSeries, STEP_LEVELS};
 use asv_fixed_time::studies::{lemma1_growth, observer_growth, Lemma1Sweep, ObserverErrorSweep};
 use nalgebra::{SVector, Vector3};
 use proptest::prelude::*;
@@ -142,7 +142,7 @@ fn printed_lemma1_is_not_fixed_time_and_corrected_is() {
         horizon: 40.0,
         bound: Some(t_f),
     };
-    let corrected = lemma1_growth(&law, &sweep);
+    let corrected = lemma1_growth(&law, &sweep).unwrap();
     let printed = lemma1_growth(
         &law.with_form(Lemma1Form::Printed),
         &Lemma1Sweep {
@@ -150,7 +150,8 @@ fn printed_lemma1_is_not_fixed_time_and_corrected_is() {
             bound: None,
             ..sweep
         },
-    );
+    )
+    .unwrap();
     assert_eq!(
         corrected.verdict,
         asv_fixed_time::verdict::Verdict::Holds,
@@ -258,40 +259,52 @@ fn assumptions_1_and_2_measured_along_the_runs() {
     for (got, want) in a.sup_rate.iter().zip([0.9, 1.8, 0.6]) {
         assert!((got - want * std::f64::consts::PI).abs() < 1e-3, "{got}");
     }
-    // Finding: along the 5.3 run Φ̇ (evaluated exactly at every recorded
-    // point) exceeds β = [9, 7, 4] on axes 2 and 3, so Assumption 2
-    // (|Φ̇| ≤ h₀ < β) does not hold. sup|Φ̇| depends on the step (the switching
-    // of ν̇ at step level inflates it): measured at h, h/2, h/4, the verdict is
-    // taken from the h → 0 estimate (or the h/4 value where the differences do
-    // not shrink geometrically), which must still exceed β there.
+    // Finding: along the 5.3 run Assumption 2 (|Φ̇| ≤ h₀ < β) fails on axis 3
+    // at t = 0: Φ̇₃(0) = 7.11 > β₃ = 4, exact and the same at every step (the
+    // initial thrust jump). The sups carry the step-level switching: at
+    // h … h/16 axis 2 falls 9.49, 8.71, 8.29, 8.10, 7.06 with differences that
+    // do not shrink geometrically (not in the asymptotic range), so whether
+    // its h → 0 value exceeds β₂ = 7 is not decided; axis 1 stays below β₁.
     let sc = Scenario::preset("ftuo-ismc").unwrap();
     let beta = sc.observer.unwrap().beta;
-    let rates: Vec<[f64; 3]> = [1e-3, 5e-4, 2.5e-4]
-        .iter()
-        .map(|&h| {
+    let mut initial = None;
+    let rates: Vec<[f64; 3]> = (0..STEP_LEVELS)
+        .map(|k| {
+            let h = sc.sim.step / 2f64.powi(k as i32);
             let trace = sc
                 .run_with(&asv_fixed_time::sim::SimConfig { step: h, ..sc.sim })
                 .unwrap();
+            let at_zero = trace.samples[0].lumped_disturbance_rate.map(f64::abs);
+            assert_eq!(
+                *initial.get_or_insert(at_zero),
+                at_zero,
+                "Φ̇(0) depends on the step"
+            );
             measure(&trace, Some(beta)).assumption.unwrap().sup_rate
         })
         .collect();
+    let initial = initial.unwrap();
     let series: [StepSeries; 3] = core::array::from_fn(|i| {
-        StepSeries::from_halvings([rates[0][i], rates[1][i], rates[2][i]])
+        StepSeries::from_halvings(&rates.iter().map(|r| r[i]).collect::<Vec<_>>())
     });
-    println!("sup |dPhi/dt| at h, h/2, h/4 and h -> 0: {series:?}");
-    // Refining the step never raises the sup (it removes switching spikes).
+    println!("sup |dPhi/dt| at h … h/16: {series:?}; |dPhi/dt(0)| = {initial:?}");
+    // Refining the step never raises the sup (it removes switching spikes),
+    // and no sup falls below the exact t = 0 value.
     for (i, x) in series.iter().enumerate() {
         assert!(
-            x.values[1] <= x.values[0] * (1.0 + 1e-9) && x.values[2] <= x.values[1] * (1.0 + 1e-9),
+            x.values.windows(2).all(|w| w[1] <= w[0] * (1.0 + 1e-9)),
             "axis {i}: {:?}",
             x.values
         );
+        assert!(x.finest() >= initial[i] * (1.0 - 1e-12));
     }
-    let converged = series.map(|x| x.converged());
-    assert!(converged[0] < beta[0], "{converged:?}");
-    assert!(
-        converged[1] > beta[1] && converged[2] > beta[2],
-        "{converged:?}"
+    use asv_fixed_time::verdict::{converged_below, Verdict};
+    let verdicts: [Verdict; 3] =
+        core::array::from_fn(|i| converged_below(&series[i], initial[i], beta[i]));
+    assert!(initial[2] > beta[2], "{initial:?}");
+    assert_eq!(
+        verdicts,
+        [Verdict::Holds, Verdict::NotCheckable, Verdict::Fails]
     );
 }
 
@@ -300,20 +313,31 @@ fn step_series_recovers_order_and_limit_of_a_power_law() {
     // X(h) = X₀ + C h^p exactly: Richardson gives p and X₀ back.
     for (x0, c, p) in [(5.0, 2.0, 0.5), (-1.0, 0.3, 1.0), (7.8, -4.0, 2.0)] {
         let x = |h: f64| x0 + c * h.powf(p);
-        let s = StepSeries::from_halvings([x(1e-3), x(5e-4), x(2.5e-4)]);
-        assert!((s.order.unwrap() - p).abs() < 1e-9, "{s:?}");
+        let s = StepSeries::from_halvings(&[x(1e-3), x(5e-4), x(2.5e-4), x(1.25e-4)]);
+        assert!(s.asymptotic, "{s:?}");
+        assert!(s.orders.iter().all(|o| (o - p).abs() < 1e-6), "{s:?}");
         assert!(
             (s.extrapolated.unwrap() - x0).abs() < 1e-9 * (1.0 + x0.abs()),
             "{s:?}"
         );
-        assert_eq!(s.converged(), s.extrapolated.unwrap());
+        let (lo, hi) = s.bracket().unwrap();
+        assert!(lo <= x0 + 1e-9 && x0 - 1e-9 <= hi);
     }
-    // Not in the asymptotic range (growing or sign-changing differences): no order,
-    // and the verdict value is the finest step's.
-    for values in [[1.0, 1.0, 1.0], [1.0, 2.0, 1.5], [3.0, 2.9, 2.5]] {
+    // A step-independent value is its own limit.
+    let s = StepSeries::from_halvings(&[2.0, 2.0, 2.0]);
+    assert_eq!(s.bracket(), Some((2.0, 2.0)));
+    // Not in the asymptotic range: a difference that grows again (the FTUO's
+    // sup|Φ̇₂| at h … h/16), a sign change, or orders that disagree.
+    for values in [
+        &[9.49, 8.71, 8.29, 8.10, 7.06][..],
+        &[1.0, 2.0, 1.5],
+        &[3.0, 2.0, 1.5, 1.45],
+    ] {
         let s = StepSeries::from_halvings(values);
-        assert_eq!(s.order, None, "{values:?}");
-        assert_eq!(s.converged(), values[2]);
+        assert!(
+            !s.asymptotic && s.extrapolated.is_none() && s.bracket().is_none(),
+            "{values:?}"
+        );
     }
 }
 

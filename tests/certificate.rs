@@ -3,14 +3,14 @@
 //! 1e-11, the settling time as the exact last crossing of |x|∞ = 1e-4,
 //! committed as `verification/lemma1_settling.json`; CI regenerates it).
 //!
-//! The Rust settling time is the first output sample (every 0.01 s) after
+//! The Rust settling time is the first output sample (every 1 ms) after
 //! the last one at or above the threshold. It can be late by up to one
 //! spacing, and early by up to one where |x|∞ rises above the threshold for
-//! less than a spacing between two samples below it (measured: 7e-3 s early
-//! at ϱ = 0.3, x0 = 1e-3(cos π/6, sin π/6), an excursion the samples miss):
+//! less than a spacing between two samples below it (with a 0.01 s spacing
+//! this was measured 7e-3 s early at ϱ = 0.3, x0 = 1e-3(cos π/6, sin π/6)):
 //! [`AGREEMENT`] states that window.
 
-use asv_fixed_time::certificate::lemma1_settling_time;
+use asv_fixed_time::certificate::{lemma1_settling_time, SETTLING_RESOLUTION};
 use asv_fixed_time::control::{FixedTimeGains, FixedTimeLaw};
 use asv_fixed_time::report::{CERTIFICATE_DIRECTIONS, CERTIFICATE_TOLERANCE};
 use nalgebra::Vector2;
@@ -18,9 +18,10 @@ use serde::Deserialize;
 
 use crate::common::section5_certificate;
 
-/// t_rust − t_independent must lie in this window (s): one 0.01 s output
-/// spacing of the Rust record either way, plus 1e-4 s for its rtol 1e-8.
-const AGREEMENT: (f64, f64) = (-0.01 - 1e-4, 0.01 + 1e-4);
+/// t_rust − t_independent must lie in this window (s): one output spacing
+/// ([`SETTLING_RESOLUTION`]) of the Rust record either way, plus 1e-4 s for
+/// its rtol 1e-8.
+const AGREEMENT: (f64, f64) = (-SETTLING_RESOLUTION - 1e-4, SETTLING_RESOLUTION + 1e-4);
 
 #[derive(Deserialize)]
 struct Independent {
@@ -43,6 +44,7 @@ struct Law {
     grid_supremum: f64,
     argmax: (f64, f64),
     tail_ratio: f64,
+    decade_times: Vec<(f64, f64)>,
 }
 
 fn independent() -> Independent {
@@ -69,7 +71,8 @@ fn every_grid_settling_time_agrees_with_the_independent_implementation() {
             for (j, expected) in row.iter().enumerate() {
                 let r = 10f64.powi(data.grid.decades[j]);
                 let x0 = Vector2::new(r * angle.cos(), r * angle.sin());
-                let got = lemma1_settling_time(&rust, x0, data.grid.tolerance, data.grid.horizon);
+                let got = lemma1_settling_time(&rust, x0, data.grid.tolerance, data.grid.horizon)
+                    .unwrap();
                 let (got, expected) = match (got, expected) {
                     (Some(a), Some(b)) => (a, *b),
                     (a, b) => panic!(
@@ -122,5 +125,61 @@ fn the_certificate_agrees_with_the_independent_supremum() {
             cert.tail_ratio,
             law.tail_ratio
         );
+    }
+}
+
+#[test]
+fn the_bound_t_f_agrees_with_the_one_the_independent_times_give() {
+    // The certificate's formula, t_f = sup + Δ₂q/(1 − q) + resolution with
+    // q = Δ₂/Δ₁ from the last three decade times, applied to the independent
+    // times moved anywhere in the agreement window: the Rust t_f must lie in
+    // the range that gives (so an error in the tail or the resolution term
+    // fails here, not only one in the supremum).
+    let formula = |sup: f64, t: [f64; 3]| {
+        let (d1, d2) = (t[1] - t[0], t[2] - t[1]);
+        let q = (d2 / d1).clamp(0.0, 1.0);
+        sup + d2.max(0.0) * q / (1.0 - q) + SETTLING_RESOLUTION
+    };
+    for law in independent().laws {
+        let cert = section5_certificate(law.gains.rho);
+        let n = law.decade_times.len();
+        let last = [
+            law.decade_times[n - 3].1,
+            law.decade_times[n - 2].1,
+            law.decade_times[n - 1].1,
+        ];
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for mask in 0..16u32 {
+            let shift = |bit: u32| {
+                if mask & (1 << bit) != 0 {
+                    AGREEMENT.1
+                } else {
+                    AGREEMENT.0
+                }
+            };
+            let t = [last[0] + shift(0), last[1] + shift(1), last[2] + shift(2)];
+            let b = formula(law.grid_supremum + shift(3), t);
+            lo = lo.min(b);
+            hi = hi.max(b);
+        }
+        let exact = formula(law.grid_supremum, last);
+        println!(
+            "rho {}: t_f = {:.4}; from the independent times {exact:.4}, range [{lo:.4}, {hi:.4}]",
+            law.gains.rho, cert.bound
+        );
+        assert!(
+            cert.bound >= lo && cert.bound <= hi,
+            "rho {}: t_f = {} outside [{lo}, {hi}]",
+            law.gains.rho,
+            cert.bound
+        );
+        // The bound covers every independent settling time on the grid.
+        let worst = law
+            .settling_times
+            .iter()
+            .flatten()
+            .flatten()
+            .fold(0.0_f64, |m, &t| m.max(t));
+        assert!(cert.bound >= worst + SETTLING_RESOLUTION - 1e-9);
     }
 }

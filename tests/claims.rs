@@ -223,9 +223,17 @@ fn the_ismc_claims_at_their_boundaries() {
         "2 > 0.1 × 10"
     );
     // The level the criteria name is the one read: a run measured only at
-    // 1e-3 has no 1e-4 time, which fails instead of panicking.
+    // 1e-3 has no 1e-4 time: not checkable (never a panic, never a fail).
     let only_1e3 = || run(Some(0.5), BTreeMap::from([("1e-3", Some(3.0))]), Some(10.0));
     let claims = judge(&ismc_runs(only_1e3(), only_1e3()), &c);
+    assert_eq!(claim(&claims, "ismc-fixed-time").verdict, NotCheckable);
+    assert_eq!(
+        claim(&claims, "initial-condition-independence").verdict,
+        NotCheckable
+    );
+    // Measured but not settled: fails.
+    let never = || run(Some(0.5), BTreeMap::from([("1e-4", None)]), Some(10.0));
+    let claims = judge(&ismc_runs(never(), never()), &c);
     assert_eq!(claim(&claims, "ismc-fixed-time").verdict, Fails);
     // No T_f1 (undefined): not checkable.
     let claims = judge(
@@ -327,4 +335,59 @@ fn fixed_time_claims_take_their_evidence_by_id_not_by_prose() {
         claim(&fixed_time_claims(&with_failure), "laws-fixed-time").verdict,
         Fails
     );
+}
+
+#[test]
+fn converged_below_decides_only_on_an_exact_bound_or_an_asymptotic_bracket() {
+    use asv_fixed_time::sim::StepSeries;
+    let power = |x0: f64, c: f64| {
+        StepSeries::from_halvings(&[x0 + c, x0 + c / 2.0, x0 + c / 4.0, x0 + c / 8.0])
+    };
+    // Asymptotic, bracket [x0, x0 + c/8] below or above the limit.
+    assert_eq!(converged_below(&power(5.0, 1.0), 0.0, 5.2), Holds);
+    assert_eq!(
+        converged_below(&power(5.0, 1.0), 0.0, 4.9),
+        Fails,
+        "bracket [5, 5.125] above"
+    );
+    assert_eq!(
+        converged_below(&power(5.0, 1.0), 0.0, 5.1),
+        NotCheckable,
+        "limit inside the bracket"
+    );
+    assert_eq!(
+        converged_below(&power(5.0, 1.0), 0.0, 5.0),
+        Fails,
+        "x0 = limit"
+    );
+    // An exact lower bound at the limit fails whatever the series.
+    let erratic = StepSeries::from_halvings(&[9.49, 8.71, 8.29, 8.10, 7.06]);
+    assert_eq!(converged_below(&erratic, 7.11, 4.0), Fails);
+    assert_eq!(converged_below(&erratic, 4.39, 7.0), NotCheckable);
+}
+
+#[test]
+fn the_assumption_claim_uses_the_step_study_when_there_is_one() {
+    use asv_fixed_time::report::StepConvergence;
+    use asv_fixed_time::sim::StepSeries;
+    let c = Criteria::REPORT;
+    let mut r = observer_run([None; 3], [Some(1.0); 3], 1.0);
+    // At h the rates [2, 5, 1] vs β [9, 5, 3] fail on axis 2 (5 = β, strict);
+    // the step study says axis 2 converges to 4.5 < 5: the claim holds.
+    let flat = |v: f64| StepSeries::from_halvings(&[v, v, v]);
+    let falling = StepSeries::from_halvings(&[5.0, 4.75, 4.625, 4.5625]);
+    r.step_convergence = Some(StepConvergence {
+        steps: vec![1e-3, 5e-4, 2.5e-4, 1.25e-4],
+        band: [flat(0.1), flat(0.1), flat(0.1)],
+        sup_rate: [flat(2.0), falling, flat(1.0)],
+        initial_rate: [0.5, 0.5, 0.5],
+    });
+    let judged = |r: RunSummary| judge(&BTreeMap::from([("ftdo-ismc".to_string(), r)]), &c);
+    assert_eq!(
+        claim(&judged(r.clone()), "ftdo-assumption-1").verdict,
+        Holds
+    );
+    // An exact t = 0 rate at β on axis 3 fails it.
+    r.step_convergence.as_mut().unwrap().initial_rate[2] = 3.0;
+    assert_eq!(claim(&judged(r), "ftdo-assumption-1").verdict, Fails);
 }

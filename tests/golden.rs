@@ -257,8 +257,9 @@ fn golden_tolerances_are_measured() {
     // The method of golden/tolerances.toml, as a test: one input moved by one
     // ulp stands for what a different libm's sin/cos/powf does. Prints the
     // table of largest differences per group; every deciding tolerance must be
-    // at least 3× the largest (no false alarm across platforms) and below the
-    // group's own magnitude (else it could never fail).
+    // at least 3× the largest (no false alarm across platforms), at most 10×
+    // (not looser than the noise requires) and below the group's own magnitude
+    // (else it could never fail).
     let tolerances = tolerances();
     let inputs = ["x(0)", "phi(0)", "x_d(0)", "tau_d surge", "m"];
     let mut failures = Vec::new();
@@ -294,6 +295,14 @@ fn golden_tolerances_are_measured() {
             if allowed >= size {
                 failures.push(format!(
                     "{name}: {g} tolerance {allowed:e} ≥ the group's magnitude {size:e}: it cannot fail"
+                ));
+            }
+            // Not looser than the noise requires: at most 10× the last-bit
+            // difference (or 1e-12 of the magnitude where that is at rounding level).
+            let cap = 10.0 * worst[g].max(1e-12 * size);
+            if allowed > cap {
+                failures.push(format!(
+                    "{name}: {g} tolerance {allowed:e} > 10 × its noise ({cap:e}): too loose to guard"
                 ));
             }
         }

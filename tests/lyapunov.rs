@@ -111,8 +111,9 @@ proptest! {
             let v_dot = s[i] * p.s_dot[i];
             let rhs = corrected_27(&g, v);
             // Equality in exact arithmetic (ṡ = (25)); the closed loop computes
-            // ṡ as a sum of terms of size |τ|/m that cancel: 1e-9 absolute on ṡ.
-            let tol = 1e-9 * s[i].abs() * (1.0 + p.tau.amax());
+            // ṡ as a sum of terms of size ‖M⁻¹τ‖ ≲ |τ|/25 that cancel: 1e-11
+            // (1 + |τ|/10) absolute on ṡ, about 1e4 × the rounding of those terms.
+            let tol = 1e-11 * s[i].abs() * (1.0 + p.tau.amax() / 10.0);
             prop_assert!(v_dot <= rhs + tol, "axis {i}: V̇ = {v_dot:e} > (27) = {rhs:e}");
             prop_assert!((v_dot - rhs).abs() <= tol, "axis {i}: V̇ = {v_dot:e} vs (27) = {rhs:e}");
         }
@@ -139,7 +140,7 @@ proptest! {
             let v = s[i] * s[i] / 2.0;
             let v_dot = s[i] * p.s_dot[i];
             let rhs = corrected_27(&g, v) + s[i] * e[i];
-            let tol = 1e-9 * s[i].abs() * (1.0 + p.tau.amax());
+            let tol = 1e-11 * s[i].abs() * (1.0 + p.tau.amax() / 10.0);
             prop_assert!((v_dot - rhs).abs() <= tol, "{run} axis {i}: V̇ = {v_dot:e} vs (33)/(41) = {rhs:e}");
             prop_assert!(v_dot <= corrected_27(&g, v) + s[i].abs() * e[i].abs() + tol);
         }
@@ -237,7 +238,7 @@ fn the_observer_runs_satisfy_the_identity_with_the_recorded_estimation_error() {
                 let s = p.s[i];
                 let v_dot = s * p.s_dot[i];
                 let base = corrected_27(&g, s * s / 2.0);
-                let tol = 1e-9 * s.abs() * (1.0 + p.tau.amax());
+                let tol = 1e-11 * s.abs() * (1.0 + p.tau.amax() / 10.0);
                 assert!(
                     (v_dot - (base + s * e[i])).abs() <= tol,
                     "{run} t = {} axis {i}: V̇ = {v_dot:e}, (33)/(41) = {:e}",

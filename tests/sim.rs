@@ -297,8 +297,9 @@ fn step_halving_traces_agree() {
         // a < 1, and sign() are not smooth at 0), but convergence must stay above
         // first order for the ISMC (Hölder-continuous right-hand side, measured
         // 1.6–1.9) and above ½ for the sign() observers (measured ≈ 0.7), the
-        // order of a first-order method at a discontinuity. An Euler-like or
-        // inconsistent stepper falls below these.
+        // order of a first-order method at a discontinuity. These are floors
+        // the measured orders clear, not predictions; RK4's own order is
+        // asserted on a smooth problem below.
         let minimum = if name.starts_with("ismc") { 1.0 } else { 0.5 };
         assert!(
             order > minimum,

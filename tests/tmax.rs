@@ -15,8 +15,13 @@
 //!   With a residual estimation error |x − x̂| ≤ 2B after t_obs (not the
 //!   exact estimate Theorems 2–3 assume), the comparison lemma gives: where
 //!   ξ₁|s|^α + ξ₂|s|^β ≥ 4B, d|s|/dt ≤ −½(ξ₁|s|^α + ξ₂|s|^β), so s enters
-//!   that band within Lemma 2's T₀ for the halved gains (= 2T₁) and stays;
-//!   the tracking errors then settle within t_f more.
+//!   that band within Lemma 2's T₀ for the halved gains (= 2T₁) and stays.
+//!   The tracking part is a heuristic, not a consequence: with s only in a
+//!   band, σ̇_e carries ṡ and Lemma 1's t_f does not strictly apply; it is
+//!   checked at the report's observer tracking level with the theorems'
+//!   chain t_obs + 2T₁ + t_f as the time. The premise |x − x̂| ≤ 2B is
+//!   measured on the 0.1 s golden samples; on the 0.01 s record B is up to
+//!   4 % larger, which the factor 2 covers.
 
 use asv_fixed_time::bounds::{observer_time_bounds, reaching_time_bound, ObserverBoundUndefined};
 use asv_fixed_time::control::ReachingGains;
@@ -85,10 +90,11 @@ fn section_5_1_reaches_the_surface_by_t0_and_settles_by_tf1() {
         let t0 = reaching_time_bound(&sc.reaching);
         let floor = chatter_floor(&sc.reaching, sc.sim.step);
         let off_surface = last_time_at_or_above(&rec.t, &rec.s_norm, floor);
-        let unsettled = last_time_at_or_above(&rec.t, &rec.tracking, 1e-4);
+        let level = section5_certificate(0.7).tolerance;
+        let unsettled = last_time_at_or_above(&rec.t, &rec.tracking, level);
         println!(
             "{run}: |s(0)| = {:.3}, |s| >= {floor:.1e} last at {off_surface:?} (T0 = {t0:.3}); \
-             tracking >= 1e-4 last at {unsettled:?} (T_f1 = {:.3})",
+             tracking >= {level:e} last at {unsettled:?} (T_f1 = {:.3})",
             rec.s_norm[0],
             t0 + t_f
         );
@@ -105,11 +111,11 @@ fn section_5_1_reaches_the_surface_by_t0_and_settles_by_tf1() {
             assert!(t < t0, "{run}: |s| >= {floor:e} at t = {t} >= T0 = {t0}");
         }
         // Not vacuous: the errors are above the threshold well after T₀.
-        let t = unsettled.expect("the errors start above 1e-4");
+        let t = unsettled.expect("the errors start above the level");
         assert!(t > t0, "{run}: settled before T0, the check would be empty");
         assert!(
             t < t0 + t_f,
-            "{run}: ‖η_e‖∞ or ‖σ_e‖∞ >= 1e-4 at t = {t} >= T_f1 = {}",
+            "{run}: ‖η_e‖∞ or ‖σ_e‖∞ >= {level:e} at t = {t} >= T_f1 = {}",
             t0 + t_f
         );
     }
@@ -170,7 +176,8 @@ fn section_5_2_and_5_3_follow_the_chain_from_the_measured_observer_time() {
                 t_obs + t1_halved
             );
         }
-        let threshold = 1e-2;
+        // Heuristic (see the module doc): the report's observer tracking level.
+        let threshold = asv_fixed_time::verdict::Criteria::REPORT.observer_tracking_level;
         let unsettled = last_time_at_or_above(&rec.t, &rec.tracking, threshold);
         let bound = t_obs + t1_halved + t_f;
         println!("{run}: tracking >= {threshold} last at {unsettled:?} (bound {bound:.3})");

@@ -103,34 +103,55 @@ proptest! {
     }
 }
 
-/// The boundary speed for CyberShip II, computed here without `Vessel`: D is
-/// block-diagonal and its surge entry −X_u − X_|u|u|u| − X_uuu u² is positive,
-/// so the worst directions have u = 0. With ν = ρ(0, cos θ, sin θ),
-/// νᵀD(ν)ν = ρ²q₂(θ) + ρ³q₃(θ) from the coefficients of (12) (errata E4), and
-/// where q₂ < 0 < q₃ damping dissipates from ρ = −q₂/q₃ on; the boundary is the
-/// sup of that over θ (2·10⁵ angles).
+/// The boundary speed for CyberShip II, computed here without `Vessel`, over
+/// all directions ν = ρ(sin ψ, cos ψ cos θ, cos ψ sin θ): D is block-diagonal,
+/// so νᵀD(ν)ν = ρ²q₂ + ρ³q₃ + ρ⁴q₄ with the coefficients of (12) (errata E4):
+/// surge gives d₁₁(u)u² = (−X_u − X_|u|u|u| − X_uuu u²)u², sway–yaw the rest.
+/// In a direction where q₂ + q₃ρ + q₄ρ² ≤ 0 for some ρ > 0, damping fails to
+/// dissipate up to its largest root; the boundary is the sup of that root
+/// (1200 × 1200 directions, ψ ∈ [0, π/2] by the symmetry u → −u).
 fn independent_passivity_boundary() -> f64 {
     let p = asv_fixed_time::vessel::VesselParams::cybership2();
-    (0..200_000)
-        .map(|k| {
-            let th = std::f64::consts::PI * k as f64 / 200_000.0;
+    let n = 1200;
+    let mut worst = 0.0_f64;
+    for i in 0..=n {
+        let psi = std::f64::consts::FRAC_PI_2 * i as f64 / n as f64;
+        let (su, cu) = psi.sin_cos();
+        for k in 0..2 * n {
+            let th = std::f64::consts::PI * k as f64 / n as f64;
             let (s, c) = th.sin_cos();
-            let q2 = -p.y_v * c * c - (p.y_r + p.n_v) * c * s - p.n_r * s * s;
-            let q3 = -(p.y_abs_v_v * c.abs() + p.y_abs_r_v * s.abs()) * c * c
-                - (p.y_abs_v_r * c.abs()
-                    + p.y_abs_r_r * s.abs()
-                    + p.n_abs_v_v * c.abs()
-                    + p.n_abs_r_v * s.abs())
-                    * c
-                    * s
-                - (p.n_abs_v_r * c.abs() + p.n_abs_r_r * s.abs()) * s * s;
-            match (q2 < 0.0, q3 > 0.0) {
-                (false, _) => 0.0,
-                (true, true) => -q2 / q3,
-                (true, false) => f64::INFINITY,
-            }
-        })
-        .fold(0.0, f64::max)
+            let (u, v, r) = (su, cu * c, cu * s);
+            let q2 = -p.x_u * u * u - p.y_v * v * v - (p.y_r + p.n_v) * v * r - p.n_r * r * r;
+            let q3 = -p.x_abs_u_u * u.abs() * u * u
+                - (p.y_abs_v_v * v.abs() + p.y_abs_r_v * r.abs()) * v * v
+                - (p.y_abs_v_r * v.abs()
+                    + p.y_abs_r_r * r.abs()
+                    + p.n_abs_v_v * v.abs()
+                    + p.n_abs_r_v * r.abs())
+                    * v
+                    * r
+                - (p.n_abs_v_r * v.abs() + p.n_abs_r_r * r.abs()) * r * r;
+            let q4 = -p.x_uuu * u * u * u * u;
+            // Largest root of q4 ρ² + q3 ρ + q2 = 0 with ρ > 0, if the
+            // polynomial is negative somewhere on ρ > 0.
+            let root = if q4 > 1e-15 {
+                let disc = q3 * q3 - 4.0 * q4 * q2;
+                if disc < 0.0 {
+                    0.0
+                } else {
+                    ((-q3 + disc.sqrt()) / (2.0 * q4)).max(0.0)
+                }
+            } else if q3 > 0.0 {
+                (-q2 / q3).max(0.0)
+            } else if q2 < 0.0 || q3 < 0.0 {
+                f64::INFINITY
+            } else {
+                0.0
+            };
+            worst = worst.max(root);
+        }
+    }
+    worst
 }
 
 /// The boundary speed (regression guard: the value both scans give, 0.3894,

@@ -6,20 +6,24 @@ use std::collections::BTreeMap;
 
 use super::{Claim, RunSummary};
 use crate::studies::Growth;
-use crate::verdict::{all_below, similar, within, Criteria, Verdict};
+use crate::verdict::{all_below, converged_below, level_key, similar, within, Criteria, Verdict};
 
-/// The key of a settling level in `summary.json` (`1e-4` → "1e-4").
-pub fn level_key(level: f64) -> String {
-    format!("{level:e}")
+/// Settling time of both ‖η_e‖∞ and ‖σ_e‖∞ below `level`: `None` if the
+/// level was not measured on this run; `Some(None)` if either did not
+/// settle; else the later of the two times.
+pub fn tracking_time(run: &RunSummary, level: f64) -> Option<Option<f64>> {
+    let k = level_key(level);
+    let eta = *run.metrics.settling_time.eta.get(&k)?;
+    let sigma = *run.metrics.settling_time.sigma.get(&k)?;
+    Some(eta.zip(sigma).map(|(a, b)| a.max(b)))
 }
 
-/// Settling time of both ‖η_e‖∞ and ‖σ_e‖∞ below `level`: the later of the
-/// two, `None` if either did not settle or the level was not measured.
-pub fn tracking_time(run: &RunSummary, level: f64) -> Option<f64> {
-    let k = level_key(level);
-    let eta = run.metrics.settling_time.eta.get(&k).copied().flatten()?;
-    let sigma = run.metrics.settling_time.sigma.get(&k).copied().flatten()?;
-    Some(eta.max(sigma))
+/// [`within`] for a tracking time that may not have been measured (not checkable).
+fn tracked_within(time: Option<Option<f64>>, bound: Option<f64>) -> Verdict {
+    match time {
+        None => Verdict::NotCheckable,
+        Some(t) => within(t, bound),
+    }
 }
 
 fn fmt_opt(t: Option<f64>) -> String {
@@ -47,8 +51,9 @@ pub fn judge(runs: &BTreeMap<String, RunSummary>, criteria: &Criteria) -> Vec<Cl
         });
         let level = criteria.ismc_tracking_level;
         let tf1 = c1.bounds.total;
-        let (a, b) = (tracking_time(c1, level), tracking_time(c2, level));
-        let converged = Verdict::all([within(a, tf1), within(b, tf1)]);
+        let (ma, mb) = (tracking_time(c1, level), tracking_time(c2, level));
+        let converged = Verdict::all([tracked_within(ma, tf1), tracked_within(mb, tf1)]);
+        let (a, b) = (ma.flatten(), mb.flatten());
         let tf1 = tf1.unwrap_or(f64::INFINITY);
         claims.push(Claim {
             id: "ismc-fixed-time".into(),
@@ -57,7 +62,12 @@ pub fn judge(runs: &BTreeMap<String, RunSummary>, criteria: &Criteria) -> Vec<Cl
             verdict: converged,
             evidence: format!("|eta_e|, |sigma_e| < {level:e} from {} (case 1) and {} (case 2); T_f1 = {:.3} + {:.3} = {tf1:.3} s", fmt_opt(a), fmt_opt(b), c1.bounds.reaching, c1.bounds.lemma1),
         });
-        let alike = Verdict::all([similar(a, b, criteria.similarity_fraction), converged]);
+        let alike = match (ma, mb) {
+            (Some(_), Some(_)) => {
+                Verdict::all([similar(a, b, criteria.similarity_fraction), converged])
+            }
+            _ => Verdict::NotCheckable,
+        };
         claims.push(Claim {
             id: "initial-condition-independence".into(),
             source: "Section 5.1, Figures 4-5".into(),
@@ -135,44 +145,51 @@ pub fn judge(runs: &BTreeMap<String, RunSummary>, criteria: &Criteria) -> Vec<Cl
         let Some(a) = r.metrics.assumption.as_ref() else {
             continue;
         };
-        // The verdict from the step-converged sup rate where it was measured
-        // at h, h/2, h/4 (the switching at step level inflates it), else at h.
-        let (rate, how) = match &r.step_convergence {
-            Some(c) => (
-                c.sup_rate.map(|x| x.converged()),
-                format!(
-                    "; at h = {:e}, h/2, h/4: {}; h -> 0 estimate (Richardson, observed order {})",
-                    c.steps[0],
-                    (0..3)
-                        .map(|k| format!(
-                            "[{:.3}, {:.3}, {:.3}]",
-                            c.sup_rate[0].values[k],
-                            c.sup_rate[1].values[k],
-                            c.sup_rate[2].values[k]
-                        ))
-                        .collect::<Vec<_>>()
-                        .join(", "),
-                    c.sup_rate
-                        .iter()
-                        .map(|x| x.order.map_or("none".to_string(), |p| format!("{p:.2}")))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            ),
-            None => (a.sup_rate, String::new()),
+        // The verdict from the step study where it was made (h … h/16): per
+        // axis, fails if the exact t = 0 value already reaches β, else decided
+        // only where the series is asymptotic and its bracket lies on one side.
+        let (verdict, how) = match &r.step_convergence {
+            Some(c) => {
+                let per_axis: [Verdict; 3] = core::array::from_fn(|i| {
+                    converged_below(&c.sup_rate[i], c.initial_rate[i], a.beta[i])
+                });
+                let axis = |i: usize| {
+                    let x = &c.sup_rate[i];
+                    format!(
+                        "axis {}: {} at h = {:e} … h/{} ({}), |rate(0)| = {:.3}: {}",
+                        i + 1,
+                        x.values
+                            .iter()
+                            .map(|v| format!("{v:.3}"))
+                            .collect::<Vec<_>>()
+                            .join(", "),
+                        c.steps[0],
+                        1 << (c.steps.len() - 1),
+                        match x.extrapolated {
+                            Some(v) if x.asymptotic => format!("h -> 0 estimate {v:.3}"),
+                            _ => "not in the asymptotic range".to_string(),
+                        },
+                        c.initial_rate[i],
+                        per_axis[i]
+                    )
+                };
+                (
+                    Verdict::all(per_axis),
+                    format!("; {}", (0..3).map(axis).collect::<Vec<_>>().join("; ")),
+                )
+            }
+            None => (all_below(&a.sup_rate, &a.beta), String::new()),
         };
         claims.push(Claim {
             id: format!("{id}-assumption-{}", a.assumption),
             source: format!("Assumption {}", a.assumption),
             claim: format!("sup |d/dt {}_i| < beta_i", o.estimates),
-            verdict: all_below(&rate, &a.beta),
-            evidence: format!(
-                "sup rate [{:.3}, {:.3}, {:.3}] vs beta [{}, {}, {}]{how}",
-                rate[0], rate[1], rate[2], a.beta[0], a.beta[1], a.beta[2]
-            ),
+            verdict,
+            evidence: format!("beta [{}, {}, {}]{how}", a.beta[0], a.beta[1], a.beta[2]),
         });
         let level = criteria.observer_tracking_level;
-        let tracked = tracking_time(r, level);
+        let measured = tracking_time(r, level);
+        let tracked = measured.flatten();
         let comparison = runs
             .get(reference)
             .map(|q| format!(", against {:.2e} for {reference} (the ISMC of 5.2: rho = 0.7, alpha = 0.5, no estimate)", q.metrics.final_error.get("eta").copied().unwrap_or(f64::NAN)))
@@ -184,7 +201,10 @@ pub fn judge(runs: &BTreeMap<String, RunSummary>, criteria: &Criteria) -> Vec<Cl
                 "{}-ISMC tracks the desired trajectory under the disturbance",
                 id.to_uppercase()
             ),
-            verdict: Verdict::from_bool(tracked.is_some()),
+            verdict: match measured {
+                None => Verdict::NotCheckable,
+                Some(t) => Verdict::from_bool(t.is_some()),
+            },
             evidence: format!(
                 "|eta_e|, |sigma_e| < {level:e} from {}; final |eta_e| = {:.2e}{comparison}",
                 fmt_opt(tracked),
@@ -237,7 +257,7 @@ pub fn fixed_time_claims(evidence: &[Growth]) -> Vec<Claim> {
             evidence: if failing.is_empty() {
                 format!("{} sweeps over decades of initial error, all within their bounds (see Fixed-time section)", picked.len())
             } else {
-                format!("{} of {} sweeps grow: {}", failing.len(), picked.len(), failing.join("; "))
+                format!("{} of {} sweeps do not hold (grow, or too few decades to tell): {}", failing.len(), picked.len(), failing.join("; "))
             },
         });
     }

@@ -13,7 +13,7 @@ use crate::certificate::{lemma1_settling_certificate, SettlingCertificate};
 use crate::control::{FixedTimeLaw, Lemma1Form};
 use crate::error::ParameterError;
 use crate::scenario::{Law, Scenario};
-use crate::sim::{SimConfig, SimulationError, StepSeries};
+use crate::sim::{SimConfig, SimulationError, StepSeries, STEP_LEVELS};
 use crate::studies::{
     closed_loop_growth, lemma1_growth, observer_growth, reaching_growth, ClosedLoopSweep,
     ErrorKind, Growth, Lemma1Sweep, ObserverErrorSweep,
@@ -105,7 +105,7 @@ pub fn fixed_time_evidence(
             horizon: 40.0,
             bound: Some(cert.bound),
         };
-        let mut g = tagged(lemma1_growth(&law, &sweep), "laws-fixed-time");
+        let mut g = tagged(lemma1_growth(&law, &sweep)?, "laws-fixed-time");
         g.claim = format!("Lemma 1 (corrected (2)), rho = {rho}: x(0) = r(cos pi/48, sin pi/48), off the certificate grid");
         out.push(g);
         let printed = law.with_form(Lemma1Form::Printed);
@@ -114,7 +114,7 @@ pub fn fixed_time_evidence(
             bound: None,
             ..sweep
         };
-        let mut g = tagged(lemma1_growth(&printed, &sweep), "printed-lemma1");
+        let mut g = tagged(lemma1_growth(&printed, &sweep)?, "printed-lemma1");
         g.claim =
             format!("Lemma 1 as printed in (2) (no rho' terms), rho = {rho}: same initial states");
         out.push(g);
@@ -179,7 +179,7 @@ pub fn fixed_time_evidence(
         };
         let built = r.scenario.build()?;
         out.push(tagged(
-            closed_loop_growth(name, &built.closed_loop(), &r.scenario.initial, &sweep),
+            closed_loop_growth(name, &built.closed_loop(), &r.scenario.initial, &sweep)?,
             "laws-fixed-time",
         ));
     }
@@ -226,7 +226,7 @@ pub const CERTIFICATE_TOLERANCE: f64 = 1e-4;
 pub const CERTIFICATE_DIRECTIONS: usize = 24;
 
 /// The Lemma 1 t_f certificate for `law` on the report's grid.
-pub fn certificate(law: &FixedTimeLaw) -> SettlingCertificate {
+pub fn certificate(law: &FixedTimeLaw) -> Result<SettlingCertificate, SimulationError> {
     lemma1_settling_certificate(
         law,
         CERTIFICATE_DIRECTIONS,
@@ -269,28 +269,45 @@ pub fn run_scenario(
     let step_convergence = match beta {
         None => None,
         Some(_) => {
-            let quarter = SimConfig {
-                step: scenario.sim.step / 4.0,
-                ..scenario.sim
-            };
-            let finest = built.closed_loop().run(&scenario.initial, &quarter)?;
-            let by_step = [&metrics, &measure(&fine, beta), &measure(&finest, beta)];
+            // h/4 … h/16 beyond the two runs above: the sup rate and the band
+            // carry the step-level switching, and three levels were shown not
+            // to be in the asymptotic range.
+            let mut by_step = vec![metrics.clone(), measure(&fine, beta)];
+            let mut steps = vec![scenario.sim.step, half.step];
+            for k in 2..STEP_LEVELS {
+                let config = SimConfig {
+                    step: scenario.sim.step / 2f64.powi(k as i32),
+                    ..scenario.sim
+                };
+                by_step.push(measure(
+                    &built.closed_loop().run(&scenario.initial, &config)?,
+                    beta,
+                ));
+                steps.push(config.step);
+            }
             let series =
                 |pick: &dyn Fn(&RunMetrics) -> Option<[f64; 3]>| -> Option<[StepSeries; 3]> {
-                    let v: Vec<[f64; 3]> =
-                        by_step.iter().map(|m| pick(m)).collect::<Option<_>>()?;
+                    let v: Vec<[f64; 3]> = by_step.iter().map(pick).collect::<Option<_>>()?;
                     Some(core::array::from_fn(|i| {
-                        StepSeries::from_halvings([v[0][i], v[1][i], v[2][i]])
+                        StepSeries::from_halvings(&v.iter().map(|x| x[i]).collect::<Vec<_>>())
                     }))
                 };
+            let first = &trace.samples[0];
+            let initial_rate = match trace.estimate_kind {
+                Some(crate::control::EstimateKind::LumpedDisturbance) => {
+                    first.lumped_disturbance_rate
+                }
+                _ => first.disturbance_rate,
+            };
             match (
                 series(&|m| m.observer.as_ref().map(|o| o.band)),
                 series(&|m| m.assumption.as_ref().map(|a| a.sup_rate)),
             ) {
                 (Some(band), Some(sup_rate)) => Some(StepConvergence {
-                    steps: [scenario.sim.step, half.step, quarter.step],
+                    steps,
                     band,
                     sup_rate,
+                    initial_rate: initial_rate.map(f64::abs).into(),
                 }),
                 _ => None,
             }
@@ -303,9 +320,10 @@ pub fn run_scenario(
     } else {
         format!("{} {:?}", gains.rho, gains)
     };
-    let cert = certificates
-        .entry(key)
-        .or_insert_with(|| certificate(controller.fixed_time_law()));
+    if !certificates.contains_key(&key) {
+        certificates.insert(key.clone(), certificate(controller.fixed_time_law())?);
+    }
+    let cert = &certificates[&key];
     let (observer, observer_undefined, observer_total) =
         match (controller.observer_gains(), &metrics.assumption) {
             (Some(g), Some(a)) => {

@@ -38,8 +38,8 @@ pub fn markdown(summary: &Summary) -> String {
         md.push_str(&format!(
             "| {name} | {:?} | {} / {} / {} | {} | {} | {:.3} | {:.2} | {} | [{:.0}, {:.0}, {:.1}] | {:.1e} |\n",
             r.law,
-            o(e["1e-2"]), o(e["1e-3"]), o(e["1e-4"]),
-            o(r.metrics.settling_time.sigma["1e-3"]),
+            o(e.get("1e-2").copied().flatten()), o(e.get("1e-3").copied().flatten()), o(e.get("1e-4").copied().flatten()),
+            o(r.metrics.settling_time.sigma.get("1e-3").copied().flatten()),
             o(r.metrics.surface_time),
             r.bounds.reaching,
             r.bounds.lemma1,
@@ -75,22 +75,27 @@ pub fn markdown(summary: &Summary) -> String {
         .filter_map(|(n, r)| r.step_convergence.as_ref().map(|c| (n, c)))
         .collect();
     if !convergence.is_empty() {
-        md.push_str("
-Both the band and the sup rate depend on the step (the sign() switching acts at step level). At h, h/2, h/4, with the observed order p = log₂ of the ratio of successive differences and the Richardson estimate for h → 0 (the Assumption verdicts use it; `—`: the differences do not shrink geometrically, the h/4 value is used). The bands tend to 0: a small negative estimate is 0 within the extrapolation's error.
-
-| run | quantity | axis | h | h/2 | h/4 | p | h → 0 |
-|---|---|---|---|---|---|---|---|
-");
+        md.push_str("\nBoth the band and the sup rate depend on the step (the sign() switching acts at step level). At h, h/2, …, h/16, with the observed orders p = log₂ of the ratios of successive differences; an h → 0 (Richardson) estimate is given only where the differences keep one sign and shrink at every halving and the last two orders agree within ½ (`—`: not in the asymptotic range). The Assumption verdicts use it, and the exact |rate(0)| (the same at every step), a lower bound of every sup. The bands tend to 0: a small negative estimate is 0 within the extrapolation's error.\n\n| run | quantity | axis | h … h/16 | orders | h → 0 |\n|---|---|---|---|---|---|\n");
         for (name, c) in convergence {
             for (what, series) in [("band", &c.band), ("sup rate", &c.sup_rate)] {
                 for (i, x) in series.iter().enumerate() {
+                    let values: Vec<String> = x.values.iter().map(|v| format!("{v:.4}")).collect();
+                    let orders: Vec<String> = x
+                        .orders
+                        .iter()
+                        .map(|p| {
+                            if p.is_finite() {
+                                format!("{p:.2}")
+                            } else {
+                                "—".into()
+                            }
+                        })
+                        .collect();
                     md.push_str(&format!(
-                        "| {name} | {what} | {} | {:.4} | {:.4} | {:.4} | {} | {} |\n",
+                        "| {name} | {what} | {} | {} | {} | {} |\n",
                         i + 1,
-                        x.values[0],
-                        x.values[1],
-                        x.values[2],
-                        x.order.map_or("—".to_string(), |p| format!("{p:.2}")),
+                        values.join(", "),
+                        orders.join(", "),
                         x.extrapolated
                             .map_or("—".to_string(), |v| format!("{v:.4}")),
                     ));

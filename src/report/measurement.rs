@@ -7,9 +7,7 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use crate::sim::{settling_time, total_variation, Trace};
-
-/// Thresholds of the settling times, as keys of `summary.json`.
-pub const THRESHOLDS: [(&str, f64); 3] = [("1e-2", 1e-2), ("1e-3", 1e-3), ("1e-4", 1e-4)];
+use crate::verdict::{level_key, Criteria};
 
 /// Settling times of ‖η_e‖∞ and ‖σ_e‖∞ (s); `None` = not settled by the horizon.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -92,16 +90,19 @@ fn moving_average(values: &[f64], window: usize) -> Vec<f64> {
         .collect()
 }
 
-/// Measures `trace`; `beta` are the observer's switching gains, if any.
+/// Measures `trace` with the thresholds of [`Criteria::REPORT`]; `beta` are
+/// the observer's switching gains, if any.
 pub fn measure(trace: &Trace, beta: Option<[f64; 3]>) -> RunMetrics {
+    let criteria = Criteria::REPORT;
     let t = column(trace, |p| p.t);
     let eta = column(trace, |p| p.eta_e.amax());
     let sigma = column(trace, |p| p.sigma_e.amax());
     let s = column(trace, |p| p.s.amax());
     let by = |values: &[f64]| {
-        THRESHOLDS
+        criteria
+            .settling_levels
             .iter()
-            .map(|(k, tol)| (k.to_string(), settling_time(&t, values, *tol)))
+            .map(|&level| (level_key(level), settling_time(&t, values, level)))
             .collect()
     };
     let last = trace.samples.last().expect("a trace has samples");
@@ -117,9 +118,14 @@ pub fn measure(trace: &Trace, beta: Option<[f64; 3]>) -> RunMetrics {
     } else {
         trace.config.step
     };
-    let window = ((0.5 / dt).round() as usize).max(1);
-    let from = ((10.0 / dt).round() as usize).min(tau[0].len().saturating_sub(2));
-    let from = if trace.config.horizon > 10.0 { from } else { 0 };
+    let window = ((criteria.chattering_window / dt).round() as usize).max(1);
+    let from =
+        ((criteria.chattering_from / dt).round() as usize).min(tau[0].len().saturating_sub(2));
+    let from = if trace.config.horizon > criteria.chattering_from {
+        from
+    } else {
+        0
+    };
     let chattering_ratio = core::array::from_fn(|i| {
         let late = &tau[i][from..];
         let smooth = total_variation(&moving_average(late, window));
@@ -135,15 +141,19 @@ pub fn measure(trace: &Trace, beta: Option<[f64; 3]>) -> RunMetrics {
             let truth: [Vec<f64>; 3] = core::array::from_fn(|i| {
                 column(trace, |p| p.estimated_truth(Some(kind)).unwrap()[i])
             });
-            let half = t.len() / 2;
+            let half = ((t.len() as f64) * criteria.observer_band_from) as usize;
             let band: [f64; 3] = core::array::from_fn(|i| {
                 err[i][half..].iter().fold(0.0_f64, |m, v| m.max(v.abs()))
             });
             let peak_truth: [f64; 3] =
                 core::array::from_fn(|i| truth[i].iter().fold(0.0_f64, |m, v| m.max(v.abs())));
             let convergence_time = core::array::from_fn(|i| {
-                if band[i] <= 0.1 * peak_truth[i] {
-                    settling_time(&t, &err[i], 2.0 * band[i] + f64::MIN_POSITIVE)
+                if band[i] <= criteria.estimation_band_fraction * peak_truth[i] {
+                    settling_time(
+                        &t,
+                        &err[i],
+                        criteria.observer_band_multiple * band[i] + f64::MIN_POSITIVE,
+                    )
                 } else {
                     None
                 }
@@ -186,7 +196,7 @@ pub fn measure(trace: &Trace, beta: Option<[f64; 3]>) -> RunMetrics {
             eta: by(&eta),
             sigma: by(&sigma),
         },
-        surface_time: settling_time(&t, &s, 1e-3),
+        surface_time: settling_time(&t, &s, criteria.surface_level),
         final_error: [
             ("eta", last.eta_e.amax()),
             ("sigma", last.sigma_e.amax()),

@@ -5,7 +5,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use super::claims::{fixed_time_claims, judge};
+use super::claims::{fixed_time_claims, judge, FIXED_TIME_CLAIMS};
 use super::csv;
 use super::experiments::{fixed_time_evidence, observer_variant, run_scenario};
 use super::figures::{self, FigureError};
@@ -57,6 +57,9 @@ pub enum ReportError {
     /// A run the report needs is not a preset.
     #[error("no Section 5 preset named {0}")]
     MissingPreset(String),
+    /// A sweep names no claim of the report (its evidence would be dropped).
+    #[error("sweep `{0}` is evidence for no fixed-time claim")]
+    UntaggedEvidence(String),
 }
 
 fn write(path: &Path, text: &str) -> Result<(), ReportError> {
@@ -133,6 +136,12 @@ pub fn run_all(
                     error,
                 }
             })?;
+        if let Some(g) = evidence
+            .iter()
+            .find(|g| !FIXED_TIME_CLAIMS.iter().any(|(id, _, _)| *id == g.claim_id))
+        {
+            return Err(ReportError::UntaggedEvidence(g.claim.clone()));
+        }
         (evidence, variants)
     } else {
         (Vec::new(), Vec::new())

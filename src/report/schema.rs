@@ -49,17 +49,20 @@ pub struct StepHalving {
     pub max_input_difference: f64,
 }
 
-/// The observer run's step-dependent numbers at h, h/2, h/4 (the sign()
-/// switching at step level inflates them), with observed order and h → 0
-/// estimate per axis.
+/// The observer run's step-dependent numbers at h, h/2, …, h/16 (the sign()
+/// switching at step level inflates them), with observed orders and, where
+/// asymptotic, the h → 0 estimate per axis.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StepConvergence {
-    /// h, h/2, h/4.
-    pub steps: [f64; 3],
+    /// h, h/2, …
+    pub steps: Vec<f64>,
     /// Post-convergence band of |x − x̂| per axis.
     pub band: [StepSeries; 3],
     /// sup|ḋᵢ| or sup|Φ̇ᵢ| (Assumption 1 or 2) per axis.
     pub sup_rate: [StepSeries; 3],
+    /// |ḋᵢ(0)| or |Φ̇ᵢ(0)|: exact and the same at every step, a lower bound of
+    /// every sup.
+    pub initial_rate: [f64; 3],
 }
 
 /// The theoretical times of one run (s); `None` where undefined, with why.

@@ -19,39 +19,80 @@ pub fn total_variation(values: &[f64]) -> f64 {
     values.windows(2).map(|w| (w[1] - w[0]).abs()).sum()
 }
 
-/// A quantity measured at steps h, h/2, h/4, its observed order and its
-/// h → 0 estimate (Richardson extrapolation).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+/// How many halvings the step-dependence studies use: h, h/2, …, h/16.
+pub const STEP_LEVELS: usize = 5;
+
+/// A quantity measured at steps h, h/2, h/4, … (successive halvings), its
+/// observed orders and, where the values are in the asymptotic range, the
+/// h → 0 estimate (Richardson extrapolation on the last three).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct StepSeries {
-    /// The values at h, h/2, h/4.
-    pub values: [f64; 3],
-    /// p = log₂((X_h − X_h/2)/(X_h/2 − X_h/4)), where both differences have
-    /// the same sign and the second is smaller (`None`: not in the
-    /// asymptotic range, no order can be read).
-    pub order: Option<f64>,
-    /// X₀ ≈ X_h/4 − (X_h/2 − X_h/4)/(2^p − 1) where an order was read;
-    /// `None` otherwise.
+    /// The values at h, h/2, h/4, …
+    pub values: Vec<f64>,
+    /// p_k = log₂(Δ_k/Δ_{k+1}) for successive differences Δ_k = X_k − X_{k+1}
+    /// of the same sign (NaN where they change sign or vanish).
+    pub orders: Vec<f64>,
+    /// The differences all vanish (a step-independent value), or they keep
+    /// one sign, shrink at every halving and the last two orders agree within
+    /// ½: only then is an h → 0 estimate claimed.
+    pub asymptotic: bool,
+    /// X₀ ≈ X_n − Δ_{n−1}/(2^p − 1) with the last order p, where asymptotic.
     pub extrapolated: Option<f64>,
 }
 
 impl StepSeries {
-    /// Observed order and h → 0 estimate from values at h, h/2, h/4.
-    pub fn from_halvings(values: [f64; 3]) -> Self {
-        let (d1, d2) = (values[0] - values[1], values[1] - values[2]);
-        let converging =
-            d1 != 0.0 && d2 != 0.0 && d1.signum() == d2.signum() && d2.abs() < d1.abs();
-        let order = converging.then(|| (d1 / d2).log2());
-        let extrapolated = order.map(|p| values[2] - d2 / (2f64.powf(p) - 1.0));
+    /// Orders, asymptotic range and h → 0 estimate from values at successive
+    /// halvings of the step (at least three).
+    pub fn from_halvings(values: &[f64]) -> Self {
+        assert!(
+            values.len() >= 3,
+            "a step series needs three or more halvings"
+        );
+        let diffs: Vec<f64> = values.windows(2).map(|w| w[0] - w[1]).collect();
+        let orders: Vec<f64> = diffs
+            .windows(2)
+            .map(|d| {
+                if d[0] != 0.0 && d[1] != 0.0 && d[0].signum() == d[1].signum() {
+                    (d[0] / d[1]).log2()
+                } else {
+                    f64::NAN
+                }
+            })
+            .collect();
+        let last = values[values.len() - 1];
+        let constant = diffs.iter().all(|&d| d == 0.0);
+        let shrinking = diffs.windows(2).all(|d| {
+            d[0] != 0.0 && d[1] != 0.0 && d[0].signum() == d[1].signum() && d[1].abs() < d[0].abs()
+        });
+        let agree =
+            orders.len() < 2 || (orders[orders.len() - 1] - orders[orders.len() - 2]).abs() <= 0.5;
+        let asymptotic = constant || (shrinking && agree);
+        let extrapolated = if constant {
+            Some(last)
+        } else if asymptotic {
+            let p = orders[orders.len() - 1];
+            Some(last - diffs[diffs.len() - 1] / (2f64.powf(p) - 1.0))
+        } else {
+            None
+        };
         Self {
-            values,
-            order,
+            values: values.to_vec(),
+            orders,
+            asymptotic,
             extrapolated,
         }
     }
 
-    /// The value a verdict should use: the h → 0 estimate where there is
-    /// one, else the finest step's value.
-    pub fn converged(&self) -> f64 {
-        self.extrapolated.unwrap_or(self.values[2])
+    /// The finest step's value.
+    pub fn finest(&self) -> f64 {
+        self.values[self.values.len() - 1]
+    }
+
+    /// Where the h → 0 value lies, as far as the series shows it: between the
+    /// finest value and the extrapolation, when asymptotic; `None` otherwise.
+    pub fn bracket(&self) -> Option<(f64, f64)> {
+        let x = self.extrapolated?;
+        let f = self.finest();
+        Some((x.min(f), x.max(f)))
     }
 }

@@ -17,5 +17,5 @@ pub use closed_loop::{
     ClosedLoop, ClosedLoopState, InitialConditions, Sample, SimConfig, SimulationError, Trace,
     STATE_DIM,
 };
-pub use metrics::{settling_time, total_variation, StepSeries};
+pub use metrics::{settling_time, total_variation, StepSeries, STEP_LEVELS};
 pub use monitor::{lyapunov_monitor, LyapunovPoint};
