@@ -7,26 +7,28 @@ use asv_fixed_time::vessel::Vessel;
 use nalgebra::{Matrix3, Matrix3x4, SVector, Vector3, Vector4};
 use num_dual::{first_derivative, jacobian, Dual64, DualSVec64};
 use proptest::prelude::*;
-use quickcheck::quickcheck;
 
 use crate::common::*;
 
-quickcheck! {
-    // Laws that hold at any angle and rate: the shortest way to state them.
-    fn rotation_is_orthogonal(phi: f64) -> bool {
-        let phi = if phi.is_finite() { phi % 100.0 } else { 0.0 };
-        let r = rotation(phi);
-        (r.transpose() * r - Matrix3::identity()).amax() < 1e-15 && (r.determinant() - 1.0).abs() < 1e-15
-    }
-    fn rotation_commutes_with_skew(phi: f64, rate: f64) -> bool {
-        let phi = if phi.is_finite() { phi % 100.0 } else { 0.0 };
-        let rate = if rate.is_finite() { rate % 100.0 } else { 0.0 };
-        (rotation(phi) * skew(rate) - skew(rate) * rotation(phi)).amax() <= 1e-14 * (1.0 + rate.abs())
-    }
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
+
+    // Laws that hold at any angle and rate (any finite f64, reduced mod 100).
+    #[test]
+    fn rotation_is_orthogonal(phi in any::<f64>().prop_filter("finite", |x| x.is_finite())) {
+        let r = rotation(phi % 100.0);
+        prop_assert!((r.transpose() * r - Matrix3::identity()).amax() < 1e-15);
+        prop_assert!((r.determinant() - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn rotation_commutes_with_skew(
+        phi in any::<f64>().prop_filter("finite", |x| x.is_finite()),
+        rate in any::<f64>().prop_filter("finite", |x| x.is_finite()),
+    ) {
+        let (phi, rate) = (phi % 100.0, rate % 100.0);
+        prop_assert!((rotation(phi) * skew(rate) - skew(rate) * rotation(phi)).amax() <= 1e-14 * (1.0 + rate.abs()));
+    }
 
     #[test]
     fn rotation_rate_is_r_times_skew(phi in angle(), rate in -3.0_f64..3.0) {
