@@ -17,9 +17,63 @@ pub fn reaching_time_bound(g: &ReachingGains) -> f64 {
         + 1.0 / (2f64.powf((g.beta - 1.0) / 2.0) * g.xi_2 * (g.beta - 1.0))
 }
 
+/// Where the log-grid quadrature of the reaching-time integral starts and,
+/// for the supremum, ends: below `low` the ξ₂ term is below 1e-12 of the ξ₁
+/// term, above `high` the ξ₁ term is below 1e-3 of the ξ₂ term (the series
+/// of [`power_series_integral`] converges fast beyond both).
+fn quadrature_limits(g: &ReachingGains) -> (f64, f64) {
+    let gap = g.beta - g.alpha;
+    let low = (1e-12 * g.xi_1 / g.xi_2)
+        .powf(1.0 / gap)
+        .clamp(1e-300, 1e-12);
+    let high = (1e3 * g.xi_1 / g.xi_2).powf(1.0 / gap).clamp(1e12, 1e300);
+    (low, high)
+}
+
+/// ∫ ds/(c s^p (1 + r s^δ)) over [0, a] (`from_zero`, needs r a^δ < 1, δ > 0)
+/// or over [a, ∞) (needs r a^δ < 1, δ < 0), by the geometric series
+/// Σ_k (−r)^k ∫ s^(kδ − p) ds, eight terms.
+fn power_series_integral(c: f64, p: f64, r: f64, delta: f64, a: f64, from_zero: bool) -> f64 {
+    (0..8)
+        .map(|k| {
+            let e = 1.0 - p + k as f64 * delta;
+            let term = (-r).powi(k) * a.powf(e) / (c * e);
+            if from_zero {
+                term
+            } else {
+                -term
+            }
+        })
+        .sum()
+}
+
+/// Composite 4-point Gauss–Legendre quadrature of ∫ f(s) ds over [a, b] on a
+/// logarithmic grid (ds = s du), `panels` panels.
+fn log_grid_quadrature(f: impl Fn(f64) -> f64, a: f64, b: f64, panels: usize) -> f64 {
+    const NODES: [(f64, f64); 4] = [
+        (-0.861_136_311_594_052_6, 0.347_854_845_137_453_9),
+        (-0.339_981_043_584_856_3, 0.652_145_154_862_546_1),
+        (0.339_981_043_584_856_3, 0.652_145_154_862_546_1),
+        (0.861_136_311_594_052_6, 0.347_854_845_137_453_9),
+    ];
+    let (la, lb) = (a.ln(), b.ln());
+    let mut total = 0.0;
+    for k in 0..panels {
+        let u0 = la + (lb - la) * k as f64 / panels as f64;
+        let u1 = la + (lb - la) * (k + 1) as f64 / panels as f64;
+        let (mid, half) = (0.5 * (u0 + u1), 0.5 * (u1 - u0));
+        for (x, w) in NODES {
+            let s = (mid + half * x).exp();
+            total += w * half * f(s) * s;
+        }
+    }
+    total
+}
+
 /// The exact reaching time of ṡ = −ξ₁⌈s⌋^α − ξ₂⌈s⌋^β (25) from s₀:
 /// T(s₀) = ∫₀^|s₀| ds / (ξ₁s^α + ξ₂s^β), by composite Gauss–Legendre
-/// quadrature on a logarithmic grid (the integrand is ~ s^−α at 0).
+/// quadrature on a logarithmic grid, with the piece near 0 (where the
+/// integrand is ~ s^−α) summed as a convergent power series.
 /// Lemma 2 bounds it by T₀ for every s₀ ([`reaching_time_bound`]); its
 /// supremum over s₀ is [`reaching_time_supremum`].
 pub fn exact_reaching_time(g: &ReachingGains, s0: f64) -> f64 {
@@ -28,37 +82,57 @@ pub fn exact_reaching_time(g: &ReachingGains, s0: f64) -> f64 {
         return 0.0;
     }
     let f = |s: f64| 1.0 / (g.xi_1 * s.powf(g.alpha) + g.xi_2 * s.powf(g.beta));
-    // ∫₀^a s^−α ds part near 0 is done analytically on [0, a] with the ξ₂ term
-    // dropped (relative error ≤ (ξ₂/ξ₁) a^(β−α)), a = 1e-12·max(1, s0).
-    let a = (1e-12 * s0.max(1.0)).min(s0);
-    let head = a.powf(1.0 - g.alpha) / (g.xi_1 * (1.0 - g.alpha));
-    const NODES: [(f64, f64); 4] = [
-        (-0.861_136_311_594_052_6, 0.347_854_845_137_453_9),
-        (-0.339_981_043_584_856_3, 0.652_145_154_862_546_1),
-        (0.339_981_043_584_856_3, 0.652_145_154_862_546_1),
-        (0.861_136_311_594_052_6, 0.347_854_845_137_453_9),
-    ];
-    let panels = 4000;
-    let (la, lb) = (a.ln(), s0.ln());
-    let mut total = head;
-    for k in 0..panels {
-        let u0 = la + (lb - la) * k as f64 / panels as f64;
-        let u1 = la + (lb - la) * (k + 1) as f64 / panels as f64;
-        let (mid, half) = (0.5 * (u0 + u1), 0.5 * (u1 - u0));
-        for (x, w) in NODES {
-            let s = (mid + half * x).exp();
-            total += w * half * f(s) * s; // ds = s du
-        }
+    let (low, _) = quadrature_limits(g);
+    let a = s0.min(low);
+    let head = power_series_integral(g.xi_1, g.alpha, g.xi_2 / g.xi_1, g.beta - g.alpha, a, true);
+    if s0 <= a {
+        return head;
     }
-    total
+    let panels = (((s0 / a).ln() / 0.02).ceil() as usize).clamp(400, 40_000);
+    head + log_grid_quadrature(f, a, s0, panels)
+}
+
+/// The least upper bound of the reaching time of ṡ = −ξ₁⌈s⌋^α − ξ₂⌈s⌋^β
+/// (25) over every s(0), in closed form:
+///
+/// T* = ∫₀^∞ ds/(ξ₁s^α + ξ₂s^β) = Γ(m)Γ(1 − m) ξ₁^(m−1) ξ₂^(−m) / (β − α),
+/// m = (1 − α)/(β − α) ∈ (0, 1),
+///
+/// evaluated with the reflection formula Γ(m)Γ(1 − m) = π/sin(πm).
+/// T* ≤ [`reaching_time_bound`] (T₀ of Lemma 2), and no smaller bound holds
+/// for every s(0).
+///
+/// ## Reference
+///
+/// R. Aldana-López, D. Gómez-Gutiérrez, E. Jiménez-Rodríguez,
+/// J. D. Sánchez-Torres and M. Defoort, "Enhancing the settling time
+/// estimation of a class of fixed-time stable systems", Int. J. Robust
+/// Nonlinear Control 29(12), 2019 (arXiv:1809.07012): the case k = 1 of their
+/// Γ(m_p)Γ(m_q)/(α^k Γ(k)(q − p))·(α/β)^(m_p). Checked against the integral in
+/// `verification/` and against the quadrature of [`reaching_time_supremum`].
+pub fn reaching_time_least_upper_bound(g: &ReachingGains) -> f64 {
+    let m = (1.0 - g.alpha) / (g.beta - g.alpha);
+    let reflection = core::f64::consts::PI / (core::f64::consts::PI * m).sin();
+    reflection * g.xi_1.powf(m - 1.0) * g.xi_2.powf(-m) / (g.beta - g.alpha)
 }
 
 /// sup over s₀ of the exact reaching time: ∫₀^∞ ds/(ξ₁s^α + ξ₂s^β), which is
-/// finite for α < 1 < β (the fixed-time property of (25)), evaluated as
-/// [`exact_reaching_time`] at s₀ = 1e12 plus the analytic tail.
+/// finite for α < 1 < β (the fixed-time property of (25)), by quadrature: the
+/// log-grid quadrature of [`exact_reaching_time`] up to a point past which
+/// the ξ₁ term is below 1e-3 of the ξ₂ term, plus the tail beyond it as a
+/// convergent power series. An independent evaluation of what
+/// [`reaching_time_least_upper_bound`] gives in closed form.
 pub fn reaching_time_supremum(g: &ReachingGains) -> f64 {
-    let big = 1e12_f64;
-    exact_reaching_time(g, big) + big.powf(1.0 - g.beta) / (g.xi_2 * (g.beta - 1.0))
+    let (_, high) = quadrature_limits(g);
+    exact_reaching_time(g, high)
+        + power_series_integral(
+            g.xi_2,
+            g.beta,
+            g.xi_1 / g.xi_2,
+            g.alpha - g.beta,
+            high,
+            false,
+        )
 }
 
 /// Why the observer time bound after (30) is not defined.

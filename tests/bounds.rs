@@ -374,3 +374,49 @@ fn the_exact_lumped_disturbance_rate_matches_finite_differences() {
     }
     assert!(worst < 1e-6, "max relative |FD − exact| = {worst:e}");
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(128))]
+
+    #[test]
+    fn the_least_upper_bound_is_the_supremum_of_the_reaching_time(
+        alpha in 0.05_f64..0.95, beta in 1.05_f64..4.0, xi_1 in 0.2_f64..10.0, xi_2 in 0.2_f64..10.0,
+    ) {
+        // Aldana-López et al. 2019 (k = 1), against the library's quadrature of
+        // ∫₀^∞ ds/(ξ₁s^α + ξ₂s^β), with unequal gains (a ξ₁ ↔ ξ₂ or α ↔ β swap
+        // in the closed form changes it), and below T₀ of Lemma 2.
+        let g = ReachingGains { xi_1, xi_2, alpha, beta };
+        let sharp = reaching_time_least_upper_bound(&g);
+        let quadrature = reaching_time_supremum(&g);
+        prop_assert!((sharp - quadrature).abs() <= 1e-6 * quadrature, "closed form {sharp} vs quadrature {quadrature}");
+        prop_assert!(sharp < reaching_time_bound(&g));
+    }
+}
+
+#[test]
+fn the_reaching_sweep_plateaus_at_the_least_upper_bound() {
+    // The measured supremum: the exact reaching time from s(0) = 10^k rises to
+    // T* from below and, at 1e6, sits within the analytic tail 1e6^(1−β)/(ξ₂(β−1))
+    // of it; the integrated time from 1e6 (adaptive pair) agrees.
+    for g in section5_reaching() {
+        let sharp = reaching_time_least_upper_bound(&g);
+        let times: Vec<f64> = (-6..=6)
+            .map(|k| exact_reaching_time(&g, 10f64.powi(k)))
+            .collect();
+        assert!(times.windows(2).all(|w| w[1] > w[0]), "{times:?}");
+        let last = *times.last().unwrap();
+        let tail = 1e6_f64.powf(1.0 - g.beta) / (g.xi_2 * (g.beta - 1.0));
+        assert!(
+            last < sharp && sharp - last <= tail * (1.0 + 1e-6),
+            "T(1e6) = {last}, T* = {sharp}, tail {tail}"
+        );
+        let integrated = integrated_reaching_time(&g, 1e6);
+        assert!(integrated < sharp + 2e-3, "{integrated} vs {sharp}");
+        println!(
+            "xi = {}, alpha = {}: T* = {sharp:.6}, T(1e6) = {last:.6}, T0 = {:.6}",
+            g.xi_1,
+            g.alpha,
+            reaching_time_bound(&g)
+        );
+    }
+}

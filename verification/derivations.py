@@ -638,6 +638,62 @@ def check_lemma2():
            pr[0], vd_[0], "printed: " + pr[1] + ". corrected: " + vd_[1] + ".")
 
 
+def check_sharp_reaching_time():
+    """The least upper bound of the reaching time of (25) (Aldana-Lopez et al.
+    2019, k = 1): T* = int_0^oo ds/(xi1 s^alpha + xi2 s^beta)
+    = Gamma(m) Gamma(1-m) xi1^(m-1) xi2^(-m)/(beta - alpha), m = (1-alpha)/(beta-alpha)."""
+    w, u = sp.symbols("w u", positive=True)
+    m_ = sp.Symbol("m", positive=True)
+    # 1. Exactly, for rational exponents: z = w^n (n the lcm of their
+    #    denominators) makes the integrand rational, which SymPy integrates in
+    #    closed form; compared with T* to 30 digits.
+    exact = []
+    for (p_, q_, a_, b_) in [(sp.Rational(1, 2), 2, 3, 3), (sp.Rational(1, 2), 2, 3, 2),
+                             (sp.Rational(1, 3), sp.Rational(3, 2), 2, 5), (sp.Rational(1, 2), 3, 1, 4),
+                             (sp.Rational(1, 10), 2, 4, 4)]:
+        q_ = sp.Rational(q_)
+        n = sp.ilcm(sp.fraction(p_)[1], sp.fraction(q_)[1])
+        integral = sp.integrate(sp.cancel(n * w ** (n - 1) / (a_ * w ** (n * p_) + b_ * w ** (n * q_))), (w, 0, sp.oo))
+        m = (1 - p_) / (q_ - p_)
+        closed = sp.gamma(m) * sp.gamma(1 - m) * sp.Integer(a_) ** (m - 1) * sp.Integer(b_) ** (-m) / (q_ - p_)
+        exact.append((p_, q_, a_, b_, abs(sp.N(integral - closed, 40)) < 1e-30))
+    sub = ("holds" if all(e[-1] for e in exact) else "fails",
+           "; ".join(f"(alpha, beta, xi_1, xi_2) = ({e[0]}, {e[1]}, {e[2]}, {e[3]}): {'equal' if e[4] else 'DIFFERENT'}" for e in exact))
+    # 2. u = w^(q-p): int_0^oo dw/(w^p (1 + w^(q-p))) = (1/(q-p)) int_0^oo u^(m-1)/(1+u) du,
+    #    m = (1-p)/(q-p), and SymPy's Beta integral gives pi/sin(pi m) = Gamma(m) Gamma(1-m).
+    beta_int = sp.integrate(u ** (m_ - 1) / (1 + u), (u, 0, sp.oo), conds="none")
+    beta_ok = sp.simplify(beta_int - sp.gamma(m_) * sp.gamma(1 - m_)) == 0 or \
+        sp.simplify(sp.gammasimp(beta_int) - sp.pi / sp.sin(sp.pi * m_)) == 0
+    # 3. The closed form against the integral by mpmath quadrature at seeded random
+    #    gains (0 < alpha < 1 < beta), and against T0 (Lemma 2), which it never exceeds.
+    rng = random.Random(2732)
+    worst_rel, worst_gap = mpmath.mpf(0), mpmath.inf
+    for _ in range(40):
+        x1, x2 = mpmath.mpf(rng.uniform(0.2, 8)), mpmath.mpf(rng.uniform(0.2, 8))
+        al, be = mpmath.mpf(rng.uniform(0.05, 0.95)), mpmath.mpf(rng.uniform(1.05, 4))
+        m = (1 - al) / (be - al)
+        closed = mpmath.gamma(m) * mpmath.gamma(1 - m) * x1 ** (m - 1) * x2 ** (-m) / (be - al)
+        # t = v^k, k = 1/(1-alpha), removes the t^-alpha singularity at 0:
+        # dt/(x1 t^alpha + x2 t^beta) = k dv/(x1 + x2 v^(k(beta-alpha))).
+        k = 1 / (1 - al)
+        quad = mpmath.quad(lambda v: k / (x1 + x2 * v ** (k * (be - al))), [0, 1, mpmath.inf])
+        worst_rel = max(worst_rel, abs(closed / quad - 1))
+        t0 = 1 / (2 ** ((al - 1) / 2) * x1 * (1 - al)) + 1 / (2 ** ((be - 1) / 2) * x2 * (be - 1))
+        worst_gap = min(worst_gap, t0 - closed)
+    ok = sub[0] == "holds" and beta_ok and worst_rel < mpmath.mpf("1e-12") and worst_gap > 0
+    s51 = sp.Rational(1, 3)
+    t51 = sp.gamma(s51) * sp.gamma(1 - s51) * 3 ** (s51 - 1) * 3 ** (-s51) / sp.Rational(3, 2)
+    record("reaching-time-least-upper-bound", "(25), Lemma 2",
+           "sup over s(0) of the reaching time of (25): T* = int_0^oo ds/(xi_1 s^alpha + xi_2 s^beta) "
+           "= Gamma(m) Gamma(1-m) xi_1^(m-1) xi_2^(-m)/(beta - alpha), m = (1-alpha)/(beta-alpha) "
+           "(Aldana-Lopez et al., Int. J. Robust Nonlinear Control 2019, k = 1); T* <= T0",
+           None, "holds" if ok else "fails",
+           f"the integral in closed form by SymPy (z = w^n, rational integrand) against T* to 30 digits: {sub[1]}; Beta integral int_0^oo u^(m-1)/(1+u) du = "
+           f"{beta_int} = Gamma(m)Gamma(1-m): {beta_ok}; closed form vs mpmath quadrature over 40 seeded "
+           f"gains: max relative difference {mpmath.nstr(worst_rel, 3)}; min T0 - T* = {mpmath.nstr(worst_gap, 6)} > 0; "
+           f"Section 5.1 (xi = 3, alpha = 1/2, beta = 2): T* = {sp.simplify(t51)} = {sp.N(t51, 8)}")
+
+
 # =========================================================================== Lemma 1
 def _term_degrees(law, x1, x2):
     """For u(x1, x2) = sum of c ⌈x_j⌋^a terms: the homogeneity degree κ of each term in the
@@ -843,6 +899,7 @@ def build():
     check_observers()
     check_lyapunov()
     check_lemma2()
+    check_sharp_reaching_time()
     check_lemma1()
     check_observer_conditions()
     check_citations()
