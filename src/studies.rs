@@ -181,6 +181,37 @@ pub fn reaching_growth(gains: &ReachingGains, lo: i32, hi: i32, t0: f64) -> Grow
     assess("reaching law (25), s(0) = r", scales, times, 0.0, Some(t0))
 }
 
+/// The reaching time of (25) from s(0) = `s0` measured by integration (the
+/// adaptive pair at rtol 1e-10 until |s| < 1e-10), independent of the
+/// quadrature and the closed form of `bounds`: at s0 = 1e6 it is the measured
+/// supremum the report puts beside T₀ and T*.
+pub fn measured_reaching_time(gains: &ReachingGains, s0: f64) -> Result<f64, SimulationError> {
+    let g = *gains;
+    let f = move |_t: f64, s: &nalgebra::SVector<f64, 1>| {
+        nalgebra::SVector::<f64, 1>::new(
+            -(g.xi_1 * signed_power(s[0], g.alpha) + g.xi_2 * signed_power(s[0], g.beta)),
+        )
+    };
+    let norm = |s: &nalgebra::SVector<f64, 1>| s[0].abs();
+    let tolerances = AdaptiveTolerances {
+        rtol: 1e-10,
+        atol: 1e-13,
+        max_step: 0.01,
+        ..AdaptiveTolerances::default()
+    };
+    let horizon = 10.0 * crate::bounds::reaching_time_bound(gains);
+    let sol = integrate_adaptive_until(
+        f,
+        0.0,
+        horizon,
+        nalgebra::SVector::<f64, 1>::new(s0),
+        1e-3,
+        tolerances,
+        Some((&norm, 1e-10)),
+    )?;
+    Ok(*sol.t.last().unwrap_or(&horizon))
+}
+
 /// Which part of the state the initial error is put in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum ErrorKind {

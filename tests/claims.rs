@@ -156,6 +156,8 @@ fn run(
         },
         bounds: RunBounds {
             reaching: 1.0,
+            reaching_least_upper_bound: 0.8,
+            reaching_measured_supremum: 0.8,
             lemma1: 9.0,
             observer: None,
             observer_undefined: None,

@@ -6,8 +6,9 @@
 //! when some recorded |x| ≥ L at a time ≥ T ([`last_time_at_or_above`]), so
 //! no slack for the 0.1 s spacing of the golden samples is needed.
 //!
-//! - 5.1 (Theorem 1): s into its band by T₀; ‖η_e‖∞, ‖σ_e‖∞ below the
-//!   certificate's 1e-4 by T_f1 = T₀ + t_f. Case 2 is the non-trivial one:
+//! - 5.1 (Theorem 1): s into its band by T* (the least upper bound of the
+//!   reaching time of (25), below the paper's T₀, which is asserted too);
+//!   ‖η_e‖∞, ‖σ_e‖∞ below the certificate's 1e-4 by T* + t_f ≤ T_f1 = T₀ + t_f. Case 2 is the non-trivial one:
 //!   case 1 starts on the surface (s(0) = 0), so its reaching phase is empty.
 //! - 5.2 / 5.3 (Theorems 2, 3): the observer bound t₁ (t₂) after (30) is
 //!   undefined for the paper's γ ≤ 1 (asserted, for that reason), so the
@@ -15,7 +16,8 @@
 //!   With a residual estimation error |x − x̂| ≤ 2B after t_obs (not the
 //!   exact estimate Theorems 2–3 assume), the comparison lemma gives: where
 //!   ξ₁|s|^α + ξ₂|s|^β ≥ 4B, d|s|/dt ≤ −½(ξ₁|s|^α + ξ₂|s|^β), so s enters
-//!   that band within Lemma 2's T₀ for the halved gains (= 2T₁) and stays.
+//!   that band within the reaching time of the halved gains, at most their
+//!   T* (= 2T*, sharp) ≤ 2T₁, and stays.
 //!   The tracking part is a heuristic, not a consequence: with s only in a
 //!   band, σ̇_e carries ṡ and Lemma 1's t_f does not strictly apply; it is
 //!   checked at the report's observer tracking level with the theorems'
@@ -23,7 +25,10 @@
 //!   measured on the 0.1 s golden samples; on the 0.01 s record B is up to
 //!   4 % larger, which the factor 2 covers.
 
-use asv_fixed_time::bounds::{observer_time_bounds, reaching_time_bound, ObserverBoundUndefined};
+use asv_fixed_time::bounds::{
+    observer_time_bounds, reaching_time_bound, reaching_time_least_upper_bound,
+    ObserverBoundUndefined,
+};
 use asv_fixed_time::control::ReachingGains;
 use asv_fixed_time::scenario::Scenario;
 use nalgebra::Vector3;
@@ -88,6 +93,8 @@ fn section_5_1_reaches_the_surface_by_t0_and_settles_by_tf1() {
         let sc = Scenario::preset(run).unwrap();
         let rec = record(run);
         let t0 = reaching_time_bound(&sc.reaching);
+        let sharp = reaching_time_least_upper_bound(&sc.reaching);
+        assert!(sharp < t0);
         let floor = chatter_floor(&sc.reaching, sc.sim.step);
         let off_surface = last_time_at_or_above(&rec.t, &rec.s_norm, floor);
         let level = section5_certificate(0.7).tolerance;
@@ -108,15 +115,18 @@ fn section_5_1_reaches_the_surface_by_t0_and_settles_by_tf1() {
             // The non-trivial reaching phase: s(0) is far from the surface.
             assert!(rec.s_norm[0] > 0.1, "{run}: s(0) = {}", rec.s_norm[0]);
             let t = off_surface.expect("case 2 starts off the surface");
-            assert!(t < t0, "{run}: |s| >= {floor:e} at t = {t} >= T0 = {t0}");
+            assert!(
+                t < sharp,
+                "{run}: |s| >= {floor:e} at t = {t} >= T* = {sharp}"
+            );
         }
         // Not vacuous: the errors are above the threshold well after T₀.
         let t = unsettled.expect("the errors start above the level");
         assert!(t > t0, "{run}: settled before T0, the check would be empty");
         assert!(
-            t < t0 + t_f,
-            "{run}: ‖η_e‖∞ or ‖σ_e‖∞ >= {level:e} at t = {t} >= T_f1 = {}",
-            t0 + t_f
+            t < sharp + t_f,
+            "{run}: ‖η_e‖∞ or ‖σ_e‖∞ >= {level:e} at t = {t} >= T* + t_f = {}",
+            sharp + t_f
         );
     }
 }
@@ -154,9 +164,10 @@ fn section_5_2_and_5_3_follow_the_chain_from_the_measured_observer_time() {
             xi_2: sc.reaching.xi_2 / 2.0,
             ..sc.reaching
         };
-        let t1 = reaching_time_bound(&sc.reaching);
-        let t1_halved = reaching_time_bound(&halved);
+        let t1 = reaching_time_least_upper_bound(&sc.reaching);
+        let t1_halved = reaching_time_least_upper_bound(&halved);
         assert!((t1_halved - 2.0 * t1).abs() < 1e-12 * t1);
+        assert!(t1_halved < reaching_time_bound(&halved));
         let t_f = section5_certificate(rho).bound;
         let floor = chatter_floor(&sc.reaching, sc.sim.step);
         for (i, (b, s)) in band.iter().zip(&rec.s).enumerate() {
@@ -164,7 +175,7 @@ fn section_5_2_and_5_3_follow_the_chain_from_the_measured_observer_time() {
             let last = last_time_at_or_above(&rec.t, s, level);
             println!(
                 "{run} axis {i}: band {:.4}, t_obs {t_obs:.1} s; |s| >= {level:.2e} last at {last:?} \
-                 (bound t_obs + 2T1 = {:.3})",
+                 (bound t_obs + 2T* = {:.3})",
                 b,
                 t_obs + t1_halved
             );
@@ -172,7 +183,7 @@ fn section_5_2_and_5_3_follow_the_chain_from_the_measured_observer_time() {
             assert!(last.is_some(), "{run} axis {i}: s never reached {level:e}");
             assert!(
                 last.unwrap() < t_obs + t1_halved,
-                "{run} axis {i}: |s| >= {level:e} at {last:?} >= t_obs + 2T1 = {}",
+                "{run} axis {i}: |s| >= {level:e} at {last:?} >= t_obs + 2T* = {}",
                 t_obs + t1_halved
             );
         }
@@ -184,7 +195,7 @@ fn section_5_2_and_5_3_follow_the_chain_from_the_measured_observer_time() {
         let t = unsettled.expect("the errors start above the threshold");
         assert!(
             t < bound,
-            "{run}: ‖η_e‖∞ or ‖σ_e‖∞ >= {threshold} at {t} >= t_obs + 2T1 + t_f = {bound}"
+            "{run}: ‖η_e‖∞ or ‖σ_e‖∞ >= {threshold} at {t} >= t_obs + 2T* + t_f = {bound}"
         );
     }
 }

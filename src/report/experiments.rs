@@ -8,15 +8,15 @@ use super::measurement::{measure, AssumptionCheck, RunMetrics};
 use super::schema::{
     ObserverVariant, RunBounds, RunOutcome, RunSummary, StepConvergence, StepHalving,
 };
-use crate::bounds::{observer_time_bounds, reaching_time_bound};
+use crate::bounds::{observer_time_bounds, reaching_time_bound, reaching_time_least_upper_bound};
 use crate::certificate::{lemma1_settling_certificate, SettlingCertificate};
 use crate::control::{FixedTimeLaw, Lemma1Form};
 use crate::error::ParameterError;
 use crate::scenario::{Law, Scenario};
 use crate::sim::{SimConfig, SimulationError, StepSeries, STEP_LEVELS};
 use crate::studies::{
-    closed_loop_growth, lemma1_growth, observer_growth, reaching_growth, ClosedLoopSweep,
-    ErrorKind, Growth, Lemma1Sweep, ObserverErrorSweep,
+    closed_loop_growth, lemma1_growth, measured_reaching_time, observer_growth, reaching_growth,
+    ClosedLoopSweep, ErrorKind, Growth, Lemma1Sweep, ObserverErrorSweep,
 };
 use crate::verdict::within;
 
@@ -355,8 +355,11 @@ pub fn run_scenario(
     } else {
         (observer_total.map(|t| t + reaching + cert.bound), None)
     };
+    let reaching_gains = controller.reaching_law().gains();
     let bounds = RunBounds {
         reaching,
+        reaching_least_upper_bound: reaching_time_least_upper_bound(reaching_gains),
+        reaching_measured_supremum: measured_reaching_time(reaching_gains, 1e6)?,
         lemma1: cert.bound,
         observer,
         observer_undefined,

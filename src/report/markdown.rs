@@ -31,17 +31,19 @@ pub fn markdown(summary: &Summary) -> String {
             cell(&c.evidence)
         ));
     }
-    md.push_str("\n## Runs\n\n| run | law | settle ‖η_e‖∞ 1e-2 / 1e-3 / 1e-4 (s) | settle ‖σ_e‖∞ 1e-3 (s) | ‖s‖∞ < 1e-3 from (s) | T₀ (s) | t_f (s) | T_f (s) | peak \\|τ\\| | step-halving Δ |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    md.push_str("\n## Runs\n\n| run | law | settle ‖η_e‖∞ 1e-2 / 1e-3 / 1e-4 (s) | settle ‖σ_e‖∞ 1e-3 (s) | ‖s‖∞ < 1e-3 from (s) | T₀ / T* / measured sup (s) | t_f (s) | T_f (s) | peak \\|τ\\| | step-halving Δ |\n|---|---|---|---|---|---|---|---|---|---|\n");
     let o = |t: Option<f64>| t.map(|v| format!("{v:.2}")).unwrap_or_else(|| "—".into());
     for (name, r) in &summary.runs {
         let e = &r.metrics.settling_time.eta;
         md.push_str(&format!(
-            "| {name} | {:?} | {} / {} / {} | {} | {} | {:.3} | {:.2} | {} | [{:.0}, {:.0}, {:.1}] | {:.1e} |\n",
+            "| {name} | {:?} | {} / {} / {} | {} | {} | {:.3} / {:.4} / {:.4} | {:.2} | {} | [{:.0}, {:.0}, {:.1}] | {:.1e} |\n",
             r.law,
             o(e.get("1e-2").copied().flatten()), o(e.get("1e-3").copied().flatten()), o(e.get("1e-4").copied().flatten()),
             o(r.metrics.settling_time.sigma.get("1e-3").copied().flatten()),
             o(r.metrics.surface_time),
             r.bounds.reaching,
+            r.bounds.reaching_least_upper_bound,
+            r.bounds.reaching_measured_supremum,
             r.bounds.lemma1,
             r.bounds.total.map(|t| format!("{t:.2}")).unwrap_or_else(|| format!("undefined: {}", r.bounds.total_undefined.clone().unwrap_or_default())),
             r.metrics.peak_tau[0], r.metrics.peak_tau[1], r.metrics.peak_tau[2],
@@ -107,6 +109,7 @@ pub fn markdown(summary: &Summary) -> String {
         "\n## Bounds and their sources\n\n",
         "- T₀ (= T₁ of Theorem 2, T₂ of Theorem 3): Lemma 2 (ref. [34]) applied per component to V = sᵢ²/2 with (27) as corrected in errata E6: ",
         "T₀ = 1/(2^((α−1)/2) ξ₁(1−α)) + 1/(2^((β−1)/2) ξ₂(β−1)) (`bounds::reaching_time_bound`).\n",
+        "- T*: the least upper bound of the reaching time of (25) over every s(0), Γ(m)Γ(1−m) ξ₁^(m−1) ξ₂^(−m)/(β−α), m = (1−α)/(β−α) (Aldana-López, Gómez-Gutiérrez, Jiménez-Rodríguez, Sánchez-Torres and Defoort, Int. J. Robust Nonlinear Control 2019; `bounds::reaching_time_least_upper_bound`); the measured supremum is (25) integrated from s(0) = 1e6. T₀ overestimates T* by the ratio in the Runs table.\n",
         "- t_f: the paper names it (Lemma 1, ref. [33]) without a formula (errata E15); here a numerical certificate (`certificate::lemma1_settling_certificate`), below.\n",
         "- T_f1 = T₀ + t_f (Theorem 1); not defined for the ISMC under a disturbance (Theorem 1 assumes d = 0).\n",
         "- t₁, t₂: the formula printed after (30) and (38) (refs. [36], [37]) with M = β − κ, m = β + κ (errata E9), minimised over ε (`bounds::observer_time_bound`); ",

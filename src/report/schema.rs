@@ -68,8 +68,14 @@ pub struct StepConvergence {
 /// The theoretical times of one run (s); `None` where undefined, with why.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RunBounds {
-    /// T₀ (= T₁ = T₂), Lemma 2 on (27).
+    /// T₀ (= T₁ = T₂), Lemma 2 on (27): the paper's bound.
     pub reaching: f64,
+    /// T*, the least upper bound of the reaching time of (25) over s(0)
+    /// (closed form, `bounds::reaching_time_least_upper_bound`).
+    pub reaching_least_upper_bound: f64,
+    /// The reaching time of (25) integrated from s(0) = 1e6: the measured
+    /// supremum (within 1e6^(1−β)/(ξ₂(β − 1)) of T*).
+    pub reaching_measured_supremum: f64,
     /// t_f, Lemma 1 settling time (numerical certificate, see `lemma1`).
     pub lemma1: f64,
     /// Per axis observer time after (30)/(38), where defined.
