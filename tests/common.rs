@@ -1,5 +1,6 @@
 //! Shared strategies and comparison helpers.
 
+use asv_fixed_time::report::csv::TraceRow;
 use nalgebra::{SMatrix, Vector3};
 use proptest::prelude::*;
 
@@ -72,49 +73,55 @@ pub const AD_TOLERANCE: f64 = 1e-12;
 /// error O(h²) with h = 1e-6 plus rounding O(ε/h)).
 pub const FD_TOLERANCE: f64 = 1e-6;
 
-/// One row of a golden trace `golden/<run>.csv`, read with the csv crate by
-/// column name (the observer columns are absent from the ISMC runs).
-#[derive(Debug, Clone, Copy, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
+/// One row of a golden trace `golden/<run>.csv`: the library's trace row
+/// (read with the csv crate by column name) and the golden-only mean thrust.
+#[derive(Debug, Clone, Copy)]
 pub struct GoldenRow {
-    pub t: f64,
-    pub x: f64,
-    pub y: f64,
-    pub phi: f64,
-    pub u: f64,
-    pub v: f64,
-    pub r: f64,
-    pub x_d: f64,
-    pub y_d: f64,
-    pub phi_d: f64,
-    pub u_d: f64,
-    pub v_d: f64,
-    pub r_d: f64,
-    pub s_1: f64,
-    pub s_2: f64,
-    pub s_3: f64,
-    pub tau_1: f64,
-    pub tau_2: f64,
-    pub tau_3: f64,
-    #[serde(default)]
-    pub true_1: Option<f64>,
-    #[serde(default)]
-    pub true_2: Option<f64>,
-    #[serde(default)]
-    pub true_3: Option<f64>,
-    #[serde(default)]
-    pub est_1: Option<f64>,
-    #[serde(default)]
-    pub est_2: Option<f64>,
-    #[serde(default)]
-    pub est_3: Option<f64>,
+    /// The trace file's columns.
+    pub trace: TraceRow,
     /// Mean τ over the 0.1 s before this row, from τ at every RK4 step: the
     /// impulse per interval, insensitive to the phase of a chattering input.
-    pub tau_mean_1: f64,
-    /// As `tau_mean_1`, sway.
-    pub tau_mean_2: f64,
-    /// As `tau_mean_1`, yaw.
-    pub tau_mean_3: f64,
+    pub tau_mean: [f64; 3],
+}
+
+impl std::ops::Deref for GoldenRow {
+    type Target = TraceRow;
+    fn deref(&self) -> &TraceRow {
+        &self.trace
+    }
+}
+
+/// The golden-only columns.
+#[derive(serde::Deserialize)]
+struct TauMean {
+    tau_mean_1: f64,
+    tau_mean_2: f64,
+    tau_mean_3: f64,
+}
+
+/// Golden rows from CSV text with the golden columns.
+pub fn parse_golden(reader: impl std::io::Read, what: &str) -> Vec<GoldenRow> {
+    let mut reader = csv::Reader::from_reader(reader);
+    let headers = reader
+        .headers()
+        .unwrap_or_else(|e| panic!("{what}: {e}"))
+        .clone();
+    reader
+        .records()
+        .map(|record| {
+            let record = record.unwrap_or_else(|e| panic!("{what}: {e}"));
+            let trace: TraceRow = record
+                .deserialize(Some(&headers))
+                .unwrap_or_else(|e| panic!("{what}: {e}"));
+            let m: TauMean = record
+                .deserialize(Some(&headers))
+                .unwrap_or_else(|e| panic!("{what}: {e}"));
+            GoldenRow {
+                trace,
+                tau_mean: [m.tau_mean_1, m.tau_mean_2, m.tau_mean_3],
+            }
+        })
+        .collect()
 }
 
 impl GoldenRow {
@@ -161,12 +168,9 @@ pub fn golden_rows(run: &str) -> Vec<GoldenRow> {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("golden")
         .join(format!("{run}.csv"));
-    let mut reader = csv::Reader::from_path(&path)
+    let file = std::fs::File::open(&path)
         .unwrap_or_else(|e| panic!("{}: {e} (regenerate with UPDATE_GOLDEN=1)", path.display()));
-    reader
-        .deserialize()
-        .map(|row| row.unwrap_or_else(|e| panic!("{}: {e}", path.display())))
-        .collect()
+    parse_golden(file, &path.display().to_string())
 }
 
 /// The Lemma 1 t_f certificate of the report's grid for the Section 5 gains

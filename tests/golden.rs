@@ -23,7 +23,7 @@ use asv_fixed_time::scenario::{DisturbanceSpec, Scenario, SECTION5_RUNS};
 use asv_fixed_time::sim::Trace;
 use serde::Deserialize;
 
-use crate::common::{golden_rows, GoldenRow};
+use crate::common::{golden_rows, parse_golden, GoldenRow};
 
 /// Recorded every 0.01 s; golden keeps every 10th sample.
 const GOLDEN_STRIDE: usize = 10;
@@ -78,7 +78,7 @@ fn group_values(row: &GoldenRow, group: &str) -> Vec<f64> {
         ],
         "surface" => vec![row.s_1, row.s_2, row.s_3],
         "thrust" => vec![row.tau_1, row.tau_2, row.tau_3],
-        "thrust_mean" => vec![row.tau_mean_1, row.tau_mean_2, row.tau_mean_3],
+        "thrust_mean" => row.tau_mean.to_vec(),
         "estimate" => [
             row.true_1, row.true_2, row.true_3, row.est_1, row.est_2, row.est_3,
         ]
@@ -121,10 +121,7 @@ fn golden_csv(trace: &Trace) -> String {
 /// The rows of a fresh trace, through the same CSV writer and reader as the
 /// committed files.
 fn rows_of(trace: &Trace) -> Vec<GoldenRow> {
-    csv::Reader::from_reader(golden_csv(trace).as_bytes())
-        .deserialize()
-        .collect::<Result<_, _>>()
-        .unwrap()
+    parse_golden(golden_csv(trace).as_bytes(), "a fresh run")
 }
 
 /// Max |a − b| per group, with the time and column of the worst.

@@ -13,8 +13,9 @@ pub const OBSERVER_HEADER: &str = "true_1,true_2,true_3,est_1,est_2,est_3";
 
 /// One row of a trace file: t, η, ν, η_d, ν_d, s (22), τ, and for the
 /// observer laws the estimated quantity (d or Φ) and its estimate.
+/// Reading ignores columns it does not know (the golden files add the mean
+/// thrust), so a file with extra columns still reads.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 #[allow(missing_docs)] // the field names are the column names, documented above
 pub struct TraceRow {
     pub t: f64,
