@@ -323,6 +323,12 @@ fn step_series_recovers_order_and_limit_of_a_power_law() {
         let (lo, hi) = s.bracket().unwrap();
         assert!(lo <= x0 + 1e-9 && x0 - 1e-9 <= hi);
     }
+    // Too few halvings show nothing, without a panic.
+    for values in [&[][..], &[1.0], &[1.0, 0.5]] {
+        let s = StepSeries::from_halvings(values);
+        assert!(!s.asymptotic && s.bracket().is_none(), "{values:?}");
+    }
+    assert!(StepSeries::from_halvings(&[]).finest().is_nan());
     // A step-independent value is its own limit.
     let s = StepSeries::from_halvings(&[2.0, 2.0, 2.0]);
     assert_eq!(s.bracket(), Some((2.0, 2.0)));

@@ -335,8 +335,9 @@ pub fn run_scenario(
                     core::array::from_fn(|i| b[i].as_ref().err().map(|e| e.to_string()));
                 let total = values
                     .iter()
-                    .all(|v| v.is_some())
-                    .then(|| values.iter().map(|v| v.unwrap()).fold(0.0, f64::max));
+                    .copied()
+                    .collect::<Option<Vec<f64>>>()
+                    .map(|v| v.into_iter().fold(0.0, f64::max));
                 (Some(values), Some(why), total)
             }
             _ => (None, None, Some(0.0)),

@@ -52,9 +52,12 @@ pub fn markdown(summary: &Summary) -> String {
     }
     md.push_str("\n## Observers\n\n| run | estimates | band per axis | converged by (s) | observer bound per axis | sup rate vs β |\n|---|---|---|---|---|---|\n");
     for (name, r) in &summary.runs {
-        if let (Some(ob), Some(a)) = (&r.metrics.observer, &r.metrics.assumption) {
-            let bounds = r.bounds.observer.as_ref().unwrap();
-            let why = r.bounds.observer_undefined.as_ref().unwrap();
+        if let (Some(ob), Some(a), Some(bounds), Some(why)) = (
+            &r.metrics.observer,
+            &r.metrics.assumption,
+            &r.bounds.observer,
+            &r.bounds.observer_undefined,
+        ) {
             let b: Vec<String> = (0..3)
                 .map(|i| {
                     bounds[i].map(|v| format!("{v:.3} s")).unwrap_or_else(|| {

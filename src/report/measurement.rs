@@ -4,6 +4,7 @@
 
 use std::collections::BTreeMap;
 
+use nalgebra::Vector3;
 use serde::Serialize;
 
 use crate::sim::{settling_time, total_variation, Trace};
@@ -105,7 +106,13 @@ pub fn measure(trace: &Trace, beta: Option<[f64; 3]>) -> RunMetrics {
             .map(|&level| (level_key(level), settling_time(&t, values, level)))
             .collect()
     };
-    let last = trace.samples.last().expect("a trace has samples");
+    // A trace from the simulator always holds t = 0; an empty one is measured
+    // as all-NaN final errors rather than a panic.
+    let nan = Vector3::repeat(f64::NAN);
+    let (last_eta, last_sigma, last_s) = trace
+        .samples
+        .last()
+        .map_or((nan, nan, nan), |p| (p.eta_e, p.sigma_e, p.s));
     let tau: [Vec<f64>; 3] = core::array::from_fn(|i| {
         if trace.step_tau.is_empty() {
             column(trace, |p| p.tau[i])
@@ -133,14 +140,14 @@ pub fn measure(trace: &Trace, beta: Option<[f64; 3]>) -> RunMetrics {
     });
     let (observer, assumption) = match (trace.estimate_kind, beta) {
         (Some(kind), Some(beta)) => {
+            let truth_of = |p: &crate::sim::Sample| match kind {
+                crate::control::EstimateKind::Disturbance => p.disturbance,
+                crate::control::EstimateKind::LumpedDisturbance => p.lumped_disturbance,
+            };
             let err: [Vec<f64>; 3] = core::array::from_fn(|i| {
-                column(trace, |p| {
-                    (p.estimated_truth(Some(kind)).unwrap() - p.controller.estimate)[i]
-                })
+                column(trace, |p| (truth_of(p) - p.controller.estimate)[i])
             });
-            let truth: [Vec<f64>; 3] = core::array::from_fn(|i| {
-                column(trace, |p| p.estimated_truth(Some(kind)).unwrap()[i])
-            });
+            let truth: [Vec<f64>; 3] = core::array::from_fn(|i| column(trace, |p| truth_of(p)[i]));
             let half = ((t.len() as f64) * criteria.observer_band_from) as usize;
             let band: [f64; 3] = core::array::from_fn(|i| {
                 err[i][half..].iter().fold(0.0_f64, |m, v| m.max(v.abs()))
@@ -198,9 +205,9 @@ pub fn measure(trace: &Trace, beta: Option<[f64; 3]>) -> RunMetrics {
         },
         surface_time: settling_time(&t, &s, criteria.surface_level),
         final_error: [
-            ("eta", last.eta_e.amax()),
-            ("sigma", last.sigma_e.amax()),
-            ("s", last.s.amax()),
+            ("eta", last_eta.amax()),
+            ("sigma", last_sigma.amax()),
+            ("s", last_s.amax()),
         ]
         .into_iter()
         .map(|(k, v)| (k.to_string(), v))

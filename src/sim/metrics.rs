@@ -42,12 +42,17 @@ pub struct StepSeries {
 
 impl StepSeries {
     /// Orders, asymptotic range and h → 0 estimate from values at successive
-    /// halvings of the step (at least three).
+    /// halvings of the step; fewer than three values show no order and are
+    /// never asymptotic.
     pub fn from_halvings(values: &[f64]) -> Self {
-        assert!(
-            values.len() >= 3,
-            "a step series needs three or more halvings"
-        );
+        if values.len() < 3 {
+            return Self {
+                values: values.to_vec(),
+                orders: Vec::new(),
+                asymptotic: false,
+                extrapolated: None,
+            };
+        }
         let diffs: Vec<f64> = values.windows(2).map(|w| w[0] - w[1]).collect();
         let orders: Vec<f64> = diffs
             .windows(2)
@@ -83,9 +88,9 @@ impl StepSeries {
         }
     }
 
-    /// The finest step's value.
+    /// The finest step's value (NaN for an empty series).
     pub fn finest(&self) -> f64 {
-        self.values[self.values.len() - 1]
+        self.values.last().copied().unwrap_or(f64::NAN)
     }
 
     /// Where the h → 0 value lies, as far as the series shows it: between the
