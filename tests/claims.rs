@@ -92,6 +92,16 @@ fn bounded_growth_with_and_without_a_bound() {
         bounded_growth(&t(&[8.0, 8.7, 8.7, 8.7, 8.7]), None, 0.8, 0.02),
         Holds
     );
+    // Only the last three increments count: early growth (increments 1, 2, 4,
+    // 8, 16) before a shrinking far field (8, 4, 2) is bounded.
+    let cumulative: Vec<Option<f64>> = [0.0, 1.0, 2.0, 4.0, 8.0, 16.0, 8.0, 4.0, 2.0]
+        .iter()
+        .scan(0.0, |acc, d| {
+            *acc += d;
+            Some(Some(*acc))
+        })
+        .collect();
+    assert_eq!(bounded_growth(&cumulative, None, 0.5, 0.0), Holds);
     // Too few decades for a trend.
     assert_eq!(
         bounded_growth(&t(&[1.0, 2.0, 2.1]), None, 0.8, 0.02),
