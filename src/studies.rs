@@ -20,7 +20,7 @@ use serde::Serialize;
 
 use crate::bounds::exact_reaching_time;
 use crate::certificate::lemma1_settling_time;
-use crate::control::{FixedTimeLaw, ReachingGains};
+use crate::control::{FixedTimeLaw, ReachingGains, ReachingLaw};
 use crate::geometry::rotation;
 use crate::ode::rk4_step;
 use crate::scalar::{sign, signed_power};
@@ -181,16 +181,16 @@ pub fn reaching_growth(gains: &ReachingGains, lo: i32, hi: i32, t0: f64) -> Grow
     assess("reaching law (25), s(0) = r", scales, times, 0.0, Some(t0))
 }
 
-/// The reaching time of (25) from s(0) = `s0` measured by integration (the
-/// adaptive pair at rtol 1e-10 until |s| < 1e-10), independent of the
-/// quadrature and the closed form of `bounds`: at s0 = 1e6 it is the measured
-/// supremum the report puts beside T₀ and T*.
+/// The reaching time of (25) from s(0) = `s0` measured by integration: the
+/// law's own reaching term ([`ReachingLaw::term`]) integrated by the adaptive
+/// pair at rtol 1e-10 until |s| < 1e-10, independent of the quadrature and the
+/// closed form of `bounds`. At s0 = 1e6 it is the measured supremum the
+/// report puts beside T₀ and T*. Infinite if |s| is not below 1e-10 within
+/// 10·T₀.
 pub fn measured_reaching_time(gains: &ReachingGains, s0: f64) -> Result<f64, SimulationError> {
-    let g = *gains;
-    let f = move |_t: f64, s: &nalgebra::SVector<f64, 1>| {
-        nalgebra::SVector::<f64, 1>::new(
-            -(g.xi_1 * signed_power(s[0], g.alpha) + g.xi_2 * signed_power(s[0], g.beta)),
-        )
+    let law = ReachingLaw::new(*gains)?;
+    let f = |_t: f64, s: &nalgebra::SVector<f64, 1>| {
+        nalgebra::SVector::<f64, 1>::new(-law.term(&Vector3::new(s[0], 0.0, 0.0))[0])
     };
     let norm = |s: &nalgebra::SVector<f64, 1>| s[0].abs();
     let tolerances = AdaptiveTolerances {
@@ -209,7 +209,10 @@ pub fn measured_reaching_time(gains: &ReachingGains, s0: f64) -> Result<f64, Sim
         tolerances,
         Some((&norm, 1e-10)),
     )?;
-    Ok(*sol.t.last().unwrap_or(&horizon))
+    match (sol.t.last(), sol.y.last()) {
+        (Some(&t), Some(y)) if y[0].abs() <= 1.01e-10 => Ok(t),
+        _ => Ok(f64::INFINITY),
+    }
 }
 
 /// Which part of the state the initial error is put in.

@@ -5,9 +5,9 @@ use asv_fixed_time::bounds::*;
 use asv_fixed_time::control::*;
 use asv_fixed_time::report::measurement::measure;
 use asv_fixed_time::scenario::Scenario;
-use asv_fixed_time::sim::{integrate_adaptive_until, AdaptiveTolerances, StepSeries, STEP_LEVELS};
+use asv_fixed_time::sim::{StepSeries, STEP_LEVELS};
 use asv_fixed_time::studies::{lemma1_growth, observer_growth, Lemma1Sweep, ObserverErrorSweep};
-use nalgebra::{SVector, Vector3};
+use nalgebra::Vector3;
 use proptest::prelude::*;
 
 fn section5_reaching() -> [ReachingGains; 3] {
@@ -33,34 +33,12 @@ fn section5_reaching() -> [ReachingGains; 3] {
     ]
 }
 
-/// Time for the scalar (25) to bring |s| below 1e-10 from s0 (adaptive pair).
+/// Time for the scalar (25) to bring |s| below 1e-10 from s0: the law's
+/// reaching term integrated by the adaptive pair (`studies::measured_reaching_time`).
 fn integrated_reaching_time(g: &ReachingGains, s0: f64) -> f64 {
-    let law = ReachingLaw::new(*g).unwrap();
-    let f = |_t: f64, s: &SVector<f64, 1>| {
-        SVector::<f64, 1>::new(-law.term(&Vector3::new(s[0], 0.0, 0.0))[0])
-    };
-    let norm = |s: &SVector<f64, 1>| s[0].abs();
-    let tol = AdaptiveTolerances {
-        rtol: 1e-10,
-        atol: 1e-13,
-        max_step: 0.01,
-        ..AdaptiveTolerances::default()
-    };
-    let sol = integrate_adaptive_until(
-        f,
-        0.0,
-        5.0,
-        SVector::<f64, 1>::new(s0),
-        0.001,
-        tol,
-        Some((&norm, 1e-10)),
-    )
-    .unwrap();
-    assert!(
-        sol.y.last().unwrap()[0].abs() <= 1.01e-10,
-        "s0 = {s0}: not reached by 5 s"
-    );
-    *sol.t.last().unwrap()
+    let t = asv_fixed_time::studies::measured_reaching_time(g, s0).unwrap();
+    assert!(t.is_finite(), "s0 = {s0}: not reached within 10 T0");
+    t
 }
 
 proptest! {
