@@ -245,18 +245,29 @@ pub struct ClosedLoopSweep {
     pub threshold: f64,
     /// Longest time integrated (s).
     pub horizon: f64,
-    /// `None`: the adaptive pair (laws without switching); `Some(h)`:
-    /// fixed-step RK4 at min(h, 0.2/r) (observer laws, whose sign() terms
-    /// defeat step-size control).
-    pub step: Option<f64>,
+    /// RK4's longest step (s): its steps are at most min(step, 0.2/e), e
+    /// the error at the start of each 10 ms record interval.
+    pub step: f64,
+    /// The descent while the error is at least 100 × the threshold by the
+    /// adaptive pair (laws without switching), not by RK4 (observer laws,
+    /// whose sign() terms defeat step-size control).
+    pub adaptive_descent: bool,
     /// The bound to judge against, if any.
     pub bound: Option<f64>,
 }
 
-/// How long the error of an adaptive closed-loop sweep must stay below the
+/// How long the error of a closed-loop sweep must stay below the
 /// threshold, after its last crossing, for [`closed_loop_growth`] to stop
 /// integrating (s).
 pub const CLOSED_LOOP_SETTLING_WINDOW: f64 = 5.0;
+
+/// The spacing of the samples a closed-loop sweep keeps (s); its RK4 steps
+/// divide it evenly.
+pub const CLOSED_LOOP_RECORD_INTERVAL: f64 = 0.01;
+
+/// The adaptive descent of a closed-loop sweep ends where the error first
+/// falls below this multiple of the threshold.
+pub const CLOSED_LOOP_DESCENT_LEVEL: f64 = 100.0;
 
 /// Closed-loop settling times of max(‖η_e‖∞, ‖σ_e‖∞) below the threshold
 /// over `sweep`, for the closed loop `cl` of the run `name` from `initial`.
@@ -272,8 +283,12 @@ pub fn closed_loop_growth(
         threshold,
         horizon,
         step,
+        adaptive_descent,
         bound,
     } = *sweep;
+    require_positive("step", step)?;
+    require_positive("horizon", horizon)?;
+    require_positive("threshold", threshold)?;
     let scales = decades(lo, hi);
     // One decade per task (rayon); collected in order, so the thread count
     // changes no number.
@@ -299,76 +314,83 @@ pub fn closed_loop_growth(
                 (v(0) - v(6)).amax().max(sigma_e.amax())
             };
             let x0 = cl.initial_state(&ic);
-            let (t, e): (Vec<f64>, Vec<f64>) = match step {
-                None => {
-                    let tolerances = AdaptiveTolerances {
-                        rtol: 1e-8,
-                        atol: 1e-10,
-                        max_step: 0.01,
-                        ..AdaptiveTolerances::default()
-                    };
-                    // Windows of CLOSED_LOOP_SETTLING_WINDOW s until one lies
-                    // wholly below the threshold: the error has then stayed
-                    // below it for a window after its last crossing. (A stop at
-                    // a level under the threshold is fragile: near the origin
-                    // the fractional powers make the error control collapse
-                    // the step, and from r = 1e4 the error floor set by rtol
-                    // times |z| lies near 1e-6.)
-                    let (mut t, mut e) = (vec![0.0], vec![err(&x0)]);
-                    let (mut t0, mut x) = (0.0, x0);
-                    while t0 < horizon {
-                        let t1 = (t0 + CLOSED_LOOP_SETTLING_WINDOW).min(horizon);
-                        let sol = match integrate_adaptive_until(
-                            |t, x| cl.rhs(t, x).0,
-                            t0,
-                            t1,
-                            x,
-                            0.01,
-                            tolerances,
-                            None,
-                        ) {
-                            Ok(sol) => sol,
-                            // A budget is a limit of this study, named, not a result.
-                            Err(e @ SimulationError::StepBudgetExceeded { .. }) => return Err(e),
-                            // A diverging run did not converge: a measured outcome.
-                            Err(_) => return Ok(None),
-                        };
-                        let window: Vec<f64> = sol.y.iter().skip(1).map(err).collect();
-                        t.extend(sol.t.iter().skip(1));
-                        e.extend(&window);
-                        // A whole window (not a shorter last one at the horizon).
-                        let whole = t1 - t0 >= CLOSED_LOOP_SETTLING_WINDOW * (1.0 - 1e-12);
-                        match (sol.t.last(), sol.y.last()) {
-                            (Some(&tl), Some(&xl)) => (t0, x) = (tl, xl),
-                            _ => break,
-                        }
-                        if whole && !window.is_empty() && window.iter().all(|&v| v < threshold) {
-                            break;
-                        }
-                    }
-                    (t, e)
+            let (mut t, mut e) = (vec![0.0], vec![err(&x0)]);
+            let (mut t0, mut x) = (0.0, x0);
+            if adaptive_descent && e[0] >= CLOSED_LOOP_DESCENT_LEVEL * threshold {
+                // The descent through the decades: Dormand–Prince 5(4) until
+                // the error first falls below 100 × the threshold. (Near the
+                // origin the fractional powers make its error control collapse
+                // the step: ~30 000 steps per 5 s, measured, against 5 000
+                // fixed ones at 1 ms.)
+                let tolerances = AdaptiveTolerances {
+                    rtol: 1e-8,
+                    atol: 1e-10,
+                    max_step: 0.01,
+                    ..AdaptiveTolerances::default()
+                };
+                let descent = match integrate_adaptive_until(
+                    |t, x| cl.rhs(t, x).0,
+                    0.0,
+                    horizon,
+                    x0,
+                    CLOSED_LOOP_RECORD_INTERVAL,
+                    tolerances,
+                    Some((&err, CLOSED_LOOP_DESCENT_LEVEL * threshold)),
+                ) {
+                    Ok(sol) => sol,
+                    // A budget is a limit of this study, named, not a result.
+                    Err(e @ SimulationError::StepBudgetExceeded { .. }) => return Err(e),
+                    // A diverging run did not converge: a measured outcome.
+                    Err(_) => return Ok(None),
+                };
+                t.extend(descent.t.iter().skip(1));
+                e.extend(descent.y.iter().skip(1).map(err));
+                match (descent.t.last(), descent.y.last()) {
+                    (Some(&tl), Some(&xl)) => (t0, x) = (tl, xl),
+                    _ => return Ok(None),
                 }
-                Some(h_max) => {
-                    // The stiffness of the ϱ' terms grows with the error: RK4 at
-                    // 1e-4 s diverges from r = 1e4 (measured), so h = min(h_max, 0.2/r).
-                    let h = h_max.min(0.2 / r);
-                    let n = (horizon / h).round() as usize;
-                    let stride = ((0.01 / h).round() as usize).max(1);
-                    let mut x = x0;
-                    let (mut t, mut e) = (vec![0.0], vec![err(&x)]);
-                    for k in 0..n {
-                        x = cl.step(k as f64 * h, &x, h);
-                        if x.iter().any(|v| !v.is_finite()) {
-                            return Ok(None);
-                        }
-                        if (k + 1) % stride == 0 {
-                            t.push((k + 1) as f64 * h);
-                            e.push(err(&x));
-                        }
-                    }
-                    (t, e)
+            }
+            // RK4 on 10 ms record intervals, each cut into equal steps no
+            // longer than min(step, 0.2/e), e the error at its start: the
+            // stiffness of the ϱ' terms grows with the error (RK4 at 1e-4 s
+            // diverges from r = 1e4, measured), and the step follows the
+            // error down. The run stops once the error has stayed below the
+            // threshold for a settling window after its last crossing.
+            let mut last_above = t0;
+            if let Some(&e0) = e.last() {
+                if e0 < threshold {
+                    // The descent's last point lies below the threshold; the
+                    // last sample at or above it is the one before.
+                    last_above = t[t.len().saturating_sub(2)];
                 }
-            };
+            }
+            // The samples lie on the grid k · 10 ms: the first interval after
+            // the descent ends at the next grid point.
+            let mut k = (t0 / CLOSED_LOOP_RECORD_INTERVAL * (1.0 + 1e-12)).floor() as usize + 1;
+            while t0 < horizon * (1.0 - 1e-12) {
+                if t0 - last_above >= CLOSED_LOOP_SETTLING_WINDOW * (1.0 - 1e-12) {
+                    break;
+                }
+                let t1 = (k as f64 * CLOSED_LOOP_RECORD_INTERVAL).min(horizon);
+                let e_start = e.last().copied().unwrap_or(0.0);
+                let h_rule = step.min(0.2 / e_start);
+                let steps = ((t1 - t0) / h_rule * (1.0 - 1e-9)).ceil().max(1.0);
+                let h = (t1 - t0) / steps;
+                for j in 0..steps as usize {
+                    x = cl.step(t0 + j as f64 * h, &x, h);
+                }
+                if x.iter().any(|v| !v.is_finite()) {
+                    return Ok(None);
+                }
+                t0 = t1;
+                k += 1;
+                let ek = err(&x);
+                t.push(t0);
+                e.push(ek);
+                if ek >= threshold {
+                    last_above = t0;
+                }
+            }
             Ok(settling_time(&t, &e, threshold))
         })
         .collect::<Vec<Result<_, SimulationError>>>()
@@ -415,11 +437,14 @@ pub struct ObserverErrorSweep {
 pub const OBSERVER_SETTLING_WINDOW: f64 = 20.0;
 
 /// The most fixed RK4 steps [`observer_growth`] spends on one initial
-/// error: 10 settling windows at h = 1e-4 (200 s, ten periods of the slowest
-/// ḋ, inside 8× the threshold without one window below it). It was 50
-/// windows; on the axes where the sign gain does not cover ḋ every decade
-/// from 1e0 fails either way, and the longer budget cost 7 s of `reproduce`.
-pub const OBSERVER_FIXED_STEP_BUDGET: usize = 2_000_000;
+/// error: 3 settling windows at h = 1e-4 (60 s, three periods of the slowest
+/// ḋ, inside 8× the threshold without one window below it). Every decade of
+/// the report's sweeps that settles does so within 205 038 fixed steps
+/// (measured: 1.03 windows), so the budget is 2.9× the most any settling
+/// decade needed. It was 50, then 10 windows; on the axes where the sign
+/// gain does not cover ḋ every decade from 1e0 fails either way, and those
+/// budgets cost 7 s, then 2.6 s of `reproduce` (2 cores).
+pub const OBSERVER_FIXED_STEP_BUDGET: usize = 600_000;
 
 /// The time after which |χ₁| stays below the threshold for
 /// [`OBSERVER_SETTLING_WINDOW`] s, per decade of `sweep`. Two integrators,

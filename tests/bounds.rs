@@ -521,3 +521,76 @@ fn observer_sweep_settings_are_validated_and_unsettled_decades_say_why() {
         g.evidence
     );
 }
+
+/// The closed-loop decade sweep (adaptive descent, then RK4 whose step follows
+/// the error, stopped after a settling window) against a plain loop that
+/// shares none of that: fixed-step RK4 at 1e-4 s over the whole horizon, the
+/// error sampled every 10 ms. Catches a descent that ends above its level, an
+/// early stop that cuts a late crossing, samples off the 10 ms grid, a step
+/// rule that loses stability. Agreement within one sample (10 ms).
+#[test]
+fn the_closed_loop_sweep_agrees_with_a_plain_fixed_step_run() {
+    use asv_fixed_time::geometry::rotation;
+    use asv_fixed_time::studies::{closed_loop_growth, ClosedLoopSweep, ErrorKind};
+    for (name, kind, threshold, step, adaptive_descent) in [
+        ("ismc-case1", ErrorKind::Position, 1e-4, 1e-3, true),
+        ("ismc-case1", ErrorKind::Velocity, 1e-4, 1e-3, true),
+        ("ftdo-ismc", ErrorKind::Position, 1e-2, 1e-4, false),
+    ] {
+        let sc = Scenario::preset(name).unwrap();
+        let built = sc.build().unwrap();
+        let cl = built.closed_loop();
+        let horizon = 20.0;
+        let sweep = ClosedLoopSweep {
+            kind,
+            decades: (0, 2),
+            threshold,
+            horizon,
+            step,
+            adaptive_descent,
+            bound: None,
+        };
+        let growth = closed_loop_growth(name, &cl, &sc.initial, &sweep).unwrap();
+        assert_eq!(growth.scales, vec![1.0, 10.0, 100.0]);
+        for (r, got) in growth.scales.iter().zip(&growth.times) {
+            let mut ic = sc.initial;
+            for i in 0..3 {
+                match kind {
+                    ErrorKind::Position => {
+                        ic.eta[i] = ic.eta_d[i] + r * [1.0, -1.0, 0.5][i];
+                        ic.nu[i] = ic.nu_d[i];
+                    }
+                    ErrorKind::Velocity => {
+                        ic.eta[i] = ic.eta_d[i];
+                        ic.nu[i] = ic.nu_d[i] + r * [1.0, 0.5, -0.2][i];
+                    }
+                }
+            }
+            let mut x = cl.initial_state(&ic);
+            let err = |x: &asv_fixed_time::sim::ClosedLoopState| {
+                let p = (0..3).map(|i| (x[i] - x[6 + i]).abs()).fold(0.0, f64::max);
+                let v = rotation(x[2]) * Vector3::new(x[3], x[4], x[5])
+                    - rotation(x[8]) * Vector3::new(x[9], x[10], x[11]);
+                p.max(v.amax())
+            };
+            let h = 1e-4;
+            let mut last_above = if err(&x) >= threshold {
+                Some(0.0)
+            } else {
+                None
+            };
+            for k in 0..(horizon / h).round() as usize {
+                x = cl.step(k as f64 * h, &x, h);
+                if (k + 1) % 100 == 0 && err(&x) >= threshold {
+                    last_above = Some((k + 1) as f64 * h);
+                }
+            }
+            let plain = last_above.map_or(0.0, |t| t + 0.01);
+            let got = got.unwrap_or_else(|| panic!("{name} {kind:?} r = {r}: not settled"));
+            assert!(
+                (got - plain).abs() <= 0.01 + 1e-9,
+                "{name} {kind:?} r = {r}: sweep {got} s, plain fixed-step run {plain} s"
+            );
+        }
+    }
+}
