@@ -63,6 +63,27 @@ pub fn signed_powers<T: RealField + Copy, const N: usize>(x: T, exponents: [f64;
     })
 }
 
+/// ⌈x⌋^a and ⌈x⌋^b where a + b = 2 (Lemma 1's ϱ₁ + ϱ₁' = 2 by (3)): one
+/// exp, the second power as x²/|x|^a = |x|^(2−a) (the identity of (3),
+/// ϱ₁' = 2 − ϱ₁), not a second exp. Taken where |b − (2 − a)| ≤ 2⁻⁵¹ (the
+/// rounding of (3)'s two quotients) and 1e-8 ≤ |x| ≤ 1e8, where x² neither
+/// overflows nor loses bits for f32 or f64; elsewhere both powers come from
+/// [`signed_powers`]. Against the plain form the second power differs by at
+/// most |b − (2 − a)|·|ln|x|| + a few roundings: below 1e-14 relative on
+/// that range (`scalar::complementary_powers_match_the_plain_form`).
+#[inline]
+pub fn signed_powers_summing_to_two<T: RealField + Copy>(x: T, [a, b]: [f64; 2]) -> [T; 2] {
+    let abs = x.abs();
+    let complementary = (b - (2.0 - a)).abs() <= f64::EPSILON * 0.5;
+    if !(complementary && abs >= cst::<T>(1e-8) && abs <= cst::<T>(1e8)) {
+        return signed_powers(x, [a, b]);
+    }
+    let [first] = signed_powers(x, [a]);
+    // |x|^(2−a) = |x|²/|x|^a, signed by x.
+    let magnitude = abs * abs / first.abs();
+    [first, magnitude * x.signum()]
+}
+
 /// Componentwise ⌈x⌋^a.
 #[inline]
 pub fn signed_power_vec<T: RealField + Copy>(x: &Vector3<T>, a: T) -> Vector3<T> {

@@ -3,7 +3,7 @@
 //! special-cased) must equal ⌈x⌋^a = |x|^a sign(x) by `powf` to 1e-14
 //! relative, or the speed would have changed the equations.
 
-use asv_fixed_time::scalar::{signed_power, signed_powers};
+use asv_fixed_time::scalar::{signed_power, signed_powers, signed_powers_summing_to_two};
 use proptest::prelude::*;
 
 /// |x| log-uniform over 10^-decades … 10^decades, either sign.
@@ -56,9 +56,45 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    /// ϱ₁ and ϱ₁' of (3) for a random ϱ, |x| in 1e-8 … 1e8: the second power
+    /// from x²/|x|^ϱ₁ within 1e-14 of powf. Catches x²·|x|^ϱ₁ for the
+    /// quotient, a lost sign, and a guard that lets the identity run where
+    /// b ≠ 2 − a.
+    #[test]
+    fn complementary_powers_match_the_plain_form(x in magnitude_and_sign(8.0), rho in 0.01f64..0.99) {
+        let (a, b) = (rho / (2.0 - rho), (4.0 - 3.0 * rho) / (2.0 - rho));
+        let fast = signed_powers_summing_to_two(x, [a, b]);
+        for (k, e) in [a, b].into_iter().enumerate() {
+            let plain = signed_power(x, e);
+            prop_assert!(relative(fast[k], plain) < 1e-14, "x = {x:e}, a = {e}: {} vs {plain}", fast[k]);
+            prop_assert_eq!(fast[k].signum(), x.signum());
+        }
+    }
+
+    /// Outside 1e-8 … 1e8, or for exponents that do not sum to 2, the pair
+    /// is [`signed_powers`]' bit for bit (no x² that could overflow).
+    #[test]
+    fn complementary_powers_fall_back_outside_their_domain(x in magnitude_and_sign(300.0), a in exponent_up_to(2.0), b in exponent_up_to(2.0)) {
+        let inside = x.abs() >= 1e-8 && x.abs() <= 1e8;
+        if !inside {
+            prop_assert_eq!(signed_powers_summing_to_two(x, [a, 2.0 - a]), signed_powers(x, [a, 2.0 - a]));
+        }
+        if (b - (2.0 - a)).abs() > 1e-15 {
+            prop_assert_eq!(signed_powers_summing_to_two(x, [a, b]), signed_powers(x, [a, b]));
+        }
+    }
+}
+
 #[test]
 fn fast_powers_of_zero_are_zero_and_of_nan_are_nan() {
     assert_eq!(signed_powers(0.0, [0.3, 0.5, 2.0]), [0.0; 3]);
+    assert_eq!(signed_powers_summing_to_two(0.0, [0.3, 1.7]), [0.0; 2]);
+    assert!(signed_powers_summing_to_two(f64::NAN, [0.3, 1.7])
+        .iter()
+        .all(|v| v.is_nan()));
     assert!(signed_powers(f64::NAN, [0.3, 0.5])
         .iter()
         .all(|v| v.is_nan()));

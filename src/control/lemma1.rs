@@ -14,7 +14,7 @@ use nalgebra::{Matrix3, RealField, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{require_open_interval, require_positive, ParameterError};
-use crate::scalar::{cst, signed_powers};
+use crate::scalar::{cst, signed_powers, signed_powers_summing_to_two};
 
 /// Which form of eq. (2) to evaluate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -198,8 +198,9 @@ impl FixedTimeLaw {
         if self.terms == Lemma1Terms::Exponential {
             return cst::<T>(k1p) * x1 + cst::<T>(k2p) * x2;
         }
-        // The two powers of x₁ share one ln|x₁|, those of x₂ one ln|x₂|.
-        let [x1_p1, x1_p1b] = signed_powers(x1, [p1, p1b]);
+        // The two powers of x₁ share one ln|x₁| (and, ϱ₁ + ϱ₁' = 2 in the
+        // corrected (3), one exp), those of x₂ one ln|x₂|.
+        let [x1_p1, x1_p1b] = signed_powers_summing_to_two(x1, [p1, p1b]);
         let [x2_p2, x2_p2b] = signed_powers(x2, [p2, p2b]);
         cst::<T>(k1) * x1_p1
             + cst::<T>(k1p) * x1
