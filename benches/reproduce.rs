@@ -1,6 +1,6 @@
 //! Criterion benchmark of `reproduce` without its figures: the seven runs,
 //! the certificates, the sweeps and the report, written to a temporary
-//! directory. Slow (about 15 s an iteration on 2 cores, ten iterations):
+//! directory. Slow (about 10 s an iteration on 2 cores, ten iterations):
 //! `cargo bench --bench reproduce`.
 
 use asv_fixed_time::report::run_all;
