@@ -26,8 +26,8 @@ use crate::error::{require_finite, require_positive, ParameterError};
 use crate::geometry::rotation;
 use crate::ode::rk4_step;
 use crate::sim::{
-    integrate_adaptive_until, settling_time, AdaptiveTolerances, ClosedLoop, ClosedLoopState,
-    InitialConditions, SimulationError,
+    integrate_adaptive, integrate_adaptive_until, settling_time, AdaptiveTolerances, ClosedLoop,
+    ClosedLoopState, InitialConditions, SimulationError,
 };
 use crate::verdict::{bounded_growth, running_max, Criteria, Verdict};
 
@@ -265,9 +265,24 @@ pub const CLOSED_LOOP_SETTLING_WINDOW: f64 = 5.0;
 /// divide it evenly.
 pub const CLOSED_LOOP_RECORD_INTERVAL: f64 = 0.01;
 
-/// The adaptive descent of a closed-loop sweep ends where the error first
-/// falls below this multiple of the threshold.
+/// The adaptive descent of a closed-loop sweep ends at the first 10 ms
+/// sample below this multiple of the threshold.
 pub const CLOSED_LOOP_DESCENT_LEVEL: f64 = 100.0;
+
+/// The adaptive descent runs in chunks of this length (s), so that the
+/// hand-over happens within one chunk of the crossing.
+pub const CLOSED_LOOP_DESCENT_CHUNK: f64 = 0.5;
+
+/// A closed-loop sweep's decade whose error exceeds this multiple of
+/// max(r, 1) has diverged (the error-scaled step would otherwise grow the
+/// work without bound).
+pub const CLOSED_LOOP_DIVERGENCE: f64 = 1e6;
+
+/// The most RK4 steps one decade of a closed-loop sweep may take (its
+/// error-scaled rule takes 0.05·e steps per 10 ms while 0.2/e is below the
+/// longest step): 25× the 2e5 of the report's largest FTDO-ISMC decade at
+/// h = 1e-4 s over its 20 s horizon.
+pub const CLOSED_LOOP_STEP_BUDGET: usize = 5_000_000;
 
 /// Closed-loop settling times of max(‖η_e‖∞, ‖σ_e‖∞) below the threshold
 /// over `sweep`, for the closed loop `cl` of the run `name` from `initial`.
@@ -315,80 +330,103 @@ pub fn closed_loop_growth(
             };
             let x0 = cl.initial_state(&ic);
             let (mut t, mut e) = (vec![0.0], vec![err(&x0)]);
-            let (mut t0, mut x) = (0.0, x0);
+            // A decade whose error grows past this has diverged: a measured
+            // outcome, and a bound on the steps the error-scaled rule takes.
+            let divergence = CLOSED_LOOP_DIVERGENCE * r.max(1.0);
+            let mut x = x0;
+            // Samples on the grid k · 10 ms; `k` indexes the last one taken.
+            let mut k = 0usize;
+            let grid = |k: usize| (k as f64 * CLOSED_LOOP_RECORD_INTERVAL).min(horizon);
             if adaptive_descent && e[0] >= CLOSED_LOOP_DESCENT_LEVEL * threshold {
-                // The descent through the decades: Dormand–Prince 5(4) until
-                // the error first falls below 100 × the threshold. (Near the
-                // origin the fractional powers make its error control collapse
-                // the step: ~30 000 steps per 5 s, measured, against 5 000
-                // fixed ones at 1 ms.)
+                // The descent through the decades: Dormand–Prince 5(4) in
+                // chunks of CLOSED_LOOP_DESCENT_CHUNK s, sampled on the grid,
+                // until a grid sample lies below 100 × the threshold; the
+                // loop goes on from that sample. (Near the origin the
+                // fractional powers make its error control collapse the step:
+                // ~30 000 steps per 5 s, measured, against 5 000 fixed ones at
+                // 1 ms.)
                 let tolerances = AdaptiveTolerances {
                     rtol: 1e-8,
                     atol: 1e-10,
                     max_step: 0.01,
                     ..AdaptiveTolerances::default()
                 };
-                let descent = match integrate_adaptive_until(
-                    |t, x| cl.rhs(t, x).0,
-                    0.0,
-                    horizon,
-                    x0,
-                    CLOSED_LOOP_RECORD_INTERVAL,
-                    tolerances,
-                    Some((&err, CLOSED_LOOP_DESCENT_LEVEL * threshold)),
-                ) {
-                    Ok(sol) => sol,
-                    // A budget is a limit of this study, named, not a result.
-                    Err(e @ SimulationError::StepBudgetExceeded { .. }) => return Err(e),
-                    // A diverging run did not converge: a measured outcome.
-                    Err(_) => return Ok(None),
-                };
-                t.extend(descent.t.iter().skip(1));
-                e.extend(descent.y.iter().skip(1).map(err));
-                match (descent.t.last(), descent.y.last()) {
-                    (Some(&tl), Some(&xl)) => (t0, x) = (tl, xl),
-                    _ => return Ok(None),
+                let per_chunk =
+                    (CLOSED_LOOP_DESCENT_CHUNK / CLOSED_LOOP_RECORD_INTERVAL).round() as usize;
+                'descent: while grid(k) < horizon {
+                    let end = k + per_chunk;
+                    let chunk = match integrate_adaptive(
+                        |t, x| cl.rhs(t, x).0,
+                        grid(k),
+                        grid(end),
+                        x,
+                        CLOSED_LOOP_RECORD_INTERVAL,
+                        tolerances,
+                    ) {
+                        Ok(sol) => sol,
+                        // A budget is a limit of this study, named, not a result.
+                        Err(e @ SimulationError::StepBudgetExceeded { .. }) => return Err(e),
+                        // A diverging run did not converge: a measured outcome.
+                        Err(_) => return Ok(None),
+                    };
+                    // The chunk's samples after its start, on the grid.
+                    for (i, xi) in chunk.y.iter().enumerate().skip(1).take(per_chunk) {
+                        let ei = err(xi);
+                        if ei.is_nan() || ei > divergence {
+                            return Ok(None);
+                        }
+                        k += 1;
+                        x = *xi;
+                        t.push(grid(k));
+                        e.push(ei);
+                        debug_assert!((chunk.t[i] - grid(k)).abs() < 1e-9);
+                        if ei < CLOSED_LOOP_DESCENT_LEVEL * threshold || grid(k) >= horizon {
+                            break 'descent;
+                        }
+                    }
                 }
             }
-            // RK4 on 10 ms record intervals, each cut into equal steps no
-            // longer than min(step, 0.2/e), e the error at its start: the
-            // stiffness of the ϱ' terms grows with the error (RK4 at 1e-4 s
-            // diverges from r = 1e4, measured), and the step follows the
-            // error down. The run stops once the error has stayed below the
+            // RK4 from grid sample to grid sample, each 10 ms cut into equal
+            // steps no longer than min(step, 0.2/e), e the error at its start:
+            // the stiffness of the ϱ' terms grows with the error (RK4 at 1e-4 s
+            // diverges from r = 1e4, measured), and the step follows the error
+            // down. The run stops once the error has stayed below the
             // threshold for a settling window after its last crossing.
-            let mut last_above = t0;
-            if let Some(&e0) = e.last() {
-                if e0 < threshold {
-                    // The descent's last point lies below the threshold; the
-                    // last sample at or above it is the one before.
-                    last_above = t[t.len().saturating_sub(2)];
-                }
-            }
-            // The samples lie on the grid k · 10 ms: the first interval after
-            // the descent ends at the next grid point.
-            let mut k = (t0 / CLOSED_LOOP_RECORD_INTERVAL * (1.0 + 1e-12)).floor() as usize + 1;
-            while t0 < horizon * (1.0 - 1e-12) {
-                if t0 - last_above >= CLOSED_LOOP_SETTLING_WINDOW * (1.0 - 1e-12) {
+            let mut last_above = e
+                .iter()
+                .rposition(|&v| v >= threshold)
+                .map_or(0.0, |i| t[i]);
+            let mut steps_taken = 0usize;
+            while grid(k) < horizon {
+                if grid(k) - last_above >= CLOSED_LOOP_SETTLING_WINDOW * (1.0 - 1e-12) {
                     break;
                 }
-                let t1 = (k as f64 * CLOSED_LOOP_RECORD_INTERVAL).min(horizon);
-                let e_start = e.last().copied().unwrap_or(0.0);
+                let (t0, t1) = (grid(k), grid(k + 1));
+                let e_start = e[e.len() - 1];
                 let h_rule = step.min(0.2 / e_start);
-                let steps = ((t1 - t0) / h_rule * (1.0 - 1e-9)).ceil().max(1.0);
-                let h = (t1 - t0) / steps;
-                for j in 0..steps as usize {
+                let n = ((t1 - t0) / h_rule * (1.0 - 1e-9)).ceil().max(1.0) as usize;
+                steps_taken += n;
+                if steps_taken > CLOSED_LOOP_STEP_BUDGET {
+                    return Err(SimulationError::StepBudgetExceeded {
+                        integrator: "RK4 with the error-scaled step of a closed-loop sweep",
+                        budget: CLOSED_LOOP_STEP_BUDGET,
+                        time: t0,
+                    });
+                }
+                let h = (t1 - t0) / n as f64;
+                for j in 0..n {
                     x = cl.step(t0 + j as f64 * h, &x, h);
                 }
-                if x.iter().any(|v| !v.is_finite()) {
-                    return Ok(None);
-                }
-                t0 = t1;
                 k += 1;
                 let ek = err(&x);
-                t.push(t0);
+                // Not finite, or past the divergence bound: diverged.
+                if ek.is_nan() || ek > divergence {
+                    return Ok(None);
+                }
+                t.push(t1);
                 e.push(ek);
                 if ek >= threshold {
-                    last_above = t0;
+                    last_above = t1;
                 }
             }
             Ok(settling_time(&t, &e, threshold))

@@ -522,20 +522,69 @@ fn observer_sweep_settings_are_validated_and_unsettled_decades_say_why() {
     );
 }
 
+/// The state after the initial error of size `r` of `kind` on top of the
+/// run's desired initial state (as the closed-loop sweep puts it).
+fn offset_initial(
+    sc: &Scenario,
+    kind: asv_fixed_time::studies::ErrorKind,
+    r: f64,
+) -> asv_fixed_time::sim::InitialConditions {
+    use asv_fixed_time::studies::ErrorKind;
+    let mut ic = sc.initial;
+    for i in 0..3 {
+        match kind {
+            ErrorKind::Position => {
+                ic.eta[i] = ic.eta_d[i] + r * [1.0, -1.0, 0.5][i];
+                ic.nu[i] = ic.nu_d[i];
+            }
+            ErrorKind::Velocity => {
+                ic.eta[i] = ic.eta_d[i];
+                ic.nu[i] = ic.nu_d[i] + r * [1.0, 0.5, -0.2][i];
+            }
+        }
+    }
+    ic
+}
+
+/// max(‖η_e‖∞, ‖σ_e‖∞) of a closed-loop state, written out here.
+fn tracking_error(x: &asv_fixed_time::sim::ClosedLoopState) -> f64 {
+    use asv_fixed_time::geometry::rotation;
+    let p = (0..3).map(|i| (x[i] - x[6 + i]).abs()).fold(0.0, f64::max);
+    let v = rotation(x[2]) * Vector3::new(x[3], x[4], x[5])
+        - rotation(x[8]) * Vector3::new(x[9], x[10], x[11]);
+    p.max(v.amax())
+}
+
 /// The closed-loop decade sweep (adaptive descent, then RK4 whose step follows
 /// the error, stopped after a settling window) against a plain loop that
 /// shares none of that: fixed-step RK4 at 1e-4 s over the whole horizon, the
-/// error sampled every 10 ms. Catches a descent that ends above its level, an
-/// early stop that cuts a late crossing, samples off the 10 ms grid, a step
-/// rule that loses stability. Agreement within one sample (10 ms).
+/// error sampled every 10 ms. Every sweep time must lie on the 10 ms grid;
+/// the FTDO-ISMC runs (RK4 at 1e-4 s in both) must agree exactly, the ISMC
+/// runs (DP5 at rtol 1e-8 in the descent, RK4 at 1 ms after) within one
+/// sample. Catches samples off the grid, an off-by-one in the settling
+/// sample, an early stop before the window is full, a descent handed over
+/// at the wrong sample.
 #[test]
 fn the_closed_loop_sweep_agrees_with_a_plain_fixed_step_run() {
-    use asv_fixed_time::geometry::rotation;
     use asv_fixed_time::studies::{closed_loop_growth, ClosedLoopSweep, ErrorKind};
-    for (name, kind, threshold, step, adaptive_descent) in [
-        ("ismc-case1", ErrorKind::Position, 1e-4, 1e-3, true),
-        ("ismc-case1", ErrorKind::Velocity, 1e-4, 1e-3, true),
-        ("ftdo-ismc", ErrorKind::Position, 1e-2, 1e-4, false),
+    for (name, kind, threshold, step, adaptive_descent, allowed) in [
+        (
+            "ismc-case1",
+            ErrorKind::Position,
+            1e-4,
+            1e-3,
+            true,
+            0.01 + 1e-9,
+        ),
+        (
+            "ismc-case1",
+            ErrorKind::Velocity,
+            1e-4,
+            1e-3,
+            true,
+            0.01 + 1e-9,
+        ),
+        ("ftdo-ismc", ErrorKind::Position, 1e-2, 1e-4, false, 1e-9),
     ] {
         let sc = Scenario::preset(name).unwrap();
         let built = sc.build().unwrap();
@@ -543,7 +592,7 @@ fn the_closed_loop_sweep_agrees_with_a_plain_fixed_step_run() {
         let horizon = 20.0;
         let sweep = ClosedLoopSweep {
             kind,
-            decades: (0, 2),
+            decades: (-2, 2),
             threshold,
             horizon,
             step,
@@ -551,46 +600,70 @@ fn the_closed_loop_sweep_agrees_with_a_plain_fixed_step_run() {
             bound: None,
         };
         let growth = closed_loop_growth(name, &cl, &sc.initial, &sweep).unwrap();
-        assert_eq!(growth.scales, vec![1.0, 10.0, 100.0]);
+        assert_eq!(growth.scales, vec![1e-2, 1e-1, 1.0, 10.0, 100.0]);
         for (r, got) in growth.scales.iter().zip(&growth.times) {
-            let mut ic = sc.initial;
-            for i in 0..3 {
-                match kind {
-                    ErrorKind::Position => {
-                        ic.eta[i] = ic.eta_d[i] + r * [1.0, -1.0, 0.5][i];
-                        ic.nu[i] = ic.nu_d[i];
-                    }
-                    ErrorKind::Velocity => {
-                        ic.eta[i] = ic.eta_d[i];
-                        ic.nu[i] = ic.nu_d[i] + r * [1.0, 0.5, -0.2][i];
-                    }
-                }
-            }
-            let mut x = cl.initial_state(&ic);
-            let err = |x: &asv_fixed_time::sim::ClosedLoopState| {
-                let p = (0..3).map(|i| (x[i] - x[6 + i]).abs()).fold(0.0, f64::max);
-                let v = rotation(x[2]) * Vector3::new(x[3], x[4], x[5])
-                    - rotation(x[8]) * Vector3::new(x[9], x[10], x[11]);
-                p.max(v.amax())
-            };
+            let mut x = cl.initial_state(&offset_initial(&sc, kind, *r));
             let h = 1e-4;
-            let mut last_above = if err(&x) >= threshold {
-                Some(0.0)
-            } else {
-                None
-            };
+            let mut last_above = (tracking_error(&x) >= threshold).then_some(0.0);
             for k in 0..(horizon / h).round() as usize {
                 x = cl.step(k as f64 * h, &x, h);
-                if (k + 1) % 100 == 0 && err(&x) >= threshold {
+                if (k + 1) % 100 == 0 && tracking_error(&x) >= threshold {
                     last_above = Some((k + 1) as f64 * h);
                 }
             }
             let plain = last_above.map_or(0.0, |t| t + 0.01);
             let got = got.unwrap_or_else(|| panic!("{name} {kind:?} r = {r}: not settled"));
             assert!(
-                (got - plain).abs() <= 0.01 + 1e-9,
+                (got / 0.01 - (got / 0.01).round()).abs() < 1e-6,
+                "{name} {kind:?} r = {r}: {got} s is off the 10 ms grid"
+            );
+            assert!(
+                (got - plain).abs() <= allowed,
                 "{name} {kind:?} r = {r}: sweep {got} s, plain fixed-step run {plain} s"
             );
         }
     }
+}
+
+/// From r = 1e4 the FTDO-ISMC loop diverges under RK4 at a fixed 1e-4 s (its
+/// ϱ' terms are stiff at that error), and the sweep's error-scaled step
+/// (at most 0.2/e) carries it to settling. Catches the step rule deleted or
+/// loosened (0.2/e → 2/e).
+#[test]
+fn the_error_scaled_step_carries_the_sweep_where_a_fixed_step_diverges() {
+    use asv_fixed_time::studies::{closed_loop_growth, ClosedLoopSweep, ErrorKind};
+    let sc = Scenario::preset("ftdo-ismc").unwrap();
+    let built = sc.build().unwrap();
+    let cl = built.closed_loop();
+    let r = 1e4;
+    let mut x = cl.initial_state(&offset_initial(&sc, ErrorKind::Position, r));
+    let h = 1e-4;
+    let mut diverged = false;
+    for k in 0..(20.0 / h) as usize {
+        x = cl.step(k as f64 * h, &x, h);
+        let e = tracking_error(&x);
+        if e.is_nan() || e > 1e6 * r {
+            diverged = true;
+            break;
+        }
+    }
+    assert!(
+        diverged,
+        "RK4 at a fixed 1e-4 s did not diverge from r = 1e4"
+    );
+    let sweep = ClosedLoopSweep {
+        kind: ErrorKind::Position,
+        decades: (4, 4),
+        threshold: 1e-2,
+        horizon: 20.0,
+        step: 1e-4,
+        adaptive_descent: false,
+        bound: None,
+    };
+    let growth = closed_loop_growth("ftdo-ismc", &cl, &sc.initial, &sweep).unwrap();
+    assert!(
+        growth.times[0].is_some_and(|t| t < 20.0),
+        "the sweep did not settle from r = 1e4: {:?}",
+        growth.times
+    );
 }

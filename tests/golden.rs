@@ -225,7 +225,17 @@ fn golden_traces_match() {
         let golden = golden_rows(name);
         assert_eq!(golden.len(), 501, "{name}: 0 to 50 s every 0.1 s");
         let tol = &tolerances[name];
-        for f in exceeded(tol, &differences(&fresh, &golden)) {
+        let diff = differences(&fresh, &golden);
+        // `--nocapture` shows how far each group is from its committed file.
+        eprintln!(
+            "{name:17} against the committed file: {}",
+            GROUPS
+                .iter()
+                .map(|g| format!("{g} {:.1e}", diff[g].0))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        for f in exceeded(tol, &diff) {
             failures.push(format!("{name}: {f}"));
         }
         // For review only (force_pass): `cargo insta review` shows what moved.

@@ -74,6 +74,18 @@ proptest! {
         }
     }
 
+    /// For the ϱ of the Section 5 presets (0.3, 0.7; for 0.3 (3)'s two
+    /// quotients round one ulp apart) the second power is the identity's
+    /// x|x|/⌈x⌋^ϱ₁ bit for bit: catches a guard that never lets it run.
+    #[test]
+    fn complementary_powers_take_the_identity_for_the_presets(x in magnitude_and_sign(8.0), preset in prop_oneof![Just(0.3f64), Just(0.7f64)]) {
+        let (a, b) = (preset / (2.0 - preset), (4.0 - 3.0 * preset) / (2.0 - preset));
+        let [first, second] = signed_powers_summing_to_two(x, [a, b]);
+        let [p] = signed_powers(x, [a]);
+        prop_assert_eq!(first, p);
+        prop_assert_eq!(second, x.abs() * x.abs() / p.abs() * x.signum());
+    }
+
     /// Outside 1e-8 … 1e8, or for exponents that do not sum to 2, the pair
     /// is [`signed_powers`]' bit for bit (no x² that could overflow).
     #[test]
