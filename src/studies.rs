@@ -233,6 +233,27 @@ pub enum ErrorKind {
     Velocity,
 }
 
+impl ErrorKind {
+    /// `initial` with the error of size `r` of this kind put on top of its
+    /// desired state (the other part of the state equal to the desired one).
+    pub fn offset(&self, initial: &InitialConditions, r: f64) -> InitialConditions {
+        let mut ic = *initial;
+        for i in 0..3 {
+            match self {
+                ErrorKind::Position => {
+                    ic.eta[i] = ic.eta_d[i] + r * [1.0, -1.0, 0.5][i];
+                    ic.nu[i] = ic.nu_d[i];
+                }
+                ErrorKind::Velocity => {
+                    ic.eta[i] = ic.eta_d[i];
+                    ic.nu[i] = ic.nu_d[i] + r * [1.0, 0.5, -0.2][i];
+                }
+            }
+        }
+        ic
+    }
+}
+
 /// A decade sweep of a closed loop: initial errors 10^k of `kind` on top
 /// of the run's desired initial state.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -310,19 +331,7 @@ pub fn closed_loop_growth(
     let times = scales
         .par_iter()
         .map(|&r| {
-            let mut ic: InitialConditions = *initial;
-            for i in 0..3 {
-                match kind {
-                    ErrorKind::Position => {
-                        ic.eta[i] = ic.eta_d[i] + r * [1.0, -1.0, 0.5][i];
-                        ic.nu[i] = ic.nu_d[i];
-                    }
-                    ErrorKind::Velocity => {
-                        ic.eta[i] = ic.eta_d[i];
-                        ic.nu[i] = ic.nu_d[i] + r * [1.0, 0.5, -0.2][i];
-                    }
-                }
-            }
+            let ic = kind.offset(initial, r);
             let err = |x: &ClosedLoopState| {
                 let v = |o: usize| Vector3::new(x[o], x[o + 1], x[o + 2]);
                 let sigma_e = rotation(x[2]) * v(3) - rotation(x[8]) * v(9);

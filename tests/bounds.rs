@@ -522,30 +522,6 @@ fn observer_sweep_settings_are_validated_and_unsettled_decades_say_why() {
     );
 }
 
-/// The state after the initial error of size `r` of `kind` on top of the
-/// run's desired initial state (as the closed-loop sweep puts it).
-fn offset_initial(
-    sc: &Scenario,
-    kind: asv_fixed_time::studies::ErrorKind,
-    r: f64,
-) -> asv_fixed_time::sim::InitialConditions {
-    use asv_fixed_time::studies::ErrorKind;
-    let mut ic = sc.initial;
-    for i in 0..3 {
-        match kind {
-            ErrorKind::Position => {
-                ic.eta[i] = ic.eta_d[i] + r * [1.0, -1.0, 0.5][i];
-                ic.nu[i] = ic.nu_d[i];
-            }
-            ErrorKind::Velocity => {
-                ic.eta[i] = ic.eta_d[i];
-                ic.nu[i] = ic.nu_d[i] + r * [1.0, 0.5, -0.2][i];
-            }
-        }
-    }
-    ic
-}
-
 /// max(‖η_e‖∞, ‖σ_e‖∞) of a closed-loop state, written out here.
 fn tracking_error(x: &asv_fixed_time::sim::ClosedLoopState) -> f64 {
     use asv_fixed_time::geometry::rotation;
@@ -602,7 +578,7 @@ fn the_closed_loop_sweep_agrees_with_a_plain_fixed_step_run() {
         let growth = closed_loop_growth(name, &cl, &sc.initial, &sweep).unwrap();
         assert_eq!(growth.scales, vec![1e-2, 1e-1, 1.0, 10.0, 100.0]);
         for (r, got) in growth.scales.iter().zip(&growth.times) {
-            let mut x = cl.initial_state(&offset_initial(&sc, kind, *r));
+            let mut x = cl.initial_state(&kind.offset(&sc.initial, *r));
             let h = 1e-4;
             let mut last_above = (tracking_error(&x) >= threshold).then_some(0.0);
             for k in 0..(horizon / h).round() as usize {
@@ -636,7 +612,7 @@ fn the_error_scaled_step_carries_the_sweep_where_a_fixed_step_diverges() {
     let built = sc.build().unwrap();
     let cl = built.closed_loop();
     let r = 1e4;
-    let mut x = cl.initial_state(&offset_initial(&sc, ErrorKind::Position, r));
+    let mut x = cl.initial_state(&ErrorKind::Position.offset(&sc.initial, r));
     let h = 1e-4;
     let mut diverged = false;
     for k in 0..(20.0 / h) as usize {
