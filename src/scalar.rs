@@ -65,17 +65,19 @@ pub fn signed_powers<T: RealField + Copy, const N: usize>(x: T, exponents: [f64;
 
 /// ⌈x⌋^a and ⌈x⌋^b where a + b = 2 (Lemma 1's ϱ₁ + ϱ₁' = 2 by (3)): one
 /// exp, the second power as x²/|x|^a = |x|^(2−a) (the identity of (3),
-/// ϱ₁' = 2 − ϱ₁), not a second exp. Taken where 0 ≤ a ≤ 2, b and 2 − a
+/// ϱ₁' = 2 − ϱ₁), not a second exp. Taken where 0 ≤ a ≤ 1 (Lemma 1's
+/// ϱ₁ = ϱ/(2 − ϱ) < 1), b and 2 − a
 /// differ by at most 2⁻⁵² (one unit in the last place in [1, 2): (3)'s two
 /// quotients round that far apart for ϱ = 0.3 and 0.9, and agree for
 /// ϱ = 0.2, 0.5, 0.7), and 1e-8 ≤ |x| ≤ 1e8, where x² neither overflows nor
 /// loses bits for f32 or f64; elsewhere both powers come from
 /// [`signed_powers`]. Against the plain form in f64 the second power
 /// differs by at most 2⁻⁵²·|ln|x|| (the exponents' mismatch) plus the
-/// first power's (|a ln|x|| + 4)·2⁻⁵² and two roundings: below 1e-14
-/// relative on that range (`scalar::complementary_powers_match_the_plain_form`).
-/// For f32 the exponents are compared in f64 and rounded to f32 apart, so
-/// the result is within f32's rounding, not 1e-14.
+/// first power's (|a ln|x|| + 4)·2⁻⁵² and two roundings, at most
+/// (2·18.5 + 6)·2⁻⁵² ≈ 9.5e-15 relative on that range
+/// (`scalar::complementary_powers_match_the_plain_form`). For f32 the test
+/// on the exponents is made in f64, and a and b are then each rounded to
+/// f32 on their own, so the f32 result is within f32's rounding, not 1e-14.
 #[inline]
 pub fn signed_powers_summing_to_two<T: RealField + Copy>(x: T, [a, b]: [f64; 2]) -> [T; 2] {
     let abs = x.abs();
@@ -83,7 +85,7 @@ pub fn signed_powers_summing_to_two<T: RealField + Copy>(x: T, [a, b]: [f64; 2])
     // function that form cost 700 more instructions per closed-loop step
     // (valgrind, examples/closed_loop_steps.rs), the comparisons 40.
     #[allow(clippy::manual_range_contains)]
-    let complementary = (b - (2.0 - a)).abs() <= f64::EPSILON && a <= 2.0 && a >= 0.0;
+    let complementary = (b - (2.0 - a)).abs() <= f64::EPSILON && a <= 1.0 && a >= 0.0;
     if !(complementary && abs >= cst::<T>(1e-8) && abs <= cst::<T>(1e8)) {
         return signed_powers(x, [a, b]);
     }

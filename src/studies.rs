@@ -290,13 +290,16 @@ pub const CLOSED_LOOP_RECORD_INTERVAL: f64 = 0.01;
 /// sample below this multiple of the threshold.
 pub const CLOSED_LOOP_DESCENT_LEVEL: f64 = 100.0;
 
-/// The adaptive descent runs in chunks of this length (s), so that the
-/// hand-over happens within one chunk of the crossing.
+/// The adaptive descent runs in chunks of this length (s): the hand-over is
+/// at the first 10 ms sample below the level, and the chunk bounds how far
+/// past it the adaptive pair integrates in vain (its step budget applies to
+/// each chunk).
 pub const CLOSED_LOOP_DESCENT_CHUNK: f64 = 0.5;
 
 /// A closed-loop sweep's decade whose error exceeds this multiple of
-/// max(r, 1) has diverged (the error-scaled step would otherwise grow the
-/// work without bound).
+/// max(r, 1) has diverged. (Where the error-scaled step spends the step
+/// budget before that with the error above max(r, 1), the decade has
+/// diverged too.)
 pub const CLOSED_LOOP_DIVERGENCE: f64 = 1e6;
 
 /// The most RK4 steps one decade of a closed-loop sweep may take (its
@@ -340,12 +343,22 @@ pub fn closed_loop_growth(
             let x0 = cl.initial_state(&ic);
             let (mut t, mut e) = (vec![0.0], vec![err(&x0)]);
             // A decade whose error grows past this has diverged: a measured
-            // outcome, and a bound on the steps the error-scaled rule takes.
+            // outcome.
             let divergence = CLOSED_LOOP_DIVERGENCE * r.max(1.0);
             let mut x = x0;
-            // Samples on the grid k · 10 ms; `k` indexes the last one taken.
+            // Samples on the grid k · 10 ms, the last one at the horizon
+            // itself (k = last); `k` indexes the last sample taken. The grid
+            // is counted in whole intervals, so a horizon a few ulps past a
+            // grid point cannot leave a zero-length interval.
             let mut k = 0usize;
-            let grid = |k: usize| (k as f64 * CLOSED_LOOP_RECORD_INTERVAL).min(horizon);
+            let last = ((horizon / CLOSED_LOOP_RECORD_INTERVAL) * (1.0 - 1e-12)).ceil() as usize;
+            let grid = |k: usize| {
+                if k >= last {
+                    horizon
+                } else {
+                    k as f64 * CLOSED_LOOP_RECORD_INTERVAL
+                }
+            };
             if adaptive_descent && e[0] >= CLOSED_LOOP_DESCENT_LEVEL * threshold {
                 // The descent through the decades: Dormand–Prince 5(4) in
                 // chunks of CLOSED_LOOP_DESCENT_CHUNK s, sampled on the grid,
@@ -362,8 +375,8 @@ pub fn closed_loop_growth(
                 };
                 let per_chunk =
                     (CLOSED_LOOP_DESCENT_CHUNK / CLOSED_LOOP_RECORD_INTERVAL).round() as usize;
-                'descent: while grid(k) < horizon {
-                    let end = k + per_chunk;
+                'descent: while k < last {
+                    let end = (k + per_chunk).min(last);
                     let chunk = match integrate_adaptive(
                         |t, x| cl.rhs(t, x).0,
                         grid(k),
@@ -379,7 +392,8 @@ pub fn closed_loop_growth(
                         Err(_) => return Ok(None),
                     };
                     // The chunk's samples after its start, on the grid.
-                    for (i, xi) in chunk.y.iter().enumerate().skip(1).take(per_chunk) {
+                    let before = k;
+                    for (i, xi) in chunk.y.iter().enumerate().skip(1).take(end - k) {
                         let ei = err(xi);
                         if ei.is_nan() || ei > divergence {
                             return Ok(None);
@@ -389,9 +403,14 @@ pub fn closed_loop_growth(
                         t.push(grid(k));
                         e.push(ei);
                         debug_assert!((chunk.t[i] - grid(k)).abs() < 1e-9);
-                        if ei < CLOSED_LOOP_DESCENT_LEVEL * threshold || grid(k) >= horizon {
+                        if ei < CLOSED_LOOP_DESCENT_LEVEL * threshold || k >= last {
                             break 'descent;
                         }
+                    }
+                    if k == before {
+                        // No sample after the chunk's start (cannot happen on
+                        // whole intervals; never spin on it).
+                        return Ok(None);
                     }
                 }
             }
@@ -406,7 +425,7 @@ pub fn closed_loop_growth(
                 .rposition(|&v| v >= threshold)
                 .map_or(0.0, |i| t[i]);
             let mut steps_taken = 0usize;
-            while grid(k) < horizon {
+            while k < last {
                 if grid(k) - last_above >= CLOSED_LOOP_SETTLING_WINDOW * (1.0 - 1e-12) {
                     break;
                 }
@@ -416,6 +435,11 @@ pub fn closed_loop_growth(
                 let n = ((t1 - t0) / h_rule * (1.0 - 1e-9)).ceil().max(1.0) as usize;
                 steps_taken += n;
                 if steps_taken > CLOSED_LOOP_STEP_BUDGET {
+                    if e_start > r.max(1.0) {
+                        // The error grew past its start and the rule's steps
+                        // with it: diverging, not a limit of the study.
+                        return Ok(None);
+                    }
                     return Err(SimulationError::StepBudgetExceeded {
                         integrator: "RK4 with the error-scaled step of a closed-loop sweep",
                         budget: CLOSED_LOOP_STEP_BUDGET,

@@ -538,8 +538,9 @@ fn tracking_error(x: &asv_fixed_time::sim::ClosedLoopState) -> f64 {
 /// the FTDO-ISMC runs (RK4 at 1e-4 s in both) must agree exactly, the ISMC
 /// runs (DP5 at rtol 1e-8 in the descent, RK4 at 1 ms after) within one
 /// sample. Catches samples off the grid, an off-by-one in the settling
-/// sample, an early stop before the window is full, a descent handed over
-/// at the wrong sample.
+/// sample, an early stop before the window is full. (A descent handed over
+/// one sample off the grid is caught by the sweep's own debug assertion,
+/// which test builds keep.)
 #[test]
 fn the_closed_loop_sweep_agrees_with_a_plain_fixed_step_run() {
     use asv_fixed_time::studies::{closed_loop_growth, ClosedLoopSweep, ErrorKind};

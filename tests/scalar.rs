@@ -76,7 +76,7 @@ proptest! {
 
     /// For the ϱ of the Section 5 presets (0.3, 0.7; for 0.3 (3)'s two
     /// quotients round one ulp apart) the second power is the identity's
-    /// x|x|/⌈x⌋^ϱ₁ bit for bit: catches a guard that never lets it run.
+    /// x|x|/|x|^ϱ₁ bit for bit: catches a guard that never lets it run.
     #[test]
     fn complementary_powers_take_the_identity_for_the_presets(x in magnitude_and_sign(8.0), preset in prop_oneof![Just(0.3f64), Just(0.7f64)]) {
         let (a, b) = (preset / (2.0 - preset), (4.0 - 3.0 * preset) / (2.0 - preset));
@@ -96,6 +96,16 @@ proptest! {
         }
         if (b - (2.0 - a)).abs() > 1e-15 {
             prop_assert_eq!(signed_powers_summing_to_two(x, [a, b]), signed_powers(x, [a, b]));
+        }
+    }
+
+    /// Inside 1e-8 … 1e8 the identity is refused for a outside [0, 1] and
+    /// for exponents two ulps from summing to 2: catches either range check
+    /// deleted and a looser match (4 ulps for 1).
+    #[test]
+    fn complementary_powers_refuse_exponents_outside_the_guard(x in magnitude_and_sign(8.0), a in 0.01f64..0.99) {
+        for pair in [[1.0 + a, 1.0 - a], [-a, 2.0 + a], [a, 2.0 - a + 2.0 * f64::EPSILON], [a, 2.0 - a - 2.0 * f64::EPSILON]] {
+            prop_assert_eq!(signed_powers_summing_to_two(x, pair), signed_powers(x, pair));
         }
     }
 }
