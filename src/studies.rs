@@ -26,8 +26,8 @@ use crate::error::{require_finite, require_positive, ParameterError};
 use crate::geometry::rotation;
 use crate::ode::rk4_step;
 use crate::sim::{
-    integrate_adaptive, integrate_adaptive_until, settling_time, AdaptiveTolerances, ClosedLoop,
-    ClosedLoopState, InitialConditions, SimulationError,
+    integrate_adaptive_until, settling_time, AdaptiveTolerances, ClosedLoop, ClosedLoopState,
+    InitialConditions, SimulationError,
 };
 use crate::verdict::{bounded_growth, running_max, Criteria, Verdict};
 
@@ -51,6 +51,29 @@ pub struct Growth {
     pub verdict: Verdict,
     /// Why, in numbers.
     pub evidence: String,
+    /// The integration work per decade, where the sweep records it (the
+    /// closed-loop sweeps; empty for the others).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub integration: Vec<DecadeIntegration>,
+}
+
+/// The integration work of one decade of a closed-loop sweep
+/// ([`closed_loop_growth`]): its step statistics.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct DecadeIntegration {
+    /// Accepted steps of the adaptive descent (0 where it did not run).
+    pub adaptive_accepted: usize,
+    /// Rejected steps of the adaptive descent.
+    pub adaptive_rejected: usize,
+    /// Where the descent handed over to RK4 (s; 0 where it did not run).
+    pub handover: f64,
+    /// RK4 steps after the hand-over.
+    pub rk4_steps: usize,
+    /// 10 ms intervals RK4 integrated.
+    pub rk4_intervals: usize,
+    /// Where the run stopped (s): the end of the settling window, the
+    /// horizon, or the divergence.
+    pub end: f64,
 }
 
 /// Judges `times` against `bound` (or, with none, against shrinking
@@ -120,6 +143,7 @@ pub fn assess(
                 unsettled, scales_len
             )
         },
+        integration: Vec::new(),
     }
 }
 
@@ -331,7 +355,7 @@ pub fn closed_loop_growth(
     let scales = decades(lo, hi);
     // One decade per task (rayon); collected in order, so the thread count
     // changes no number.
-    let times = scales
+    let outcomes: Vec<(Option<f64>, DecadeIntegration)> = scales
         .par_iter()
         .map(|&r| {
             let ic = kind.offset(initial, r);
@@ -341,6 +365,7 @@ pub fn closed_loop_growth(
                 (v(0) - v(6)).amax().max(sigma_e.amax())
             };
             let x0 = cl.initial_state(&ic);
+            let mut work = DecadeIntegration::default();
             let (mut t, mut e) = (vec![0.0], vec![err(&x0)]);
             // A decade whose error grows past this has diverged: a measured
             // outcome.
@@ -377,42 +402,61 @@ pub fn closed_loop_growth(
                     (CLOSED_LOOP_DESCENT_CHUNK / CLOSED_LOOP_RECORD_INTERVAL).round() as usize;
                 'descent: while k < last {
                     let end = (k + per_chunk).min(last);
-                    let chunk = match integrate_adaptive(
+                    // The solver's event stops the chunk where the error
+                    // crosses the level; the hand-over is then at the last
+                    // grid sample, so that it costs at most one step past the
+                    // crossing. (An event missed or not reached leaves the
+                    // chunk whole; a sample below the level ends it too.)
+                    let level = CLOSED_LOOP_DESCENT_LEVEL * threshold;
+                    let chunk = match integrate_adaptive_until(
                         |t, x| cl.rhs(t, x).0,
                         grid(k),
                         grid(end),
                         x,
                         CLOSED_LOOP_RECORD_INTERVAL,
                         tolerances,
+                        Some((&err, level)),
                     ) {
                         Ok(sol) => sol,
                         // A budget is a limit of this study, named, not a result.
                         Err(e @ SimulationError::StepBudgetExceeded { .. }) => return Err(e),
                         // A diverging run did not converge: a measured outcome.
-                        Err(_) => return Ok(None),
+                        Err(_) => return Ok((None, work)),
                     };
-                    // The chunk's samples after its start, on the grid.
+                    work.adaptive_accepted += chunk.accepted_steps;
+                    work.adaptive_rejected += chunk.rejected_steps;
+                    // The chunk's samples after its start that lie on the grid
+                    // (the event's own point does not, and is dropped).
                     let before = k;
-                    for (i, xi) in chunk.y.iter().enumerate().skip(1).take(end - k) {
+                    for (ti, xi) in chunk.t.iter().zip(&chunk.y).skip(1) {
+                        if k >= end || (ti - grid(k + 1)).abs() > 1e-9 {
+                            continue;
+                        }
                         let ei = err(xi);
                         if ei.is_nan() || ei > divergence {
-                            return Ok(None);
+                            work.end = *ti;
+                            return Ok((None, work));
                         }
                         k += 1;
                         x = *xi;
                         t.push(grid(k));
                         e.push(ei);
-                        debug_assert!((chunk.t[i] - grid(k)).abs() < 1e-9);
-                        if ei < CLOSED_LOOP_DESCENT_LEVEL * threshold || k >= last {
+                        if ei < level || k >= last {
                             break 'descent;
                         }
+                    }
+                    let stopped = chunk.t.last().is_some_and(|&tl| tl < grid(end) - 1e-9);
+                    if stopped {
+                        // The event fired between two grid samples.
+                        break 'descent;
                     }
                     if k == before {
                         // No sample after the chunk's start (cannot happen on
                         // whole intervals; never spin on it).
-                        return Ok(None);
+                        return Ok((None, work));
                     }
                 }
+                work.handover = grid(k);
             }
             // RK4 from grid sample to grid sample, each 10 ms cut into equal
             // steps no longer than min(step, 0.2/e), e the error at its start:
@@ -424,7 +468,6 @@ pub fn closed_loop_growth(
                 .iter()
                 .rposition(|&v| v >= threshold)
                 .map_or(0.0, |i| t[i]);
-            let mut steps_taken = 0usize;
             while k < last {
                 if grid(k) - last_above >= CLOSED_LOOP_SETTLING_WINDOW * (1.0 - 1e-12) {
                     break;
@@ -433,12 +476,13 @@ pub fn closed_loop_growth(
                 let e_start = e[e.len() - 1];
                 let h_rule = step.min(0.2 / e_start);
                 let n = ((t1 - t0) / h_rule * (1.0 - 1e-9)).ceil().max(1.0) as usize;
-                steps_taken += n;
-                if steps_taken > CLOSED_LOOP_STEP_BUDGET {
+                work.rk4_steps += n;
+                if work.rk4_steps > CLOSED_LOOP_STEP_BUDGET {
                     if e_start > r.max(1.0) {
                         // The error grew past its start and the rule's steps
                         // with it: diverging, not a limit of the study.
-                        return Ok(None);
+                        work.end = t0;
+                        return Ok((None, work));
                     }
                     return Err(SimulationError::StepBudgetExceeded {
                         integrator: "RK4 with the error-scaled step of a closed-loop sweep",
@@ -451,10 +495,12 @@ pub fn closed_loop_growth(
                     x = cl.step(t0 + j as f64 * h, &x, h);
                 }
                 k += 1;
+                work.rk4_intervals += 1;
                 let ek = err(&x);
                 // Not finite, or past the divergence bound: diverged.
                 if ek.is_nan() || ek > divergence {
-                    return Ok(None);
+                    work.end = t1;
+                    return Ok((None, work));
                 }
                 t.push(t1);
                 e.push(ek);
@@ -462,18 +508,23 @@ pub fn closed_loop_growth(
                     last_above = t1;
                 }
             }
-            Ok(settling_time(&t, &e, threshold))
+            work.end = grid(k);
+            Ok((settling_time(&t, &e, threshold), work))
         })
         .collect::<Vec<Result<_, SimulationError>>>()
         .into_iter()
         .collect::<Result<_, SimulationError>>()?;
-    Ok(assess(
+    let (times, integration): (Vec<Option<f64>>, Vec<DecadeIntegration>) =
+        outcomes.into_iter().unzip();
+    let mut growth = assess(
         &format!("{name} closed loop, {kind:?} error of size r"),
         scales,
         times,
         threshold,
         bound,
-    ))
+    );
+    growth.integration = integration;
+    Ok(growth)
 }
 
 /// A decade sweep of an observer's error dynamics on one axis, with the

@@ -599,6 +599,32 @@ fn the_closed_loop_sweep_agrees_with_a_plain_fixed_step_run() {
                 "{name} {kind:?} r = {r}: sweep {got} s, plain fixed-step run {plain} s"
             );
         }
+        // The work the sweep records, against what its rule implies.
+        for (r, (w, got)) in growth
+            .scales
+            .iter()
+            .zip(growth.integration.iter().zip(&growth.times))
+        {
+            let got = got.unwrap();
+            let ctx = format!("{name} {kind:?} r = {r}: {w:?}");
+            // The descent runs exactly where the error starts at 100 × the
+            // threshold or more, and hands over before the settling time.
+            let start = tracking_error(&cl.initial_state(&kind.offset(&sc.initial, *r)));
+            let descends = adaptive_descent && start >= 100.0 * threshold;
+            assert_eq!(w.adaptive_accepted > 0, descends, "{ctx}");
+            assert!(w.handover < got, "{ctx}");
+            // RK4 covers the rest on the 10 ms grid, and stops one settling
+            // window after the last sample above the threshold.
+            assert!(
+                (w.handover + w.rk4_intervals as f64 * 0.01 - w.end).abs() < 1e-9,
+                "{ctx}"
+            );
+            assert!((w.end - (got - 0.01 + 5.0)).abs() < 1e-9, "{ctx}");
+            // After the descent the error is below 0.2/step, so every 10 ms
+            // is 0.01/step steps of `step`.
+            let per_interval = (0.01 / step).round() as usize;
+            assert_eq!(w.rk4_steps, per_interval * w.rk4_intervals, "{ctx}");
+        }
     }
 }
 
@@ -642,5 +668,16 @@ fn the_error_scaled_step_carries_the_sweep_where_a_fixed_step_diverges() {
         growth.times[0].is_some_and(|t| t < 20.0),
         "the sweep did not settle from r = 1e4: {:?}",
         growth.times
+    );
+    // The rule's steps: more than the fixed 1e-4 s would take (the error
+    // exceeds 2000 at the start), fewer than 0.2/r for the whole run.
+    let w = growth.integration[0];
+    assert!(
+        w.rk4_steps > 100 * w.rk4_intervals,
+        "the step never followed the error: {w:?}"
+    );
+    assert!(
+        w.rk4_steps < 500 * w.rk4_intervals,
+        "the step stayed at 0.2/r: {w:?}"
     );
 }

@@ -138,6 +138,13 @@ pub fn fixed_time_evidence(
             out.push(g);
         }
     }
+    // RK4 with the error-scaled step throughout, the ISMC too. With the
+    // adaptive descent its position decades took 22 000–77 000 accepted
+    // Dormand–Prince steps before the hand-over from r = 0.1 on (the error
+    // control stalls on the fractional powers wherever a component crosses
+    // 0, at any error size), against 6 400–62 700 RK4 steps for the whole
+    // run without it, with the same settling times (measured on the
+    // report's decades, 2026-12-15); the sweep took 0.41 s instead of 0.11 s.
     for (name, sweep) in [
         (
             "ismc-case1",
@@ -147,7 +154,7 @@ pub fn fixed_time_evidence(
                 threshold: CERTIFICATE_TOLERANCE,
                 horizon: 30.0,
                 step: 1e-3,
-                adaptive_descent: true,
+                adaptive_descent: false,
                 bound: None,
             },
         ),
@@ -159,7 +166,7 @@ pub fn fixed_time_evidence(
                 threshold: CERTIFICATE_TOLERANCE,
                 horizon: 30.0,
                 step: 1e-3,
-                adaptive_descent: true,
+                adaptive_descent: false,
                 bound: None,
             },
         ),
