@@ -578,16 +578,26 @@ fn the_closed_loop_sweep_agrees_with_a_plain_fixed_step_run() {
         };
         let growth = closed_loop_growth(name, &cl, &sc.initial, &sweep).unwrap();
         assert_eq!(growth.scales, vec![1e-2, 1e-1, 1.0, 10.0, 100.0]);
+        // The plain loop's first sample below the descent's level, per decade.
+        let mut first_below_level = Vec::new();
         for (r, got) in growth.scales.iter().zip(&growth.times) {
             let mut x = cl.initial_state(&kind.offset(&sc.initial, *r));
             let h = 1e-4;
             let mut last_above = (tracking_error(&x) >= threshold).then_some(0.0);
+            let mut below_level = (tracking_error(&x) < 100.0 * threshold).then_some(0.0);
             for k in 0..(horizon / h).round() as usize {
                 x = cl.step(k as f64 * h, &x, h);
-                if (k + 1) % 100 == 0 && tracking_error(&x) >= threshold {
-                    last_above = Some((k + 1) as f64 * h);
+                if (k + 1) % 100 == 0 {
+                    let e = tracking_error(&x);
+                    if e >= threshold {
+                        last_above = Some((k + 1) as f64 * h);
+                    }
+                    if e < 100.0 * threshold && below_level.is_none() {
+                        below_level = Some((k + 1) as f64 * h);
+                    }
                 }
             }
+            first_below_level.push(below_level);
             let plain = last_above.map_or(0.0, |t| t + 0.01);
             let got = got.unwrap_or_else(|| panic!("{name} {kind:?} r = {r}: not settled"));
             assert!(
@@ -600,10 +610,11 @@ fn the_closed_loop_sweep_agrees_with_a_plain_fixed_step_run() {
             );
         }
         // The work the sweep records, against what its rule implies.
-        for (r, (w, got)) in growth
+        for (i, (r, (w, got))) in growth
             .scales
             .iter()
             .zip(growth.integration.iter().zip(&growth.times))
+            .enumerate()
         {
             let got = got.unwrap();
             let ctx = format!("{name} {kind:?} r = {r}: {w:?}");
@@ -613,6 +624,15 @@ fn the_closed_loop_sweep_agrees_with_a_plain_fixed_step_run() {
             let descends = adaptive_descent && start >= 100.0 * threshold;
             assert_eq!(w.adaptive_accepted > 0, descends, "{ctx}");
             assert!(w.handover < got, "{ctx}");
+            if descends {
+                // The hand-over is at the last sample before the error crosses
+                // 100 × the threshold, or at the first one below it.
+                let below = first_below_level[i].expect("the plain loop crosses the level");
+                assert!(
+                    w.handover >= below - 0.02 - 1e-9 && w.handover <= below + 1e-9,
+                    "{ctx}: the plain loop is below the level from {below} s"
+                );
+            }
             // RK4 covers the rest on the 10 ms grid, and stops one settling
             // window after the last sample above the threshold.
             assert!(
