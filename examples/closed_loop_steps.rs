@@ -14,7 +14,8 @@
 //! (the difference of the two counts over 20 000 is the instructions per step,
 //! without the start-up).
 //!
-//! `cargo run --release --example closed_loop_steps -- PRESET [STEPS]`
+//! `cargo run --release --example closed_loop_steps -- [PRESET [STEPS]]`
+//! (no PRESET: the three laws, 20 000 steps each)
 
 use asv_fixed_time::scenario::Scenario;
 use std::hint::black_box;
@@ -22,9 +23,15 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let mut args = std::env::args().skip(1);
-    let (Some(name), steps) = (args.next(), args.next()) else {
-        eprintln!("usage: closed_loop_steps PRESET [STEPS]   (PRESET: ismc-case1, ftdo-ismc, ftuo-ismc, …)");
-        return ExitCode::from(2);
+    // Without arguments: the three laws of Section 5, 20 000 steps each.
+    let (names, steps): (Vec<String>, Option<String>) = match args.next() {
+        Some(name) => (vec![name], args.next()),
+        None => (
+            ["ismc-case1", "ftdo-ismc", "ftuo-ismc"]
+                .map(String::from)
+                .to_vec(),
+            Some("20000".into()),
+        ),
     };
     let steps: usize = match steps.as_deref().map(str::parse).unwrap_or(Ok(200_000)) {
         Ok(n) => n,
@@ -33,29 +40,31 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let Some(scenario) = Scenario::preset(&name) else {
-        eprintln!("no Section 5 preset named {name}");
-        return ExitCode::from(2);
-    };
-    let built = match scenario.build() {
-        Ok(b) => b,
-        Err(e) => {
-            eprintln!("{name}: {e}");
+    for name in names {
+        let Some(scenario) = Scenario::preset(&name) else {
+            eprintln!("no Section 5 preset named {name}");
             return ExitCode::from(2);
+        };
+        let built = match scenario.build() {
+            Ok(b) => b,
+            Err(e) => {
+                eprintln!("{name}: {e}");
+                return ExitCode::from(2);
+            }
+        };
+        let cl = built.closed_loop();
+        let h = scenario.sim.step;
+        let mut x = cl.initial_state(&scenario.initial);
+        let start = std::time::Instant::now();
+        for k in 0..steps {
+            x = cl.step(black_box(k as f64 * h), black_box(&x), h);
         }
-    };
-    let cl = built.closed_loop();
-    let h = scenario.sim.step;
-    let mut x = cl.initial_state(&scenario.initial);
-    let start = std::time::Instant::now();
-    for k in 0..steps {
-        x = cl.step(black_box(k as f64 * h), black_box(&x), h);
+        let per_step = start.elapsed().as_secs_f64() / steps.max(1) as f64;
+        println!(
+            "{name}: {steps} steps of {h} s, {:.3} µs a step (wall), x after: {:.6e}",
+            per_step * 1e6,
+            x[0]
+        );
     }
-    let per_step = start.elapsed().as_secs_f64() / steps.max(1) as f64;
-    println!(
-        "{name}: {steps} steps of {h} s, {:.3} µs a step (wall), x after: {:.6e}",
-        per_step * 1e6,
-        x[0]
-    );
     ExitCode::SUCCESS
 }
