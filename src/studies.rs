@@ -293,9 +293,11 @@ pub struct ClosedLoopSweep {
     /// RK4's longest step (s): its steps are at most min(step, 0.2/e), e
     /// the error at the start of each 10 ms record interval.
     pub step: f64,
-    /// The descent while the error is at least 100 × the threshold by the
-    /// adaptive pair (laws without switching), not by RK4 (observer laws,
-    /// whose sign() terms defeat step-size control).
+    /// The descent, while the error is at least 100 × the threshold, by the
+    /// adaptive Dormand–Prince pair instead of RK4 (only for laws without
+    /// sign() terms, which defeat step-size control). The report runs RK4
+    /// throughout: for the ISMC the pair took more steps than RK4 for the
+    /// same settling times (measured; src/report/experiments.rs).
     pub adaptive_descent: bool,
     /// The bound to judge against, if any.
     pub bound: Option<f64>,
@@ -310,14 +312,15 @@ pub const CLOSED_LOOP_SETTLING_WINDOW: f64 = 5.0;
 /// divide it evenly.
 pub const CLOSED_LOOP_RECORD_INTERVAL: f64 = 0.01;
 
-/// The adaptive descent of a closed-loop sweep ends at the first 10 ms
-/// sample below this multiple of the threshold.
+/// The adaptive descent of a closed-loop sweep ends where the error
+/// crosses this multiple of the threshold.
 pub const CLOSED_LOOP_DESCENT_LEVEL: f64 = 100.0;
 
-/// The adaptive descent runs in chunks of this length (s): the hand-over is
-/// at the first 10 ms sample below the level, and the chunk bounds how far
-/// past it the adaptive pair integrates in vain (its step budget applies to
-/// each chunk).
+/// The adaptive descent runs in chunks of this length (s), each stopped by
+/// the solver's event at the level; the hand-over is at the chunk's last
+/// 10 ms sample (or its first sample below the level, should the event be
+/// missed, so that the chunk bounds how far past the crossing the pair can
+/// run). The pair's step budget applies to each chunk.
 pub const CLOSED_LOOP_DESCENT_CHUNK: f64 = 0.5;
 
 /// A closed-loop sweep's decade whose error exceeds this multiple of
@@ -328,12 +331,14 @@ pub const CLOSED_LOOP_DIVERGENCE: f64 = 1e6;
 
 /// The most RK4 steps one decade of a closed-loop sweep may take (its
 /// error-scaled rule takes 0.05·e steps per 10 ms while 0.2/e is below the
-/// longest step): 25× the 2e5 of the report's largest FTDO-ISMC decade at
-/// h = 1e-4 s over its 20 s horizon.
+/// longest step): 25× the 2e5 steps of 20 s at 1e-4 s; the report's
+/// largest decade (FTDO-ISMC, r = 1e4) took 171 312 (summary.json).
 pub const CLOSED_LOOP_STEP_BUDGET: usize = 5_000_000;
 
-/// Closed-loop settling times of max(‖η_e‖∞, ‖σ_e‖∞) below the threshold
-/// over `sweep`, for the closed loop `cl` of the run `name` from `initial`.
+/// Closed-loop settling times of max(‖η_e‖∞, ‖σ_e‖∞) of the errors (20)
+/// below the threshold over `sweep`, for the closed loop `cl` of the run
+/// `name` from `initial`: the fixed-time claims of Theorems 1–3 (a time
+/// bounded whatever the initial error), tested over decades of it.
 pub fn closed_loop_growth(
     name: &str,
     cl: &ClosedLoop<'_>,
@@ -387,11 +392,10 @@ pub fn closed_loop_growth(
             if adaptive_descent && e[0] >= CLOSED_LOOP_DESCENT_LEVEL * threshold {
                 // The descent through the decades: Dormand–Prince 5(4) in
                 // chunks of CLOSED_LOOP_DESCENT_CHUNK s, sampled on the grid,
-                // until a grid sample lies below 100 × the threshold; the
-                // loop goes on from that sample. (Near the origin the
-                // fractional powers make its error control collapse the step:
-                // ~30 000 steps per 5 s, measured, against 5 000 fixed ones at
-                // 1 ms.)
+                // until the error crosses 100 × the threshold; RK4 goes on
+                // from the last grid sample. (Near the origin the fractional
+                // powers make its error control collapse the step: ~30 000
+                // steps per 5 s, measured, against 5 000 fixed ones at 1 ms.)
                 let tolerances = AdaptiveTolerances {
                     rtol: 1e-8,
                     atol: 1e-10,
