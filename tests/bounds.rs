@@ -536,7 +536,7 @@ fn tracking_error(x: &asv_fixed_time::sim::ClosedLoopState) -> f64 {
 /// shares none of that: fixed-step RK4 at 1e-4 s over the whole horizon, the
 /// error sampled every 10 ms. Every sweep time must lie on the 10 ms grid;
 /// the FTDO-ISMC runs (RK4 at 1e-4 s in both) must agree exactly, the ISMC
-/// runs (DP5 at rtol 1e-8 in the descent, RK4 at 1 ms after) within one
+/// runs (RK4 at 1 ms, with or without the DP5 descent at rtol 1e-8) within one
 /// sample. Catches samples off the grid, an off-by-one in the settling
 /// sample, an early stop before the window is full. (A descent handed over
 /// one sample off the grid is caught by the sweep's own debug assertion,
@@ -559,6 +559,15 @@ fn the_closed_loop_sweep_agrees_with_a_plain_fixed_step_run() {
             1e-4,
             1e-3,
             true,
+            0.01 + 1e-9,
+        ),
+        // The report's configuration: RK4 throughout, for the ISMC too.
+        (
+            "ismc-case1",
+            ErrorKind::Position,
+            1e-4,
+            1e-3,
+            false,
             0.01 + 1e-9,
         ),
         ("ftdo-ismc", ErrorKind::Position, 1e-2, 1e-4, false, 1e-9),
