@@ -28,3 +28,43 @@ where
 {
     rk4_step_with(|t, x| (f(t, x), ()), t, x, h).0
 }
+
+/// A function of t alone, evaluated once per distinct time of a row of
+/// calls: the RK4 stages 2 and 3 share t + h/2, and where the caller
+/// advances t by t += h, stage 4's t + h is bit for bit the next step's t.
+/// So a run of fixed steps evaluates it twice a step instead of four times,
+/// and every value is the one the function gives at that t (the key is the
+/// time's bits, never a nearby time).
+pub struct StageMemo<F, V> {
+    f: F,
+    last: core::cell::Cell<Option<(f64, V)>>,
+}
+
+impl<F, V> core::fmt::Debug for StageMemo<F, V> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("StageMemo").finish_non_exhaustive()
+    }
+}
+
+impl<F: Fn(f64) -> V, V: Copy> StageMemo<F, V> {
+    /// Wraps `f`; nothing is evaluated yet.
+    pub fn new(f: F) -> Self {
+        Self {
+            f,
+            last: core::cell::Cell::new(None),
+        }
+    }
+
+    /// f(t), from the last call if it was at the same t.
+    #[inline]
+    pub fn at(&self, t: f64) -> V {
+        match self.last.get() {
+            Some((at, v)) if at.to_bits() == t.to_bits() => v,
+            _ => {
+                let v = (self.f)(t);
+                self.last.set(Some((t, v)));
+                v
+            }
+        }
+    }
+}

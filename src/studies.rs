@@ -24,7 +24,7 @@ use crate::certificate::lemma1_settling_time;
 use crate::control::{FixedTimeLaw, ObserverLaw, ReachingGains, ReachingLaw};
 use crate::error::{require_finite, require_positive, ParameterError};
 use crate::geometry::rotation;
-use crate::ode::rk4_step;
+use crate::ode::{rk4_step, StageMemo};
 use crate::sim::{
     integrate_adaptive_until, settling_time, AdaptiveTolerances, ClosedLoop, ClosedLoopState,
     InitialConditions, SimulationError,
@@ -620,12 +620,13 @@ pub fn observer_growth(sweep: &ObserverErrorSweep) -> Result<Growth, SimulationE
     }
     let beta = observer.switching_gain()[axis];
     let scales = decades(lo, hi);
-    let f = |t: f64, x: &Vector2<f64>| {
+    let error_rate = |x: &Vector2<f64>, rate: f64| {
         Vector2::new(
             x[1] - observer.correction_axis(axis, x[0]),
-            -observer.estimate_rate_axis(axis, x[0]) + kappa * (omega * t).cos(),
+            -observer.estimate_rate_axis(axis, x[0]) + rate,
         )
     };
+    let f = |t: f64, x: &Vector2<f64>| error_rate(x, kappa * (omega * t).cos());
     let tolerances = AdaptiveTolerances {
         rtol: 1e-10,
         atol: 1e-10 * threshold,
@@ -638,6 +639,10 @@ pub fn observer_growth(sweep: &ObserverErrorSweep) -> Result<Growth, SimulationE
         let horizon = 3.0 * c / beta + 10.0 + OBSERVER_SETTLING_WINDOW;
         let (mut t, mut x, mut last_above) = (0.0, Vector2::new(0.0, c), 0.0);
         let mut fixed_steps = 0usize;
+        // The fixed steps' right-hand side, with ḋ(t) = κ cos(ωt) once per
+        // distinct stage time (two cosines a step, the same numbers as `f`).
+        let rate = StageMemo::new(|t: f64| kappa * (omega * t).cos());
+        let fixed = |t: f64, x: &Vector2<f64>| error_rate(x, rate.at(t));
         while t < horizon {
             if measure(&x) >= enter {
                 let descent = match integrate_adaptive_until(
@@ -668,7 +673,7 @@ pub fn observer_growth(sweep: &ObserverErrorSweep) -> Result<Growth, SimulationE
                     return Ok(Err(NotSettled::FixedStepBudget(t)));
                 }
                 fixed_steps += 1;
-                x = rk4_step(f, t, &x, step);
+                x = rk4_step(fixed, t, &x, step);
                 t += step;
                 if !x.iter().all(|v| v.is_finite()) {
                     return Ok(Err(NotSettled::NonFinite(t)));

@@ -243,6 +243,72 @@ fn the_observer_error_time_grows_with_the_initial_error() {
     }
 }
 
+/// The observer sweep's fixed-step phase against a plain RK4 loop written
+/// out here: ḋ = κ cos(ωt) evaluated at every stage (the sweep evaluates it
+/// once per distinct stage time), the settling window rule restated. From
+/// χ₁(0) = 0.01, below 4× the threshold, the sweep never enters its adaptive
+/// phase, so the two loops take the same steps and must agree bit for bit;
+/// the shared part is the law's own ψ and estimate rate (the code the laws
+/// run). In the first case κ is near β and ω fast, so that ḋ shapes the
+/// descent: evaluating ḋ at t instead of t + h/2 in stages 2 and 3, or at t
+/// instead of t + h in stage 4, moves its settling time by one step (checked
+/// with a copy of this loop). Also catches a window off by a step, a time
+/// that drifts from t += h, and a gain of the wrong axis.
+#[test]
+fn the_observer_sweep_fixed_phase_equals_a_plain_loop() {
+    let (h, window) = (1e-4, asv_fixed_time::studies::OBSERVER_SETTLING_WINDOW);
+    let mut paper = ObserverGains::section_5_2();
+    // Unequal gains and γ ≠ 1.5 on the axis used, so a mix-up shows.
+    paper.lambda_1[1] = 4.0;
+    paper.gamma[1] = 0.7;
+    let uniform = UniformObserverGains::matching(&ObserverGains::section_5_2()).unwrap();
+    for (law, axis, kappa, omega, threshold) in [
+        (ObserverLaw::Paper(paper), 1, 5.4, 10.0, 0.003),
+        (ObserverLaw::Uniform(uniform), 0, 8.55, 10.0, 0.003),
+    ] {
+        let f = |t: f64, x: &nalgebra::Vector2<f64>| {
+            nalgebra::Vector2::new(
+                x[1] - law.correction_axis(axis, x[0]),
+                -law.estimate_rate_axis(axis, x[0]) + kappa * (omega * t).cos(),
+            )
+        };
+        let (mut t, mut x, mut last_above, mut peak) =
+            (0.0_f64, nalgebra::Vector2::new(0.0, 0.01), 0.0_f64, 0.0_f64);
+        while t - last_above < window {
+            assert!(
+                t < 2.0 * window,
+                "{law:?} axis {axis}: not settled by {t} s"
+            );
+            let k1 = f(t, &x);
+            let k2 = f(t + 0.5 * h, &(x + k1 * (0.5 * h)));
+            let k3 = f(t + 0.5 * h, &(x + k2 * (0.5 * h)));
+            let k4 = f(t + h, &(x + k3 * h));
+            x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+            t += h;
+            peak = peak.max(x[1].abs());
+            if x[1].abs() >= threshold {
+                last_above = t;
+            }
+        }
+        // The comparison holds only if the sweep stayed in its fixed phase
+        // (|χ₁| never past 8× the threshold) and something was measured.
+        assert!(peak <= 8.0 * threshold, "{law:?} axis {axis}: peak {peak}");
+        assert!(last_above > 0.01, "{law:?} axis {axis}: {last_above}");
+        let g = observer_growth(&ObserverErrorSweep {
+            observer: law,
+            axis,
+            kappa,
+            omega,
+            decades: (-2, -2),
+            threshold,
+            step: h,
+            bound: None,
+        })
+        .unwrap();
+        assert_eq!(g.times, vec![Some(last_above)], "{law:?} axis {axis}");
+    }
+}
+
 #[test]
 fn the_uniform_observer_converges_in_a_time_that_plateaus_over_eight_decades() {
     // Beyond the paper: the uniform observer with the gains matched to 5.2's

@@ -312,6 +312,43 @@ fn step_halving_traces_agree() {
 }
 
 #[test]
+fn the_stage_memo_gives_the_plain_values_twice_a_step() {
+    // ẋ = −x + cos(3t) over 1000 steps of t += h, once with cos at every
+    // stage and once through the memo: the same state bit for bit, with
+    // 2 evaluations a step (+1 for the first), not 4. Catches a memo that
+    // answers for a nearby time, keeps a stale value, or misses the stage-4
+    // to next-step reuse.
+    use asv_fixed_time::ode::StageMemo;
+    let calls = std::cell::Cell::new(0usize);
+    let memo = StageMemo::new(|t: f64| {
+        calls.set(calls.get() + 1);
+        (3.0 * t).cos()
+    });
+    let plain = |t: f64, x: &SVector<f64, 1>| -x + SVector::<f64, 1>::new((3.0 * t).cos());
+    let cached = |t: f64, x: &SVector<f64, 1>| -x + SVector::<f64, 1>::new(memo.at(t));
+    let (h, n) = (0.01, 1000);
+    let (mut t, mut a, mut b) = (
+        0.0_f64,
+        SVector::<f64, 1>::new(1.0),
+        SVector::<f64, 1>::new(1.0),
+    );
+    for _ in 0..n {
+        a = rk4_step(plain, t, &a, h);
+        b = rk4_step(cached, t, &b, h);
+        assert_eq!(a[0].to_bits(), b[0].to_bits(), "t = {t}");
+        t += h;
+    }
+    assert_eq!(calls.get(), 2 * n + 1);
+    // A time one ulp away is another time.
+    let v = memo.at(t);
+    assert_eq!(
+        memo.at(f64::from_bits(t.to_bits() + 1)),
+        (3.0 * f64::from_bits(t.to_bits() + 1)).cos()
+    );
+    assert_eq!(memo.at(t), v);
+}
+
+#[test]
 fn rk4_has_order_four_on_a_smooth_problem() {
     // ẋ = cos(t)·x, x(0) = 1: x(t) = exp(sin t), smooth and non-autonomous, so
     // a stage evaluated at the wrong time loses the order. Steps 0.2/2^k over

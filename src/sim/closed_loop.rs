@@ -11,7 +11,7 @@ use crate::control::{
 use crate::disturbance::Disturbance;
 use crate::error::{require_finite, require_positive, Field, ParameterError, Requirement};
 use crate::geometry::{rotation, skew};
-use crate::ode::{rk4_step, rk4_step_with};
+use crate::ode::{rk4_step, rk4_step_with, StageMemo};
 use crate::reference::ReferenceThrust;
 use crate::vessel::Vessel;
 
@@ -235,7 +235,6 @@ fn describe_state(x: &[f64; STATE_DIM]) -> String {
 /// τ_d(t) and d(t) at one time.
 #[derive(Debug, Clone, Copy)]
 struct Forcing {
-    t: f64,
     thrust: Vector3<f64>,
     disturbance: Vector3<f64>,
 }
@@ -350,31 +349,21 @@ impl ClosedLoop<'_> {
     /// τ_d(t) and d(t): what the right-hand side needs of t.
     fn forcing(&self, t: f64) -> Forcing {
         Forcing {
-            t,
             thrust: self.thrust.thrust(t),
             disturbance: self.disturbance.value(t),
         }
     }
 
     /// One RK4 step's right-hand side with τ_d and d evaluated once per
-    /// distinct stage time: stages 2 and 3 share t + h/2, so a step
-    /// evaluates them three times, not four (the same numbers either way).
+    /// distinct stage time ([`StageMemo`]): stages 2 and 3 share t + h/2, so
+    /// a step evaluates them three times, not four (the same numbers either
+    /// way).
     fn rk4_rhs<'s>(
         &'s self,
         offset: Option<&'s [f64; 6]>,
     ) -> impl Fn(f64, &ClosedLoopState) -> (ClosedLoopState, Vector3<f64>) + 's {
-        let last = core::cell::Cell::new(None::<Forcing>);
-        move |t, x| {
-            let forcing = match last.get() {
-                Some(f) if f.t == t => f,
-                _ => {
-                    let f = self.forcing(t);
-                    last.set(Some(f));
-                    f
-                }
-            };
-            self.rhs_forced(t, x, offset, &forcing)
-        }
+        let forcing = StageMemo::new(|t| self.forcing(t));
+        move |t, x| self.rhs_forced(t, x, offset, &forcing.at(t))
     }
 
     /// [`Self::rhs_measured`] with τ_d(t) and d(t) given.
