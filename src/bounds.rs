@@ -170,7 +170,7 @@ impl core::fmt::Display for ObserverBoundUndefined {
 /// with the reading of errata E9 (M = β − κ, m = β + κ, β the switching gain):
 /// t ≤ (1/(λ₂(γ−1)ε^(γ−1)) + 2ε^(1/2)/λ₁)(1 + 1/(m(1/M − h(λ₁)/λ₁))),
 /// h(λ₁) = 1/λ₁ + (2e/(mλ₁))^(1/3), minimised over ε > 0 (the paper leaves
-/// ε free). Source: the formula as printed after (30), from refs. [36], [37].
+/// ε free). Source: the formula as printed after (30), from refs. \[36\], \[37\].
 /// The printed "1/m(1/M − h(λ₁)/λ₁)" is read as 1/(m·(1/M − h(λ₁)/λ₁)); the
 /// typesetting leaves this open (errata E9).
 pub fn observer_time_bound(

@@ -80,7 +80,7 @@ pub struct SettlingCertificate {
 ///
 /// Why the grid supremum bounds all states: the closed loop is bi-limit
 /// homogeneous (errata R6; Andrieu, Praly and Astolfi, SIAM J. Control Optim.
-/// 47(4), 2008, and ref. [33]): its ϱ' part has degree κ∞ = (1−ϱ)/(2−ϱ) > 0,
+/// 47(4), 2008, and ref. \[33\]): its ϱ' part has degree κ∞ = (1−ϱ)/(2−ϱ) > 0,
 /// so far from the origin the time to cross a decade of radius shrinks by
 /// ≈ q = 10^(−κ∞) per decade. The certificate measures q on the outermost
 /// decades and adds the geometric tail Δ·q/(1−q) of the last increment Δ; it is

@@ -17,7 +17,7 @@
 //! | 1 | [`geometry`] | R(φ), S(r) of eqs. (8)–(9), σ = Rν (15), S(σ₃)σ |
 //! | 2 | [`vessel`] | Section 3: M (10), C(ν) (11), D(ν) (12), plant (6)–(7), passivity (errata R5) |
 //! | 3 | [`transform`] | Section 4.1: Θ (17), (19), the transformed dynamics (16) |
-//! | 4 | [`reference`], [`disturbance`] | desired trajectory (13)–(14), Θ_d of (19), the reference model for a user's loop; d(t) of (7) and (42) |
+//! | 4 | [`reference`](mod@reference), [`disturbance`] | desired trajectory (13)–(14), Θ_d of (19), the reference model for a user's loop; d(t) of (7) and (42) |
 //! | 5 | [`control`] | Section 4: Lemma 1 (2)–(3), (22)–(24), FTDO (29)–(31), FTUO (36)–(39) |
 //! | 6 | [`sim`] | closed loop of (6)–(7), (13)–(14) and the controller states; RK4, DOPRI5; measurement noise |
 //! | 7 | [`bounds`] | T₀ of Lemma 2 on (27), the exact reaching time, the observer time after (30) |

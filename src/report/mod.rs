@@ -3,7 +3,7 @@
 //!
 //! One job per file: [`schema`] (the typed `summary.json`), [`experiments`]
 //! (runs, variants, certificate, sweeps), [`measurement`] (what is measured
-//! on a trace), [`claims`] (the judging), [`markdown`], [`figures`] and
+//! on a trace), [`claims`] (the judging), [`markdown`](mod@markdown), [`figures`] and
 //! [`paper_figures`] (plotting and the paper's layouts), [`csv`] (trace
 //! files), [`beyond`] (the uniform observer beside the paper's) and
 //! [`output`] (the commands and their files).
@@ -21,8 +21,8 @@ pub mod schema;
 
 pub use claims::{fixed_time_claims, judge};
 pub use experiments::{
-    certificate, fixed_time_evidence, observer_variant, run_scenario, CERTIFICATE_DIRECTIONS,
-    CERTIFICATE_TOLERANCE,
+    certificate, fixed_time_evidence, observer_variant, run_scenario, ReportOptions,
+    CERTIFICATE_DIRECTIONS, CERTIFICATE_TOLERANCE,
 };
 pub use markdown::markdown;
 pub use output::{reproduce, run_all, simulate, ReportError};

@@ -62,7 +62,7 @@ pub struct VesselParams {
 }
 
 impl VesselParams {
-    /// CyberShip II, the 1:70 supply-ship model of ref. [38], with the values of
+    /// CyberShip II, the 1:70 supply-ship model of ref. \[38\], with the values of
     /// errata R1 (the paper itself does not list them).
     pub const fn cybership2() -> Self {
         Self {
