@@ -17,7 +17,7 @@ fn reproduce_without_figures(c: &mut Criterion) {
     let mut group = c.benchmark_group("reproduce");
     group.sample_size(10);
     group.bench_function("without figures (2 cores)", |b| {
-        b.iter(|| run_all(&scenarios, &out, &mut |_| {}).unwrap())
+        b.iter(|| run_all(&scenarios, &out, &Default::default(), &mut |_| {}).unwrap())
     });
     group.finish();
     let _ = std::fs::remove_dir_all(&out);

@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
-use asv_fixed_time::report;
+use asv_fixed_time::report::{self, ReportOptions};
 use asv_fixed_time::scenario::{Scenario, SECTION5_RUNS, UNIFORM_OBSERVER_RUNS};
 use asv_fixed_time::sweep::Study;
 use clap::{Parser, Subcommand};
@@ -37,6 +37,11 @@ enum Command {
         /// Output directory.
         #[arg(long, value_name = "DIR", default_value = "out")]
         out: PathBuf,
+        /// Step levels of the observer runs' step study, h … h/2^(N−1)
+        /// (3 to 7; default 5, to h/16). Fewer levels run faster and show
+        /// fewer orders.
+        #[arg(long, value_name = "N", value_parser = step_levels)]
+        step_levels: Option<ReportOptions>,
     },
     /// Run one scenario file and write the same outputs for it.
     Simulate {
@@ -45,6 +50,9 @@ enum Command {
         /// Output directory.
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
+        /// As for `reproduce`.
+        #[arg(long, value_name = "N", value_parser = step_levels)]
+        step_levels: Option<ReportOptions>,
     },
     /// Run a study (many closed-loop runs in parallel): a study file or a
     /// preset (fixed-time, initial-conditions, model-error). Writes
@@ -66,6 +74,14 @@ enum Command {
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
     },
+}
+
+/// `--step-levels N`: a whole number the report accepts.
+fn step_levels(text: &str) -> Result<ReportOptions, String> {
+    let n: usize = text
+        .parse()
+        .map_err(|e| format!("not a whole number: {e}"))?;
+    ReportOptions::with_step_levels(n).map_err(|e| e.to_string())
 }
 
 /// A spinner on stderr showing the current phase and the elapsed time;
@@ -112,8 +128,8 @@ fn run(cli: Cli) -> Result<()> {
         bar.set_message(msg.to_string());
     };
     match cli.command {
-        Command::Reproduce { out } => {
-            let summary = report::reproduce(&out, &mut progress)?;
+        Command::Reproduce { out, step_levels } => {
+            let summary = report::reproduce(&out, &step_levels.unwrap_or_default(), &mut progress)?;
             bar.finish_and_clear();
             for c in &summary.claims {
                 eprintln!("  {:<14} {}", c.verdict, c.claim);
@@ -124,12 +140,21 @@ fn run(cli: Cli) -> Result<()> {
                 start.elapsed().as_secs_f64()
             );
         }
-        Command::Simulate { scenario, out } => {
+        Command::Simulate {
+            scenario,
+            out,
+            step_levels,
+        } => {
             let text = std::fs::read_to_string(&scenario)
                 .with_context(|| format!("reading {}", scenario.display()))?;
             let parsed = Scenario::from_toml(&text)
                 .with_context(|| format!("scenario file {}", scenario.display()))?;
-            report::simulate(&parsed, &out, &mut progress)?;
+            report::simulate(
+                &parsed,
+                &out,
+                &step_levels.unwrap_or_default(),
+                &mut progress,
+            )?;
             bar.finish_and_clear();
             eprintln!(
                 "wrote {} in {:.1} s",

@@ -434,11 +434,13 @@ fn step_series_recovers_order_and_limit_of_a_power_law() {
     let s = StepSeries::from_halvings(&[2.0, 2.0, 2.0]);
     assert_eq!(s.bracket(), Some((2.0, 2.0)));
     // Not in the asymptotic range: a difference that grows again (the FTUO's
-    // sup|Φ̇₂| at h … h/16), a sign change, or orders that disagree.
+    // sup|Φ̇₂| at h … h/16), a sign change, orders that disagree, or a single
+    // order (three values: nothing to agree with, however geometric).
     for values in [
         &[9.49, 8.71, 8.29, 8.10, 7.06][..],
         &[1.0, 2.0, 1.5],
         &[3.0, 2.0, 1.5, 1.45],
+        &[1.0, 0.5, 0.25],
     ] {
         let s = StepSeries::from_halvings(values);
         assert!(

@@ -61,6 +61,14 @@ fn bad_arguments_are_refused_with_usage_and_exit_code_2() {
         code == 2 && err.contains("--out"),
         "flag without value: {err}"
     );
+    // The step study's level count: 3 to 7, a whole number.
+    for bad in ["2", "8", "x", "3.5"] {
+        let (code, err) = run(&["reproduce", "--step-levels", bad, "--out", "unused"]);
+        assert!(
+            code == 2 && err.contains("--step-levels") && err.contains(bad),
+            "{bad}: {err}"
+        );
+    }
     let (code, err) = run(&["fly"]);
     assert!(code == 2 && err.contains("Usage"), "{err}");
     for args in [

@@ -16,7 +16,10 @@ fn temp_dir(name: &str) -> std::path::PathBuf {
 fn reproduce_writes_every_file() {
     let out = temp_dir("reproduce");
     let mut messages = Vec::new();
-    let summary = report::reproduce(&out, &mut |m| messages.push(m.to_string())).unwrap();
+    let summary = report::reproduce(&out, &Default::default(), &mut |m| {
+        messages.push(m.to_string())
+    })
+    .unwrap();
     assert!(messages.len() >= 6, "progress: {messages:?}");
     for run in [
         "ismc-case1",
@@ -119,8 +122,19 @@ fn simulate_writes_trace_figures_and_summary_for_a_user_scenario() {
     let mut sc = Scenario::preset("ftdo-ismc").unwrap();
     sc.name = "short".into();
     sc.sim.horizon = 5.0;
-    let summary = report::simulate(&sc, &out, &mut |_| {}).unwrap();
+    // Three step levels, not the default five: the step study and the
+    // report's table follow the option.
+    let options = report::ReportOptions::with_step_levels(3).unwrap();
+    let summary = report::simulate(&sc, &out, &options, &mut |_| {}).unwrap();
     assert!(summary.runs.contains_key("short"));
+    let steps = &summary.runs["short"]
+        .step_convergence
+        .as_ref()
+        .unwrap()
+        .steps;
+    assert_eq!(steps, &[1e-3, 5e-4, 2.5e-4]);
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("| h … h/4 |") && !md.contains("h/16"), "{md}");
     assert_eq!(
         std::fs::read_to_string(out.join("traces/short.csv"))
             .unwrap()

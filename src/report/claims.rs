@@ -145,7 +145,8 @@ pub fn judge(runs: &BTreeMap<String, RunSummary>, criteria: &Criteria) -> Vec<Cl
         let Some(a) = r.metrics.assumption.as_ref() else {
             continue;
         };
-        // The verdict from the step study where it was made (h … h/16): per
+        // The verdict from the step study where it was made (h … h/16 by
+        // default, `ReportOptions`): per
         // axis, fails if the exact t = 0 value already reaches β, else decided
         // only where the series is asymptotic and its bracket lies on one side.
         let (verdict, how) = match &r.step_convergence {

@@ -19,6 +19,50 @@ use crate::control::{EstimateKind, FixedTimeLaw, Lemma1Form, ObserverLaw};
 use crate::error::ParameterError;
 use crate::scenario::{Law, Scenario};
 use crate::sim::{SimConfig, SimulationError, StepSeries, STEP_LEVELS};
+
+/// What `reproduce` and `simulate` compute beyond the runs themselves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ReportOptions {
+    step_levels: usize,
+}
+
+impl Default for ReportOptions {
+    /// h … h/16 ([`STEP_LEVELS`]): the report's own evidence.
+    fn default() -> Self {
+        Self {
+            step_levels: STEP_LEVELS,
+        }
+    }
+}
+
+impl ReportOptions {
+    /// The fewest step levels of an observer run's step study: three give
+    /// one observed order (h, h/2, h/4).
+    pub const MIN_STEP_LEVELS: usize = 3;
+    /// The most: h/64, 3.2 million steps of a 50 s run at h = 1 ms.
+    pub const MAX_STEP_LEVELS: usize = 7;
+
+    /// The observer runs' step study at h, h/2, …, h/2^(levels − 1); a count
+    /// outside [`Self::MIN_STEP_LEVELS`]…[`Self::MAX_STEP_LEVELS`] is a
+    /// parameter error naming `step_levels`.
+    pub fn with_step_levels(levels: usize) -> Result<Self, ParameterError> {
+        if !(Self::MIN_STEP_LEVELS..=Self::MAX_STEP_LEVELS).contains(&levels) {
+            return Err(ParameterError::rule(
+                "step_levels",
+                levels as f64,
+                "must be 3 to 7 (h, h/2, h/4 at least; h/64 at most)",
+            ));
+        }
+        Ok(Self {
+            step_levels: levels,
+        })
+    }
+
+    /// The number of step levels of an observer run.
+    pub fn step_levels(&self) -> usize {
+        self.step_levels
+    }
+}
 use crate::studies::{
     closed_loop_growth, lemma1_growth, measured_reaching_time, observer_growth, reaching_growth,
     ClosedLoopSweep, ErrorKind, Growth, Lemma1Sweep, ObserverErrorSweep,
@@ -300,18 +344,24 @@ fn section(name: &str) -> &'static str {
     }
 }
 
-/// Runs one scenario, its step-halving twin, and measures it.
+/// Runs one scenario, its step-halving twin and, for an observer law, the
+/// further halvings to h/2^(levels − 1) of `options`, and measures it.
 pub fn run_scenario(
     scenario: &Scenario,
     certificates: &BTreeMap<String, SettlingCertificate>,
+    options: &ReportOptions,
 ) -> Result<RunOutcome, SimulationError> {
     let built = scenario.build()?;
     let controller = built.controller.as_ref();
     let beta = controller.observer().map(|o| o.law().switching_gain());
     // The run at h, its step-halving twin at h/2 and, for an observer law,
-    // h/4 … h/16: independent runs, in parallel (rayon; each is
+    // h/4 … h/2^(levels − 1): independent runs, in parallel (rayon; each is
     // deterministic, so the thread count changes no number).
-    let levels = if beta.is_some() { STEP_LEVELS } else { 2 };
+    let levels = if beta.is_some() {
+        options.step_levels()
+    } else {
+        2
+    };
     let configs: Vec<SimConfig> = (0..levels)
         .map(|k| SimConfig {
             step: scenario.sim.step / 2f64.powi(k as i32),
@@ -336,9 +386,9 @@ pub fn run_scenario(
     let step_convergence = match beta {
         None => None,
         Some(_) => {
-            // h/4 … h/16 beyond the two runs above: the sup rate and the band
+            // h/4 … beyond the two runs above: the sup rate and the band
             // carry the step-level switching, and three levels were shown not
-            // to be in the asymptotic range.
+            // to be in the asymptotic range (five are the default).
             let mut by_step = vec![metrics.clone(), measure(&fine, beta)];
             by_step.extend(finer.iter().map(|t| measure(t, beta)));
             let steps: Vec<f64> = configs.iter().map(|c| c.step).collect();

@@ -226,7 +226,12 @@ pub fn markdown(summary: &Summary) -> String {
         .filter_map(|(n, r)| r.step_convergence.as_ref().map(|c| (n, c)))
         .collect();
     if !convergence.is_empty() {
-        md.push_str("\nBoth the band and the sup rate depend on the step (the sign() switching acts at step level). At h, h/2, …, h/16, with the observed orders p = log₂ of the ratios of successive differences; an h → 0 (Richardson) estimate is given only where the differences keep one sign and shrink at every halving and the last two orders agree within ½ (`—`: not in the asymptotic range). The Assumption verdicts use it, and the exact |rate(0)| (the same at every step), a lower bound of every sup. The bands tend to 0: a small negative estimate is 0 within the extrapolation's error.\n\n| run | quantity | axis | h … h/16 | orders | h → 0 |\n|---|---|---|---|---|---|\n");
+        let finest = convergence
+            .iter()
+            .map(|(_, c)| c.steps.len())
+            .max()
+            .map_or(1, |n| 1usize << (n.max(1) - 1));
+        md.push_str(&format!("\nBoth the band and the sup rate depend on the step (the sign() switching acts at step level). At h, h/2, …, h/{finest}, with the observed orders p = log₂ of the ratios of successive differences; an h → 0 (Richardson) estimate is given only where the differences keep one sign and shrink at every halving and the last two orders agree within ½ (`—`: not in the asymptotic range). The Assumption verdicts use it, and the exact |rate(0)| (the same at every step), a lower bound of every sup. The bands tend to 0: a small negative estimate is 0 within the extrapolation's error.\n\n| run | quantity | axis | h … h/{finest} | orders | h → 0 |\n|---|---|---|---|---|---|\n"));
         for (name, c) in convergence {
             for (what, series) in [("band", &c.band), ("sup rate", &c.sup_rate)] {
                 for (i, x) in series.iter().enumerate() {

@@ -8,7 +8,9 @@ use std::path::{Path, PathBuf};
 use super::beyond::{convergence_figure, uniform_observer_study};
 use super::claims::{fixed_time_claims, judge, FIXED_TIME_CLAIMS};
 use super::csv;
-use super::experiments::{certificates_of, fixed_time_evidence, observer_variant, run_scenario};
+use super::experiments::{
+    certificates_of, fixed_time_evidence, observer_variant, run_scenario, ReportOptions,
+};
 use super::figures::{self, FigureError};
 use super::markdown::markdown;
 use super::paper_figures::{self, write_paper_figures, Drawn, FIRST};
@@ -83,12 +85,14 @@ fn mkdir(path: &Path) -> Result<(), ReportError> {
 pub fn run_all(
     scenarios: &[Scenario],
     out: &Path,
+    options: &ReportOptions,
     progress: &mut dyn FnMut(&str),
 ) -> Result<(BTreeMap<String, RunOutcome>, Summary), ReportError> {
     mkdir(&out.join("traces"))?;
     progress(&format!(
-        "Lemma 1 certificates, then {} runs in parallel (each at h, h/2, and to h/16 with an observer)",
-        scenarios.len()
+        "Lemma 1 certificates, then {} runs in parallel (each at h, h/2, and to h/{} with an observer)",
+        scenarios.len(),
+        1 << (options.step_levels() - 1)
     ));
     let certificates = certificates_of(scenarios).map_err(|error| ReportError::Run {
         run: "Lemma 1 certificates".into(),
@@ -97,7 +101,7 @@ pub fn run_all(
     let results: Vec<Result<RunOutcome, ReportError>> = scenarios
         .par_iter()
         .map(|sc| {
-            run_scenario(sc, &certificates).map_err(|error| ReportError::Run {
+            run_scenario(sc, &certificates, options).map_err(|error| ReportError::Run {
                 run: sc.name.clone(),
                 error,
             })
@@ -188,13 +192,17 @@ pub fn run_all(
 }
 
 /// `reproduce`: the five Section 5 runs, their 17 figures, report and summary.
-pub fn reproduce(out: &Path, progress: &mut dyn FnMut(&str)) -> Result<Summary, ReportError> {
+pub fn reproduce(
+    out: &Path,
+    options: &ReportOptions,
+    progress: &mut dyn FnMut(&str),
+) -> Result<Summary, ReportError> {
     let scenarios: Vec<Scenario> = SECTION5_RUNS
         .iter()
         .chain(&UNIFORM_OBSERVER_RUNS)
         .map(|n| Scenario::preset(n).ok_or_else(|| ReportError::MissingPreset(n.to_string())))
         .collect::<Result<_, _>>()?;
-    let (outcomes, summary) = run_all(&scenarios, out, progress)?;
+    let (outcomes, summary) = run_all(&scenarios, out, options, progress)?;
     progress("figures 1-17 (SVG and PNG)");
     let dir = out.join("figures");
     mkdir(&dir)?;
@@ -210,9 +218,10 @@ pub fn reproduce(out: &Path, progress: &mut dyn FnMut(&str)) -> Result<Summary, 
 pub fn simulate(
     scenario: &Scenario,
     out: &Path,
+    options: &ReportOptions,
     progress: &mut dyn FnMut(&str),
 ) -> Result<Summary, ReportError> {
-    let (outcomes, summary) = run_all(std::slice::from_ref(scenario), out, progress)?;
+    let (outcomes, summary) = run_all(std::slice::from_ref(scenario), out, options, progress)?;
     let run = &outcomes[&scenario.name];
     let dir = out.join("figures");
     mkdir(&dir)?;

@@ -49,7 +49,8 @@ pub struct StepHalving {
     pub max_input_difference: f64,
 }
 
-/// The observer run's step-dependent numbers at h, h/2, …, h/16 (the sign()
+/// The observer run's step-dependent numbers at h, h/2, …, h/16 by default
+/// ([`super::ReportOptions`]; the sign()
 /// switching at step level inflates them), with observed orders and, where
 /// asymptotic, the h → 0 estimate per axis.
 #[derive(Debug, Clone, PartialEq, Serialize)]

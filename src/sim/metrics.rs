@@ -19,7 +19,8 @@ pub fn total_variation(values: &[f64]) -> f64 {
     values.windows(2).map(|w| (w[1] - w[0]).abs()).sum()
 }
 
-/// How many halvings the step-dependence studies use: h, h/2, …, h/16.
+/// How many step levels the step-dependence studies use by default: h, h/2,
+/// …, h/16 (`reproduce --step-levels` sets another count).
 pub const STEP_LEVELS: usize = 5;
 
 /// A quantity measured at steps h, h/2, h/4, … (successive halvings), its
@@ -34,7 +35,8 @@ pub struct StepSeries {
     pub orders: Vec<f64>,
     /// The differences all vanish (a step-independent value), or they keep
     /// one sign, shrink at every halving and the last two orders agree within
-    /// ½: only then is an h → 0 estimate claimed.
+    /// ½ (so four values at least: one order alone shows no agreement): only
+    /// then is an h → 0 estimate claimed.
     pub asymptotic: bool,
     /// X₀ ≈ X_n − Δ_{n−1}/(2^p − 1) with the last order p, where asymptotic.
     pub extrapolated: Option<f64>,
@@ -70,7 +72,7 @@ impl StepSeries {
             d[0] != 0.0 && d[1] != 0.0 && d[0].signum() == d[1].signum() && d[1].abs() < d[0].abs()
         });
         let agree =
-            orders.len() < 2 || (orders[orders.len() - 1] - orders[orders.len() - 2]).abs() <= 0.5;
+            orders.len() >= 2 && (orders[orders.len() - 1] - orders[orders.len() - 2]).abs() <= 0.5;
         let asymptotic = constant || (shrinking && agree);
         let extrapolated = if constant {
             Some(last)
