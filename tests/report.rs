@@ -79,6 +79,37 @@ fn reproduce_writes_every_file() {
         json["runs"]["ismc-disturbed"]["settling_time"]["eta"]["1e-3"].is_null(),
         "the undisturbed-law ISMC does not settle under d(t)"
     );
+    // The step study's levels run beside the sweeps and are put back per
+    // run: each observer run's level k is that run at h/2^k. Checked at
+    // h/4 (the first level run beside the sweeps) against a run of its own,
+    // on two runs, so a level off by one or another run's traces show.
+    for name in ["ftuo-ismc", "ftdo-ismc-uniform"] {
+        let sc = Scenario::preset(name).unwrap();
+        let c = summary.runs[name].step_convergence.as_ref().unwrap();
+        assert_eq!(c.steps.len(), asv_fixed_time::sim::STEP_LEVELS);
+        let beta = sc
+            .observer
+            .map(|o| o.beta)
+            .or(sc.uniform_observer.map(|u| u.switching_gain()));
+        let quarter = asv_fixed_time::sim::SimConfig {
+            step: sc.sim.step / 4.0,
+            ..sc.sim
+        };
+        let m = asv_fixed_time::report::measurement::measure(&sc.run_with(&quarter).unwrap(), beta);
+        for i in 0..3 {
+            assert_eq!(c.steps[2], quarter.step);
+            assert_eq!(
+                c.sup_rate[i].values[2],
+                m.assumption.as_ref().unwrap().sup_rate[i],
+                "{name} axis {i}"
+            );
+            assert_eq!(
+                c.band[i].values[2],
+                m.observer.as_ref().unwrap().band[i],
+                "{name} axis {i}"
+            );
+        }
+    }
     let report_md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(report_md.contains("## Claims") && report_md.contains("## Derivations"));
     // Beyond the paper: both observers swept on both observer runs, every axis;

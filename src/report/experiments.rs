@@ -351,30 +351,117 @@ pub fn run_scenario(
     certificates: &BTreeMap<String, SettlingCertificate>,
     options: &ReportOptions,
 ) -> Result<RunOutcome, SimulationError> {
+    // The run at h and its twin at h/2, then (for an observer law) h/4 …,
+    // each level an independent run (rayon; each is deterministic, so the
+    // thread count changes no number).
+    let (mut outcome, start) = run_at_h_and_half(scenario, certificates)?;
+    let finer = finer_traces(scenario, options)?;
+    add_step_study(&mut outcome, start, &finer);
+    Ok(outcome)
+}
+
+/// What a step study keeps of a run at h and h/2 ([`run_at_h_and_half`])
+/// for [`add_step_study`].
+#[derive(Debug, Clone)]
+pub struct StepStudyStart {
+    /// The h/2 twin's measurements, the study's second level.
+    half_step: RunMetrics,
+    /// The observer's switching gain β, for an observer law.
+    beta: Option<[f64; 3]>,
+}
+
+/// The traces of `scenario` at h/4 … h/2^(levels − 1) for an observer law
+/// (the step study's levels beyond h and h/2), none otherwise; independent
+/// runs, in parallel.
+pub fn finer_traces(
+    scenario: &Scenario,
+    options: &ReportOptions,
+) -> Result<Vec<crate::sim::Trace>, SimulationError> {
+    let built = scenario.build()?;
+    if built.controller.observer().is_none() {
+        return Ok(Vec::new());
+    }
+    (2..options.step_levels())
+        .collect::<Vec<usize>>()
+        .par_iter()
+        .map(|&k| {
+            let c = SimConfig {
+                step: scenario.sim.step / 2f64.powi(k as i32),
+                ..scenario.sim
+            };
+            built.closed_loop().run(&scenario.initial, &c)
+        })
+        .collect::<Vec<_>>()
+        .into_iter()
+        .collect()
+}
+
+/// Completes `outcome` with its step study from the traces at h/4 …
+/// (`finer`, in order; nothing for a law without an observer).
+pub fn add_step_study(
+    outcome: &mut RunOutcome,
+    start: StepStudyStart,
+    finer: &[crate::sim::Trace],
+) {
+    let StepStudyStart { half_step, beta } = start;
+    let Some(beta) = beta else {
+        return;
+    };
+    let trace = &outcome.trace;
+    // h/4 … beyond the two runs above: the sup rate and the band carry the
+    // step-level switching, and three levels were shown not to be in the
+    // asymptotic range (five are the default).
+    let mut by_step = vec![outcome.summary.metrics.clone(), half_step];
+    by_step.extend(finer.iter().map(|t| measure(t, Some(beta))));
+    let steps: Vec<f64> = (0..by_step.len())
+        .map(|k| outcome.scenario.sim.step / 2f64.powi(k as i32))
+        .collect();
+    let series = |pick: &dyn Fn(&RunMetrics) -> Option<[f64; 3]>| -> Option<[StepSeries; 3]> {
+        let v: Vec<[f64; 3]> = by_step.iter().map(pick).collect::<Option<_>>()?;
+        Some(core::array::from_fn(|i| {
+            StepSeries::from_halvings(&v.iter().map(|x| x[i]).collect::<Vec<_>>())
+        }))
+    };
+    let first = &trace.samples[0];
+    let initial_rate = match trace.estimate_kind {
+        Some(crate::control::EstimateKind::LumpedDisturbance) => first.lumped_disturbance_rate,
+        _ => first.disturbance_rate,
+    };
+    outcome.summary.step_convergence = match (
+        series(&|m| m.observer.as_ref().map(|o| o.band)),
+        series(&|m| m.assumption.as_ref().map(|a| a.sup_rate)),
+    ) {
+        (Some(band), Some(sup_rate)) => Some(StepConvergence {
+            steps,
+            band,
+            sup_rate,
+            initial_rate: initial_rate.map(f64::abs).into(),
+        }),
+        _ => None,
+    };
+}
+
+/// Runs one scenario at h and h/2 and measures and bounds it: everything of
+/// [`run_scenario`] but the step study at h/4 … ([`add_step_study`]).
+pub fn run_at_h_and_half(
+    scenario: &Scenario,
+    certificates: &BTreeMap<String, SettlingCertificate>,
+) -> Result<(RunOutcome, StepStudyStart), SimulationError> {
     let built = scenario.build()?;
     let controller = built.controller.as_ref();
     let beta = controller.observer().map(|o| o.law().switching_gain());
-    // The run at h, its step-halving twin at h/2 and, for an observer law,
-    // h/4 … h/2^(levels − 1): independent runs, in parallel (rayon; each is
-    // deterministic, so the thread count changes no number).
-    let levels = if beta.is_some() {
-        options.step_levels()
-    } else {
-        2
-    };
-    let configs: Vec<SimConfig> = (0..levels)
-        .map(|k| SimConfig {
-            step: scenario.sim.step / 2f64.powi(k as i32),
+    let configs: Vec<SimConfig> = [1.0, 2.0]
+        .map(|d| SimConfig {
+            step: scenario.sim.step / d,
             ..scenario.sim
         })
-        .collect();
+        .to_vec();
     let mut runs: Vec<crate::sim::Trace> = configs
         .par_iter()
         .map(|c| built.closed_loop().run(&scenario.initial, c))
         .collect::<Vec<_>>()
         .into_iter()
         .collect::<Result<_, _>>()?;
-    let finer: Vec<crate::sim::Trace> = runs.split_off(2);
     let fine = runs.pop().expect("two runs");
     let trace = runs.pop().expect("two runs");
     let (mut ds, mut dt) = (0.0_f64, 0.0_f64);
@@ -383,43 +470,7 @@ pub fn run_scenario(
         dt = dt.max((p.tau - q.tau).amax());
     }
     let metrics = measure(&trace, beta);
-    let step_convergence = match beta {
-        None => None,
-        Some(_) => {
-            // h/4 … beyond the two runs above: the sup rate and the band
-            // carry the step-level switching, and three levels were shown not
-            // to be in the asymptotic range (five are the default).
-            let mut by_step = vec![metrics.clone(), measure(&fine, beta)];
-            by_step.extend(finer.iter().map(|t| measure(t, beta)));
-            let steps: Vec<f64> = configs.iter().map(|c| c.step).collect();
-            let series =
-                |pick: &dyn Fn(&RunMetrics) -> Option<[f64; 3]>| -> Option<[StepSeries; 3]> {
-                    let v: Vec<[f64; 3]> = by_step.iter().map(pick).collect::<Option<_>>()?;
-                    Some(core::array::from_fn(|i| {
-                        StepSeries::from_halvings(&v.iter().map(|x| x[i]).collect::<Vec<_>>())
-                    }))
-                };
-            let first = &trace.samples[0];
-            let initial_rate = match trace.estimate_kind {
-                Some(crate::control::EstimateKind::LumpedDisturbance) => {
-                    first.lumped_disturbance_rate
-                }
-                _ => first.disturbance_rate,
-            };
-            match (
-                series(&|m| m.observer.as_ref().map(|o| o.band)),
-                series(&|m| m.assumption.as_ref().map(|a| a.sup_rate)),
-            ) {
-                (Some(band), Some(sup_rate)) => Some(StepConvergence {
-                    steps,
-                    band,
-                    sup_rate,
-                    initial_rate: initial_rate.map(f64::abs).into(),
-                }),
-                _ => None,
-            }
-        }
-    };
+    let half_step = measure(&fine, beta);
     let reaching = reaching_time_bound(controller.reaching_law().gains());
     let key = certificate_key(&scenario.fixed_time);
     let cert = certificates
@@ -486,16 +537,19 @@ pub fn run_scenario(
             max_state_difference: ds,
             max_input_difference: dt,
         },
-        step_convergence,
+        step_convergence: None,
         warnings: controller
             .warnings()
             .iter()
             .map(|w| w.to_string())
             .collect(),
     };
-    Ok(RunOutcome {
-        scenario: scenario.clone(),
-        trace,
-        summary,
-    })
+    Ok((
+        RunOutcome {
+            scenario: scenario.clone(),
+            trace,
+            summary,
+        },
+        StepStudyStart { half_step, beta },
+    ))
 }

@@ -9,7 +9,8 @@ use super::beyond::{convergence_figure, uniform_observer_study};
 use super::claims::{fixed_time_claims, judge, FIXED_TIME_CLAIMS};
 use super::csv;
 use super::experiments::{
-    certificates_of, fixed_time_evidence, observer_variant, run_scenario, ReportOptions,
+    add_step_study, certificates_of, finer_traces, fixed_time_evidence, observer_variant,
+    run_at_h_and_half, ReportOptions,
 };
 use super::figures::{self, FigureError};
 use super::markdown::markdown;
@@ -80,6 +81,53 @@ fn mkdir(path: &Path) -> Result<(), ReportError> {
     })
 }
 
+/// The γ = 1.5 observer variants, the fixed-time sweeps and the
+/// uniform-observer study of the report's runs (at h).
+#[allow(clippy::type_complexity)]
+fn variants_and_sweeps(
+    certificates: &BTreeMap<String, crate::certificate::SettlingCertificate>,
+    outcomes: &BTreeMap<String, RunOutcome>,
+    progress: &mut dyn FnMut(&str),
+) -> Result<
+    (
+        Vec<crate::studies::Growth>,
+        Vec<super::schema::ObserverVariant>,
+        Option<super::beyond::BeyondThePaper>,
+    ),
+    ReportError,
+> {
+    let mut variants = Vec::new();
+    for outcome in outcomes.values().filter(|o| o.scenario.observer.is_some()) {
+        progress(&format!(
+            "{}: gamma = 1.5 observer variant",
+            outcome.scenario.name
+        ));
+        variants.push(
+            observer_variant(&outcome.scenario).map_err(|error| ReportError::Run {
+                run: format!("{} (gamma = 1.5)", outcome.scenario.name),
+                error,
+            })?,
+        );
+    }
+    let evidence = fixed_time_evidence(certificates, outcomes, progress).map_err(|error| {
+        ReportError::Run {
+            run: "fixed-time sweeps".into(),
+            error,
+        }
+    })?;
+    if let Some(g) = evidence
+        .iter()
+        .find(|g| !FIXED_TIME_CLAIMS.iter().any(|(id, _, _)| *id == g.claim_id))
+    {
+        return Err(ReportError::UntaggedEvidence(g.claim.clone()));
+    }
+    let beyond = uniform_observer_study(outcomes, progress).map_err(|error| ReportError::Run {
+        run: "uniform-observer sweeps".into(),
+        error,
+    })?;
+    Ok((evidence, variants, beyond))
+}
+
 /// Runs `scenarios`, writes traces, summary and report into `out`, and returns
 /// the outcomes. `progress` is told of each step.
 pub fn run_all(
@@ -90,26 +138,25 @@ pub fn run_all(
 ) -> Result<(BTreeMap<String, RunOutcome>, Summary), ReportError> {
     mkdir(&out.join("traces"))?;
     progress(&format!(
-        "Lemma 1 certificates, then {} runs in parallel (each at h, h/2, and to h/{} with an observer)",
-        scenarios.len(),
-        1 << (options.step_levels() - 1)
+        "Lemma 1 certificates, then {} runs at h and h/2 in parallel",
+        scenarios.len()
     ));
     let certificates = certificates_of(scenarios).map_err(|error| ReportError::Run {
         run: "Lemma 1 certificates".into(),
         error,
     })?;
-    let results: Vec<Result<RunOutcome, ReportError>> = scenarios
+    let run_error = |sc: &Scenario, error| ReportError::Run {
+        run: sc.name.clone(),
+        error,
+    };
+    let coarse: Vec<Result<_, ReportError>> = scenarios
         .par_iter()
-        .map(|sc| {
-            run_scenario(sc, &certificates, options).map_err(|error| ReportError::Run {
-                run: sc.name.clone(),
-                error,
-            })
-        })
+        .map(|sc| run_at_h_and_half(sc, &certificates).map_err(|e| run_error(sc, e)))
         .collect();
     let mut outcomes = BTreeMap::new();
-    for (sc, outcome) in scenarios.iter().zip(results) {
-        let outcome = outcome?;
+    let mut starts = Vec::new();
+    for (sc, run) in scenarios.iter().zip(coarse) {
+        let (outcome, start) = run?;
         let path = out.join("traces").join(format!("{}.csv", sc.name));
         let text = csv::trace_csv(&outcome.trace, 1).map_err(|source| ReportError::Csv {
             path: path.clone(),
@@ -117,50 +164,44 @@ pub fn run_all(
         })?;
         write(&path, &text)?;
         outcomes.insert(sc.name.clone(), outcome);
+        starts.push(start);
+    }
+    let paper = scenarios
+        .iter()
+        .all(|s| Scenario::preset(&s.name).as_ref() == Some(s));
+    // The observer runs' step levels h/4 … go on as rayon tasks beside the
+    // variants and sweeps, which need only the runs at h (the traces and
+    // measurements above); every task is deterministic and its result is
+    // collected in order, so the overlap changes no number.
+    let mut finer: Vec<Option<Result<Vec<crate::sim::Trace>, SimulationError>>> =
+        scenarios.iter().map(|_| None).collect();
+    let mut sweeps = Ok((Vec::new(), Vec::new(), None));
+    rayon::in_place_scope(|s| {
+        for (slot, sc) in finer.iter_mut().zip(scenarios) {
+            s.spawn(move |_| *slot = Some(finer_traces(sc, options)));
+        }
+        if paper && scenarios.len() > 1 {
+            sweeps = variants_and_sweeps(&certificates, &outcomes, progress);
+        }
+        progress(&format!(
+            "the observer runs' step levels h/4 … h/{}",
+            1 << (options.step_levels() - 1)
+        ));
+    });
+    let (fixed_time, observer_variants, beyond) = sweeps?;
+    for ((sc, start), traces) in scenarios.iter().zip(starts).zip(finer) {
+        let traces = traces
+            .expect("every scenario's task ran in the scope")
+            .map_err(|e| run_error(sc, e))?;
+        let outcome = outcomes
+            .get_mut(&sc.name)
+            .expect("every scenario has an outcome");
+        add_step_study(outcome, start, &traces);
     }
     let runs: BTreeMap<String, RunSummary> = outcomes
         .iter()
         .map(|(k, v)| (k.clone(), v.summary.clone()))
         .collect();
-    let paper = scenarios
-        .iter()
-        .all(|s| Scenario::preset(&s.name).as_ref() == Some(s));
-    let (fixed_time, observer_variants, beyond) = if paper && scenarios.len() > 1 {
-        let mut variants = Vec::new();
-        for outcome in outcomes.values().filter(|o| o.scenario.observer.is_some()) {
-            progress(&format!(
-                "{}: gamma = 1.5 observer variant",
-                outcome.scenario.name
-            ));
-            variants.push(observer_variant(&outcome.scenario).map_err(|error| {
-                ReportError::Run {
-                    run: format!("{} (gamma = 1.5)", outcome.scenario.name),
-                    error,
-                }
-            })?);
-        }
-        let evidence =
-            fixed_time_evidence(&certificates, &outcomes, progress).map_err(|error| {
-                ReportError::Run {
-                    run: "fixed-time sweeps".into(),
-                    error,
-                }
-            })?;
-        if let Some(g) = evidence
-            .iter()
-            .find(|g| !FIXED_TIME_CLAIMS.iter().any(|(id, _, _)| *id == g.claim_id))
-        {
-            return Err(ReportError::UntaggedEvidence(g.claim.clone()));
-        }
-        let beyond =
-            uniform_observer_study(&outcomes, progress).map_err(|error| ReportError::Run {
-                run: "uniform-observer sweeps".into(),
-                error,
-            })?;
-        (evidence, variants, beyond)
-    } else {
-        (Vec::new(), Vec::new(), None)
-    };
     let summary = Summary {
         schema: 3,
         integration: Integration::of(&scenarios[0].sim),
