@@ -48,6 +48,42 @@ fn bad_scenarios_and_arguments_give_errors_not_panics() {
 }
 
 #[test]
+fn step_levels_reach_the_summary() {
+    // `--step-levels 3` is accepted and sets the observer run's study: three
+    // steps in summary.json, not the default five (a flag parsed and then
+    // dropped shows here).
+    let dir =
+        std::env::temp_dir().join(format!("asv-fixed-time-cli-levels-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let preset = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/ftdo-ismc.toml"
+    ))
+    .unwrap();
+    let short = dir.join("short.toml");
+    std::fs::write(&short, preset.replace("horizon = 50.0", "horizon = 2.0")).unwrap();
+    let out = dir.join("out");
+    let (code, err) = run(&[
+        "simulate",
+        short.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--step-levels",
+        "3",
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let steps = json["runs"]["ftdo-ismc"]["step_convergence"]["steps"]
+        .as_array()
+        .unwrap_or_else(|| panic!("{json:#}"))
+        .len();
+    assert_eq!(steps, 3);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn bad_arguments_are_refused_with_usage_and_exit_code_2() {
     // A mistyped flag must not fall back to a default: `--outt` once wrote
     // into ./out without a word.
@@ -65,7 +101,7 @@ fn bad_arguments_are_refused_with_usage_and_exit_code_2() {
     for bad in ["2", "8", "x", "3.5"] {
         let (code, err) = run(&["reproduce", "--step-levels", bad, "--out", "unused"]);
         assert!(
-            code == 2 && err.contains("--step-levels") && err.contains(bad),
+            code == 2 && err.contains(&format!("invalid value '{bad}' for '--step-levels <N>'")),
             "{bad}: {err}"
         );
     }

@@ -80,34 +80,50 @@ fn reproduce_writes_every_file() {
         "the undisturbed-law ISMC does not settle under d(t)"
     );
     // The step study's levels run beside the sweeps and are put back per
-    // run: each observer run's level k is that run at h/2^k. Checked at
-    // h/4 (the first level run beside the sweeps) against a run of its own,
-    // on two runs, so a level off by one or another run's traces show.
-    for name in ["ftuo-ismc", "ftdo-ismc-uniform"] {
+    // run: each observer run's level k is that run at h/2^k. Every level's
+    // step is checked on the four runs, and the measured values against runs
+    // of their own at h/4 (the first level run beside the sweeps, on all
+    // four) and at h/16 (the last, on one), so a level out of order or
+    // another run's traces show.
+    let own = |name: &str, k: i32| {
         let sc = Scenario::preset(name).unwrap();
-        let c = summary.runs[name].step_convergence.as_ref().unwrap();
-        assert_eq!(c.steps.len(), asv_fixed_time::sim::STEP_LEVELS);
         let beta = sc
             .observer
             .map(|o| o.beta)
             .or(sc.uniform_observer.map(|u| u.switching_gain()));
-        let quarter = asv_fixed_time::sim::SimConfig {
-            step: sc.sim.step / 4.0,
+        let config = asv_fixed_time::sim::SimConfig {
+            step: sc.sim.step / 2f64.powi(k),
             ..sc.sim
         };
-        let m = asv_fixed_time::report::measurement::measure(&sc.run_with(&quarter).unwrap(), beta);
-        for i in 0..3 {
-            assert_eq!(c.steps[2], quarter.step);
-            assert_eq!(
-                c.sup_rate[i].values[2],
-                m.assumption.as_ref().unwrap().sup_rate[i],
-                "{name} axis {i}"
-            );
-            assert_eq!(
-                c.band[i].values[2],
-                m.observer.as_ref().unwrap().band[i],
-                "{name} axis {i}"
-            );
+        asv_fixed_time::report::measurement::measure(&sc.run_with(&config).unwrap(), beta)
+    };
+    for (name, levels) in [
+        ("ftdo-ismc", &[2][..]),
+        ("ftuo-ismc", &[2, 4]),
+        ("ftdo-ismc-uniform", &[2]),
+        ("ftuo-ismc-uniform", &[2]),
+    ] {
+        let c = summary.runs[name].step_convergence.as_ref().unwrap();
+        let h = Scenario::preset(name).unwrap().sim.step;
+        assert_eq!(c.steps.len(), asv_fixed_time::sim::STEP_LEVELS);
+        for (k, step) in c.steps.iter().enumerate() {
+            assert_eq!(*step, h / 2f64.powi(k as i32), "{name} level {k}");
+        }
+        for &k in levels {
+            let m = own(name, k);
+            for i in 0..3 {
+                let (sup, band) = (&c.sup_rate[i].values, &c.band[i].values);
+                assert_eq!(
+                    sup[k as usize],
+                    m.assumption.as_ref().unwrap().sup_rate[i],
+                    "{name} h/2^{k} axis {i}"
+                );
+                assert_eq!(
+                    band[k as usize],
+                    m.observer.as_ref().unwrap().band[i],
+                    "{name} h/2^{k} axis {i}"
+                );
+            }
         }
     }
     let report_md = std::fs::read_to_string(out.join("report.md")).unwrap();

@@ -370,6 +370,13 @@ pub struct StepStudyStart {
     beta: Option<[f64; 3]>,
 }
 
+impl StepStudyStart {
+    /// Whether the run has an observer, and so a step study beyond h/2.
+    pub fn has_observer(&self) -> bool {
+        self.beta.is_some()
+    }
+}
+
 /// The traces of `scenario` at h/4 … h/2^(levels − 1) for an observer law
 /// (the step study's levels beyond h and h/2), none otherwise; independent
 /// runs, in parallel.

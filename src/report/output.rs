@@ -176,17 +176,31 @@ pub fn run_all(
     let mut finer: Vec<Option<Result<Vec<crate::sim::Trace>, SimulationError>>> =
         scenarios.iter().map(|_| None).collect();
     let mut sweeps = Ok((Vec::new(), Vec::new(), None));
+    let observer_runs = starts.iter().filter(|s| s.has_observer()).count();
+    let levels = format!(
+        "{observer_runs} observer runs' step levels h/4 … h/{}",
+        1 << (options.step_levels() - 1)
+    );
+    let sweeping = paper && scenarios.len() > 1;
+    if observer_runs > 0 {
+        // With the sweeps, the phases below run beside these levels, and
+        // their times include them (--timings).
+        progress(&if sweeping {
+            format!("{levels}, beside the variants and sweeps")
+        } else {
+            levels.clone()
+        });
+    }
     rayon::in_place_scope(|s| {
         for (slot, sc) in finer.iter_mut().zip(scenarios) {
             s.spawn(move |_| *slot = Some(finer_traces(sc, options)));
         }
-        if paper && scenarios.len() > 1 {
+        if sweeping {
             sweeps = variants_and_sweeps(&certificates, &outcomes, progress);
+            if observer_runs > 0 {
+                progress(&format!("{levels}: the last of them"));
+            }
         }
-        progress(&format!(
-            "the observer runs' step levels h/4 … h/{}",
-            1 << (options.step_levels() - 1)
-        ));
     });
     let (fixed_time, observer_variants, beyond) = sweeps?;
     for ((sc, start), traces) in scenarios.iter().zip(starts).zip(finer) {
