@@ -105,6 +105,16 @@ fn reproduce_writes_every_file() {
     ] {
         let c = summary.runs[name].step_convergence.as_ref().unwrap();
         let h = Scenario::preset(name).unwrap().sim.step;
+        // |rate(0)|: Φ̇(0) for the FTUO (Assumption 2), ḋ(0) for the FTDO
+        // (Assumption 1), from a run of its own.
+        let first = &Scenario::preset(name).unwrap().run().unwrap().samples[0];
+        let rate0 = if name.starts_with("ftuo") {
+            first.lumped_disturbance_rate
+        } else {
+            first.disturbance_rate
+        };
+        let rate0: [f64; 3] = rate0.map(f64::abs).into();
+        assert_eq!(c.initial_rate, rate0, "{name}");
         assert_eq!(c.steps.len(), asv_fixed_time::sim::STEP_LEVELS);
         for (k, step) in c.steps.iter().enumerate() {
             assert_eq!(*step, h / 2f64.powi(k as i32), "{name} level {k}");
