@@ -83,8 +83,8 @@ fn reproduce_writes_every_file() {
     // run: each observer run's level k is that run at h/2^k. Every level's
     // step is checked on the four runs, and the measured values against runs
     // of their own at h/4 (the first level run beside the sweeps, on all
-    // four) and at h/16 (the last, on one), so a level out of order or
-    // another run's traces show.
+    // four), at h/16 (the last, on one) and at h/2 (the twin, on one), so a
+    // level out of order, a twin run at h, or another run's traces show.
     let own = |name: &str, k: i32| {
         let sc = Scenario::preset(name).unwrap();
         let beta = sc
@@ -98,7 +98,7 @@ fn reproduce_writes_every_file() {
         asv_fixed_time::report::measurement::measure(&sc.run_with(&config).unwrap(), beta)
     };
     for (name, levels) in [
-        ("ftdo-ismc", &[2][..]),
+        ("ftdo-ismc", &[1, 2][..]),
         ("ftuo-ismc", &[2, 4]),
         ("ftdo-ismc-uniform", &[2]),
         ("ftuo-ismc-uniform", &[2]),
