@@ -626,7 +626,9 @@ pub fn observer_growth(sweep: &ObserverErrorSweep) -> Result<Growth, SimulationE
             -observer.estimate_rate_axis(axis, x[0]) + rate,
         )
     };
-    let f = |t: f64, x: &Vector2<f64>| error_rate(x, kappa * (omega * t).cos());
+    // ḋ(t) = κ cos(ωt), the rate of a sinusoidal disturbance of (42).
+    let disturbance_rate = |t: f64| kappa * (omega * t).cos();
+    let f = |t: f64, x: &Vector2<f64>| error_rate(x, disturbance_rate(t));
     let tolerances = AdaptiveTolerances {
         rtol: 1e-10,
         atol: 1e-10 * threshold,
@@ -639,9 +641,9 @@ pub fn observer_growth(sweep: &ObserverErrorSweep) -> Result<Growth, SimulationE
         let horizon = 3.0 * c / beta + 10.0 + OBSERVER_SETTLING_WINDOW;
         let (mut t, mut x, mut last_above) = (0.0, Vector2::new(0.0, c), 0.0);
         let mut fixed_steps = 0usize;
-        // The fixed steps' right-hand side, with ḋ(t) = κ cos(ωt) once per
-        // distinct stage time (two cosines a step, the same numbers as `f`).
-        let rate = StageMemo::new(|t: f64| kappa * (omega * t).cos());
+        // The fixed steps' right-hand side, with ḋ(t) once per distinct
+        // stage time (two cosines a step, the same numbers as `f`).
+        let rate = StageMemo::new(disturbance_rate);
         let fixed = |t: f64, x: &Vector2<f64>| error_rate(x, rate.at(t));
         while t < horizon {
             if measure(&x) >= enter {

@@ -14,17 +14,26 @@ fn run(args: &[&str]) -> (i32, String) {
     )
 }
 
+/// A fresh directory `asv-fixed-time-cli-{tag}-PID` holding `file.toml`,
+/// the committed preset `preset` with `from` replaced by `to`.
+fn edited_preset(tag: &str, preset: &str, from: &str, to: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("asv-fixed-time-cli-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("scenarios")
+            .join(format!("{preset}.toml")),
+    )
+    .unwrap();
+    assert!(text.contains(from), "{preset}: no `{from}` to edit");
+    std::fs::write(dir.join("file.toml"), text.replace(from, to)).unwrap();
+    dir
+}
+
 #[test]
 fn bad_scenarios_and_arguments_give_errors_not_panics() {
-    let dir = std::env::temp_dir().join(format!("asv-fixed-time-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let preset = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/scenarios/ismc-case1.toml"
-    ))
-    .unwrap();
-    let bad = dir.join("bad.toml");
-    std::fs::write(&bad, preset.replace("alpha = 0.5", "alpha = 1.5")).unwrap();
+    let dir = edited_preset("bad", "ismc-case1", "alpha = 0.5", "alpha = 1.5");
+    let bad = dir.join("file.toml");
     let out = dir.join("out");
     let (code, err) = run(&[
         "simulate",
@@ -52,16 +61,8 @@ fn step_levels_reach_the_summary() {
     // `--step-levels 3` is accepted and sets the observer run's study: three
     // steps in summary.json, not the default five (a flag parsed and then
     // dropped shows here).
-    let dir =
-        std::env::temp_dir().join(format!("asv-fixed-time-cli-levels-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let preset = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/scenarios/ftdo-ismc.toml"
-    ))
-    .unwrap();
-    let short = dir.join("short.toml");
-    std::fs::write(&short, preset.replace("horizon = 50.0", "horizon = 2.0")).unwrap();
+    let dir = edited_preset("levels", "ftdo-ismc", "horizon = 50.0", "horizon = 2.0");
+    let short = dir.join("file.toml");
     let out = dir.join("out");
     let (code, err) = run(&[
         "simulate",

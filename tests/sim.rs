@@ -339,13 +339,13 @@ fn the_stage_memo_gives_the_plain_values_twice_a_step() {
         t += h;
     }
     assert_eq!(calls.get(), 2 * n + 1);
-    // A time one ulp away is another time.
-    let v = memo.at(t);
-    assert_eq!(
-        memo.at(f64::from_bits(t.to_bits() + 1)),
-        (3.0 * f64::from_bits(t.to_bits() + 1)).cos()
-    );
-    assert_eq!(memo.at(t), v);
+    // A time one ulp away is another time: it is evaluated, and so is the
+    // way back (cos may round both to one value, so the count decides).
+    memo.at(t);
+    let before = calls.get();
+    memo.at(f64::from_bits(t.to_bits() + 1));
+    memo.at(t);
+    assert_eq!(calls.get(), before + 2);
 }
 
 #[test]

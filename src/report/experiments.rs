@@ -19,6 +19,11 @@ use crate::control::{EstimateKind, FixedTimeLaw, Lemma1Form, ObserverLaw};
 use crate::error::ParameterError;
 use crate::scenario::{Law, Scenario};
 use crate::sim::{SimConfig, SimulationError, StepSeries, STEP_LEVELS};
+use crate::studies::{
+    closed_loop_growth, lemma1_growth, measured_reaching_time, observer_growth, reaching_growth,
+    ClosedLoopSweep, ErrorKind, Growth, Lemma1Sweep, ObserverErrorSweep,
+};
+use crate::verdict::within;
 
 /// What `reproduce` and `simulate` compute beyond the runs themselves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -63,11 +68,6 @@ impl ReportOptions {
         self.step_levels
     }
 }
-use crate::studies::{
-    closed_loop_growth, lemma1_growth, measured_reaching_time, observer_growth, reaching_growth,
-    ClosedLoopSweep, ErrorKind, Growth, Lemma1Sweep, ObserverErrorSweep,
-};
-use crate::verdict::within;
 
 /// κ of the observer bound after (30)/(38) for one run: |aᵢωᵢ| of the
 /// disturbance model for the FTDO (Assumption 1), where the model gives it;
@@ -360,6 +360,14 @@ pub fn run_scenario(
     Ok(outcome)
 }
 
+/// The settings of step level k of a run: its step h/2^k, the rest as given.
+fn at_level(sim: &SimConfig, k: usize) -> SimConfig {
+    SimConfig {
+        step: sim.step / 2f64.powi(k as i32),
+        ..*sim
+    }
+}
+
 /// What a step study keeps of a run at h and h/2 ([`run_at_h_and_half`])
 /// for [`add_step_study`].
 #[derive(Debug, Clone)]
@@ -392,11 +400,9 @@ pub fn finer_traces(
         .collect::<Vec<usize>>()
         .par_iter()
         .map(|&k| {
-            let c = SimConfig {
-                step: scenario.sim.step / 2f64.powi(k as i32),
-                ..scenario.sim
-            };
-            built.closed_loop().run(&scenario.initial, &c)
+            built
+                .closed_loop()
+                .run(&scenario.initial, &at_level(&scenario.sim, k))
         })
         .collect::<Vec<_>>()
         .into_iter()
@@ -421,7 +427,7 @@ pub fn add_step_study(
     let mut by_step = vec![outcome.summary.metrics.clone(), half_step];
     by_step.extend(finer.iter().map(|t| measure(t, Some(beta))));
     let steps: Vec<f64> = (0..by_step.len())
-        .map(|k| outcome.scenario.sim.step / 2f64.powi(k as i32))
+        .map(|k| at_level(&outcome.scenario.sim, k).step)
         .collect();
     let series = |pick: &dyn Fn(&RunMetrics) -> Option<[f64; 3]>| -> Option<[StepSeries; 3]> {
         let v: Vec<[f64; 3]> = by_step.iter().map(pick).collect::<Option<_>>()?;
@@ -457,12 +463,7 @@ pub fn run_at_h_and_half(
     let built = scenario.build()?;
     let controller = built.controller.as_ref();
     let beta = controller.observer().map(|o| o.law().switching_gain());
-    let configs: Vec<SimConfig> = [1.0, 2.0]
-        .map(|d| SimConfig {
-            step: scenario.sim.step / d,
-            ..scenario.sim
-        })
-        .to_vec();
+    let configs: Vec<SimConfig> = (0..2).map(|k| at_level(&scenario.sim, k)).collect();
     let mut runs: Vec<crate::sim::Trace> = configs
         .par_iter()
         .map(|c| built.closed_loop().run(&scenario.initial, c))
