@@ -50,7 +50,7 @@ fn sampled(c: &mut Criterion) {
     // One 20 ms sample (50 Hz) of FTUO-ISMC with 1 ms RK4 sub-steps.
     let sc = Scenario::preset("ftuo-ismc").unwrap();
     let built = sc.build().unwrap();
-    let mut law = SampledController::new(built.controller, 1e-3).unwrap();
+    let mut law = SampledController::new(built.controller.as_ref(), 1e-3).unwrap();
     let y = Measurement {
         eta: Vector3::new(1.2, 1.9, 0.8),
         nu: Vector3::new(0.1, 0.0, 0.05),

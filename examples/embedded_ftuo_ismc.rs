@@ -14,7 +14,7 @@ use asv_fixed_time::control::{
 };
 use asv_fixed_time::disturbance::{Disturbance, SinusoidalDisturbance};
 use asv_fixed_time::error::ParameterError;
-use asv_fixed_time::reference::{PeriodicThrust, ReferenceModel};
+use asv_fixed_time::reference::{PeriodicThrust, ReferenceModel, ReferenceModelSpec};
 use asv_fixed_time::vessel::Vessel;
 use nalgebra::{SVector, Vector3};
 
@@ -35,14 +35,14 @@ fn main() -> Result<(), ParameterError> {
     let period = 0.02; // 50 Hz
                        // The desired trajectory (13)–(14), from η_d(0) = [1, 2, π/4], ν_d(0) = 0.
     let pi = core::f64::consts::PI;
-    let mut reference = ReferenceModel::new(
-        vessel,
-        PeriodicThrust::paper(),
-        0.0,
-        Vector3::new(1.0, 2.0, pi / 4.0),
-        Vector3::zeros(),
-        1e-3,
-    )?;
+    let mut reference = ReferenceModel::new(ReferenceModelSpec {
+        model: vessel,
+        thrust: PeriodicThrust::paper(),
+        t0: 0.0,
+        eta_d: Vector3::new(1.0, 2.0, pi / 4.0),
+        nu_d: Vector3::zeros(),
+        max_step: 1e-3,
+    })?;
     // The "real" vessel: η(0) = [2, 1, π/2], ν(0) = 0, under d(t) of (42).
     let disturbance = SinusoidalDisturbance::paper();
     let mut x = SVector::<f64, 6>::from_column_slice(&[2.0, 1.0, pi / 2.0, 0.0, 0.0, 0.0]);
@@ -60,7 +60,7 @@ fn main() -> Result<(), ParameterError> {
         if k % 50 == 0 {
             println!(
                 "{t:8.1}   {:18.3e}   [{:8.2}, {:8.2}, {:8.2}]",
-                (y.eta - desired.eta).amax(),
+                (y.eta - desired.eta()).amax(),
                 tau[0],
                 tau[1],
                 tau[2]

@@ -4,8 +4,12 @@
 //! Tracking Control of Autonomous Surface Vehicle with Model Uncertainties and
 //! Disturbances", *Complexity* 2020, article 3281368.
 //!
-//! Layers 0–5 are the embeddable core: they build without std
-//! (`--no-default-features`, no allocation); layers 6 and up need std.
+//! Layers 0–5 are the embeddable core, the `#![no_std]`, allocation-free
+//! crate `asv-fixed-time-core` (`crates/asv-fixed-time-core`), re-exported
+//! here at the same paths: `asv_fixed_time::control::FtuoIsmc` is
+//! `asv_fixed_time_core::control::FtuoIsmc`. Layers 6 and up are this crate;
+//! the report and the study engine need the feature `report` (plotters), the
+//! command-line tool `cli` (clap, indicatif, anyhow); both are on by default.
 //!
 //! Layers, bottom to top; each module imports only from the ones above it
 //! in this table (`tests/architecture.rs` checks it; `docs/architecture.md`
@@ -45,33 +49,22 @@
 //! code follows the reading in `docs/errata.md` of this repository, and each such
 //! place cites its entry (`errata E1` … `E17` for misprints, `R1` … `R7` for readings).
 #![warn(missing_docs)]
-#![cfg_attr(not(feature = "std"), no_std)]
 
-// The embeddable core: no_std, no allocation.
-pub mod control;
-pub mod disturbance;
-pub mod error;
-pub mod geometry;
-pub mod ode;
-pub mod reference;
-pub mod scalar;
-pub mod transform;
-pub mod vessel;
+// The embeddable core (no_std, no allocation), at today's paths.
+pub use asv_fixed_time_core::{
+    control, disturbance, error, geometry, ode, reference, scalar, transform, vessel,
+};
 
-// Analysis and tools: std.
-#[cfg(feature = "std")]
+// Simulation, analysis, studies, scenario files.
 pub mod bounds;
-#[cfg(feature = "std")]
 pub mod certificate;
-#[cfg(feature = "std")]
-pub mod report;
-#[cfg(feature = "std")]
 pub mod scenario;
-#[cfg(feature = "std")]
 pub mod sim;
-#[cfg(feature = "std")]
 pub mod studies;
-#[cfg(feature = "std")]
-pub mod sweep;
-#[cfg(feature = "std")]
 pub mod verdict;
+
+// The Section 5 report, its figures and the study engine.
+#[cfg(feature = "report")]
+pub mod report;
+#[cfg(feature = "report")]
+pub mod sweep;

@@ -652,7 +652,7 @@ impl Scenario {
             built.model,
             built.thrust,
             built.disturbance.as_ref(),
-            built.controller,
+            built.controller.as_ref(),
             limits,
             &self.initial,
             config,

@@ -1,11 +1,18 @@
-//! The layers of the crate point one way (docs/architecture.md): every
-//! `crate::<module>` a source file names, in code or in a doc link, belongs
-//! to a lower layer than the file's own module. A new upward import, or a
-//! cycle between two modules, fails here with the file and the line.
+//! The layers point one way (docs/architecture.md), across both crates:
+//! every module a source file names — `crate::<module>`, `super::…` resolved
+//! to the module it reaches, in code and in doc links — belongs to a lower
+//! layer than the file's own module; inside a folder module, the files'
+//! imports of each other form no cycle; the no_std core
+//! (crates/asv-fixed-time-core) names neither std nor the root crate. A new
+//! upward import, a `super::` that climbs a layer, a cycle between two
+//! files of one module or a std path in the core fails here with the file
+//! and the line.
 
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-/// Bottom to top; a module may use only modules of lower layers.
+/// Bottom to top; a module may use only modules of lower layers. Layers
+/// 0–5 are the core crate, the rest the root crate.
 const LAYERS: [&[&str]; 13] = [
     &["error", "scalar", "ode"],
     &["geometry"],
@@ -22,6 +29,9 @@ const LAYERS: [&[&str]; 13] = [
     &["sweep"],
 ];
 
+/// The layers the core crate holds.
+const CORE_LAYERS: usize = 6;
+
 fn layer(module: &str) -> Option<usize> {
     LAYERS.iter().position(|l| l.contains(&module))
 }
@@ -37,78 +47,344 @@ fn sources(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
-#[test]
-fn every_module_imports_only_from_the_layers_below_it() {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let mut files = Vec::new();
-    sources(&src, &mut files);
-    let mut violations = Vec::new();
-    let mut checked = 0;
-    for file in &files {
-        let relative = file.strip_prefix(&src).unwrap();
-        let top = relative
-            .components()
-            .next()
-            .unwrap()
-            .as_os_str()
-            .to_string_lossy()
-            .trim_end_matches(".rs")
-            .to_string();
-        if top == "lib" || top == "main" {
-            continue; // the crate root and the CLI sit above every layer
+/// The module path of a file relative to its crate's `src/`:
+/// `a.rs` → [a], `a/mod.rs` → [a], `a/b.rs` → [a, b].
+fn module_path(relative: &Path) -> Vec<String> {
+    let mut parts: Vec<String> = relative
+        .components()
+        .map(|c| {
+            c.as_os_str()
+                .to_string_lossy()
+                .trim_end_matches(".rs")
+                .to_string()
+        })
+        .collect();
+    if parts.last().is_some_and(|p| p == "mod") {
+        parts.pop();
+    }
+    parts
+}
+
+fn ident_at(text: &str) -> String {
+    text.chars()
+        .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+        .collect()
+}
+
+/// Every module path one line reaches through `crate::` or `super::`, as
+/// absolute paths from the crate root (at most two segments are kept).
+fn references(own: &[String], line: &str) -> Vec<Vec<String>> {
+    let mut found = Vec::new();
+    let bytes = line.as_bytes();
+    for (pos, _) in line.match_indices("crate::") {
+        // `$crate::` in a macro is the crate itself too.
+        if pos > 0 && (bytes[pos - 1].is_ascii_alphanumeric() || bytes[pos - 1] == b'_') {
+            continue;
         }
-        let own = layer(&top).unwrap_or_else(|| panic!("{top} is in no layer of LAYERS"));
-        let text = std::fs::read_to_string(file).unwrap();
-        for (n, line) in text.lines().enumerate() {
-            for (pos, _) in line.match_indices("crate::") {
-                let rest = &line[pos + "crate::".len()..];
-                let name: String = rest
-                    .chars()
-                    .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
-                    .collect();
-                if name.is_empty() || name == top {
-                    continue;
-                }
-                checked += 1;
-                match layer(&name) {
-                    Some(l) if l < own => {}
-                    Some(l) => violations.push(format!(
-                        "src/{}:{}: {top} (layer {own}) uses crate::{name} (layer {l})",
-                        relative.display(),
-                        n + 1
-                    )),
-                    None => violations.push(format!(
-                        "src/{}:{}: crate::{name} is in no layer",
-                        relative.display(),
-                        n + 1
-                    )),
+        let rest = &line[pos + "crate::".len()..];
+        let first = ident_at(rest);
+        let mut path = vec![first.clone()];
+        if let Some(after) = rest[first.len()..].strip_prefix("::") {
+            path.push(ident_at(after));
+        }
+        found.push(path);
+    }
+    for (pos, _) in line.match_indices("super::") {
+        // Count only the first `super` of a chain `super::super::x`.
+        if pos >= 2 && &line[pos - 2..pos] == "::" {
+            continue;
+        }
+        if pos > 0 && (bytes[pos - 1].is_ascii_alphanumeric() || bytes[pos - 1] == b'_') {
+            continue;
+        }
+        let mut rest = &line[pos..];
+        let mut base = own.to_vec();
+        while let Some(r) = rest.strip_prefix("super::") {
+            base.pop();
+            rest = r;
+        }
+        let mut path = base;
+        path.push(ident_at(rest));
+        if let Some(after) = rest[ident_at(rest).len()..].strip_prefix("::") {
+            path.push(ident_at(after));
+        }
+        found.push(path);
+    }
+    found
+}
+
+/// What the scan of one crate found: violations and references checked.
+#[derive(Default)]
+struct Scan {
+    violations: Vec<String>,
+    checked: usize,
+    /// Per folder module, its files' imports of each other.
+    siblings: BTreeMap<String, BTreeSet<(String, String)>>,
+    /// Per folder module, the items its mod.rs re-exports and their file.
+    reexports: BTreeMap<String, BTreeMap<String, String>>,
+}
+
+/// `pub use file::{A, B};` and `pub use file::A;` of a mod.rs: item → file.
+fn reexports_of(text: &str) -> BTreeMap<String, String> {
+    let mut map = BTreeMap::new();
+    for statement in text.split(';') {
+        let Some(rest) = statement.trim_start().strip_prefix("pub use ") else {
+            continue;
+        };
+        let file = ident_at(rest);
+        let Some(items) = rest[file.len()..].strip_prefix("::") else {
+            continue;
+        };
+        let items = items.trim().trim_start_matches('{').trim_end_matches('}');
+        for item in items
+            .split(',')
+            .map(str::trim)
+            .filter(|i| !i.is_empty() && *i != "*")
+        {
+            let name = item.rsplit(" as ").next().unwrap_or(item);
+            map.insert(ident_at(name), file.clone());
+        }
+    }
+    map
+}
+
+fn scan_file(crate_name: &str, relative: &Path, text: &str, core: bool, scan: &mut Scan) {
+    let own = module_path(relative);
+    let top = own[0].clone();
+    if top == "lib" || top == "main" {
+        return; // the crate roots and the CLI sit above every layer
+    }
+    if own.len() == 1 && relative.ends_with("mod.rs") {
+        scan.reexports
+            .insert(format!("{crate_name}/{top}"), reexports_of(text));
+    }
+    let Some(own_layer) = layer(&top) else {
+        scan.violations.push(format!(
+            "{crate_name}/{}: {top} is in no layer",
+            relative.display()
+        ));
+        return;
+    };
+    if core != (own_layer < CORE_LAYERS) {
+        scan.violations.push(format!(
+            "{crate_name}/{}: {top} (layer {own_layer}) is in the wrong crate",
+            relative.display()
+        ));
+    }
+    for (n, line) in text.lines().enumerate() {
+        let at = format!("{crate_name}/{}:{}", relative.display(), n + 1);
+        if core && !line.trim_start().starts_with("//") {
+            for bad in ["std::", "asv_fixed_time::", "alloc::"] {
+                let hit = line.match_indices(bad).any(|(p, _)| {
+                    p == 0
+                        || !line.as_bytes()[p - 1].is_ascii_alphanumeric()
+                            && line.as_bytes()[p - 1] != b'_'
+                });
+                if hit {
+                    scan.violations
+                        .push(format!("{at}: the no_std core names {bad}"));
                 }
             }
         }
+        for path in references(&own, line) {
+            let Some(target) = path.first().filter(|t| !t.is_empty()) else {
+                continue;
+            };
+            scan.checked += 1;
+            if *target == top {
+                if own.len() > 1 {
+                    if let Some(sibling) = path.get(1).filter(|s| !s.is_empty() && **s != own[1]) {
+                        scan.siblings
+                            .entry(format!("{crate_name}/{top}"))
+                            .or_default()
+                            .insert((own[1].clone(), sibling.clone()));
+                    }
+                }
+                continue;
+            }
+            match layer(target) {
+                Some(l) if l < own_layer => {}
+                Some(l) => scan.violations.push(format!(
+                    "{at}: {top} (layer {own_layer}) uses {target} (layer {l})"
+                )),
+                None => {} // an item of the crate root (a re-export, a macro)
+            }
+        }
     }
-    assert!(
-        checked > 50,
-        "only {checked} references seen: is the scan broken?"
+}
+
+/// The cycles among the files of one folder module (edges `from → to`).
+fn cycles(edges: &BTreeSet<(String, String)>) -> Vec<String> {
+    fn reach(
+        from: &str,
+        to: &str,
+        edges: &BTreeSet<(String, String)>,
+        seen: &mut BTreeSet<String>,
+    ) -> bool {
+        edges
+            .iter()
+            .filter(|(a, _)| a == from)
+            .any(|(_, b)| b == to || (seen.insert(b.clone()) && reach(b, to, edges, seen)))
+    }
+    edges
+        .iter()
+        .filter(|(a, b)| reach(b, a, edges, &mut BTreeSet::new()))
+        .map(|(a, b)| format!("{a} -> {b}"))
+        .collect()
+}
+
+fn scan_crate(crate_name: &str, src: &Path, core: bool, scan: &mut Scan) {
+    let mut files = Vec::new();
+    sources(src, &mut files);
+    for file in &files {
+        let relative = file.strip_prefix(src).unwrap();
+        let text = std::fs::read_to_string(file).unwrap();
+        scan_file(crate_name, relative, &text, core, scan);
+    }
+}
+
+fn scan_workspace() -> Scan {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut scan = Scan::default();
+    scan_crate("src", &root.join("src"), false, &mut scan);
+    scan_crate(
+        "crates/asv-fixed-time-core/src",
+        &root.join("crates/asv-fixed-time-core/src"),
+        true,
+        &mut scan,
     );
-    assert!(violations.is_empty(), "{}", violations.join("\n"));
+    for (module, edges) in &scan.siblings {
+        // An item the folder's mod.rs re-exports stands for its file.
+        let files = scan.reexports.get(module).cloned().unwrap_or_default();
+        let edges: BTreeSet<(String, String)> = edges
+            .iter()
+            .map(|(a, b)| {
+                (
+                    a.clone(),
+                    files.get(b).cloned().unwrap_or_else(|| b.clone()),
+                )
+            })
+            .filter(|(a, b)| a != b)
+            .collect();
+        for cycle in cycles(&edges) {
+            scan.violations
+                .push(format!("{module}: the files import each other: {cycle}"));
+        }
+    }
+    scan
 }
 
 #[test]
-fn every_module_of_the_crate_root_is_in_a_layer() {
-    let lib = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/src/lib.rs")).unwrap();
-    let modules: Vec<&str> = lib
-        .lines()
-        .filter_map(|l| l.strip_prefix("pub mod "))
-        .map(|l| l.trim_end_matches(';'))
-        .collect();
-    assert!(modules.len() >= 15, "{modules:?}");
-    for m in &modules {
-        assert!(layer(m).is_some(), "module {m} is in no layer");
+fn every_module_imports_only_from_the_layers_below_it() {
+    let scan = scan_workspace();
+    assert!(
+        scan.checked > 200,
+        "only {} references seen: is the scan broken?",
+        scan.checked
+    );
+    assert!(scan.violations.is_empty(), "{}", scan.violations.join("\n"));
+}
+
+#[test]
+fn a_planted_super_import_that_climbs_a_layer_fails() {
+    // A file of `sim` (layer 6) that reaches the report (layer 11) through
+    // `super::`, a core file that names std, and two report files that
+    // import each other: each must be reported.
+    let mut scan = Scan::default();
+    scan_file(
+        "src",
+        Path::new("sim/planted.rs"),
+        "use super::super::report::markdown;\n",
+        false,
+        &mut scan,
+    );
+    scan_file(
+        "src",
+        Path::new("bounds.rs"),
+        "use super::sweep::Study;\n",
+        false,
+        &mut scan,
+    );
+    scan_file(
+        "core",
+        Path::new("control/planted.rs"),
+        "use std::vec::Vec;\n",
+        true,
+        &mut scan,
+    );
+    scan_file(
+        "src",
+        Path::new("report/a.rs"),
+        "use super::b::X;\n",
+        false,
+        &mut scan,
+    );
+    scan_file(
+        "src",
+        Path::new("report/b.rs"),
+        "use crate::report::a::Y;\n",
+        false,
+        &mut scan,
+    );
+    let report_cycles = cycles(&scan.siblings["src/report"]);
+    assert_eq!(scan.violations.len(), 3, "{:?}", scan.violations);
+    assert!(scan.violations[0].contains("sim (layer 6) uses report (layer 11)"));
+    assert!(scan.violations[1].contains("bounds (layer 7) uses sweep (layer 12)"));
+    assert!(scan.violations[2].contains("names std::"));
+    assert_eq!(report_cycles, ["a -> b", "b -> a"]);
+    // Through an item the module's mod.rs re-exports from a file.
+    let map = reexports_of("pub mod a;\npub use a::{Options, run as go};\npub use b::*;\n");
+    assert_eq!(map.get("Options").map(String::as_str), Some("a"));
+    assert_eq!(map.get("go").map(String::as_str), Some("a"));
+    assert_eq!(map.len(), 2);
+    // Downward and sideways-within-a-module imports pass.
+    let mut ok = Scan::default();
+    scan_file(
+        "src",
+        Path::new("sim/planted.rs"),
+        "use super::metrics::x; use crate::control::Ismc;\n",
+        false,
+        &mut ok,
+    );
+    assert!(ok.violations.is_empty(), "{:?}", ok.violations);
+}
+
+#[test]
+fn every_module_of_the_crate_roots_is_in_a_layer() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let core = std::fs::read_to_string(root.join("crates/asv-fixed-time-core/src/lib.rs")).unwrap();
+    let lib = std::fs::read_to_string(root.join("src/lib.rs")).unwrap();
+    let declared = |text: &str| -> Vec<String> {
+        text.lines()
+            .filter_map(|l| l.strip_prefix("pub mod "))
+            .map(|l| l.trim_end_matches(';').to_string())
+            .collect()
+    };
+    let core_modules = declared(&core);
+    let root_modules = declared(&lib);
+    for (i, l) in LAYERS.iter().enumerate() {
+        for m in l.iter() {
+            let (modules, which) = if i < CORE_LAYERS {
+                (&core_modules, "the core")
+            } else {
+                (&root_modules, "the root crate")
+            };
+            assert!(
+                modules.iter().any(|x| x == m),
+                "layer {i} names {m}, which {which} does not declare"
+            );
+            // The root re-exports every core module at its old path.
+            if i < CORE_LAYERS {
+                assert!(
+                    lib.contains(&format!(" {m},"))
+                        || lib.contains(&format!(" {m}\n"))
+                        || lib.contains(&format!("{m},")),
+                    "src/lib.rs does not re-export {m}"
+                );
+            }
+        }
     }
-    for l in LAYERS.iter().flat_map(|l| l.iter()) {
-        assert!(
-            modules.contains(l),
-            "layer names {l}, which lib.rs does not declare"
-        );
+    for m in core_modules.iter().chain(&root_modules) {
+        assert!(layer(m).is_some(), "module {m} is in no layer");
     }
 }

@@ -86,15 +86,14 @@ fn auto_jacobian(
         |x: SVector<D6, 6>| {
             let eta_e = x.fixed_rows::<3>(0).into_owned();
             let sigma_e = x.fixed_rows::<3>(3).into_owned();
-            let yd = Desired {
-                eta: c(&p.yd.eta),
-                nu: c(&p.yd.nu),
-                thrust: c(&p.yd.thrust),
-                theta: c(&p.yd.theta),
-                rotation: p.yd.rotation.map(D6::from_re),
-            };
-            let eta = yd.eta + eta_e;
-            let sigma = rotation(yd.eta[2]) * yd.nu + sigma_e;
+            let yd = Desired::from_parts(
+                c(&p.yd.eta()),
+                c(&p.yd.nu()),
+                c(&p.yd.thrust()),
+                c(&p.yd.theta()),
+            );
+            let eta = yd.eta() + eta_e;
+            let sigma = rotation(yd.eta()[2]) * yd.nu() + sigma_e;
             let y = Measurement {
                 eta,
                 nu: rotation(eta[2]).transpose() * sigma,
@@ -298,7 +297,7 @@ fn sampled_controller_holds_thrust_and_tracks() {
             x.fixed_rows::<3>(9).into_owned(),
             thrust.thrust(t),
         );
-        let z_before = sampled.state().map(|s| s.z).unwrap_or_default();
+        let z_before = sampled.state().copied().unwrap_or_default();
         let tau = sampled.step(period, &y, &yd).unwrap();
         assert_eq!(tau, sampled.held_thrust());
         if k < 3 {
@@ -312,14 +311,14 @@ fn sampled_controller_holds_thrust_and_tracks() {
                         .controller()
                         .fixed_time_law()
                         .output(&e.eta_e, &e.sigma_e);
-            let z = sampled.state().unwrap().z;
+            let z = *sampled.state().unwrap();
             assert!(
                 (z - expected).amax() <= 1e-14 * expected.amax().max(1.0),
                 "{z} vs {expected}"
             );
         }
         if t > 8.0 {
-            worst_late = worst_late.max((y.eta - yd.eta).amax());
+            worst_late = worst_late.max((y.eta - yd.eta()).amax());
         }
         for j in 0..sub {
             let f = |t: f64, x: &SVector<f64, 12>| {
@@ -366,8 +365,9 @@ fn sampled_controller_input_errors_name_their_field() {
     let mut y_nan = y;
     y_nan.nu[1] = f64::NAN;
     assert_eq!(c.step(0.02, &y_nan, &yd).unwrap_err().field, "nu[1]");
-    let mut yd_inf = yd;
-    yd_inf.theta[2] = f64::INFINITY;
+    let mut theta = yd.theta();
+    theta[2] = f64::INFINITY;
+    let yd_inf = Desired::from_parts(yd.eta(), yd.nu(), yd.thrust(), theta);
     assert_eq!(c.step(0.02, &y, &yd_inf).unwrap_err().field, "theta_d[2]");
     // Nothing was advanced by the rejected calls.
     assert!(c.state().is_none());
@@ -380,10 +380,23 @@ fn sampled_controller_input_errors_name_their_field() {
     assert!(c.state().is_none());
     assert_eq!(c.time(), 5.0);
     assert_eq!(c.reset(f64::NAN).unwrap_err().field, "t0");
+    // The ISMC's own state is z of (22); the packed state of a law chosen
+    // at run time names its three parts.
+    assert_eq!(
+        c.set_state(Vector3::new(0.0, f64::NAN, 0.0))
+            .unwrap_err()
+            .field,
+        "z[1]"
+    );
+    let packed: Box<dyn SimulatedController> = Box::new(law());
+    let mut c = SampledController::new(packed.as_ref(), 1e-3).unwrap();
     let mut xc = ControllerState::default();
     xc.estimate[0] = f64::NAN;
     assert_eq!(c.set_state(xc).unwrap_err().field, "estimate[0]");
     xc.estimate[0] = 1.0;
+    xc.observer[2] = f64::INFINITY;
+    assert_eq!(c.set_state(xc).unwrap_err().field, "observer[2]");
+    xc.observer[2] = 0.0;
     c.set_state(xc).unwrap();
     assert_eq!(c.state().unwrap().estimate[0], 1.0);
 }
@@ -559,21 +572,21 @@ fn sampled_run_with_thrust(
     horizon: f64,
 ) -> (Option<f64>, Option<f64>, f64, f64, Vec<[f64; 3]>) {
     use asv_fixed_time::ode::rk4_step;
-    use asv_fixed_time::reference::ReferenceModel;
+    use asv_fixed_time::reference::{ReferenceModel, ReferenceModelSpec};
     use asv_fixed_time::scenario::Scenario;
     let sc = Scenario::preset(name).unwrap();
     let built = sc.build().unwrap();
     let period = 1.0 / rate;
-    let mut law = SampledController::new(built.controller, 1e-3).unwrap();
+    let mut law = SampledController::new(built.controller.as_ref(), 1e-3).unwrap();
     let ic = sc.initial;
-    let mut reference = ReferenceModel::new(
-        built.model,
-        built.thrust,
-        0.0,
-        ic.eta_d.into(),
-        ic.nu_d.into(),
-        1e-3,
-    )
+    let mut reference = ReferenceModel::new(ReferenceModelSpec {
+        model: built.model,
+        thrust: built.thrust,
+        t0: 0.0,
+        eta_d: ic.eta_d.into(),
+        nu_d: ic.nu_d.into(),
+        max_step: 1e-3,
+    })
     .unwrap();
     let mut x = SVector::<f64, 6>::from_iterator(ic.eta.iter().chain(&ic.nu).copied());
     let substeps = (period / 1e-3).round() as usize;
@@ -588,7 +601,7 @@ fn sampled_run_with_thrust(
             eta: x.fixed_rows::<3>(0).into_owned(),
             nu: x.fixed_rows::<3>(3).into_owned(),
         };
-        let err = (y.eta - desired.eta).amax();
+        let err = (y.eta - desired.eta()).amax();
         if err >= 1e-2 {
             last_above_2 = t + period;
         }
@@ -777,7 +790,7 @@ proptest! {
     ) {
         let law = build_law(kind, ft, rg, og, ug);
         let name = law.name();
-        let mut c = SampledController::new(law, 1e-3).unwrap();
+        let mut c = SampledController::new(law.as_ref(), 1e-3).unwrap();
         let y = Measurement { eta: eta.into(), nu: nu.into() };
         let yd = Desired::of_model(&Vessel::cybership2(), eta_d.into(), nu_d.into(), Vector3::new(5.0, 2.0, 1.0));
         for _ in 0..3 {
@@ -813,7 +826,7 @@ proptest! {
         let rg = ReachingGains { xi_1: xi, xi_2: xi, alpha: 0.5, beta: 2.0 };
         let law = build_law(kind, FixedTimeGains::uniform(rho, k), rg, og, ug);
         let name = law.name();
-        let mut c = SampledController::new(law, 1e-3).unwrap();
+        let mut c = SampledController::new(law.as_ref(), 1e-3).unwrap();
         let eta_d = Vector3::new(1.0, 2.0, 0.7);
         let y = Measurement { eta: eta_d + Vector3::from(eta_e), nu: nu.into() };
         let yd = Desired::of_model(&Vessel::cybership2(), eta_d, Vector3::zeros(), Vector3::new(5.0, 2.0, 1.0));
@@ -841,7 +854,7 @@ proptest! {
         let law = build_law(kind, ft, rg, og, ug);
         let y = Measurement { eta: eta.into(), nu: nu.into() };
         let yd = Desired::of_model(&Vessel::cybership2(), eta_d.into(), nu_d.into(), Vector3::new(5.0, 2.0, 1.0));
-        let xc = ControllerState::from_slice(&xc);
+        let xc = ControllerState::from_array(&xc);
         // The packed state of the ISMC is z alone: compare what it uses.
         let xc = if kind == 0 { ControllerState { z: xc.z, ..ControllerState::default() } } else { xc };
         let clamp = |v: Vector3<f64>| v.map(|x| x.clamp(-limit, limit));
@@ -879,7 +892,7 @@ proptest! {
         ];
         let y = Measurement { eta: eta.into(), nu: nu.into() };
         let yd = Desired::of_model(&vessel, Vector3::new(1.0, 2.0, 0.7), Vector3::new(0.3, 0.0, 0.1), Vector3::new(5.0, 2.0, 1.0));
-        let xc = ControllerState::from_slice(&xc);
+        let xc = ControllerState::from_array(&xc);
         for (k, law) in laws.iter().enumerate() {
             let xc = if k == 0 { ControllerState { z: xc.z, ..ControllerState::default() } } else { xc };
             let plain_tau = law.output_packed(0.0, &xc, &y, &yd);
@@ -976,7 +989,7 @@ fn actuator_limits_clamp_rate_then_magnitude_and_suspend_z() {
         let tau = c.step(0.05, &y, &yd).unwrap();
         assert!(c.was_limited());
         assert!(tau.iter().zip([1.0, 1.0, 0.1]).all(|(t, m)| t.abs() <= m));
-        let z = c.state().unwrap().z;
+        let z = *c.state().unwrap();
         let e = TrackingErrors::new(&y, &yd);
         let integrated = 0.05 * c.controller().fixed_time_law().output(&e.eta_e, &e.sigma_e);
         if anti_windup {
@@ -995,7 +1008,7 @@ fn actuator_limits_clamp_rate_then_magnitude_and_suspend_z() {
                 ..ActuatorLimits::magnitude([1e9; 3]).unwrap()
             })
             .unwrap();
-        r.set_state(ControllerState::default()).unwrap();
+        r.set_state(Vector3::zeros()).unwrap();
         let first = r.step(0.01, &y, &yd).unwrap();
         assert!(
             first.amax() > 1.0,
@@ -1039,7 +1052,7 @@ fn sampled_controller_sub_steps_follow_max_substep() {
     let l = law();
     let f = |t: f64, x: &SVector<f64, 9>| {
         SVector::from(
-            l.derivative(t, &ControllerState::from_slice(x.as_slice()), &y, &yd, &tau)
+            l.derivative(t, &ControllerState::from_array(&(*x).into()), &y, &yd, &tau)
                 .to_array(),
         )
     };
@@ -1058,12 +1071,14 @@ fn sampled_controller_sub_steps_follow_max_substep() {
     // An elapsed time needing more than 1e9 sub-steps is refused by name.
     assert_eq!(c.step(1e7, &y, &yd).unwrap_err().field, "dt");
     let mut r = asv_fixed_time::reference::ReferenceModel::new(
-        vessel,
-        asv_fixed_time::reference::PeriodicThrust::paper(),
-        0.0,
-        Vector3::zeros(),
-        Vector3::zeros(),
-        1e-3,
+        asv_fixed_time::reference::ReferenceModelSpec {
+            model: vessel,
+            thrust: asv_fixed_time::reference::PeriodicThrust::paper(),
+            t0: 0.0,
+            eta_d: Vector3::zeros(),
+            nu_d: Vector3::zeros(),
+            max_step: 1e-3,
+        },
     )
     .unwrap();
     assert_eq!(r.advance(1e7).unwrap_err().field, "dt");

@@ -11,6 +11,7 @@ mod control;
 mod geometry;
 mod golden;
 mod lyapunov;
+mod notation;
 mod report;
 mod scalar;
 mod scenario;

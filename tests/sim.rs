@@ -582,44 +582,44 @@ fn the_reference_model_reproduces_the_simulators_desired_trajectory() {
     // calls of 100 sub-steps. The same arithmetic in another code path, so
     // the agreement is to rounding; a wrong τ_d time, sub-step count or
     // state layout shows at the first row.
-    use asv_fixed_time::reference::ReferenceModel;
+    use asv_fixed_time::reference::{ReferenceModel, ReferenceModelSpec};
     let golden = crate::common::golden_rows("ismc-case1");
     let ic = InitialConditions::case1();
-    let mut reference = ReferenceModel::new(
-        Vessel::cybership2(),
-        PeriodicThrust::paper(),
-        0.0,
-        Vector3::from(ic.eta_d),
-        Vector3::from(ic.nu_d),
-        1e-3,
-    )
+    let mut reference = ReferenceModel::new(ReferenceModelSpec {
+        model: Vessel::cybership2(),
+        thrust: PeriodicThrust::paper(),
+        t0: 0.0,
+        eta_d: Vector3::from(ic.eta_d),
+        nu_d: Vector3::from(ic.nu_d),
+        max_step: 1e-3,
+    })
     .unwrap();
     let mut worst = 0.0_f64;
     for row in &golden[1..] {
         let d = reference.advance(0.1).unwrap();
         assert!((reference.time() - row.t).abs() < 1e-9);
         let expected = [row.x_d, row.y_d, row.phi_d, row.u_d, row.v_d, row.r_d];
-        for (a, b) in d.eta.iter().chain(d.nu.iter()).zip(expected) {
+        for (a, b) in d.eta().iter().chain(d.nu().iter()).zip(expected) {
             worst = worst.max((a - b).abs());
         }
     }
     assert!(worst < 1e-9, "max |ReferenceModel − golden| = {worst:e}");
     // Θ_d handed over is Θ of (17) at (η_d, σ_d) with the reference model.
     let d = reference.desired();
-    let sigma_d = asv_fixed_time::geometry::rotation(d.eta[2]) * d.nu;
-    let theta = asv_fixed_time::transform::theta(&Vessel::cybership2(), d.eta[2], &sigma_d);
-    assert_eq!(d.theta, theta);
+    let sigma_d = asv_fixed_time::geometry::rotation(d.eta()[2]) * d.nu();
+    let theta = asv_fixed_time::transform::theta(&Vessel::cybership2(), d.eta()[2], &sigma_d);
+    assert_eq!(d.theta(), theta);
     // Bad input names its field.
     assert_eq!(reference.advance(0.0).unwrap_err().field, "dt");
     assert_eq!(
-        ReferenceModel::new(
-            Vessel::cybership2(),
-            PeriodicThrust::paper(),
-            0.0,
-            Vector3::new(0.0, f64::NAN, 0.0),
-            Vector3::zeros(),
-            1e-3
-        )
+        ReferenceModel::new(ReferenceModelSpec {
+            model: Vessel::cybership2(),
+            thrust: PeriodicThrust::paper(),
+            t0: 0.0,
+            eta_d: Vector3::new(0.0, f64::NAN, 0.0),
+            nu_d: Vector3::zeros(),
+            max_step: 1e-3
+        })
         .unwrap_err()
         .field,
         "eta_d[1]"
@@ -633,17 +633,17 @@ fn the_reference_model_converges_at_order_four() {
     use asv_fixed_time::reference::ReferenceModel;
     let ic = InitialConditions::case1();
     let end = |h: f64| {
-        let mut r = ReferenceModel::new(
-            Vessel::cybership2(),
-            PeriodicThrust::paper(),
-            0.0,
-            Vector3::from(ic.eta_d),
-            Vector3::from(ic.nu_d),
-            h,
-        )
+        let mut r = ReferenceModel::new(asv_fixed_time::reference::ReferenceModelSpec {
+            model: Vessel::cybership2(),
+            thrust: PeriodicThrust::paper(),
+            t0: 0.0,
+            eta_d: Vector3::from(ic.eta_d),
+            nu_d: Vector3::from(ic.nu_d),
+            max_step: h,
+        })
         .unwrap();
         let d = r.advance(10.0).unwrap();
-        SVector::<f64, 6>::from_iterator(d.eta.iter().chain(d.nu.iter()).copied())
+        SVector::<f64, 6>::from_iterator(d.eta().iter().chain(d.nu().iter()).copied())
     };
     let (a, b, c) = (end(0.1), end(0.05), end(0.025));
     let order = ((a - b).amax() / (b - c).amax()).log2();

@@ -9,12 +9,10 @@
 
 use std::collections::BTreeMap;
 
-use serde::Serialize;
-
 use plotters::style::RGBColor;
 
 use super::figures::{Figure, Panel, Series, BLUE, GREEN, ORANGE};
-use super::schema::RunOutcome;
+use super::schema::{BeyondThePaper, ObserverPair, RunOutcome};
 use crate::control::{EstimateKind, ObserverLaw, UniformCondition};
 use crate::error::ParameterError;
 use crate::scenario::DisturbanceSpec;
@@ -37,44 +35,6 @@ pub const EXTENDED_DECADES: (i32, i32) = (0, 8);
 
 /// |χ₁| below this counts as converged (as in the report's observer sweeps).
 pub const SWEEP_THRESHOLD: f64 = 0.2;
-
-/// One observer pair of Section 5.2 or 5.3.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ObserverPair {
-    /// "5.2" or "5.3".
-    pub section: String,
-    /// The paper's run (its summary is in `runs`).
-    pub paper_run: String,
-    /// The rerun with the uniform observer (its summary is in `runs`).
-    pub uniform_run: String,
-    /// Per axis: the rate bound L of the perturbation, used both for the
-    /// condition and for the sweeps: |aᵢωᵢ| of (42) (FTDO, Assumption 1,
-    /// exact) or the measured sup|Φ̇ᵢ| along the paper's run at its step
-    /// (FTUO, Assumption 2; step-dependent, see the report's Observers section).
-    pub rate_bound: [f64; 3],
-    /// Per axis: whether the paper's own Assumption holds at that L (β > L).
-    pub paper_assumption: [bool; 3],
-    /// Per axis: the uniform observer's convergence condition at that L.
-    pub condition: [UniformCondition; 3],
-}
-
-/// The uniform observer against the paper's: runs, conditions and sweeps.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct BeyondThePaper {
-    /// The pairs that were run.
-    pub pairs: Vec<ObserverPair>,
-    /// Decade sweeps 1e0 … 1e4 of both observers on every axis of every
-    /// pair (κ and ω of the paper's run on that axis), paper's first.
-    pub sweeps: Vec<Growth>,
-    /// Decade sweeps 1e0 … 1e8 of the uniform observer alone.
-    pub extended_sweeps: Vec<Growth>,
-    /// The paper's observer over 1e0 … 1e4 on the axes where its Assumption holds.
-    pub paper_verdict: Verdict,
-    /// The uniform observer over 1e0 … 1e4 on the axes where its condition holds.
-    pub uniform_verdict: Verdict,
-    /// The uniform observer over 1e0 … 1e8 on the axes where its condition holds.
-    pub uniform_extended_verdict: Verdict,
-}
 
 fn missing(what: &'static str) -> SimulationError {
     SimulationError::Parameter(ParameterError::rule("uniform_observer", f64::NAN, what))

@@ -9,6 +9,7 @@ use rayon::prelude::*;
 use super::measurement::{measure, AssumptionCheck, RunMetrics};
 use super::schema::{
     ObserverVariant, RunBounds, RunOutcome, RunSummary, StepConvergence, StepHalving,
+    CERTIFICATE_DIRECTIONS, CERTIFICATE_TOLERANCE,
 };
 use crate::bounds::{
     observer_time_bounds, reaching_time_bound, reaching_time_least_upper_bound,
@@ -316,12 +317,6 @@ fn missing_certificate(_key: &str) -> SimulationError {
         "no Lemma 1 certificate was computed for these gains (certificates_of)",
     ))
 }
-
-/// Settling threshold of the Lemma 1 certificate, equal to the strictest settling threshold reported.
-pub const CERTIFICATE_TOLERANCE: f64 = 1e-4;
-
-/// Directions of the certificate grid over [0, π) (the law is odd, so x and −x settle alike).
-pub const CERTIFICATE_DIRECTIONS: usize = 24;
 
 /// The Lemma 1 t_f certificate for `law` on the report's grid.
 pub fn certificate(law: &FixedTimeLaw) -> Result<SettlingCertificate, SimulationError> {

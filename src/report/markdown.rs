@@ -2,8 +2,7 @@
 //! observers with their step dependence, the bounds and their sources, the
 //! certificate, the sweeps, the variants and the derivation table.
 
-use super::beyond::BeyondThePaper;
-use super::schema::{RunSummary, StepConvergence, Summary};
+use super::schema::{BeyondThePaper, RunSummary, StepConvergence, Summary};
 use crate::control::UniformCondition;
 use crate::studies::Growth;
 

@@ -22,7 +22,6 @@ pub mod schema;
 pub use claims::{fixed_time_claims, judge};
 pub use experiments::{
     certificate, fixed_time_evidence, observer_variant, run_scenario, ReportOptions,
-    CERTIFICATE_DIRECTIONS, CERTIFICATE_TOLERANCE,
 };
 pub use markdown::markdown;
 pub use output::{reproduce, run_all, simulate, ReportError};

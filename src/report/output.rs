@@ -92,7 +92,7 @@ fn variants_and_sweeps(
     (
         Vec<crate::studies::Growth>,
         Vec<super::schema::ObserverVariant>,
-        Option<super::beyond::BeyondThePaper>,
+        Option<super::schema::BeyondThePaper>,
     ),
     ReportError,
 > {

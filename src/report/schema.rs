@@ -5,15 +5,22 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use super::experiments::CERTIFICATE_DIRECTIONS;
 use super::measurement::RunMetrics;
 use crate::certificate::SettlingCertificate;
+use crate::control::UniformCondition;
 use crate::scenario::{Law, Scenario};
 use crate::sim::{SimConfig, StepSeries, Trace};
+use crate::studies::Growth;
 use crate::verdict::{Criteria, Verdict};
 
 /// The SymPy derivation records of `verification/derivations.json`.
 pub const DERIVATIONS_JSON: &str = include_str!("../../verification/derivations.json");
+
+/// Settling threshold of the Lemma 1 certificate, equal to the strictest settling threshold reported.
+pub const CERTIFICATE_TOLERANCE: f64 = 1e-4;
+
+/// Directions of the certificate grid over [0, π) (the law is odd, so x and −x settle alike).
+pub const CERTIFICATE_DIRECTIONS: usize = 24;
 
 /// One record of the derivation table.
 #[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
@@ -50,7 +57,7 @@ pub struct StepHalving {
 }
 
 /// The observer run's step-dependent numbers at h, h/2, …, h/16 by default
-/// ([`super::ReportOptions`]; the sign()
+/// (`ReportOptions` of the experiments; the sign()
 /// switching at step level inflates them), with observed orders and, where
 /// asymptotic, the h → 0 estimate per axis.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -144,7 +151,7 @@ pub struct Summary {
     /// Observer time bound after (30)/(38) checked on γ > 1 variants of 5.2 and 5.3.
     pub observer_variants: Vec<ObserverVariant>,
     /// Beyond the paper: the uniform observer beside the paper's (schema 3).
-    pub beyond: Option<super::beyond::BeyondThePaper>,
+    pub beyond: Option<BeyondThePaper>,
     /// The SymPy derivation table.
     pub derivations: Vec<DerivationRecord>,
 }
@@ -230,4 +237,42 @@ pub struct RunOutcome {
     pub trace: Trace,
     /// Its summary.
     pub summary: RunSummary,
+}
+
+/// One observer pair of Section 5.2 or 5.3.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ObserverPair {
+    /// "5.2" or "5.3".
+    pub section: String,
+    /// The paper's run (its summary is in `runs`).
+    pub paper_run: String,
+    /// The rerun with the uniform observer (its summary is in `runs`).
+    pub uniform_run: String,
+    /// Per axis: the rate bound L of the perturbation, used both for the
+    /// condition and for the sweeps: |aᵢωᵢ| of (42) (FTDO, Assumption 1,
+    /// exact) or the measured sup|Φ̇ᵢ| along the paper's run at its step
+    /// (FTUO, Assumption 2; step-dependent, see the report's Observers section).
+    pub rate_bound: [f64; 3],
+    /// Per axis: whether the paper's own Assumption holds at that L (β > L).
+    pub paper_assumption: [bool; 3],
+    /// Per axis: the uniform observer's convergence condition at that L.
+    pub condition: [UniformCondition; 3],
+}
+
+/// The uniform observer against the paper's: runs, conditions and sweeps.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BeyondThePaper {
+    /// The pairs that were run.
+    pub pairs: Vec<ObserverPair>,
+    /// Decade sweeps 1e0 … 1e4 of both observers on every axis of every
+    /// pair (κ and ω of the paper's run on that axis), paper's first.
+    pub sweeps: Vec<Growth>,
+    /// Decade sweeps 1e0 … 1e8 of the uniform observer alone.
+    pub extended_sweeps: Vec<Growth>,
+    /// The paper's observer over 1e0 … 1e4 on the axes where its Assumption holds.
+    pub paper_verdict: Verdict,
+    /// The uniform observer over 1e0 … 1e4 on the axes where its condition holds.
+    pub uniform_verdict: Verdict,
+    /// The uniform observer over 1e0 … 1e8 on the axes where its condition holds.
+    pub uniform_extended_verdict: Verdict,
 }

@@ -16,7 +16,7 @@ use crate::reference::ReferenceThrust;
 use crate::vessel::Vessel;
 
 /// Dimension of the closed-loop state: η, ν, η_d, ν_d (3 each) and x_c (9).
-pub const STATE_DIM: usize = 12 + ControllerState::DIM;
+pub const STATE_DIM: usize = 12 + ControllerState::<f64>::DIM;
 
 /// The closed-loop state vector [η, ν, η_d, ν_d, z, observer, estimate].
 pub type ClosedLoopState = SVector<f64, STATE_DIM>;
@@ -264,6 +264,15 @@ fn v3(x: &ClosedLoopState, offset: usize) -> Vector3<f64> {
     x.fixed_rows::<3>(offset).into_owned()
 }
 
+/// x_c, the entries 12.. of the closed-loop state.
+fn controller_state_at(x: &ClosedLoopState) -> ControllerState {
+    ControllerState {
+        z: v3(x, 12),
+        observer: v3(x, 15),
+        estimate: v3(x, 18),
+    }
+}
+
 impl ClosedLoop<'_> {
     /// Splits the state into measurement, desired state (with τ_d(t)) and x_c.
     pub fn unpack(&self, t: f64, x: &ClosedLoopState) -> (Measurement, Desired, ControllerState) {
@@ -302,7 +311,7 @@ impl ClosedLoop<'_> {
                 nu: v3(x, 3),
             },
             Desired::of_model(self.reference_model, v3(x, 6), v3(x, 9), thrust),
-            ControllerState::from_slice(&x.as_slice()[12..STATE_DIM]),
+            controller_state_at(x),
         )
     }
 
@@ -397,9 +406,9 @@ impl ClosedLoop<'_> {
         let (eta_dot, nu_dot) = self.plant.plant_rhs(&y_true.eta, &y_true.nu, &tau, &d);
         // The reference model (13)–(14) with the desired state's R(φ_d).
         let (eta_d_dot, nu_d_dot) = self.reference_model.plant_rhs_rotated(
-            &yd.rotation,
-            &yd.nu,
-            &yd.thrust,
+            yd.rotation(),
+            &yd.nu(),
+            &yd.thrust(),
             &Vector3::zeros(),
         );
         if limited && actuator.is_some_and(|l| l.anti_windup) {
@@ -440,9 +449,9 @@ impl ClosedLoop<'_> {
         let e = TrackingErrors::new(&y, &yd);
         // σ̇_e = R S(r) ν + R ν̇ − R_d S(r_d) ν_d − R_d ν̇_d, ż = u_n: ṡ = σ̇_e + ż.
         let r = rotation(y.eta[2]);
-        let rd = rotation(yd.eta[2]);
-        let sigma_e_dot =
-            r * (skew(y.nu[2]) * y.nu + v3(&dx, 3)) - rd * (skew(yd.nu[2]) * yd.nu + v3(&dx, 9));
+        let rd = rotation(yd.eta()[2]);
+        let sigma_e_dot = r * (skew(y.nu[2]) * y.nu + v3(&dx, 3))
+            - rd * (skew(yd.nu()[2]) * yd.nu() + v3(&dx, 9));
         let d = self.disturbance.value(t);
         let m_inv = self.plant.mass_matrix_inverse();
         let force = self.plant.hydrodynamic_force(&y.nu);
@@ -455,8 +464,8 @@ impl ClosedLoop<'_> {
             t,
             eta: y.eta,
             nu: y.nu,
-            eta_d: yd.eta,
-            nu_d: yd.nu,
+            eta_d: yd.eta(),
+            nu_d: yd.nu(),
             eta_e: e.eta_e,
             sigma_e: e.sigma_e,
             s: e.sigma_e + xc.z,

@@ -10,12 +10,12 @@
 
 use nalgebra::SVector;
 
-use crate::control::{ActuatorLimits, Measurement, SampledController, SimulatedController};
+use crate::control::{ActuatorLimits, Controller, IntegrableState, Measurement, SampledController};
 use crate::disturbance::Disturbance;
 use crate::error::{require_positive, ParameterError};
 use crate::geometry::rotation;
 use crate::ode::rk4_step;
-use crate::reference::{ReferenceModel, ReferenceThrust};
+use crate::reference::{ReferenceModel, ReferenceModelSpec, ReferenceThrust};
 use crate::vessel::Vessel;
 
 use super::{InitialConditions, SimulationError, STATE_DIM};
@@ -51,7 +51,7 @@ pub struct SampledConfig {
 /// with its time; a controller whose τ or state is not finite is reported
 /// the same way (the sampled controller names the field in the reason).
 #[allow(clippy::too_many_arguments)]
-pub fn run_sampled<C: SimulatedController, R: ReferenceThrust>(
+pub fn run_sampled<C, R: ReferenceThrust>(
     plant: &Vessel,
     model: Vessel,
     thrust: R,
@@ -60,7 +60,11 @@ pub fn run_sampled<C: SimulatedController, R: ReferenceThrust>(
     limits: Option<ActuatorLimits>,
     ic: &InitialConditions,
     config: &SampledConfig,
-) -> Result<SampledTrace, SimulationError> {
+) -> Result<SampledTrace, SimulationError>
+where
+    C: Controller<f64>,
+    C::State: IntegrableState<f64>,
+{
     ic.validate()?;
     require_positive("rate", config.rate)?;
     require_positive("plant_step", config.plant_step)?;
@@ -82,14 +86,14 @@ pub fn run_sampled<C: SimulatedController, R: ReferenceThrust>(
     if let Some(l) = limits {
         law = law.with_limits(l)?;
     }
-    let mut reference = ReferenceModel::new(
+    let mut reference = ReferenceModel::new(ReferenceModelSpec {
         model,
         thrust,
-        0.0,
-        ic.eta_d.into(),
-        ic.nu_d.into(),
-        config.plant_step,
-    )?;
+        t0: 0.0,
+        eta_d: ic.eta_d.into(),
+        nu_d: ic.nu_d.into(),
+        max_step: config.plant_step,
+    })?;
     let mut x = SVector::<f64, 6>::from_iterator(ic.eta.iter().chain(&ic.nu).copied());
     let mut desired = reference.desired();
     let mut out = SampledTrace {
@@ -113,10 +117,10 @@ pub fn run_sampled<C: SimulatedController, R: ReferenceThrust>(
             eta: x.fixed_rows::<3>(0).into_owned(),
             nu: x.fixed_rows::<3>(3).into_owned(),
         };
-        let sigma_e = rotation(y.eta[2]) * y.nu - rotation(desired.eta[2]) * desired.nu;
+        let sigma_e = rotation(y.eta[2]) * y.nu - rotation(desired.eta()[2]) * desired.nu();
         out.t.push(t);
         out.error
-            .push((y.eta - desired.eta).amax().max(sigma_e.amax()));
+            .push((y.eta - desired.eta()).amax().max(sigma_e.amax()));
         if k == samples {
             break;
         }

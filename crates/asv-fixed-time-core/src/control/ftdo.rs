@@ -70,7 +70,7 @@ impl Ftdo {
     ) -> (Vector3<T>, Vector3<T>) {
         let m_inv = law.model().mass_matrix_inverse_as::<T>();
         let chi0 = e.sigma_e - chi;
-        let chi_dot = e.rotation * (m_inv * tau) - e.rotation_d * (m_inv * yd.thrust)
+        let chi_dot = e.rotation * (m_inv * tau) - e.rotation_d * (m_inv * yd.thrust())
             + theta_error
             + d_hat
             + self.core.correction(&chi0);
@@ -203,6 +203,13 @@ impl<T: RealField + Copy> Controller<T> for FtdoIsmc {
             z,
             observer,
             estimate,
+        }
+    }
+    /// ż = 0; the observer keeps running on the applied τ.
+    fn suspend_integral(&self, dx: ControllerState<T>) -> ControllerState<T> {
+        ControllerState {
+            z: Vector3::zeros(),
+            ..dx
         }
     }
 }

@@ -12,10 +12,11 @@
 //! opposite sign; at ν → 0 the worst quadratic form value is A ≈ −2.25.
 //! Above that speed νᵀDν > 0 in every sampled direction.
 
-// Without std, f64's sqrt, powf, sin, cos come from nalgebra's ComplexField
-// (libm); with std they are std's own, so traces stay bit-identical.
 use core::f64::consts::PI;
-#[cfg(not(feature = "std"))]
+// f64 has no powf, sin, cos without std: they come from nalgebra's
+// ComplexField (libm). Where std is in the build (the root crate), std's
+// inherent f64 methods take precedence and the import goes unused.
+#[allow(unused_imports)]
 use nalgebra::ComplexField;
 
 use nalgebra::{RealField, Vector3};

@@ -1,9 +1,10 @@
 //! External disturbances d(t) entering the plant (7) as M Rᵀ d: the paper's
 //! sinusoid (42), none, and the rate bound κ of Assumption 1.
 
-// Without std, f64's sqrt, powf, sin, cos come from nalgebra's ComplexField
-// (libm); with std they are std's own, so traces stay bit-identical.
-#[cfg(not(feature = "std"))]
+// f64 has no powf, sin, cos without std: they come from nalgebra's
+// ComplexField (libm). Where std is in the build (the root crate), std's
+// inherent f64 methods take precedence and the import goes unused.
+#[allow(unused_imports)]
 use nalgebra::ComplexField;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};

@@ -11,7 +11,7 @@
 //! integration"). The observers keep running on the applied τ, which is what
 //! the plant receives.
 
-use nalgebra::Vector3;
+use nalgebra::{RealField, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Field, ParameterError, Requirement};
@@ -83,15 +83,26 @@ impl ActuatorLimits {
         command: &Vector3<f64>,
         previous: Option<(&Vector3<f64>, f64)>,
     ) -> (Vector3<f64>, bool) {
+        self.apply_in(command, previous)
+    }
+
+    /// [`Self::apply`] over any scalar `T` (f32 on a microcontroller): the
+    /// limits are converted to `T`, the arithmetic is the same.
+    pub fn apply_in<T: RealField + Copy>(
+        &self,
+        command: &Vector3<T>,
+        previous: Option<(&Vector3<T>, T)>,
+    ) -> (Vector3<T>, bool) {
         let mut tau = *command;
         if let Some((prev, dt)) = previous {
             for i in 0..3 {
-                let step = self.rate[i] * dt;
+                let step = T::from_subset(&self.rate[i]) * dt;
                 tau[i] = tau[i].max(prev[i] - step).min(prev[i] + step);
             }
         }
         for i in 0..3 {
-            tau[i] = tau[i].max(-self.magnitude[i]).min(self.magnitude[i]);
+            let bound = T::from_subset(&self.magnitude[i]);
+            tau[i] = tau[i].max(-bound).min(bound);
         }
         let limited = tau != *command;
         (tau, limited)

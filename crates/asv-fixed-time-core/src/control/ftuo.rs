@@ -6,8 +6,8 @@
 //! matter of types: an FTUO cannot be given a [`Vessel`],
 //!
 //! ```compile_fail
-//! use asv_fixed_time::control::{Ftuo, ObserverGains};
-//! use asv_fixed_time::vessel::Vessel;
+//! use asv_fixed_time_core::control::{Ftuo, ObserverGains};
+//! use asv_fixed_time_core::vessel::Vessel;
 //! // A Vessel (with C and D) is not an InertiaModel: this does not compile.
 //! let _ = Ftuo::new(Vessel::cybership2(), ObserverGains::section_5_3());
 //! ```
@@ -15,8 +15,8 @@
 //! only its inertia:
 //!
 //! ```
-//! use asv_fixed_time::control::{Ftuo, InertiaModel, ObserverGains};
-//! use asv_fixed_time::vessel::Vessel;
+//! use asv_fixed_time_core::control::{Ftuo, InertiaModel, ObserverGains};
+//! use asv_fixed_time_core::vessel::Vessel;
 //! let inertia = InertiaModel::of(&Vessel::cybership2());
 //! let _ = Ftuo::new(inertia, ObserverGains::section_5_3()).unwrap();
 //! ```
@@ -149,8 +149,8 @@ impl Ftuo {
     ) -> (Vector3<T>, Vector3<T>) {
         let m_inv = self.inertia.mass_inverse::<T>();
         let e0 = e.sigma_e - e_state;
-        let theta_d = yd.theta;
-        let e_dot = e.rotation * (m_inv * tau) - e.rotation_d * (m_inv * yd.thrust) - theta_d
+        let theta_d = yd.theta();
+        let e_dot = e.rotation * (m_inv * tau) - e.rotation_d * (m_inv * yd.thrust()) - theta_d
             + skew_product(&e.sigma)
             + phi_hat
             + self.core.correction(&e0);
@@ -223,8 +223,8 @@ impl FtuoIsmc {
     ) -> (TrackingErrors<T>, Vector3<T>, Vector3<T>) {
         let e = TrackingErrors::new(y, yd);
         let m_inv = self.inertia.mass_inverse::<T>();
-        let theta_d = yd.theta;
-        let known = e.rotation_d * (m_inv * yd.thrust) + theta_d - skew_product(&e.sigma);
+        let theta_d = yd.theta();
+        let known = e.rotation_d * (m_inv * yd.thrust()) + theta_d - skew_product(&e.sigma);
         let u_n = self.fixed_time.output(&e.eta_e, &e.sigma_e);
         let b = match self.form {
             Law39Form::Printed => known,
@@ -321,6 +321,13 @@ impl<T: RealField + Copy> Controller<T> for FtuoIsmc {
             z: self.fixed_time.output(&e.eta_e, &e.sigma_e),
             observer,
             estimate,
+        }
+    }
+    /// ż = 0; the observer keeps running on the applied τ.
+    fn suspend_integral(&self, dx: ControllerState<T>) -> ControllerState<T> {
+        ControllerState {
+            z: Vector3::zeros(),
+            ..dx
         }
     }
 }

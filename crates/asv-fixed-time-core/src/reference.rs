@@ -1,9 +1,10 @@
 //! The desired trajectory of eqs. (13)–(14): the same vessel model with no
 //! disturbance, driven by a desired thrust τ_d(t).
 
-// Without std, f64's sqrt, powf, sin, cos come from nalgebra's ComplexField
-// (libm); with std they are std's own, so traces stay bit-identical.
-#[cfg(not(feature = "std"))]
+// f64 has no powf, sin, cos without std: they come from nalgebra's
+// ComplexField (libm). Where std is in the build (the root crate), std's
+// inherent f64 methods take precedence and the import goes unused.
+#[allow(unused_imports)]
 use nalgebra::ComplexField;
 use nalgebra::{Matrix3, RealField, Vector3};
 use serde::{Deserialize, Serialize};
@@ -19,19 +20,17 @@ use crate::vessel::Vessel;
 /// (19), so that σ̇_d = R(φ_d)M⁻¹τ_d + Θ_d. A law reads the reference
 /// model's dynamics only through Θ_d: the model lives in one place, the
 /// [`ReferenceModel`] (or the simulator) that produced this.
+///
+/// R(φ_d) is held by construction: it is computed from η_d when the value is
+/// built, and the fields are read through accessors, so it is always
+/// `rotation(eta()[2])`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Desired<T = f64> {
-    /// η_d.
-    pub eta: Vector3<T>,
-    /// ν_d.
-    pub nu: Vector3<T>,
-    /// τ_d(t).
-    pub thrust: Vector3<T>,
-    /// Θ_d = Θ(η_d, σ_d) of (17)/(19) with the reference model, σ_d = R(φ_d)ν_d.
-    pub theta: Vector3<T>,
-    /// R(φ_d) of (8), as the producer evaluated it for Θ_d: handed over so
-    /// that a law need not evaluate it again. Must be `rotation(eta[2])`.
-    pub rotation: Matrix3<T>,
+    eta: Vector3<T>,
+    nu: Vector3<T>,
+    thrust: Vector3<T>,
+    theta: Vector3<T>,
+    rotation: Matrix3<T>,
 }
 
 impl<T: RealField + Copy> Desired<T> {
@@ -46,6 +45,64 @@ impl<T: RealField + Copy> Desired<T> {
             theta: theta_rotated(model, &r, &sigma),
             rotation: r,
         }
+    }
+
+    /// The desired state from its parts, with a Θ_d of (19) the caller
+    /// computed (another reference model's); R(φ_d) is computed here.
+    pub fn from_parts(
+        eta: Vector3<T>,
+        nu: Vector3<T>,
+        thrust: Vector3<T>,
+        theta: Vector3<T>,
+    ) -> Self {
+        Self {
+            eta,
+            nu,
+            thrust,
+            theta,
+            rotation: rotation(eta[2]),
+        }
+    }
+
+    /// The same desired state in the scalar `U` (f64 → f32 for a
+    /// microcontroller): η_d, ν_d, τ_d and Θ_d converted, R(φ_d) computed
+    /// again in `U` from the converted φ_d.
+    pub fn cast<U>(&self) -> Desired<U>
+    where
+        U: RealField + Copy + simba::scalar::SupersetOf<T>,
+    {
+        Desired::from_parts(
+            self.eta.cast::<U>(),
+            self.nu.cast::<U>(),
+            self.thrust.cast::<U>(),
+            self.theta.cast::<U>(),
+        )
+    }
+
+    /// η_d.
+    pub fn eta(&self) -> Vector3<T> {
+        self.eta
+    }
+
+    /// ν_d.
+    pub fn nu(&self) -> Vector3<T> {
+        self.nu
+    }
+
+    /// τ_d(t).
+    pub fn thrust(&self) -> Vector3<T> {
+        self.thrust
+    }
+
+    /// Θ_d = Θ(η_d, σ_d) of (17)/(19) with the reference model, σ_d = R(φ_d)ν_d.
+    pub fn theta(&self) -> Vector3<T> {
+        self.theta
+    }
+
+    /// R(φ_d) of (8), as evaluated for Θ_d: handed over so that a law need
+    /// not evaluate it again.
+    pub fn rotation(&self) -> &Matrix3<T> {
+        &self.rotation
     }
 }
 
@@ -127,17 +184,35 @@ pub struct ReferenceModel<R: ReferenceThrust> {
     max_step: f64,
 }
 
+/// Where a [`ReferenceModel`] starts and how it integrates, by name.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReferenceModelSpec<R: ReferenceThrust> {
+    /// The reference model M, C, D of (13)–(14) (the law's model, not the plant).
+    pub model: Vessel,
+    /// τ_d(t).
+    pub thrust: R,
+    /// The start time t₀ (finite).
+    pub t0: f64,
+    /// η_d(t₀) (finite).
+    pub eta_d: Vector3<f64>,
+    /// ν_d(t₀) (finite).
+    pub nu_d: Vector3<f64>,
+    /// The largest RK4 sub-step (> 0; 1e-3 s in Section 5).
+    pub max_step: f64,
+}
+
 impl<R: ReferenceThrust> ReferenceModel<R> {
     /// A reference model starting at (η_d(t₀), ν_d(t₀)) at time `t0`;
-    /// `max_step` > 0 bounds the RK4 sub-step (1e-3 s in Section 5).
-    pub fn new(
-        model: Vessel,
-        thrust: R,
-        t0: f64,
-        eta_d: Vector3<f64>,
-        nu_d: Vector3<f64>,
-        max_step: f64,
-    ) -> Result<Self, ParameterError> {
+    /// `max_step` > 0 bounds the RK4 sub-step. Errors name the field.
+    pub fn new(spec: ReferenceModelSpec<R>) -> Result<Self, ParameterError> {
+        let ReferenceModelSpec {
+            model,
+            thrust,
+            t0,
+            eta_d,
+            nu_d,
+            max_step,
+        } = spec;
         require_finite("t0", t0)?;
         require_positive("max_step", max_step)?;
         let tau_d = thrust.thrust(t0);

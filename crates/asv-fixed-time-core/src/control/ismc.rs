@@ -54,7 +54,7 @@ impl Ismc {
         yd: &Desired<T>,
         e: &TrackingErrors<T>,
     ) -> Vector3<T> {
-        theta_rotated(&self.model, &e.rotation, &e.sigma) - yd.theta
+        theta_rotated(&self.model, &e.rotation, &e.sigma) - yd.theta()
     }
 
     /// What one evaluation of (24) computes, kept for the state derivative
@@ -71,7 +71,7 @@ impl Ismc {
         let theta_error = self.theta_error(yd, &e);
         let u_n = self.fixed_time.output(&e.eta_e, &e.sigma_e);
         let bracket =
-            e.rotation_d * (m_inv * yd.thrust) - theta_error - u_n - self.reaching.term(&s);
+            e.rotation_d * (m_inv * yd.thrust()) - theta_error - u_n - self.reaching.term(&s);
         IsmcTerms {
             errors: e,
             theta_error,
@@ -174,6 +174,10 @@ impl<T: RealField + Copy> Controller<T> for Ismc {
     ) -> Vector3<T> {
         let e = TrackingErrors::new(y, yd);
         self.fixed_time.output(&e.eta_e, &e.sigma_e)
+    }
+    /// ż = 0: the whole state is z of (22).
+    fn suspend_integral(&self, _dx: Vector3<T>) -> Vector3<T> {
+        Vector3::zeros()
     }
 }
 

@@ -1,5 +1,6 @@
-//! Discrete-time use of any [`SimulatedController`] in a real control loop, the
-//! sampled-data form of the laws of Section 4.
+//! Discrete-time use of any law in a real control loop, the sampled-data
+//! form of the laws of Section 4, over any scalar (f64 on a host, f32 on a
+//! microcontroller).
 //!
 //! The discretisation, stated: at each call of [`SampledController::step`]
 //! the caller passes the elapsed time dt since the previous call (finite
@@ -10,49 +11,75 @@
 //! ([`crate::ode::rk4_step`]) of ẋ_c = f(t, x_c, y, y_d, τ). So the τ returned
 //! at a sample depends only on what was known at that sample, and a slower
 //! loop only lengthens the hold. No allocation; no_std.
+//!
+//! Any [`Controller<T>`] whose state is an [`IntegrableState<T>`] can be
+//! sampled: the ISMC (24), FTDO-ISMC (31), FTUO-ISMC (39), a user's own law
+//! (a static law has the state [`super::Stateless`]), or a law chosen at run
+//! time as `&dyn SimulatedController`.
 
-// Without std, f64's ceil comes from nalgebra's ComplexField (libm).
-#[cfg(not(feature = "std"))]
+// f64 has no ceil without std: it comes from nalgebra's ComplexField
+// (libm). Where std is in the build, std's inherent method takes precedence.
+#[allow(unused_imports)]
 use nalgebra::ComplexField;
-use nalgebra::{SVector, Vector3};
+use nalgebra::{RealField, Vector3};
 
 use crate::error::{require_finite, require_positive, Field, ParameterError};
 use crate::ode::rk4_step;
 
-use super::{ActuatorLimits, ControllerState, Desired, Measurement, SimulatedController};
+use super::{ActuatorLimits, Controller, Desired, IntegrableState, Measurement};
 
 /// A controller run by a caller's loop at whatever rate it runs.
 #[derive(Debug, Clone)]
-pub struct SampledController<C> {
+pub struct SampledController<C: Controller<T>, T: RealField + Copy = f64> {
     controller: C,
-    state: Option<ControllerState>,
-    time: f64,
-    max_substep: f64,
-    held: Vector3<f64>,
+    state: Option<C::State>,
+    time: T,
+    max_substep: T,
+    held: Vector3<T>,
     limits: Option<ActuatorLimits>,
     limited: bool,
     /// Whether `held` is a τ this controller returned (the rate limit's base).
     has_previous: bool,
 }
 
-fn check_vector(name: &'static str, v: &Vector3<f64>) -> Result<(), ParameterError> {
+/// `x` as f64, for the error messages (f32 and f64 convert exactly).
+fn as_f64<T: RealField + Copy>(x: T) -> f64 {
+    x.to_subset().unwrap_or(f64::NAN)
+}
+
+fn check_vector<T: RealField + Copy>(
+    name: &'static str,
+    v: &Vector3<T>,
+) -> Result<(), ParameterError> {
     for i in 0..3 {
-        require_finite(Field::at(name, i), v[i])?;
+        require_finite(Field::at(name, i), as_f64(v[i]))?;
     }
     Ok(())
 }
 
-impl<C: SimulatedController> SampledController<C> {
+fn check_state<T: RealField + Copy, S: IntegrableState<T>>(s: &S) -> Result<(), ParameterError> {
+    match s.first_non_finite() {
+        None => Ok(()),
+        Some((field, value)) => require_finite(field, as_f64(value)),
+    }
+}
+
+impl<T, C> SampledController<C, T>
+where
+    T: RealField + Copy,
+    C: Controller<T>,
+    C::State: IntegrableState<T>,
+{
     /// Wraps `controller`, starting at t = 0; its state is initialised at
     /// the first step from that step's (y, y_d), as (22), (29), (37) set it.
     /// `max_substep` (> 0, finite) bounds the RK4 step that advances x_c
     /// within one sample (1e-3 s resolves the observers of Section 5).
-    pub fn new(controller: C, max_substep: f64) -> Result<Self, ParameterError> {
-        require_positive("max_substep", max_substep)?;
+    pub fn new(controller: C, max_substep: T) -> Result<Self, ParameterError> {
+        require_positive("max_substep", as_f64(max_substep))?;
         Ok(Self {
             controller,
             state: None,
-            time: 0.0,
+            time: T::zero(),
             max_substep,
             held: Vector3::zeros(),
             limits: None,
@@ -64,8 +91,9 @@ impl<C: SimulatedController> SampledController<C> {
     /// The same controller with actuator limits applied after the law: the
     /// returned τ is rate-limited around the previous sample's (from the
     /// second step after `new` or `reset` on, also after a `set_state`) and
-    /// clamped in magnitude; while any axis is limited,
-    /// ż is suspended if `anti_windup` is set; the observers see the applied τ.
+    /// clamped in magnitude; while any axis is limited, ż is suspended
+    /// ([`Controller::suspend_integral`]) if `anti_windup` is set; the
+    /// observers see the applied τ.
     pub fn with_limits(mut self, limits: ActuatorLimits) -> Result<Self, ParameterError> {
         limits.validate()?;
         self.limits = Some(limits);
@@ -83,34 +111,33 @@ impl<C: SimulatedController> SampledController<C> {
     }
 
     /// The time of the next sample (the sum of the dt passed so far).
-    pub fn time(&self) -> f64 {
+    pub fn time(&self) -> T {
         self.time
     }
 
     /// The largest RK4 step within a sample.
-    pub fn max_substep(&self) -> f64 {
+    pub fn max_substep(&self) -> T {
         self.max_substep
     }
 
     /// The controller's state (`None` before the first step or after a reset).
-    pub fn state(&self) -> Option<&ControllerState> {
+    pub fn state(&self) -> Option<&C::State> {
         self.state.as_ref()
     }
 
     /// Sets the controller's state (a warm start, or a state restored after
-    /// a restart); every entry must be finite.
-    pub fn set_state(&mut self, state: ControllerState) -> Result<(), ParameterError> {
-        check_vector("z", &state.z)?;
-        check_vector("observer", &state.observer)?;
-        check_vector("estimate", &state.estimate)?;
+    /// a restart); every entry must be finite (the error names the first
+    /// that is not).
+    pub fn set_state(&mut self, state: C::State) -> Result<(), ParameterError> {
+        check_state(&state)?;
         self.state = Some(state);
         Ok(())
     }
 
     /// Forgets the state and restarts the clock at `t0` (finite): the next
     /// step initialises x_c again from its (y, y_d).
-    pub fn reset(&mut self, t0: f64) -> Result<(), ParameterError> {
-        require_finite("t0", t0)?;
+    pub fn reset(&mut self, t0: T) -> Result<(), ParameterError> {
+        require_finite("t0", as_f64(t0))?;
         self.state = None;
         self.time = t0;
         self.held = Vector3::zeros();
@@ -120,70 +147,67 @@ impl<C: SimulatedController> SampledController<C> {
     }
 
     /// The thrust returned by the last step (zero before the first).
-    pub fn held_thrust(&self) -> Vector3<f64> {
+    pub fn held_thrust(&self) -> Vector3<T> {
         self.held
     }
 
     /// One sample: τ from (y, y_d) and the current state, then x_c advanced
     /// over `dt` with τ, y and y_d held. Errors name the field: `dt` not
     /// finite and > 0, a non-finite `eta[i]`, `nu[i]`, `eta_d[i]`, `nu_d[i]`,
-    /// `tau_d[i]`, `theta_d[i]` or `rotation_d[i]`, or a law whose `tau[i]` or state came out
-    /// non-finite (the state is then left as it was).
+    /// `tau_d[i]`, `theta_d[i]` or `rotation_d[i]`, or a law whose `tau[i]` or
+    /// state came out non-finite (the state is then left as it was).
     pub fn step(
         &mut self,
-        dt: f64,
-        y: &Measurement,
-        yd: &Desired,
-    ) -> Result<Vector3<f64>, ParameterError> {
-        require_positive("dt", dt)?;
+        dt: T,
+        y: &Measurement<T>,
+        yd: &Desired<T>,
+    ) -> Result<Vector3<T>, ParameterError> {
+        require_positive("dt", as_f64(dt))?;
         check_vector("eta", &y.eta)?;
         check_vector("nu", &y.nu)?;
-        check_vector("eta_d", &yd.eta)?;
-        check_vector("nu_d", &yd.nu)?;
-        check_vector("tau_d", &yd.thrust)?;
-        check_vector("theta_d", &yd.theta)?;
-        for (i, v) in yd.rotation.iter().enumerate() {
-            require_finite(Field::at("rotation_d", i), *v)?;
+        check_vector("eta_d", &yd.eta())?;
+        check_vector("nu_d", &yd.nu())?;
+        check_vector("tau_d", &yd.thrust())?;
+        check_vector("theta_d", &yd.theta())?;
+        for (i, v) in yd.rotation().iter().enumerate() {
+            require_finite(Field::at("rotation_d", i), as_f64(*v))?;
         }
         let c = &self.controller;
         let xc = match self.state {
             Some(s) => s,
-            None => c.initial_packed(y, yd),
+            None => c.initial_state(y, yd),
         };
         let t = self.time;
-        let command = c.output_packed(t, &xc, y, yd);
+        let command = c.output(t, &xc, y, yd);
         check_vector("tau", &command)?;
         let (tau, limited) = match &self.limits {
             None => (command, false),
-            Some(l) => l.apply(&command, self.has_previous.then_some((&self.held, dt))),
+            Some(l) => l.apply_in(&command, self.has_previous.then_some((&self.held, dt))),
         };
         let freeze_z = limited && self.limits.is_some_and(|l| l.anti_windup);
-        let f = |t: f64, x: &SVector<f64, { ControllerState::DIM }>| {
-            let xc = ControllerState::from_slice(x.as_slice());
-            let mut dx = c.derivative_packed(t, &xc, y, yd, &tau);
+        let f = |t: T, x: &C::State| {
+            let dx = c.derivative(t, x, y, yd, &tau);
             if freeze_z {
-                dx.z = Vector3::zeros();
+                c.suspend_integral(dx)
+            } else {
+                dx
             }
-            SVector::from(dx.to_array())
         };
-        let n = (dt / self.max_substep).ceil().max(1.0);
+        let n = (as_f64(dt) / as_f64(self.max_substep)).ceil().max(1.0);
         if n > 1e9 {
             return Err(ParameterError::rule(
                 "dt",
-                dt,
+                as_f64(dt),
                 "needs more than 1e9 sub-steps of max_substep",
             ));
         }
-        let h = dt / n;
-        let mut x = SVector::from(xc.to_array());
+        let h = dt / T::from_subset(&n);
+        let mut x = xc;
         for k in 0..n as u64 {
-            x = rk4_step(f, t + k as f64 * h, &x, h);
+            x = rk4_step(f, t + T::from_subset(&(k as f64)) * h, &x, h);
         }
-        let next = ControllerState::from_slice(x.as_slice());
-        check_vector("z", &next.z)?;
-        check_vector("observer", &next.observer)?;
-        check_vector("estimate", &next.estimate)?;
-        self.state = Some(next);
+        check_state(&x)?;
+        self.state = Some(x);
         self.time = t + dt;
         self.held = tau;
         self.limited = limited;

@@ -18,9 +18,10 @@
 //!   error is large; `docs/uniform_observer.md` states what is proved, what
 //!   is cited and what is only measured.
 
-// Without std, f64's sqrt, powf, sin, cos come from nalgebra's ComplexField
-// (libm); with std they are std's own, so traces stay bit-identical.
-#[cfg(not(feature = "std"))]
+// f64 has no powf, sin, cos without std: they come from nalgebra's
+// ComplexField (libm). Where std is in the build (the root crate), std's
+// inherent f64 methods take precedence and the import goes unused.
+#[allow(unused_imports)]
 use nalgebra::ComplexField;
 use nalgebra::{RealField, Vector3};
 use serde::{Deserialize, Serialize};
@@ -303,15 +304,32 @@ impl ObserverLaw {
         }
     }
 
-    /// A one-line description of axis `i`'s gains.
-    #[cfg(feature = "std")]
-    pub fn describe_axis(&self, i: usize) -> String {
-        match self {
-            ObserverLaw::Paper(g) => format!(
+    /// A one-line description of axis `i`'s gains (its `Display`), without
+    /// allocation.
+    pub fn describe_axis(&self, i: usize) -> AxisGains<'_> {
+        AxisGains { law: self, axis: i }
+    }
+}
+
+/// One axis's observer gains, displayed on one line
+/// ([`ObserverLaw::describe_axis`]).
+#[derive(Debug, Clone, Copy)]
+pub struct AxisGains<'a> {
+    law: &'a ObserverLaw,
+    axis: usize,
+}
+
+impl core::fmt::Display for AxisGains<'_> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let i = self.axis;
+        match self.law {
+            ObserverLaw::Paper(g) => write!(
+                f,
                 "paper's observer, lambda = ({}, {}), gamma = {}, beta = {}",
                 g.lambda_1[i], g.lambda_2[i], g.gamma[i], g.beta[i]
             ),
-            ObserverLaw::Uniform(g) => format!(
+            ObserverLaw::Uniform(g) => write!(
+                f,
                 "uniform observer, k = ({}, {}), mu = ({}, {})",
                 g.k_1[i], g.k_2[i], g.mu_1[i], g.mu_2[i]
             ),

@@ -1,9 +1,10 @@
 //! The integral sliding surface of eq. (22) and its reaching law
 //! −ξ₁⌈s⌋^α − ξ₂⌈s⌋^β of eqs. (24)–(25), with the Lyapunov function (26).
 
-// Without std, f64's sqrt, powf, sin, cos come from nalgebra's ComplexField
-// (libm); with std they are std's own, so traces stay bit-identical.
-#[cfg(not(feature = "std"))]
+// f64 has no powf, sin, cos without std: they come from nalgebra's
+// ComplexField (libm). Where std is in the build (the root crate), std's
+// inherent f64 methods take precedence and the import goes unused.
+#[allow(unused_imports)]
 use nalgebra::ComplexField;
 use nalgebra::{Matrix3, RealField, Vector3};
 use serde::{Deserialize, Serialize};

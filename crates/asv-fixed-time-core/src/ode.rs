@@ -5,26 +5,35 @@
 
 use core::ops::{Add, Mul};
 
+use nalgebra::RealField;
+
 /// One classical RK4 step of ẋ = f(t, x) from (t, x) over h, also returning
 /// what `f` reported at the first stage (the closed loop keeps τ there):
 /// k₁ = f(t, x), k₂ = f(t + h/2, x + h/2·k₁), k₃ = f(t + h/2, x + h/2·k₂),
 /// k₄ = f(t + h, x + h·k₃), x' = x + h/6·(k₁ + 2k₂ + 2k₃ + k₄).
-pub fn rk4_step_with<S, A>(f: impl Fn(f64, &S) -> (S, A), t: f64, x: &S, h: f64) -> (S, A)
+/// Generic over the scalar `T` (f64, f32, dual numbers); for f64 the
+/// constants are exact and the arithmetic is that of the f64 formula.
+pub fn rk4_step_with<T, S, A>(f: impl Fn(T, &S) -> (S, A), t: T, x: &S, h: T) -> (S, A)
 where
-    S: Copy + Add<Output = S> + Mul<f64, Output = S>,
+    T: RealField + Copy,
+    S: Copy + Add<Output = S> + Mul<T, Output = S>,
 {
+    let half = T::from_subset(&0.5);
+    let two = T::from_subset(&2.0);
+    let six = T::from_subset(&6.0);
     let (k1, first) = f(t, x);
-    let k2 = f(t + 0.5 * h, &(*x + k1 * (0.5 * h))).0;
-    let k3 = f(t + 0.5 * h, &(*x + k2 * (0.5 * h))).0;
+    let k2 = f(t + half * h, &(*x + k1 * (half * h))).0;
+    let k3 = f(t + half * h, &(*x + k2 * (half * h))).0;
     let k4 = f(t + h, &(*x + k3 * h)).0;
-    (*x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0), first)
+    (*x + (k1 + k2 * two + k3 * two + k4) * (h / six), first)
 }
 
 /// One classical RK4 step of ẋ = f(t, x) ([`rk4_step_with`] without the
 /// first-stage output).
-pub fn rk4_step<S>(f: impl Fn(f64, &S) -> S, t: f64, x: &S, h: f64) -> S
+pub fn rk4_step<T, S>(f: impl Fn(T, &S) -> S, t: T, x: &S, h: T) -> S
 where
-    S: Copy + Add<Output = S> + Mul<f64, Output = S>,
+    T: RealField + Copy,
+    S: Copy + Add<Output = S> + Mul<T, Output = S>,
 {
     rk4_step_with(|t, x| (f(t, x), ()), t, x, h).0
 }

@@ -23,6 +23,7 @@ mod ismc;
 mod lemma1;
 mod observer;
 mod sampled;
+mod state;
 mod surface;
 
 pub use actuator::ActuatorLimits;
@@ -31,10 +32,11 @@ pub use ftuo::{Ftuo, FtuoIsmc, InertiaModel, Law39Form};
 pub use ismc::Ismc;
 pub use lemma1::{FixedTimeGains, FixedTimeLaw, Lemma1Exponents, Lemma1Form, Lemma1Terms};
 pub use observer::{
-    ObserverGains, ObserverLaw, ObserverWarning, SlidingObserver, UniformCondition,
+    AxisGains, ObserverGains, ObserverLaw, ObserverWarning, SlidingObserver, UniformCondition,
     UniformObserverGains,
 };
 pub use sampled::SampledController;
+pub use state::{ControllerState, IntegrableState, PackedState, Stateless};
 pub use surface::{lyapunov_function, sliding_surface, ReachingGains, ReachingLaw};
 
 use nalgebra::{Matrix3, RealField, Vector3};
@@ -74,64 +76,16 @@ impl<T: RealField + Copy> TrackingErrors<T> {
     pub fn new(y: &Measurement<T>, yd: &Desired<T>) -> Self {
         let r = rotation(y.eta[2]);
         // R(φ_d) as the desired state hands it over (Desired::rotation).
-        let rd = yd.rotation;
+        let rd = *yd.rotation();
         let sigma = r * y.nu;
-        let sigma_d = rd * yd.nu;
+        let sigma_d = rd * yd.nu();
         Self {
             rotation: r,
             rotation_d: rd,
             sigma,
             sigma_d,
-            eta_e: y.eta - yd.eta,
+            eta_e: y.eta - yd.eta(),
             sigma_e: sigma - sigma_d,
-        }
-    }
-}
-
-/// The state x_c of the observer laws: the surface integral z of (22), and
-/// the observer's auxiliary state (χ of (29) or e of (37)) and estimate (d̂ or
-/// Φ̂). It is also the simulator's packed form of every law's state (the ISMC
-/// uses only z).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ControllerState<T: RealField + Copy = f64> {
-    /// z = ∫u_n dt of (22), z(0) = 0.
-    pub z: Vector3<T>,
-    /// χ of (29) or e of (37).
-    pub observer: Vector3<T>,
-    /// d̂ of (29) or Φ̂ of (37).
-    pub estimate: Vector3<T>,
-}
-
-impl<T: RealField + Copy> Default for ControllerState<T> {
-    /// All zero.
-    fn default() -> Self {
-        Self {
-            z: Vector3::zeros(),
-            observer: Vector3::zeros(),
-            estimate: Vector3::zeros(),
-        }
-    }
-}
-
-impl ControllerState {
-    /// Number of scalars in the state.
-    pub const DIM: usize = 9;
-
-    /// The state as 9 numbers (z, observer, estimate).
-    pub fn to_array(&self) -> [f64; 9] {
-        let mut a = [0.0; 9];
-        a[0..3].copy_from_slice(self.z.as_slice());
-        a[3..6].copy_from_slice(self.observer.as_slice());
-        a[6..9].copy_from_slice(self.estimate.as_slice());
-        a
-    }
-
-    /// The inverse of [`Self::to_array`].
-    pub fn from_slice(a: &[f64]) -> Self {
-        Self {
-            z: Vector3::new(a[0], a[1], a[2]),
-            observer: Vector3::new(a[3], a[4], a[5]),
-            estimate: Vector3::new(a[6], a[7], a[8]),
         }
     }
 }
@@ -165,6 +119,66 @@ pub trait Controller<T: RealField + Copy = f64> {
         yd: &Desired<T>,
         tau: &Vector3<T>,
     ) -> Self::State;
+    /// ẋ_c with ż of (22) suspended, what anti-windup by conditional
+    /// integration ([`ActuatorLimits`]) integrates while τ is limited. A law
+    /// without a surface integral keeps the default, `dx` unchanged; the
+    /// laws of (24), (31) and (39) set ż = 0 and keep the observer running.
+    fn suspend_integral(&self, dx: Self::State) -> Self::State {
+        dx
+    }
+}
+
+impl<T: RealField + Copy, C: Controller<T> + ?Sized> Controller<T> for &C {
+    type State = C::State;
+    fn initial_state(&self, y: &Measurement<T>, yd: &Desired<T>) -> Self::State {
+        (**self).initial_state(y, yd)
+    }
+    fn output(&self, t: T, x: &Self::State, y: &Measurement<T>, yd: &Desired<T>) -> Vector3<T> {
+        (**self).output(t, x, y, yd)
+    }
+    fn derivative(
+        &self,
+        t: T,
+        x: &Self::State,
+        y: &Measurement<T>,
+        yd: &Desired<T>,
+        tau: &Vector3<T>,
+    ) -> Self::State {
+        (**self).derivative(t, x, y, yd, tau)
+    }
+    fn suspend_integral(&self, dx: Self::State) -> Self::State {
+        (**self).suspend_integral(dx)
+    }
+}
+
+/// Any simulated law is a [`Controller<f64>`] on its packed state, so that
+/// a law chosen at run time (a scenario's `Box<dyn SimulatedController>`)
+/// can be sampled: `SampledController::new(&*boxed, h)`.
+impl Controller<f64> for dyn SimulatedController + '_ {
+    type State = ControllerState;
+    fn initial_state(&self, y: &Measurement, yd: &Desired) -> ControllerState {
+        self.initial_packed(y, yd)
+    }
+    fn output(&self, t: f64, x: &ControllerState, y: &Measurement, yd: &Desired) -> Vector3<f64> {
+        self.output_packed(t, x, y, yd)
+    }
+    fn derivative(
+        &self,
+        t: f64,
+        x: &ControllerState,
+        y: &Measurement,
+        yd: &Desired,
+        tau: &Vector3<f64>,
+    ) -> ControllerState {
+        self.derivative_packed(t, x, y, yd, tau)
+    }
+    /// ż = 0: z comes first in every packed state.
+    fn suspend_integral(&self, dx: ControllerState) -> ControllerState {
+        ControllerState {
+            z: Vector3::zeros(),
+            ..dx
+        }
+    }
 }
 
 /// What the analysis (the simulator's monitors, the bounds, the report)
@@ -231,35 +245,6 @@ pub trait SimulatedController: Analysis + Sync {
     ) -> (Vector3<f64>, ControllerState) {
         let tau = limit(self.output_packed(t, xc, y, yd));
         (tau, self.derivative_packed(t, xc, y, yd, &tau))
-    }
-}
-
-/// A law state with a packed form (the simulator's 9 numbers).
-pub trait PackedState: Sized {
-    /// Into the packed form (unused entries zero).
-    fn pack(&self) -> ControllerState;
-    /// Out of the packed form.
-    fn unpack(packed: &ControllerState) -> Self;
-}
-
-impl PackedState for Vector3<f64> {
-    fn pack(&self) -> ControllerState {
-        ControllerState {
-            z: *self,
-            ..ControllerState::default()
-        }
-    }
-    fn unpack(packed: &ControllerState) -> Self {
-        packed.z
-    }
-}
-
-impl PackedState for ControllerState {
-    fn pack(&self) -> ControllerState {
-        *self
-    }
-    fn unpack(packed: &ControllerState) -> Self {
-        *packed
     }
 }
 
@@ -373,8 +358,6 @@ macro_rules! forward_simulated {
 }
 
 forward_simulated!(&C);
-#[cfg(feature = "std")]
-forward_simulated!(std::boxed::Box<C>);
 
 /// x_c(0) of the observer laws: z(0) = 0 (22), χ(0) = σ_e(0) (29) or
 /// e(0) = σ_e(0) (37), and a zero estimate d̂(0) = 0 or Φ̂(0) = 0.

@@ -1,0 +1,43 @@
+//! # asv-fixed-time-core
+//!
+//! The embeddable core of the reference implementation of J. Cui and
+//! H. Sun, "Fixed-Time Trajectory Tracking Control of Autonomous Surface
+//! Vehicle with Model Uncertainties and Disturbances", *Complexity* 2020,
+//! article 3281368: `#![no_std]` with no feature to turn on, and no
+//! allocation. The simulator, the bounds, the studies, scenario files and
+//! the report are the root crate `asv-fixed-time`, which re-exports every
+//! module of this one at the same path.
+//!
+//! Layers, bottom to top; each module imports only from the ones above it
+//! in this table (the root crate's `tests/architecture.rs` checks it):
+//!
+//! | layer | module | paper |
+//! |---|---|---|
+//! | 0 | [`error`], [`scalar`], [`ode`] | parameter errors naming the field; ⌈x⌋^a of Lemma 1; the RK4 stepper |
+//! | 1 | [`geometry`] | R(φ), S(r) of eqs. (8)–(9), σ = Rν (15), S(σ₃)σ |
+//! | 2 | [`vessel`] | Section 3: M (10), C(ν) (11), D(ν) (12), plant (6)–(7), passivity (errata R5) |
+//! | 3 | [`transform`] | Section 4.1: Θ (17), (19), the transformed dynamics (16) |
+//! | 4 | [`reference`](mod@reference), [`disturbance`] | desired trajectory (13)–(14), Θ_d of (19), the reference model for a user's loop; d(t) of (7) and (42) |
+//! | 5 | [`control`] | Section 4: Lemma 1 (2)–(3), (22)–(24), FTDO (29)–(31), FTUO (36)–(39), actuator limits, the sampled controller |
+//!
+//! The transcendental functions (sqrt, powf, sin, cos) come from nalgebra's
+//! `ComplexField`: libm in a build of this crate alone, std's own where a
+//! crate of the same build enables `nalgebra/std` (the root crate does, so
+//! its traces are those of std's functions). The two differ in last bits.
+//!
+//! Equation numbers are the paper's; where the printed paper is wrong the
+//! code follows the reading in the repository's `docs/errata.md`, and each
+//! such place cites its entry (`errata E1` … `E17` for misprints, `R1` … `R7`
+//! for readings).
+#![no_std]
+#![warn(missing_docs)]
+
+pub mod control;
+pub mod disturbance;
+pub mod error;
+pub mod geometry;
+pub mod ode;
+pub mod reference;
+pub mod scalar;
+pub mod transform;
+pub mod vessel;
