@@ -280,6 +280,41 @@ def build(committed=None):
     }
 
 
+# How far a number may move between two machines and still count as
+# current: 25 x the script's own error estimate of a settling time (the
+# largest, 3.9e-11 s, is the difference between its two integrators), with
+# 1e-12 of the magnitude for large numbers. Two machines' NumPy/SciPy
+# (their exp and pow kernels) were seen to move the settling times by up
+# to 3e-11 s and the error estimates themselves (noise of that size) by
+# 40 % of their value, so both are held at this absolute level.
+CHECK_ATOL = 1e-9
+
+
+def json_distance(a, b):
+    """Largest difference between the numbers of two JSON values of the same
+    shape, in units of the allowed difference max(CHECK_ATOL, 1e-12 |x|); None
+    where the shapes, keys or non-numbers differ."""
+    if isinstance(a, bool) or isinstance(b, bool):
+        return 0.0 if a == b else None
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        if a == b:
+            return 0.0
+        return abs(a - b) / max(CHECK_ATOL, 1e-12 * max(abs(a), abs(b)))
+    if isinstance(a, dict) and isinstance(b, dict):
+        if a.keys() != b.keys():
+            return None
+        parts = [json_distance(a[k], b[k]) for k in a]
+    elif isinstance(a, list) and isinstance(b, list):
+        if len(a) != len(b):
+            return None
+        parts = [json_distance(x, y) for x, y in zip(a, b)]
+    else:
+        return 0.0 if a == b else None
+    if any(p is None for p in parts):
+        return None
+    return max(parts, default=0.0)
+
+
 def dumps(obj):
     return json.dumps(obj, indent=1, sort_keys=True, allow_nan=False) + "\n"
 
@@ -319,13 +354,21 @@ def main(argv):
     elapsed = time.time() - t0
     if check:
         what = "argmax states (grid read from the file)" if quick else "full grid"
+        worst = 0.0
         if current != text:
-            print("STALE: verification/lemma1_settling.json differs from what "
-                  f"verification/lemma1_settling.py generates ({what}); run "
-                  "`python3 verification/lemma1_settling.py` and commit the result",
-                  file=sys.stderr)
-            return 1
-        print(f"up to date: {what}, {elapsed:.1f} s")
+            # Another CPU's NumPy/SciPy kernels (exp, pow, the SIMD paths)
+            # round differently in the last bits: every number within its
+            # allowed difference and everything else equal counts as current.
+            worst = json_distance(json.loads(current), json.loads(text))
+            if worst is None or worst > 1.0:
+                print("STALE: verification/lemma1_settling.json differs from what "
+                      f"verification/lemma1_settling.py generates ({what}; largest "
+                      f"difference {worst} x the allowed max({CHECK_ATOL:g}, 1e-12 |x|)); "
+                      "run `python3 verification/lemma1_settling.py` and commit the result",
+                      file=sys.stderr)
+                return 1
+        print(f"up to date: {what}, largest difference {worst:.2f} x the allowed "
+              f"max({CHECK_ATOL:g}, 1e-12 |x|), {elapsed:.1f} s")
         return 0
     with open(OUT, "w", encoding="utf-8", newline="\n") as fh:
         fh.write(text)
