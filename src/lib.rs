@@ -26,7 +26,7 @@
 //! | 6 | [`sim`] | closed loop of (6)–(7), (13)–(14) and the controller states; RK4, DOPRI5; measurement noise |
 //! | 7 | [`bounds`] | T₀ of Lemma 2 on (27), the exact reaching time, the observer time after (30) |
 //! | 8 | [`certificate`], [`verdict`] | the Lemma 1 t_f certificate; verdicts and their criteria |
-//! | 9 | [`studies`] | fixed-time claims tested over decades of initial error |
+//! | 9 | [`growth`] | fixed-time claims tested over decades of initial error |
 //! | 10 | [`scenario`] | Section 5 presets (errata R3), scenario files |
 //! | 11 | [`report`] | Section 5 traces, Figures 1–17, claims-vs-measured report; beyond the paper: the uniform observer, Figure 18 |
 //!
@@ -55,12 +55,12 @@ pub use asv_fixed_time_core::{
     control, disturbance, error, geometry, ode, reference, scalar, transform, vessel,
 };
 
-// Simulation, analysis, studies, scenario files.
+// Simulation, analysis, the decade sweeps, scenario files.
 pub mod bounds;
 pub mod certificate;
+pub mod growth;
 pub mod scenario;
 pub mod sim;
-pub mod studies;
 pub mod verdict;
 
 // The Section 5 report, its figures and the study engine.

@@ -23,7 +23,7 @@ const LAYERS: [&[&str]; 13] = [
     &["sim"],
     &["bounds"],
     &["certificate", "verdict"],
-    &["studies"],
+    &["growth"],
     &["scenario"],
     &["report"],
     &["sweep"],
@@ -71,30 +71,77 @@ fn ident_at(text: &str) -> String {
         .collect()
 }
 
-/// Every module path one line reaches through `crate::` or `super::`, as
-/// absolute paths from the crate root (at most two segments are kept).
+/// The paths a `use` group `{a, b::c, d::{e, f}}` names, each as its first
+/// two segments (`rest` starts after the `{`).
+fn group_items(rest: &str) -> Vec<Vec<String>> {
+    let mut items = Vec::new();
+    let mut depth = 0;
+    let mut start = 0;
+    for (i, c) in rest.char_indices() {
+        match c {
+            '{' => depth += 1,
+            '}' if depth == 0 => {
+                items.push(&rest[start..i]);
+                break;
+            }
+            '}' => depth -= 1,
+            ',' if depth == 0 => {
+                items.push(&rest[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    items
+        .into_iter()
+        .map(str::trim)
+        .filter(|i| !i.is_empty())
+        .map(|item| {
+            let first = ident_at(item);
+            let mut path = vec![first.clone()];
+            if let Some(after) = item[first.len()..].strip_prefix("::") {
+                path.push(ident_at(after));
+            }
+            path
+        })
+        .collect()
+}
+
+/// The paths `text` (the rest of a line after `crate::` or the `super::`
+/// chain) names, relative to `base`: one path, or one per item of a group.
+fn paths_after(base: Vec<String>, text: &str) -> Vec<Vec<String>> {
+    if let Some(group) = text.strip_prefix('{') {
+        return group_items(group)
+            .into_iter()
+            .map(|p| base.iter().cloned().chain(p).take(base.len() + 2).collect())
+            .collect();
+    }
+    let first = ident_at(text);
+    let mut path = base;
+    path.push(first.clone());
+    if let Some(after) = text[first.len()..].strip_prefix("::") {
+        path.push(ident_at(after));
+    }
+    vec![path]
+}
+
+/// Every module path a statement reaches through `crate::` or `super::`,
+/// as absolute paths from the crate root (two segments below the base).
 fn references(own: &[String], line: &str) -> Vec<Vec<String>> {
     let mut found = Vec::new();
     let bytes = line.as_bytes();
+    let after_ident =
+        |pos: usize| pos > 0 && (bytes[pos - 1].is_ascii_alphanumeric() || bytes[pos - 1] == b'_');
     for (pos, _) in line.match_indices("crate::") {
         // `$crate::` in a macro is the crate itself too.
-        if pos > 0 && (bytes[pos - 1].is_ascii_alphanumeric() || bytes[pos - 1] == b'_') {
+        if after_ident(pos) {
             continue;
         }
-        let rest = &line[pos + "crate::".len()..];
-        let first = ident_at(rest);
-        let mut path = vec![first.clone()];
-        if let Some(after) = rest[first.len()..].strip_prefix("::") {
-            path.push(ident_at(after));
-        }
-        found.push(path);
+        found.extend(paths_after(Vec::new(), &line[pos + "crate::".len()..]));
     }
     for (pos, _) in line.match_indices("super::") {
         // Count only the first `super` of a chain `super::super::x`.
-        if pos >= 2 && &line[pos - 2..pos] == "::" {
-            continue;
-        }
-        if pos > 0 && (bytes[pos - 1].is_ascii_alphanumeric() || bytes[pos - 1] == b'_') {
+        if pos >= 2 && bytes[pos - 2..pos] == *b"::" || after_ident(pos) {
             continue;
         }
         let mut rest = &line[pos..];
@@ -103,14 +150,38 @@ fn references(own: &[String], line: &str) -> Vec<Vec<String>> {
             base.pop();
             rest = r;
         }
-        let mut path = base;
-        path.push(ident_at(rest));
-        if let Some(after) = rest[ident_at(rest).len()..].strip_prefix("::") {
-            path.push(ident_at(after));
-        }
-        found.push(path);
+        found.extend(paths_after(base, rest));
     }
     found
+}
+
+/// The file's text with each `use` statement on one line (a group over
+/// several lines joined), each line kept with its 1-based number.
+fn statements(text: &str) -> Vec<(usize, String)> {
+    let mut out: Vec<(usize, String)> = Vec::new();
+    let mut open: Option<(usize, String)> = None;
+    for (n, line) in text.lines().enumerate() {
+        if let Some((start, mut joined)) = open.take() {
+            joined.push(' ');
+            joined.push_str(line.trim());
+            if line.contains(';') {
+                out.push((start, joined));
+            } else {
+                open = Some((start, joined));
+            }
+            continue;
+        }
+        let t = line.trim_start();
+        let is_use =
+            t.starts_with("use ") || t.starts_with("pub use ") || t.starts_with("pub(crate) use ");
+        if is_use && !line.contains(';') {
+            open = Some((n + 1, line.to_string()));
+        } else {
+            out.push((n + 1, line.to_string()));
+        }
+    }
+    out.extend(open);
+    out
 }
 
 /// What the scan of one crate found: violations and references checked.
@@ -171,10 +242,17 @@ fn scan_file(crate_name: &str, relative: &Path, text: &str, core: bool, scan: &m
             relative.display()
         ));
     }
-    for (n, line) in text.lines().enumerate() {
-        let at = format!("{crate_name}/{}:{}", relative.display(), n + 1);
+    for (n, line) in statements(text) {
+        let line = line.as_str();
+        let at = format!("{crate_name}/{}:{n}", relative.display());
         if core && !line.trim_start().starts_with("//") {
-            for bad in ["std::", "asv_fixed_time::", "alloc::"] {
+            for bad in [
+                "std::",
+                "asv_fixed_time::",
+                "alloc::",
+                "extern crate std",
+                "extern crate alloc",
+            ] {
                 let hit = line.match_indices(bad).any(|(p, _)| {
                     p == 0
                         || !line.as_bytes()[p - 1].is_ascii_alphanumeric()
@@ -326,11 +404,30 @@ fn a_planted_super_import_that_climbs_a_layer_fails() {
         false,
         &mut scan,
     );
+    // A group over several lines hides nothing.
+    let grouped = "use super::super::{\n    control::Ismc,\n    sweep::Study,\n};\n";
+    scan_file(
+        "src",
+        Path::new("sim/grouped.rs"),
+        grouped,
+        false,
+        &mut scan,
+    );
+    let alloc = "extern crate alloc;\n";
+    scan_file(
+        "core",
+        Path::new("vessel/planted.rs"),
+        alloc,
+        true,
+        &mut scan,
+    );
     let report_cycles = cycles(&scan.siblings["src/report"]);
-    assert_eq!(scan.violations.len(), 3, "{:?}", scan.violations);
+    assert_eq!(scan.violations.len(), 5, "{:?}", scan.violations);
     assert!(scan.violations[0].contains("sim (layer 6) uses report (layer 11)"));
     assert!(scan.violations[1].contains("bounds (layer 7) uses sweep (layer 12)"));
     assert!(scan.violations[2].contains("names std::"));
+    assert!(scan.violations[3].contains("sim/grouped.rs:1: sim (layer 6) uses sweep (layer 12)"));
+    assert!(scan.violations[4].contains("names extern crate alloc"));
     assert_eq!(report_cycles, ["a -> b", "b -> a"]);
     // Through an item the module's mod.rs re-exports from a file.
     let map = reexports_of("pub mod a;\npub use a::{Options, run as go};\npub use b::*;\n");
@@ -342,10 +439,13 @@ fn a_planted_super_import_that_climbs_a_layer_fails() {
     scan_file(
         "src",
         Path::new("sim/planted.rs"),
-        "use super::metrics::x; use crate::control::Ismc;\n",
+        "use super::signals::x; use crate::control::Ismc;\n",
         false,
         &mut ok,
     );
+    let group = "use super::{b::X, schema::{Y, Z}};\n";
+    scan_file("src", Path::new("report/c.rs"), group, false, &mut ok);
+    assert_eq!(ok.siblings["src/report"].len(), 2, "{:?}", ok.siblings);
     assert!(ok.violations.is_empty(), "{:?}", ok.violations);
 }
 
@@ -361,6 +461,12 @@ fn every_module_of_the_crate_roots_is_in_a_layer() {
             .collect()
     };
     let core_modules = declared(&core);
+    let group = lib
+        .split("pub use asv_fixed_time_core::{")
+        .nth(1)
+        .and_then(|g| g.split('}').next())
+        .expect("src/lib.rs re-exports the core with `pub use asv_fixed_time_core::{...}`");
+    let reexported: Vec<String> = group.split(',').map(|m| m.trim().to_string()).collect();
     let root_modules = declared(&lib);
     for (i, l) in LAYERS.iter().enumerate() {
         for m in l.iter() {
@@ -376,9 +482,7 @@ fn every_module_of_the_crate_roots_is_in_a_layer() {
             // The root re-exports every core module at its old path.
             if i < CORE_LAYERS {
                 assert!(
-                    lib.contains(&format!(" {m},"))
-                        || lib.contains(&format!(" {m}\n"))
-                        || lib.contains(&format!("{m},")),
+                    reexported.contains(&m.to_string()),
                     "src/lib.rs does not re-export {m}"
                 );
             }

@@ -3,12 +3,12 @@
 
 use asv_fixed_time::bounds::*;
 use asv_fixed_time::control::*;
+use asv_fixed_time::growth::{
+    lemma1_growth, observer_growth, Growth, Lemma1Sweep, ObserverErrorSweep,
+};
 use asv_fixed_time::report::measurement::measure;
 use asv_fixed_time::scenario::Scenario;
 use asv_fixed_time::sim::{StepSeries, STEP_LEVELS};
-use asv_fixed_time::studies::{
-    lemma1_growth, observer_growth, Growth, Lemma1Sweep, ObserverErrorSweep,
-};
 use nalgebra::Vector3;
 use proptest::prelude::*;
 
@@ -38,7 +38,7 @@ fn section5_reaching() -> [ReachingGains; 3] {
 /// Time for the scalar (25) to bring |s| below 1e-10 from s0: the law's
 /// reaching term integrated by the adaptive pair (`studies::measured_reaching_time`).
 fn integrated_reaching_time(g: &ReachingGains, s0: f64) -> f64 {
-    let t = asv_fixed_time::studies::measured_reaching_time(g, s0).unwrap();
+    let t = asv_fixed_time::growth::measured_reaching_time(g, s0).unwrap();
     assert!(t.is_finite(), "s0 = {s0}: not reached within 10 T0");
     t
 }
@@ -144,7 +144,7 @@ fn printed_lemma1_is_not_fixed_time_and_corrected_is() {
         "{}",
         printed.evidence
     );
-    let last = |g: &asv_fixed_time::studies::Growth| g.times.last().unwrap().unwrap();
+    let last = |g: &asv_fixed_time::growth::Growth| g.times.last().unwrap().unwrap();
     assert!(
         last(&printed) > 15.0 && last(&corrected) < t_f,
         "printed {} corrected {}",
@@ -256,7 +256,7 @@ fn the_observer_error_time_grows_with_the_initial_error() {
 /// that drifts from t += h, and a gain of the wrong axis.
 #[test]
 fn the_observer_sweep_fixed_phase_equals_a_plain_loop() {
-    let (h, window) = (1e-4, asv_fixed_time::studies::OBSERVER_SETTLING_WINDOW);
+    let (h, window) = (1e-4, asv_fixed_time::growth::OBSERVER_SETTLING_WINDOW);
     let mut paper = ObserverGains::section_5_2();
     // Unequal gains and γ ≠ 1.5 on the axis used, so a mix-up shows.
     paper.lambda_1[1] = 4.0;
@@ -611,7 +611,7 @@ fn tracking_error(x: &asv_fixed_time::sim::ClosedLoopState) -> f64 {
 /// which test builds keep.)
 #[test]
 fn the_closed_loop_sweep_agrees_with_a_plain_fixed_step_run() {
-    use asv_fixed_time::studies::{closed_loop_growth, ClosedLoopSweep, ErrorKind};
+    use asv_fixed_time::growth::{closed_loop_growth, ClosedLoopSweep, ErrorKind};
     for (name, kind, threshold, step, adaptive_descent, allowed) in [
         (
             "ismc-case1",
@@ -731,7 +731,7 @@ fn the_closed_loop_sweep_agrees_with_a_plain_fixed_step_run() {
 /// loosened (0.2/e → 2/e).
 #[test]
 fn the_error_scaled_step_carries_the_sweep_where_a_fixed_step_diverges() {
-    use asv_fixed_time::studies::{closed_loop_growth, ClosedLoopSweep, ErrorKind};
+    use asv_fixed_time::growth::{closed_loop_growth, ClosedLoopSweep, ErrorKind};
     let sc = Scenario::preset("ftdo-ismc").unwrap();
     let built = sc.build().unwrap();
     let cl = built.closed_loop();

@@ -83,7 +83,9 @@ fn fixed_time_plateaus_while_finite_time_and_exponential_grow() {
     let sc = asv_fixed_time::scenario::Scenario::preset("ismc-case1").unwrap();
     let law = asv_fixed_time::control::FixedTimeLaw::new(sc.fixed_time).unwrap();
     let t_f1 = asv_fixed_time::bounds::reaching_time_bound(&sc.reaching)
-        + asv_fixed_time::report::certificate(&law).unwrap().bound;
+        + asv_fixed_time::report::lemma1_certificate(&law)
+            .unwrap()
+            .bound;
     for r in rows.iter().filter(|r| r.law == "fixed-time") {
         assert_eq!(r.bound, Some(t_f1));
         assert_eq!(r.bound_held, Some(true), "{r:?}");

@@ -5,7 +5,7 @@
 //! observer's convergence condition checked on each axis against the rate
 //! bound of its perturbation, and the two observers' error dynamics swept
 //! over decades of initial estimation error with the same verdict as the
-//! paper's claims ([`crate::studies::assess`]).
+//! paper's claims ([`crate::growth::assess`]).
 
 use std::collections::BTreeMap;
 
@@ -15,9 +15,9 @@ use super::figures::{Figure, Panel, Series, BLUE, GREEN, ORANGE};
 use super::schema::{BeyondThePaper, ObserverPair, RunOutcome};
 use crate::control::{EstimateKind, ObserverLaw, UniformCondition};
 use crate::error::ParameterError;
+use crate::growth::{observer_growth, Growth, ObserverErrorSweep};
 use crate::scenario::DisturbanceSpec;
 use crate::sim::SimulationError;
-use crate::studies::{observer_growth, Growth, ObserverErrorSweep};
 use crate::verdict::Verdict;
 
 /// The paper's runs with an observer and their uniform-observer reruns.

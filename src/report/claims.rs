@@ -5,7 +5,7 @@
 use std::collections::BTreeMap;
 
 use super::{Claim, RunSummary};
-use crate::studies::Growth;
+use crate::growth::Growth;
 use crate::verdict::{all_below, converged_below, level_key, similar, within, Criteria, Verdict};
 
 /// Settling time of both ‖η_e‖∞ and ‖σ_e‖∞ below `level`: `None` if the

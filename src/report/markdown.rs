@@ -4,7 +4,7 @@
 
 use super::schema::{BeyondThePaper, RunSummary, StepConvergence, Summary};
 use crate::control::UniformCondition;
-use crate::studies::Growth;
+use crate::growth::Growth;
 
 /// A Markdown table cell: `|` escaped.
 fn cell(text: &str) -> String {

@@ -2,7 +2,7 @@
 //! claim of the paper beside what was measured (`report.md`, `summary.json`).
 //!
 //! One job per file: [`schema`] (the typed `summary.json`), [`experiments`]
-//! (runs, variants, certificate, sweeps), [`measurement`] (what is measured
+//! (runs, variants), [`evidence`] (certificate, sweeps), [`measurement`] (what is measured
 //! on a trace), [`claims`] (the judging), [`markdown`](mod@markdown), [`figures`] and
 //! [`paper_figures`] (plotting and the paper's layouts), [`csv`] (trace
 //! files), [`beyond`] (the uniform observer beside the paper's) and
@@ -11,6 +11,7 @@
 pub mod beyond;
 pub mod claims;
 pub mod csv;
+pub mod evidence;
 pub mod experiments;
 pub mod figures;
 pub mod markdown;
@@ -20,9 +21,8 @@ pub mod paper_figures;
 pub mod schema;
 
 pub use claims::{fixed_time_claims, judge};
-pub use experiments::{
-    certificate, fixed_time_evidence, observer_variant, run_scenario, ReportOptions,
-};
+pub use evidence::{fixed_time_evidence, lemma1_certificate};
+pub use experiments::{observer_variant, run_scenario, ReportOptions};
 pub use markdown::markdown;
 pub use output::{reproduce, run_all, simulate, ReportError};
 pub use paper_figures::write_paper_figures;

@@ -8,9 +8,9 @@ use std::path::{Path, PathBuf};
 use super::beyond::{convergence_figure, uniform_observer_study};
 use super::claims::{fixed_time_claims, judge, FIXED_TIME_CLAIMS};
 use super::csv;
+use super::evidence::{certificates_of, fixed_time_evidence};
 use super::experiments::{
-    add_step_study, certificates_of, finer_traces, fixed_time_evidence, observer_variant,
-    run_at_h_and_half, ReportOptions,
+    add_step_study, finer_traces, observer_variant, run_at_h_and_half, ReportOptions,
 };
 use super::figures::{self, FigureError};
 use super::markdown::markdown;
@@ -90,7 +90,7 @@ fn variants_and_sweeps(
     progress: &mut dyn FnMut(&str),
 ) -> Result<
     (
-        Vec<crate::studies::Growth>,
+        Vec<crate::growth::Growth>,
         Vec<super::schema::ObserverVariant>,
         Option<super::schema::BeyondThePaper>,
     ),

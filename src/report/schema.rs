@@ -8,9 +8,9 @@ use serde::Serialize;
 use super::measurement::RunMetrics;
 use crate::certificate::SettlingCertificate;
 use crate::control::UniformCondition;
+use crate::growth::Growth;
 use crate::scenario::{Law, Scenario};
 use crate::sim::{SimConfig, StepSeries, Trace};
-use crate::studies::Growth;
 use crate::verdict::{Criteria, Verdict};
 
 /// The SymPy derivation records of `verification/derivations.json`.
@@ -147,7 +147,7 @@ pub struct Summary {
     /// Claims and verdicts.
     pub claims: Vec<Claim>,
     /// Fixed-time claims tested over decades of initial error.
-    pub fixed_time: Vec<crate::studies::Growth>,
+    pub fixed_time: Vec<crate::growth::Growth>,
     /// Observer time bound after (30)/(38) checked on γ > 1 variants of 5.2 and 5.3.
     pub observer_variants: Vec<ObserverVariant>,
     /// Beyond the paper: the uniform observer beside the paper's (schema 3).

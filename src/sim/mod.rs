@@ -6,20 +6,19 @@
 
 mod adaptive;
 mod closed_loop;
-mod metrics;
 mod monitor;
 mod noise;
-mod sampled;
+mod records;
+mod sampled_loop;
+mod signals;
 
 pub use adaptive::{
     integrate_adaptive, integrate_adaptive_until, AdaptiveSolution, AdaptiveTolerances, StopRule,
     DEFAULT_STEP_BUDGET,
 };
-pub use closed_loop::{
-    ClosedLoop, ClosedLoopState, InitialConditions, Sample, SimConfig, SimulationError, Trace,
-    STATE_DIM,
-};
-pub use metrics::{settling_time, total_variation, StepSeries, STEP_LEVELS};
+pub use closed_loop::{ClosedLoop, ClosedLoopState};
 pub use monitor::{lyapunov_monitor, LyapunovPoint};
 pub use noise::{MeasurementNoise, NoiseStream};
-pub use sampled::{peak_thrust, run_sampled, tau_columns, SampledConfig, SampledTrace};
+pub use records::{InitialConditions, Sample, SimConfig, SimulationError, Trace, STATE_DIM};
+pub use sampled_loop::{peak_thrust, run_sampled, tau_columns, SampledConfig, SampledTrace};
+pub use signals::{settling_time, total_variation, StepSeries, STEP_LEVELS};

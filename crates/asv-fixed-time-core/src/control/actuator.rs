@@ -76,7 +76,7 @@ impl ActuatorLimits {
     /// around `previous` over `dt` (when `previous` is given), then to the
     /// magnitude; and whether any axis was limited. Never panics: with
     /// limits that fail [`Self::validate`] (which the simulator and
-    /// [`crate::control::SampledController::with_limits`] call) the result is
+    /// `SampledController::with_limits` call) the result is
     /// meaningless but defined.
     pub fn apply(
         &self,

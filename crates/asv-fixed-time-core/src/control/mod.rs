@@ -9,7 +9,7 @@
 //! | [`Ftuo`], [`FtuoIsmc`] | observer (36)–(38), law (39) completed, Theorem 3 |
 //! | [`ObserverLaw::Uniform`] | beyond the paper: a uniform observer in the slots of (29)/(37) |
 //! | [`Controller`], [`Analysis`], [`SimulatedController`] | a law as a dynamic system over any scalar; what analysis needs; the simulator's packed, object-safe view |
-//! | [`SampledController`] | discrete-time use of any [`SimulatedController`] |
+//! | [`SampledController`] | discrete-time use of any [`Controller<T>`] whose state is an [`IntegrableState<T>`] |
 //! | [`ActuatorLimits`] | beyond the paper: magnitude and rate limits on τ, anti-windup of z (22) |
 //!
 //! A controller is a dynamic system: an output map τ = h(t, x_c, y, y_d) and
@@ -123,6 +123,9 @@ pub trait Controller<T: RealField + Copy = f64> {
     /// integration ([`ActuatorLimits`]) integrates while τ is limited. A law
     /// without a surface integral keeps the default, `dx` unchanged; the
     /// laws of (24), (31) and (39) set ż = 0 and keep the observer running.
+    /// A user's law with an integral state gets anti-windup only by
+    /// overriding this (a law sampled as `&dyn SimulatedController` has its
+    /// packed z zeroed).
     fn suspend_integral(&self, dx: Self::State) -> Self::State {
         dx
     }

@@ -201,6 +201,15 @@ where
                 "needs more than 1e9 sub-steps of max_substep",
             ));
         }
+        // The count and each sub-step index must be exact in T (f32 holds
+        // whole numbers exactly only up to 2^24).
+        if T::from_subset(&n).to_subset() != Some(n) {
+            return Err(ParameterError::rule(
+                "dt",
+                as_f64(dt),
+                "needs more sub-steps of max_substep than this scalar counts exactly",
+            ));
+        }
         let h = dt / T::from_subset(&n);
         let mut x = xc;
         for k in 0..n as u64 {

@@ -1,0 +1,235 @@
+//! Decade sweeps of the observer error dynamics (30), (38) of the paper's
+//! and the uniform observer.
+
+use nalgebra::Vector2;
+use rayon::prelude::*;
+
+use crate::control::ObserverLaw;
+use crate::error::{require_finite, require_positive, ParameterError};
+use crate::ode::{rk4_step, StageMemo};
+use crate::sim::{integrate_adaptive_until, AdaptiveTolerances, SimulationError};
+
+use super::*;
+
+/// A decade sweep of an observer's error dynamics on one axis, with the
+/// law's own correction ψ and estimate rate (the code the laws run):
+/// χ̇₀ = χ₁ − ψ(χ₀), χ̇₁ = −(estimate rate)(χ₀) + ḋ(t), ḋ = κ cos(ωt), from
+/// χ₀(0) = 0, χ₁(0) = 10^k. For the paper's observer this is (30) (and (38),
+/// which has the same form); for the uniform observer its error system.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ObserverErrorSweep {
+    /// The observer law and its gains.
+    pub observer: ObserverLaw,
+    /// The axis whose gains are used (0-based).
+    pub axis: usize,
+    /// κ, the amplitude of ḋ.
+    pub kappa: f64,
+    /// ω of ḋ (rad/s).
+    pub omega: f64,
+    /// Lowest and highest decade k.
+    pub decades: (i32, i32),
+    /// |χ₁| below this counts as converged.
+    pub threshold: f64,
+    /// Fixed RK4 step (s) of the final phase.
+    pub step: f64,
+    /// The bound to judge against, if any.
+    pub bound: Option<f64>,
+}
+
+/// How long |χ₁| must stay below the threshold for [`observer_growth`] to
+/// count it as converged (s): one period of the slowest ḋ of (42)
+/// (ω = 0.1π rad/s), so that every phase of the perturbation is seen once
+/// after the last exit.
+pub const OBSERVER_SETTLING_WINDOW: f64 = 20.0;
+
+/// The most fixed RK4 steps [`observer_growth`] spends on one initial
+/// error: 3 settling windows at h = 1e-4 (60 s, three periods of the slowest
+/// ḋ, inside 8× the threshold without one window below it). Every decade of
+/// the report's sweeps that settles does so within 205 038 fixed steps
+/// (measured: 1.03 windows), so the budget is 2.9× the most any settling
+/// decade needed. It was 50, then 10 windows; on the axes where the sign
+/// gain does not cover ḋ every decade from 1e0 fails either way, and those
+/// budgets cost 7 s, then 2.6 s of `reproduce` (2 cores).
+pub const OBSERVER_FIXED_STEP_BUDGET: usize = 600_000;
+
+/// The time after which |χ₁| stays below the threshold for
+/// [`OBSERVER_SETTLING_WINDOW`] s, per decade of `sweep`. Two integrators,
+/// because the error spans decades: where |χ₁| ≥ 4× the threshold,
+/// Dormand–Prince 5(4) (rtol 1e-10) until it falls below that (outside the
+/// sliding phase sign(χ₀) switches rarely — the paper's law from 1e4
+/// crosses χ₀ = 0 once, at χ₁ ≈ −234 — and the error control rejects the
+/// steps across a switch); inside, fixed-step RK4 at `sweep.step` through
+/// the sliding phase, where sign(χ₀) switches at step level, back to the
+/// adaptive pair if |χ₁| leaves 8× the threshold (an overshoot).
+///
+/// A decade that does not settle is `None`, and the evidence says why:
+/// not settled by 3·10^k/β + 10 + the window (s), β the sign term's gain;
+/// the adaptive pair's step budget used up; [`OBSERVER_FIXED_STEP_BUDGET`]
+/// fixed steps used up (|χ₁| kept inside 8× the threshold without
+/// settling: the sign term does not cover ḋ); or a non-finite state.
+/// Invalid sweep settings (axis ≥ 3, threshold or step not > 0, decades
+/// out of order) are a parameter error.
+pub fn observer_growth(sweep: &ObserverErrorSweep) -> Result<Growth, SimulationError> {
+    let ObserverErrorSweep {
+        observer,
+        axis,
+        kappa,
+        omega,
+        decades: (lo, hi),
+        threshold,
+        step,
+        bound,
+    } = *sweep;
+    if axis >= 3 {
+        return Err(SimulationError::Parameter(ParameterError::rule(
+            "axis",
+            axis as f64,
+            "must be 0, 1 or 2",
+        )));
+    }
+    require_positive("threshold", threshold)?;
+    require_positive("step", step)?;
+    require_finite("kappa", kappa)?;
+    require_finite("omega", omega)?;
+    if lo > hi {
+        return Err(SimulationError::Parameter(ParameterError::rule(
+            "decades",
+            f64::from(lo),
+            "the lowest decade must not exceed the highest",
+        )));
+    }
+    let beta = observer.switching_gain()[axis];
+    let scales = decades(lo, hi);
+    let error_rate = |x: &Vector2<f64>, rate: f64| {
+        Vector2::new(
+            x[1] - observer.correction_axis(axis, x[0]),
+            -observer.estimate_rate_axis(axis, x[0]) + rate,
+        )
+    };
+    // ḋ(t) = κ cos(ωt), the rate of a sinusoidal disturbance of (42).
+    let disturbance_rate = |t: f64| kappa * (omega * t).cos();
+    let f = |t: f64, x: &Vector2<f64>| error_rate(x, disturbance_rate(t));
+    let tolerances = AdaptiveTolerances {
+        rtol: 1e-10,
+        atol: 1e-10 * threshold,
+        max_step: 0.5,
+        ..AdaptiveTolerances::default()
+    };
+    let measure = |x: &Vector2<f64>| x[1].abs();
+    let (enter, leave) = (4.0 * threshold, 8.0 * threshold);
+    let settle = |c: f64| -> Result<Result<f64, NotSettled>, SimulationError> {
+        let horizon = 3.0 * c / beta + 10.0 + OBSERVER_SETTLING_WINDOW;
+        let (mut t, mut x, mut last_above) = (0.0, Vector2::new(0.0, c), 0.0);
+        let mut fixed_steps = 0usize;
+        // The fixed steps' right-hand side, with ḋ(t) once per distinct
+        // stage time (two cosines a step, the same numbers as `f`).
+        let rate = StageMemo::new(disturbance_rate);
+        let fixed = |t: f64, x: &Vector2<f64>| error_rate(x, rate.at(t));
+        while t < horizon {
+            if measure(&x) >= enter {
+                let descent = match integrate_adaptive_until(
+                    f,
+                    t,
+                    horizon,
+                    x,
+                    horizon - t,
+                    tolerances,
+                    Some((&measure, enter)),
+                ) {
+                    Ok(d) => d,
+                    Err(SimulationError::StepBudgetExceeded { time, .. }) => {
+                        return Ok(Err(NotSettled::AdaptiveBudget(time)))
+                    }
+                    Err(SimulationError::Diverged { time, .. }) => {
+                        return Ok(Err(NotSettled::NonFinite(time)))
+                    }
+                    Err(e) => return Err(e),
+                };
+                match (descent.t.last(), descent.y.last()) {
+                    (Some(&t1), Some(&x1)) if t1 < horizon => (t, x, last_above) = (t1, x1, t1),
+                    _ => return Ok(Err(NotSettled::Horizon(horizon))),
+                }
+            }
+            while t < horizon {
+                if fixed_steps == OBSERVER_FIXED_STEP_BUDGET {
+                    return Ok(Err(NotSettled::FixedStepBudget(t)));
+                }
+                fixed_steps += 1;
+                x = rk4_step(fixed, t, &x, step);
+                t += step;
+                if !x.iter().all(|v| v.is_finite()) {
+                    return Ok(Err(NotSettled::NonFinite(t)));
+                }
+                if measure(&x) >= threshold {
+                    last_above = t;
+                }
+                if t - last_above >= OBSERVER_SETTLING_WINDOW {
+                    return Ok(Ok(last_above));
+                }
+                if measure(&x) > leave {
+                    break;
+                }
+            }
+        }
+        Ok(Err(NotSettled::Horizon(horizon)))
+    };
+    // Collected per decade, then the first error in decade order (not the
+    // first a thread met), so the outcome does not depend on scheduling.
+    let outcomes = scales
+        .par_iter()
+        .map(|&c| settle(c))
+        .collect::<Vec<_>>()
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()?;
+    let times: Vec<Option<f64>> = outcomes.iter().map(|o| o.as_ref().ok().copied()).collect();
+    let why: Vec<String> = scales
+        .iter()
+        .zip(&outcomes)
+        .filter_map(|(c, o)| o.as_ref().err().map(|e| format!("{c:e}: {e}")))
+        .collect();
+    let mut growth = assess(
+        &format!(
+            "observer error, {}, kappa = {kappa:.3}: chi_1(0) = r",
+            observer.describe_axis(axis)
+        ),
+        scales,
+        times,
+        threshold,
+        bound,
+    );
+    if !why.is_empty() {
+        growth.evidence = format!("{}; not settled: {}", growth.evidence, why.join("; "));
+    }
+    Ok(growth)
+}
+
+/// Why a decade of [`observer_growth`] did not settle, with the time (s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum NotSettled {
+    /// Not settled by the horizon.
+    Horizon(f64),
+    /// The adaptive pair's step budget was used up at this time.
+    AdaptiveBudget(f64),
+    /// [`OBSERVER_FIXED_STEP_BUDGET`] was used up at this time.
+    FixedStepBudget(f64),
+    /// The state became non-finite at this time.
+    NonFinite(f64),
+}
+
+impl core::fmt::Display for NotSettled {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            NotSettled::Horizon(t) => {
+                write!(f, "still above the threshold at the horizon {t:.1} s")
+            }
+            NotSettled::AdaptiveBudget(t) => {
+                write!(f, "adaptive step budget used up at t = {t:.1} s")
+            }
+            NotSettled::FixedStepBudget(t) => write!(
+                f,
+                "fixed-step budget used up at t = {t:.1} s without settling"
+            ),
+            NotSettled::NonFinite(t) => write!(f, "state not finite at t = {t:.3} s"),
+        }
+    }
+}

@@ -1,0 +1,372 @@
+//! Running a study's points in parallel (rayon), one row each, collected
+//! in order; the settling levels, the bounds and the observed order.
+
+use rayon::prelude::*;
+
+use crate::bounds::reaching_time_bound;
+use crate::control::{FixedTimeLaw, Ismc, Lemma1Terms, ReachingLaw, SimulatedController};
+use crate::report::evidence::lemma1_certificate;
+use crate::report::measurement::{chattering_ratio, measure};
+use crate::scenario::Law;
+use crate::sim::{integrate_adaptive, AdaptiveTolerances, ClosedLoop, SimConfig, SimulationError};
+
+use super::*;
+
+/// What one run measured.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// The point's index in the study.
+    pub index: usize,
+    /// The law.
+    pub law: String,
+    /// The inputs.
+    pub inputs: Vec<f64>,
+    /// RK4 step used (s).
+    pub step: f64,
+    /// Settling time per [`LEVELS`] of max(‖η_e‖∞, ‖σ_e‖∞) (s).
+    pub settling: [Option<f64>; 3],
+    /// Time after which ‖s‖∞ stays below 1e-3 (s).
+    pub surface_time: Option<f64>,
+    /// max over axes and steps of |τᵢ| (N, N·m).
+    pub peak_tau: f64,
+    /// max over axes of the chattering ratio of the report.
+    pub chattering_ratio: f64,
+    /// The bound the settling time is judged against, where the law has one.
+    pub bound: Option<f64>,
+    /// Whether the 1e-3 settling time lies within the bound.
+    pub bound_held: Option<bool>,
+    /// The time the run diverged, if it did.
+    pub diverged_at: Option<f64>,
+    /// The study's own outputs, named by [`Study::extra_names`].
+    pub extra: Vec<Option<f64>>,
+    /// Which integrator ran the point: "rk4", "dopri5" or "sampled".
+    pub integrator: &'static str,
+    /// Steps taken (RK4 steps, accepted adaptive steps, or samples).
+    pub steps: usize,
+    /// Rejected adaptive steps (0 for the fixed-step integrators).
+    pub rejected_steps: usize,
+}
+
+/// h = 0.01/⌈0.01/min(h₀, 0.2/r)⌉: a whole number of steps per 10 ms record.
+pub(super) fn step_for(h0: f64, scale: f64) -> f64 {
+    let h = h0.min(0.2 / scale.max(1e-12));
+    0.01 / (0.01 / h).ceil()
+}
+
+/// Settling times of `err` sampled at `t` per [`LEVELS`].
+pub(super) fn settling(t: &[f64], err: &[f64]) -> [Option<f64>; 3] {
+    LEVELS.map(|l| crate::sim::settling_time(t, err, l))
+}
+
+pub(super) fn empty_row(
+    index: usize,
+    p: &Point,
+    step: f64,
+    bound: Option<f64>,
+    extras: usize,
+) -> Row {
+    Row {
+        index,
+        law: p.law.clone(),
+        inputs: p.inputs.clone(),
+        step,
+        settling: [None; 3],
+        surface_time: None,
+        peak_tau: f64::NAN,
+        chattering_ratio: f64::NAN,
+        bound,
+        bound_held: None,
+        diverged_at: None,
+        extra: vec![None; extras],
+        integrator: "rk4",
+        steps: 0,
+        rejected_steps: 0,
+    }
+}
+
+/// Runs one point. A divergence is a measured outcome (a row, NaN peak and
+/// chattering); a scenario that cannot be built is an error.
+pub(super) fn run_point(
+    index: usize,
+    p: &Point,
+    bound: Option<f64>,
+    extras: usize,
+) -> Result<Row, SimulationError> {
+    let built = p.scenario.build()?;
+    if let How::Sampled { rate, limit } = p.how {
+        let limits = limit
+            .map(crate::control::ActuatorLimits::magnitude)
+            .transpose()?;
+        let config = crate::sim::SampledConfig {
+            rate,
+            plant_step: p.scenario.sim.step,
+            horizon: p.horizon,
+            divergence_bound: 1e6,
+        };
+        let mut row = empty_row(index, p, 1.0 / rate, bound, extras);
+        let trace = match p.scenario.run_sampled(limits, &config) {
+            Ok(t) => t,
+            Err(SimulationError::Diverged { time, .. }) => {
+                row.diverged_at = Some(time);
+                return Ok(row);
+            }
+            Err(e) => return Err(e),
+        };
+        row.settling = settling(&trace.t, &trace.error);
+        row.peak_tau = crate::sim::peak_thrust(&trace);
+        row.chattering_ratio = crate::sim::tau_columns(&trace)
+            .iter()
+            .map(|c| chattering_ratio(c, 1.0 / rate, p.horizon))
+            .fold(0.0, f64::max);
+        row.extra[0] = Some(trace.limited_samples as f64 / trace.tau.len().max(1) as f64);
+        row.integrator = "sampled";
+        row.steps = trace.tau.len();
+        return Ok(row);
+    }
+    let custom;
+    let controller: &dyn SimulatedController = if p.terms == Lemma1Terms::FixedTime {
+        built.controller.as_ref()
+    } else {
+        custom = Ismc::new(
+            built.model,
+            FixedTimeLaw::new(p.scenario.fixed_time)?.with_terms(p.terms),
+            ReachingLaw::new(p.scenario.reaching)?,
+        );
+        &custom
+    };
+    let cl = ClosedLoop {
+        plant: &built.plant,
+        reference_model: &built.model,
+        thrust: &built.thrust,
+        disturbance: built.disturbance.as_ref(),
+        controller,
+        actuator: built.actuator.as_ref(),
+        noise: None,
+    };
+    let step = match p.how {
+        How::StepHalving { step } => step,
+        _ => step_for(p.scenario.sim.step, p.scale),
+    };
+    let config = SimConfig {
+        step,
+        horizon: p.horizon,
+        record_interval: 0.01,
+        divergence_bound: 1e6_f64.max(100.0 * p.scale),
+    };
+    let mut row = empty_row(index, p, step, bound, extras);
+    // Where the step rule shrinks h below the preset's (r > 200) and the law
+    // has no sign() observer, the adaptive pair: the stiffness of the ϱ'
+    // terms lasts only while the error is large, so a fixed h sized for t = 0
+    // wastes nearly every step after it. Where its step control collapses
+    // (the budget: near the origin the fractional powers are not smooth),
+    // the fixed step after all; the row says which ran.
+    if matches!(p.how, How::Continuous)
+        && step < p.scenario.sim.step
+        && controller.observer().is_none()
+    {
+        if let Some(adaptive) = adaptive_row(&cl, p, row.clone())? {
+            return Ok(adaptive);
+        }
+    }
+    row.steps = (p.horizon / step).round() as usize;
+    let trace = match cl.run(&p.scenario.initial, &config) {
+        Ok(t) => t,
+        Err(SimulationError::Diverged { time, .. }) => {
+            row.diverged_at = Some(time);
+            row.bound_held = bound.map(|_| false);
+            return Ok(row);
+        }
+        Err(e) => return Err(e),
+    };
+    let beta = controller.observer().map(|o| o.law().switching_gain());
+    fill_from_trace(&mut row, &trace, beta);
+    if let How::StepHalving { step } = p.how {
+        // The same run at h/2: max over the common 10 ms records of the
+        // plant state's difference (a diverged twin leaves it empty).
+        let half = SimConfig {
+            step: step / 2.0,
+            ..config
+        };
+        if let Ok(fine) = cl.run(&p.scenario.initial, &half) {
+            let d = trace
+                .samples
+                .iter()
+                .zip(&fine.samples)
+                .map(|(a, b)| (a.eta - b.eta).amax().max((a.nu - b.nu).amax()))
+                .fold(0.0_f64, f64::max);
+            row.extra[0] = Some(d);
+        }
+    }
+    Ok(row)
+}
+
+/// The row's measurements from a recorded run, by the report's
+/// [`measure`]: settling per [`LEVELS`] of max(‖η_e‖∞, ‖σ_e‖∞), the surface
+/// time, peak |τ|, the chattering ratio, and whether the bound held.
+pub(super) fn fill_from_trace(row: &mut Row, trace: &crate::sim::Trace, beta: Option<[f64; 3]>) {
+    let m = measure(trace, beta);
+    let t: Vec<f64> = trace.samples.iter().map(|s| s.t).collect();
+    let err: Vec<f64> = trace
+        .samples
+        .iter()
+        .map(|s| s.eta_e.amax().max(s.sigma_e.amax()))
+        .collect();
+    row.settling = settling(&t, &err);
+    row.surface_time = m.surface_time;
+    row.peak_tau = m.peak_tau.iter().copied().fold(0.0, f64::max);
+    row.chattering_ratio = m.chattering_ratio.iter().copied().fold(0.0, f64::max);
+    row.bound_held = row.bound.map(|b| row.settling[2].is_some_and(|s| s <= b));
+}
+
+/// The adaptive Dormand–Prince 5(4) run of a continuous point (rtol 1e-8,
+/// atol 1e-10, h ≤ 10 ms, output every 10 ms): the row from the recorded
+/// samples (peak |τ| and the chattering ratio at 10 ms resolution, not every
+/// step), or `None` if the step budget ran out.
+pub(super) fn adaptive_row(
+    cl: &ClosedLoop<'_>,
+    p: &Point,
+    mut row: Row,
+) -> Result<Option<Row>, SimulationError> {
+    let tolerances = AdaptiveTolerances {
+        rtol: 1e-8,
+        atol: 1e-10,
+        max_step: 0.01,
+        ..AdaptiveTolerances::default()
+    };
+    let x0 = cl.initial_state(&p.scenario.initial);
+    let sol = match integrate_adaptive(|t, x| cl.rhs(t, x).0, 0.0, p.horizon, x0, 0.01, tolerances)
+    {
+        Ok(sol) => sol,
+        Err(SimulationError::StepBudgetExceeded { .. }) => return Ok(None),
+        Err(SimulationError::Diverged { time, .. }) => {
+            row.diverged_at = Some(time);
+            row.bound_held = row.bound.map(|_| false);
+            row.integrator = "dopri5";
+            return Ok(Some(row));
+        }
+        Err(e) => return Err(e),
+    };
+    // The samples as a trace without per-step τ: `measure` then reads τ at
+    // the 10 ms records.
+    let trace = crate::sim::Trace {
+        controller: cl.controller.name(),
+        estimate_kind: cl.controller.estimate_kind(),
+        config: SimConfig {
+            step: 0.01,
+            horizon: p.horizon,
+            record_interval: 0.01,
+            divergence_bound: f64::INFINITY,
+        },
+        samples: sol
+            .t
+            .iter()
+            .zip(&sol.y)
+            .map(|(t, x)| cl.sample(*t, x))
+            .collect(),
+        step_tau: Vec::new(),
+    };
+    fill_from_trace(&mut row, &trace, None);
+    row.integrator = "dopri5";
+    row.steps = sol.accepted_steps;
+    row.rejected_steps = sol.rejected_steps;
+    Ok(Some(row))
+}
+
+/// The bound of a point: T₀ of (27) plus Lemma 1's certified T_f, for the
+/// continuous-time ISMC of Theorem 1 (no disturbance, the plant equal to
+/// the model, no actuator limit) with every term of (2); none for the
+/// comparison laws, the observer laws (their observer bound is undefined
+/// for the paper's γ ≤ 1), a disturbed ISMC, a plant apart from the model and
+/// a sampled loop. An error names the point.
+pub(super) fn bounds_of(points: &[Point]) -> Result<Vec<Option<f64>>, StudyError> {
+    let mut cache: Vec<(crate::control::FixedTimeGains, f64)> = Vec::new();
+    points
+        .iter()
+        .enumerate()
+        .map(|(index, p)| {
+            let sc = &p.scenario;
+            let theorem1 = sc.law == Law::Ismc
+                && sc.disturbance == crate::scenario::DisturbanceSpec::None
+                && sc.plant.is_none()
+                && sc.actuator.is_none()
+                && p.terms == Lemma1Terms::FixedTime
+                && !matches!(p.how, How::Sampled { .. });
+            if !theorem1 {
+                return Ok(None);
+            }
+            let lemma1 = match cache.iter().find(|(g, _)| *g == sc.fixed_time) {
+                Some((_, b)) => *b,
+                None => {
+                    let law = FixedTimeLaw::new(sc.fixed_time).map_err(|e| StudyError::Run {
+                        index,
+                        error: e.into(),
+                    })?;
+                    let b = lemma1_certificate(&law)
+                        .map_err(|error| StudyError::Run { index, error })?
+                        .bound;
+                    cache.push((sc.fixed_time, b));
+                    b
+                }
+            };
+            Ok(Some(reaching_time_bound(&sc.reaching) + lemma1))
+        })
+        .collect()
+}
+
+/// Runs every point of `study` in parallel, telling `progress` of each
+/// finished run (from any thread), and returns the rows in point order (an
+/// error: the first in point order, whatever the schedule). The study is
+/// validated first.
+pub fn run_study(study: &Study, progress: &(dyn Fn() + Sync)) -> Result<Vec<Row>, StudyError> {
+    let points = study
+        .points()
+        .map_err(|error| StudyError::Invalid { error, line: None })?;
+    let bounds = bounds_of(&points)?;
+    let extras = study.extra_names().len();
+    let mut rows = points
+        .par_iter()
+        .zip(bounds.par_iter())
+        .enumerate()
+        .map(|(i, (p, b))| {
+            let r =
+                run_point(i, p, *b, extras).map_err(|error| StudyError::Run { index: i, error });
+            progress();
+            r
+        })
+        .collect::<Vec<_>>()
+        .into_iter()
+        .collect::<Result<Vec<Row>, _>>()?;
+    if let Study::StepSize { .. } = study {
+        // Observed order between successive levels of one law: log₂ of the
+        // ratio of their differences to the half step.
+        for k in 0..rows.len().saturating_sub(1) {
+            if rows[k].law == rows[k + 1].law {
+                if let (Some(a), Some(b)) = (rows[k].extra[0], rows[k + 1].extra[0]) {
+                    if a > 0.0 && b > 0.0 {
+                        rows[k].extra[1] = Some((a / b).log2());
+                    }
+                }
+            }
+        }
+    }
+    Ok(rows)
+}
+
+/// The mean observed order of one law in a `step-size` study: the mean of
+/// its successive log₂ ratios over the levels whose differences lie above
+/// `floor` (below it, rounding, not the method, sets the difference).
+pub fn mean_observed_order(rows: &[Row], law: &str, floor: f64) -> Option<f64> {
+    let orders: Vec<f64> = rows
+        .windows(2)
+        .filter(|w| w[0].law == law && w[1].law == law)
+        .filter(|w| {
+            w[1].extra
+                .first()
+                .copied()
+                .flatten()
+                .is_some_and(|d| d > floor)
+        })
+        .filter_map(|w| w[0].extra.get(1).copied().flatten())
+        .collect();
+    (!orders.is_empty()).then(|| orders.iter().sum::<f64>() / orders.len() as f64)
+}
