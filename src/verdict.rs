@@ -145,9 +145,9 @@ pub fn similar(a: Option<f64>, b: Option<f64>, fraction: f64) -> Verdict {
     }
 }
 
-/// Every value strictly below its limit.
-pub fn all_below(values: &[f64], limits: &[f64]) -> Verdict {
-    assert_eq!(values.len(), limits.len(), "one limit per value");
+/// Every value strictly below its limit, one limit per value (per axis):
+/// arrays of one length, so a missing limit cannot pass unseen.
+pub fn all_below<const N: usize>(values: &[f64; N], limits: &[f64; N]) -> Verdict {
     Verdict::from_bool(values.iter().zip(limits).all(|(v, l)| v < l))
 }
 

@@ -110,11 +110,14 @@ fn a_bad_study_file_is_refused_with_its_line() {
         e.to_string().contains("line 5") && e.to_string().contains("spread"),
         "{e}"
     );
-    // An unknown law, by index and the line of its key (`laws = [`).
+    // An unknown law, by its name and line, with the presets it could be.
     let text = "study = \"model-error\"\nseed = 1\nruns = 3\nhorizon = 10.0\nspread = 0.3\nlaws = [\n  \"ftdo-ismc\",\n  \"ftdo\",\n]\n";
     let e = Study::from_toml(text).unwrap_err();
+    let message = e.to_string();
     assert!(
-        e.to_string().contains("laws[1]") && e.to_string().contains("line 6"),
+        message.contains("`ftdo`")
+            && message.contains("line 8")
+            && message.contains("ftuo-ismc-uniform"),
         "{e}"
     );
     // A horizon off the 10 ms record grid.
@@ -148,7 +151,7 @@ fn observed_order_is_the_mean_log2_ratio_of_successive_differences() {
         bound_held: None,
         diverged_at: None,
         extra: vec![Some(d), None],
-        integrator: "rk4",
+        integrator: asv_fixed_time::sweep::Integrator::Rk4,
         steps: 0,
         rejected_steps: 0,
     };
@@ -181,23 +184,13 @@ fn an_unvalidated_study_is_refused_not_run() {
         runs: 2,
         horizon: 1.0,
         spread: -0.5,
-        laws: vec!["ftdo-ismc".into()],
+        laws: vec![asv_fixed_time::scenario::Preset::FtdoIsmc],
     };
     assert!(matches!(
         run_study(&study, &|| {}),
         Err(StudyError::Invalid { .. })
     ));
-    let study = Study::ModelError {
-        seed: 1,
-        runs: 2,
-        horizon: 1.0,
-        spread: 0.1,
-        laws: vec!["nope".into()],
-    };
-    assert!(matches!(
-        run_study(&study, &|| {}),
-        Err(StudyError::Invalid { .. })
-    ));
+    // A law that is no preset cannot be written: `laws` holds `Preset`s.
     // A study whose finest step would take over 2e7 steps in one run.
     let text = "study = \"fixed-time\"\nseed = 1\ndecades = [0, 6]\nsamples_per_decade = 1\nhorizon = 200.0\nlaws = [\"fixed-time\"]\n";
     let e = Study::from_toml(text).unwrap_err();
@@ -218,7 +211,8 @@ fn adaptive_and_fixed_step_study_runs_agree() {
     .unwrap();
     let rows = run_study(&study, &|| {}).unwrap();
     let row = &rows[0];
-    assert_eq!(row.integrator, "dopri5");
+    assert_eq!(row.integrator, asv_fixed_time::sweep::Integrator::Dopri5);
+    assert_eq!(row.integrator.name(), "dopri5");
     assert!(row.steps > 0);
     let (r, direction, heading) = (row.inputs[0], row.inputs[1], row.inputs[2]);
     let mut sc = Scenario::preset("ismc-case1").unwrap();

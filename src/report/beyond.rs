@@ -17,13 +17,22 @@ use crate::control::{EstimateKind, ObserverLaw, UniformCondition};
 use crate::error::ParameterError;
 use crate::growth::{observer_growth, Growth, ObserverErrorSweep};
 use crate::scenario::DisturbanceSpec;
+use crate::scenario::Preset;
 use crate::sim::SimulationError;
 use crate::verdict::Verdict;
 
 /// The paper's runs with an observer and their uniform-observer reruns.
 pub const OBSERVER_PAIRS: [(&str, &str, &str); 2] = [
-    ("5.2", "ftdo-ismc", "ftdo-ismc-uniform"),
-    ("5.3", "ftuo-ismc", "ftuo-ismc-uniform"),
+    (
+        "5.2",
+        Preset::FtdoIsmc.name(),
+        Preset::FtdoIsmcUniform.name(),
+    ),
+    (
+        "5.3",
+        Preset::FtuoIsmc.name(),
+        Preset::FtuoIsmcUniform.name(),
+    ),
 ];
 
 /// Decades of initial estimation error swept for both observers, 1e0 … 1e4.

@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 
 use super::{Claim, RunSummary};
 use crate::growth::Growth;
+use crate::scenario::Preset;
 use crate::verdict::{all_below, converged_below, level_key, similar, within, Criteria, Verdict};
 
 /// Settling time of both ‖η_e‖∞ and ‖σ_e‖∞ below `level`: `None` if the
@@ -34,7 +35,10 @@ fn fmt_opt(t: Option<f64>) -> String {
 /// The claims of the paper, judged on the Section 5 runs.
 pub fn judge(runs: &BTreeMap<String, RunSummary>, criteria: &Criteria) -> Vec<Claim> {
     let mut claims = Vec::new();
-    if let (Some(c1), Some(c2)) = (runs.get("ismc-case1"), runs.get("ismc-case2")) {
+    if let (Some(c1), Some(c2)) = (
+        runs.get(Preset::IsmcCase1.name()),
+        runs.get(Preset::IsmcCase2.name()),
+    ) {
         let t0 = c1.bounds.reaching;
         let reached = Verdict::all([c1, c2].map(|r| within(r.metrics.surface_time, Some(t0))));
         claims.push(Claim {
@@ -83,27 +87,25 @@ pub fn judge(runs: &BTreeMap<String, RunSummary>, criteria: &Criteria) -> Vec<Cl
     }
     for (run, id, source, what, reference) in [
         (
-            "ftdo-ismc",
+            Preset::FtdoIsmc.name(),
             "ftdo",
             "Section 5.2, Figure 12; Theorem 2",
             "the FTDO estimates d(t) accurately",
-            "ismc-disturbed",
+            Preset::IsmcDisturbed.name(),
         ),
         (
-            "ftuo-ismc",
+            Preset::FtuoIsmc.name(),
             "ftuo",
             "Section 5.3, Figure 17; Theorem 3",
             "the FTUO estimates the lumped disturbance Phi",
-            "ismc-disturbed",
+            Preset::IsmcDisturbed.name(),
         ),
     ] {
         let Some(r) = runs.get(run) else { continue };
         let Some(o) = &r.metrics.observer else {
             continue;
         };
-        let rel: Vec<f64> = (0..3)
-            .map(|i| o.band[i] / o.peak_truth[i].max(1e-12))
-            .collect();
+        let rel: [f64; 3] = core::array::from_fn(|i| o.band[i] / o.peak_truth[i].max(1e-12));
         let accurate = all_below(&rel, &[criteria.estimation_band_fraction; 3]);
         claims.push(Claim {
             id: format!("{id}-estimation"),

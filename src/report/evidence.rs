@@ -16,6 +16,7 @@ use crate::growth::{
     closed_loop_growth, lemma1_growth, observer_growth, reaching_growth, ClosedLoopSweep,
     ErrorKind, Growth, Lemma1Sweep, ObserverErrorSweep,
 };
+use crate::scenario::Preset;
 use crate::scenario::Scenario;
 use crate::sim::SimulationError;
 
@@ -86,7 +87,7 @@ pub fn fixed_time_evidence(
             format!("Lemma 1 as printed in (2) (no rho' terms), rho = {rho}: same initial states");
         out.push(g);
     }
-    for name in ["ismc-case1", "ftuo-ismc"] {
+    for name in [Preset::IsmcCase1.name(), Preset::FtuoIsmc.name()] {
         if let Some(r) = outcomes.get(name) {
             let mut g = tagged(
                 reaching_growth(&r.scenario.reaching, -6, 6, r.summary.bounds.reaching),
@@ -105,7 +106,7 @@ pub fn fixed_time_evidence(
     // report's decades, 2026-12-15); the sweep took 0.41 s instead of 0.11 s.
     for (name, sweep) in [
         (
-            "ismc-case1",
+            Preset::IsmcCase1.name(),
             ClosedLoopSweep {
                 kind: ErrorKind::Position,
                 decades: (-2, 4),
@@ -117,7 +118,7 @@ pub fn fixed_time_evidence(
             },
         ),
         (
-            "ismc-case1",
+            Preset::IsmcCase1.name(),
             ClosedLoopSweep {
                 kind: ErrorKind::Velocity,
                 decades: (-2, 4),
@@ -129,7 +130,7 @@ pub fn fixed_time_evidence(
             },
         ),
         (
-            "ftdo-ismc",
+            Preset::FtdoIsmc.name(),
             ClosedLoopSweep {
                 kind: ErrorKind::Position,
                 decades: (-2, 4),
@@ -162,7 +163,11 @@ pub fn fixed_time_evidence(
     }
     // The observer error dynamics (30)/(38): chi_1(0) is the initial estimation error.
     // (FTUO axis 1: on axes 2 and 3 the measured sup|Φ̇| exceeds β, Assumption 2 fails.)
-    for (run, axis) in [("ftdo-ismc", 0usize), ("ftdo-ismc", 1), ("ftuo-ismc", 0)] {
+    for (run, axis) in [
+        (Preset::FtdoIsmc.name(), 0usize),
+        (Preset::FtdoIsmc.name(), 1),
+        (Preset::FtuoIsmc.name(), 0),
+    ] {
         let Some(r) = outcomes.get(run) else { continue };
         let sc = &r.scenario;
         let (Some(g), Some(a)) = (sc.observer, r.summary.metrics.assumption.as_ref()) else {

@@ -18,7 +18,7 @@ use crate::certificate::SettlingCertificate;
 use crate::control::ObserverLaw;
 use crate::error::ParameterError;
 use crate::growth::measured_reaching_time;
-use crate::scenario::{Law, Scenario};
+use crate::scenario::{Law, Preset, Scenario};
 use crate::sim::{SimConfig, SimulationError, StepSeries, STEP_LEVELS};
 use crate::verdict::within;
 
@@ -106,12 +106,14 @@ pub fn observer_variant(scenario: &Scenario) -> Result<ObserverVariant, Simulati
     })
 }
 
+/// The paper's section of a run, by its name (a user's scenario has none;
+/// the uniform-observer reruns are beyond the paper).
 pub(super) fn section(name: &str) -> &'static str {
-    match name {
-        "ismc-case1" | "ismc-case2" => "5.1",
-        "ismc-disturbed" | "ftdo-ismc" => "5.2",
-        "ftuo-ismc" => "5.3",
-        _ => "user scenario",
+    match Preset::from_name(name) {
+        Some(Preset::IsmcCase1 | Preset::IsmcCase2) => "5.1",
+        Some(Preset::IsmcDisturbed | Preset::FtdoIsmc) => "5.2",
+        Some(Preset::FtuoIsmc) => "5.3",
+        Some(Preset::FtdoIsmcUniform | Preset::FtuoIsmcUniform) | None => "user scenario",
     }
 }
 
@@ -241,6 +243,8 @@ pub fn run_at_h_and_half(
         .collect::<Vec<_>>()
         .into_iter()
         .collect::<Result<_, _>>()?;
+    // Cannot fail: `configs` holds two settings, and an error of either
+    // run returned above.
     let fine = runs.pop().expect("two runs");
     let trace = runs.pop().expect("two runs");
     let (mut ds, mut dt) = (0.0_f64, 0.0_f64);

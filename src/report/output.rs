@@ -204,6 +204,9 @@ pub fn run_all(
     });
     let (fixed_time, observer_variants, beyond) = sweeps?;
     for ((sc, start), traces) in scenarios.iter().zip(starts).zip(finer) {
+        // Cannot fail: the scope above ends only after every task it spawned,
+        // one per scenario, has filled its slot; and `outcomes` was filled
+        // from the same scenarios.
         let traces = traces
             .expect("every scenario's task ran in the scope")
             .map_err(|e| run_error(sc, e))?;

@@ -10,6 +10,7 @@ use super::schema::RunOutcome;
 use plotters::style::RGBColor;
 
 use super::figures::{Figure, Panel, Series, BLUE, GREEN, ORANGE, PURPLE};
+use crate::scenario::Preset;
 use crate::sim::Trace;
 
 /// A run as drawn: its trace, legend name and colour.
@@ -306,11 +307,11 @@ pub fn write_paper_figures(
         })
     };
     let (c1, c2, dist, ftdo, ftuo) = (
-        get("ismc-case1")?,
-        get("ismc-case2")?,
-        get("ismc-disturbed")?,
-        get("ftdo-ismc")?,
-        get("ftuo-ismc")?,
+        get(Preset::IsmcCase1.name())?,
+        get(Preset::IsmcCase2.name())?,
+        get(Preset::IsmcDisturbed.name())?,
+        get(Preset::FtdoIsmc.name())?,
+        get(Preset::FtuoIsmc.name())?,
     );
     fn dr<'a>(r: &'a RunOutcome, name: &'a str, color: plotters::style::RGBColor) -> Drawn<'a> {
         Drawn {

@@ -16,6 +16,7 @@ mod presets;
 
 pub use build::Built;
 pub use plant::{PlantSpec, VesselOverrides};
+pub use presets::Preset;
 
 use serde::{Deserialize, Serialize};
 
@@ -172,15 +173,18 @@ pub const SECTION5_SIM: SimConfig = SimConfig {
 /// The runs beyond the paper: Sections 5.2 and 5.3 with the uniform
 /// observer in place of the paper's, its gains matched to the paper's
 /// ([`UniformObserverGains::matching`]); everything else as in the paper's run.
-pub const UNIFORM_OBSERVER_RUNS: [&str; 2] = ["ftdo-ismc-uniform", "ftuo-ismc-uniform"];
+pub const UNIFORM_OBSERVER_RUNS: [&str; 2] = [
+    Preset::FtdoIsmcUniform.name(),
+    Preset::FtuoIsmcUniform.name(),
+];
 
 /// Names of the five Section 5 runs, in report order.
 pub const SECTION5_RUNS: [&str; 5] = [
-    "ismc-case1",
-    "ismc-case2",
-    "ismc-disturbed",
-    "ftdo-ismc",
-    "ftuo-ismc",
+    Preset::IsmcCase1.name(),
+    Preset::IsmcCase2.name(),
+    Preset::IsmcDisturbed.name(),
+    Preset::FtdoIsmc.name(),
+    Preset::FtuoIsmc.name(),
 ];
 
 impl Scenario {
@@ -196,6 +200,8 @@ impl Scenario {
 
     /// The scenario as TOML.
     pub fn to_toml(&self) -> String {
+        // Cannot fail: a scenario is tables of numbers, strings and arrays,
+        // all of which TOML holds (tests/scenario.rs round-trips every preset).
         toml::to_string(self).expect("a scenario always serialises")
     }
 

@@ -29,7 +29,7 @@ pub fn rows_csv(study: &Study, rows: &[Row]) -> String {
         let _ = write!(
             out,
             "{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            r.integrator,
+            r.integrator.name(),
             r.steps,
             r.rejected_steps,
             r.step,

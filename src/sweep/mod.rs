@@ -32,7 +32,7 @@ mod spec;
 pub use csv::rows_csv;
 pub use figure::study_figure;
 pub use points::{How, Point};
-pub use run::{mean_observed_order, run_study, Row};
+pub use run::{mean_observed_order, run_study, Integrator, Row};
 
 use std::path::Path;
 
@@ -41,6 +41,7 @@ use serde::{Deserialize, Serialize};
 use crate::control::Lemma1Terms;
 use crate::error::ParameterError;
 use crate::report::figures::write_figure;
+use crate::scenario::Preset;
 use crate::sim::SimulationError;
 
 /// The most RK4 steps one run of a study may take (2e7: about 0.5 GB of
@@ -85,7 +86,7 @@ pub enum Study {
         /// Half-width of the box of ν(0) and ν_d(0) components (m/s, rad/s).
         velocity_box: f64,
         /// The laws, by preset name: "ismc-case1", "ftdo-ismc", "ftuo-ismc", …
-        laws: Vec<String>,
+        laws: Vec<Preset>,
     },
     /// Plants whose inertia and damping are scaled by random factors in
     /// [1 − spread, 1 + spread]; the controller keeps the nominal model.
@@ -99,7 +100,7 @@ pub enum Study {
         /// Largest relative change of a coefficient group (0.3 = ±30 %).
         spread: f64,
         /// The laws, by preset name.
-        laws: Vec<String>,
+        laws: Vec<Preset>,
     },
     /// Each law sampled at each rate, without limits (if `unlimited`) and
     /// under each per-axis magnitude limit on τ (with conditional
@@ -114,7 +115,7 @@ pub enum Study {
         /// Simulated time per run (s).
         horizon: f64,
         /// The laws, by preset name.
-        laws: Vec<String>,
+        laws: Vec<Preset>,
     },
     /// Each law at h = `coarsest`/2^k, k = 0 … `levels` − 1, each against its
     /// own run at h/2: the state difference and the observed order.
@@ -126,7 +127,7 @@ pub enum Study {
         /// Simulated time per run (s).
         horizon: f64,
         /// The laws, by preset name.
-        laws: Vec<String>,
+        laws: Vec<Preset>,
     },
 }
 

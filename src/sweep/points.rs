@@ -27,7 +27,7 @@ impl Study {
                 horizon,
                 laws,
             } => {
-                let base = Scenario::preset("ismc-case1").expect("preset");
+                let base = Scenario::of(Preset::IsmcCase1);
                 let mut rng = ChaCha8Rng::seed_from_u64(*seed);
                 let mut out = Vec::new();
                 for k in decades[0]..=decades[1] {
@@ -85,7 +85,7 @@ impl Study {
                     let nu_d = [u(*velocity_box), u(*velocity_box), u(*velocity_box)];
                     let phi_d = u(core::f64::consts::PI);
                     for name in laws {
-                        let mut sc = Scenario::preset(name).expect("validated law name");
+                        let mut sc = Scenario::of(*name);
                         let ic = &mut sc.initial;
                         ic.eta_d[2] = phi_d;
                         ic.nu_d = nu_d;
@@ -97,7 +97,7 @@ impl Study {
                         inputs.extend(nu_d);
                         inputs.push(phi_d);
                         out.push(Point {
-                            law: name.clone(),
+                            law: name.name().to_string(),
                             terms: Lemma1Terms::FixedTime,
                             inputs,
                             scenario: sc,
@@ -128,14 +128,14 @@ impl Study {
                     };
                     let (inertia, damping) = (u(), u());
                     for name in laws {
-                        let mut sc = Scenario::preset(name).expect("validated law name");
+                        let mut sc = Scenario::of(*name);
                         sc.plant = Some(PlantSpec {
                             inertia_scale: inertia,
                             damping_scale: damping,
                             ..PlantSpec::default()
                         });
                         out.push(Point {
-                            law: name.clone(),
+                            law: name.name().to_string(),
                             terms: Lemma1Terms::FixedTime,
                             inputs: vec![inertia, damping],
                             scenario: sc,
@@ -161,12 +161,12 @@ impl Study {
                 cases.extend(limits.iter().map(|l| Some(*l)));
                 let mut out = Vec::new();
                 for name in laws {
-                    let sc = Scenario::preset(name).expect("validated law name");
+                    let sc = Scenario::of(*name);
                     for &rate in rates {
                         for &limit in &cases {
                             let l = limit.unwrap_or([f64::INFINITY; 3]);
                             out.push(Point {
-                                law: name.clone(),
+                                law: name.name().to_string(),
                                 terms: Lemma1Terms::FixedTime,
                                 inputs: vec![rate, l[0], l[1], l[2]],
                                 scenario: sc.clone(),
@@ -187,11 +187,11 @@ impl Study {
             } => {
                 let mut out = Vec::new();
                 for name in laws {
-                    let sc = Scenario::preset(name).expect("validated law name");
+                    let sc = Scenario::of(*name);
                     for k in 0..*levels {
                         let step = coarsest / 2f64.powi(k as i32);
                         out.push(Point {
-                            law: name.clone(),
+                            law: name.name().to_string(),
                             terms: Lemma1Terms::FixedTime,
                             inputs: vec![step],
                             scenario: sc.clone(),

@@ -12,6 +12,28 @@ use crate::sim::{integrate_adaptive, AdaptiveTolerances, ClosedLoop, SimConfig, 
 
 use super::*;
 
+/// The integrator that ran a point (the CSV's `integrator` column).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Integrator {
+    /// Fixed-step classical RK4 of the closed loop ([`crate::sim`]).
+    Rk4,
+    /// Dormand–Prince 5(4) with error control ([`crate::sim::integrate_adaptive`]).
+    Dopri5,
+    /// The sampled loop ([`crate::sim::run_sampled`]): τ held over each period.
+    Sampled,
+}
+
+impl Integrator {
+    /// The CSV name: "rk4", "dopri5" or "sampled".
+    pub fn name(self) -> &'static str {
+        match self {
+            Integrator::Rk4 => "rk4",
+            Integrator::Dopri5 => "dopri5",
+            Integrator::Sampled => "sampled",
+        }
+    }
+}
+
 /// What one run measured.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
@@ -39,8 +61,8 @@ pub struct Row {
     pub diverged_at: Option<f64>,
     /// The study's own outputs, named by [`Study::extra_names`].
     pub extra: Vec<Option<f64>>,
-    /// Which integrator ran the point: "rk4", "dopri5" or "sampled".
-    pub integrator: &'static str,
+    /// Which integrator ran the point.
+    pub integrator: Integrator,
     /// Steps taken (RK4 steps, accepted adaptive steps, or samples).
     pub steps: usize,
     /// Rejected adaptive steps (0 for the fixed-step integrators).
@@ -78,7 +100,7 @@ pub(super) fn empty_row(
         bound_held: None,
         diverged_at: None,
         extra: vec![None; extras],
-        integrator: "rk4",
+        integrator: Integrator::Rk4,
         steps: 0,
         rejected_steps: 0,
     }
@@ -119,7 +141,7 @@ pub(super) fn run_point(
             .map(|c| chattering_ratio(c, 1.0 / rate, p.horizon))
             .fold(0.0, f64::max);
         row.extra[0] = Some(trace.limited_samples as f64 / trace.tau.len().max(1) as f64);
-        row.integrator = "sampled";
+        row.integrator = Integrator::Sampled;
         row.steps = trace.tau.len();
         return Ok(row);
     }
@@ -241,7 +263,7 @@ pub(super) fn adaptive_row(
         Err(SimulationError::Diverged { time, .. }) => {
             row.diverged_at = Some(time);
             row.bound_held = row.bound.map(|_| false);
-            row.integrator = "dopri5";
+            row.integrator = Integrator::Dopri5;
             return Ok(Some(row));
         }
         Err(e) => return Err(e),
@@ -266,7 +288,7 @@ pub(super) fn adaptive_row(
         step_tau: Vec::new(),
     };
     fill_from_trace(&mut row, &trace, None);
-    row.integrator = "dopri5";
+    row.integrator = Integrator::Dopri5;
     row.steps = sol.accepted_steps;
     row.rejected_steps = sol.rejected_steps;
     Ok(Some(row))

@@ -3,7 +3,6 @@
 
 use crate::control::Lemma1Terms;
 use crate::error::{ParameterError, Requirement};
-use crate::scenario::Scenario;
 
 use super::run::step_for;
 use super::*;
@@ -23,6 +22,8 @@ impl Study {
             "step-size" => include_str!("../../studies/step-size.toml"),
             _ => return None,
         };
+        // Cannot fail: the five files are compiled in, and
+        // tests/cli.rs and tests/sweep.rs parse and run every preset.
         Some(Study::from_toml(text).expect("the preset study files are valid"))
     }
 
@@ -246,8 +247,16 @@ pub(super) fn parse_error(text: &str, e: &toml::de::Error) -> StudyError {
         .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1)
         .or_else(|| {
             let message = e.message();
-            let key = message.split('`').nth(1)?;
-            crate::scenario::locate(text, key)
+            let quoted = message.split('`').nth(1)?;
+            if message.starts_with("unknown variant") {
+                // A value (a law's name): the line that holds it quoted.
+                let needle = format!("\"{quoted}\"");
+                return text
+                    .lines()
+                    .position(|l| l.contains(&needle))
+                    .map(|i| i + 1);
+            }
+            crate::scenario::locate(text, quoted)
         });
     StudyError::Parse {
         message: e.message().trim().to_string(),
@@ -255,22 +264,14 @@ pub(super) fn parse_error(text: &str, e: &toml::de::Error) -> StudyError {
     }
 }
 
-pub(super) fn check_runs_and_laws(runs: usize, laws: &[String]) -> Result<(), ParameterError> {
+pub(super) fn check_runs_and_laws(runs: usize, laws: &[Preset]) -> Result<(), ParameterError> {
     if runs == 0 || runs > 100_000 {
         return Err(rule("runs", runs as f64, "must be 1 to 100000"));
     }
     if laws.is_empty() {
         return Err(rule("laws", 0.0, "must name at least one law"));
     }
-    for (i, name) in laws.iter().enumerate() {
-        if Scenario::preset(name).is_none() {
-            return Err(ParameterError::rule(
-                crate::error::Field::at("laws", i),
-                f64::NAN,
-                "is not a Section 5 preset (ismc-case1, ismc-case2, ismc-disturbed, ftdo-ismc, ftuo-ismc, ftdo-ismc-uniform, ftuo-ismc-uniform)",
-            ));
-        }
-    }
+    // A name that is no preset is refused by the parser, with its line.
     Ok(())
 }
 

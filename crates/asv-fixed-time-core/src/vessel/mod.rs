@@ -57,6 +57,8 @@ impl Vessel {
 
     /// CyberShip II with the parameters of errata R1.
     pub fn cybership2() -> Self {
+        // Cannot fail: errata R1's parameters give a symmetric positive
+        // definite M (tests/vessel.rs checks its eigenvalues).
         Self::new(VesselParams::cybership2()).expect("CyberShip II parameters are valid")
     }
 
