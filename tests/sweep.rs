@@ -289,3 +289,78 @@ fn model_error_points_step_size_twins_and_syntax_lines() {
     assert_eq!(rows[2].extra[1], None, "the finest level has no next level");
     assert!(rows[0].extra[1].unwrap() > 1.0);
 }
+
+/// The study figure a person reads without the text: every drawn line apart
+/// by colour or dash (nine lines: three laws in three limit cases, where a
+/// palette of three repeated itself), a run that never settled marked × at
+/// the top of the panel in its line's colour instead of left out, one
+/// legend entry for all the markers, and a heading that names the study.
+#[test]
+fn study_figures_keep_lines_apart_and_mark_runs_that_never_settle() {
+    let study = Study::preset("sampling-and-limits").unwrap();
+    let row = |law: &str, limit: f64, rate: f64, settle: Option<f64>| Row {
+        index: 0,
+        law: law.into(),
+        inputs: vec![rate, limit, limit, limit / 10.0],
+        step: 0.0,
+        settling: [None, settle, None],
+        surface_time: None,
+        peak_tau: 0.0,
+        chattering_ratio: 0.0,
+        bound: None,
+        bound_held: None,
+        diverged_at: None,
+        extra: vec![Some(0.0)],
+        integrator: asv_fixed_time::sweep::Integrator::Sampled,
+        steps: 0,
+        rejected_steps: 0,
+    };
+    let mut rows = Vec::new();
+    for law in ["ismc-case1", "ftdo-ismc", "ftuo-ismc"] {
+        for limit in [f64::INFINITY, 100.0, 50.0] {
+            rows.push(row(law, limit, 50.0, Some(4.0)));
+            rows.push(row(law, limit, 100.0, Some(3.5)));
+        }
+    }
+    rows.push(row("ftuo-ismc", 50.0, 10.0, None));
+    rows.push(row("ismc-case1", f64::INFINITY, 10.0, None));
+    let figure = asv_fixed_time::sweep::study_figure(&study, &rows);
+    assert_eq!(figure.heading, "Study sampling-and-limits");
+    let panel = &figure.panels[0];
+    let lines: Vec<_> = panel.series.iter().filter(|s| !s.markers).collect();
+    assert_eq!(lines.len(), 9);
+    for (i, a) in lines.iter().enumerate() {
+        for b in &lines[i + 1..] {
+            assert!(
+                a.color != b.color || a.dashed != b.dashed,
+                "{} and {} look alike",
+                a.label,
+                b.label
+            );
+        }
+        assert_eq!(a.dashed, a.label.contains("|tau|"), "{}", a.label);
+    }
+    let markers: Vec<_> = panel.series.iter().filter(|s| s.markers).collect();
+    assert_eq!(
+        markers.len(),
+        2,
+        "one marker series per line with unsettled runs"
+    );
+    assert_eq!(markers.iter().filter(|s| !s.label.is_empty()).count(), 1);
+    let top = lines
+        .iter()
+        .flat_map(|s| &s.points)
+        .map(|p| p.1)
+        .fold(0.0, f64::max);
+    for m in &markers {
+        assert_eq!(m.points.len(), 1);
+        assert_eq!(m.points[0].0, 10.0_f64.log10());
+        assert!(m.points[0].1 > top, "drawn above every settled run");
+    }
+    // Each marker in the colour of its own line.
+    let ftuo_limited = lines
+        .iter()
+        .find(|s| s.label.starts_with("ftuo-ismc") && s.label.contains("50.0, 50.0"))
+        .unwrap();
+    assert!(markers.iter().any(|m| m.color == ftuo_limited.color));
+}

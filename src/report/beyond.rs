@@ -202,6 +202,7 @@ pub fn convergence_figure(b: &BeyondThePaper) -> Figure {
                         points: points(paper),
                         color,
                         dashed: false,
+                        markers: false,
                     });
                 }
                 if let Some(uniform) = b.extended_sweeps.get(3 * k + axis) {
@@ -210,6 +211,7 @@ pub fn convergence_figure(b: &BeyondThePaper) -> Figure {
                         points: points(uniform),
                         color,
                         dashed: true,
+                        markers: false,
                     });
                 }
             }
@@ -225,6 +227,7 @@ pub fn convergence_figure(b: &BeyondThePaper) -> Figure {
         .collect();
     Figure {
         number: 18,
+        heading: "Figure 18".into(),
         title: "Beyond the paper: observer convergence time against initial estimation error"
             .into(),
         panels,

@@ -4,6 +4,7 @@
 use std::path::Path;
 
 use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
 /// One line of a panel.
@@ -17,6 +18,9 @@ pub struct Series {
     pub color: RGBColor,
     /// Dashed (desired and estimated signals) or solid.
     pub dashed: bool,
+    /// Drawn as markers (×) instead of a line: the runs of a study that
+    /// never settled, at the top of the panel.
+    pub markers: bool,
 }
 
 /// One panel (axes) of a figure.
@@ -39,8 +43,12 @@ pub struct Panel {
 /// A figure of the paper: a title (the caption) and stacked panels.
 #[derive(Debug, Clone)]
 pub struct Figure {
-    /// Figure number, 1–17.
+    /// Figure number, 1–17 for the paper's, 18 beyond it (the file name
+    /// `figNN`); a study's figure is number 1 of its own folder.
     pub number: u8,
+    /// What the figure is called above its caption: "Figure 4", or the
+    /// study's name for a study's figure.
+    pub heading: String,
     /// The paper's caption.
     pub title: String,
     /// Panels, top to bottom.
@@ -161,23 +169,49 @@ fn draw_panel<DB: DrawingBackend>(
             .copied()
             .filter(|p| p.0 >= x0 && p.0 <= x1)
             .collect();
+        // A series with nothing in range draws nothing: no legend entry.
+        if pts.is_empty() {
+            continue;
+        }
         let color = s.color;
-        if s.dashed {
+        // The legend shows each entry in the style of its line.
+        if s.markers {
+            let drawn = chart
+                .draw_series(pts.iter().map(|&p| Cross::new(p, 5, color.stroke_width(2))))
+                .map_err(err)?;
+            // Markers without a label share the legend entry of the first.
+            if !s.label.is_empty() {
+                drawn
+                    .label(s.label.as_str())
+                    .legend(move |(x, y)| Cross::new((x + 11, y), 5, color.stroke_width(2)));
+            }
+        } else if s.dashed {
             chart
-                .draw_series(DashedLineSeries::new(pts, 7, 4, color.stroke_width(2)))
+                .draw_series(DashedLineSeries::new(
+                    pts.clone(),
+                    7,
+                    4,
+                    color.stroke_width(2),
+                ))
                 .map_err(err)?
                 .label(s.label.as_str())
                 .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(2))
+                    DashedPathElement::new(vec![(x, y), (x + 22, y)], 7, 4, color.stroke_width(2))
                 });
         } else {
             chart
-                .draw_series(LineSeries::new(pts, color.stroke_width(2)))
+                .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
                 .map_err(err)?
                 .label(s.label.as_str())
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(2))
                 });
+        }
+        // A single point is no line: mark it so that it is seen.
+        if pts.len() == 1 && !s.markers {
+            chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))
+                .map_err(err)?;
         }
     }
     for (k, (x, label)) in panel.vertical_lines.iter().enumerate() {
@@ -193,7 +227,7 @@ fn draw_panel<DB: DrawingBackend>(
                 .map_err(err)?
                 .label(label.as_str())
                 .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(2))
+                    DashedPathElement::new(vec![(x, y), (x + 22, y)], 4, 4, color.stroke_width(2))
                 });
         }
     }
@@ -214,7 +248,7 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, figure: &Figure) -> Re
     let (title, body) = root.split_vertically(36);
     title
         .draw(&Text::new(
-            format!("Figure {}: {}", figure.number, figure.title),
+            format!("{}: {}", figure.heading, figure.title),
             (12, 10),
             ("sans-serif", 18).into_font(),
         ))
@@ -231,7 +265,22 @@ pub fn size(figure: &Figure) -> (u32, u32) {
     if figure.panels.len() == 1 && figure.panels[0].equal_aspect {
         (820, 720)
     } else {
-        (900, 36 + 250 * figure.panels.len() as u32)
+        // 250 px a panel, more where its legend has many entries (20 px
+        // each), so that the legend leaves room for the data.
+        let entries = figure
+            .panels
+            .iter()
+            .map(|p| {
+                p.series
+                    .iter()
+                    .filter(|s| !s.label.is_empty() && !s.points.is_empty())
+                    .count()
+                    + p.vertical_lines.len()
+            })
+            .max()
+            .unwrap_or(0) as u32;
+        let panel = 250.max(80 + 40 * entries);
+        (900, 36 + panel * figure.panels.len() as u32)
     }
 }
 

@@ -39,6 +39,7 @@ fn series(
         points: trace.samples.iter().map(|p| (p.t, f(p))).collect(),
         color,
         dashed,
+        markers: false,
     }
 }
 
@@ -72,6 +73,7 @@ pub fn planar(number: u8, title: &str, runs: &[Drawn]) -> Figure {
                 .collect(),
             color: r.color,
             dashed: false,
+            markers: false,
         })
         .collect();
     s.push(Series {
@@ -84,9 +86,11 @@ pub fn planar(number: u8, title: &str, runs: &[Drawn]) -> Figure {
             .collect(),
         color: RGBColor(0, 0, 0),
         dashed: true,
+        markers: false,
     });
     Figure {
         number,
+        heading: format!("Figure {number}"),
         title: title.into(),
         panels: vec![Panel {
             x_label: "x (m)".into(),
@@ -133,6 +137,7 @@ fn tracking(
         .collect();
     Figure {
         number,
+        heading: format!("Figure {number}"),
         title: title.into(),
         panels,
     }
@@ -196,6 +201,7 @@ fn errors(
         .collect();
     Figure {
         number,
+        heading: format!("Figure {number}"),
         title: title.into(),
         panels,
     }
@@ -248,6 +254,7 @@ pub fn input(number: u8, title: &str, run: &Drawn, x_range: (f64, f64)) -> Figur
         .collect();
     Figure {
         number,
+        heading: format!("Figure {number}"),
         title: title.into(),
         panels,
     }
@@ -285,6 +292,7 @@ pub fn estimate(
         .collect();
     Figure {
         number,
+        heading: format!("Figure {number}"),
         title: title.into(),
         panels,
     }

@@ -1,6 +1,8 @@
 //! A study's figure, one panel per question the study asks.
 
-use crate::report::figures::{Figure, Panel, Series, BLUE, GREEN, ORANGE};
+use plotters::style::RGBColor;
+
+use crate::report::figures::{Figure, Panel, Series, BLUE, GREEN, GREY, ORANGE, PURPLE};
 
 use super::*;
 
@@ -10,63 +12,114 @@ use super::*;
 /// the largest pose offset |η(0) − η_d(0)|∞; `model-error` the settling time
 /// to 1e-2 against the plant's inertia scale; `sampling-and-limits` the
 /// settling time to 1e-2 against log₁₀ of the rate; `step-size` log₁₀ of the
-/// difference to the half step against log₁₀ h. Runs that did not settle (or
-/// diverged) are left out of the lines; the CSV has them.
+/// difference to the half step against log₁₀ h. Each line has its own
+/// colour; a limited case is dashed as well. Runs that did not settle (or
+/// diverged) are marked × at the top of the panel, in their line's colour.
 pub fn study_figure(study: &Study, rows: &[Row]) -> Figure {
-    let colors = [BLUE, ORANGE, GREEN];
-    let point = |r: &Row| -> Option<(String, f64, f64)> {
-        match study {
-            Study::FixedTime { .. } => Some((r.law.clone(), r.inputs[0].log10(), r.settling[2]?)),
-            Study::InitialConditions { .. } => Some((
-                r.law.clone(),
+    // The Okabe–Ito palette and a grey: nine lines apart by colour (the
+    // sampling study has three laws in three limit cases).
+    let colors = [
+        BLUE,
+        ORANGE,
+        GREEN,
+        PURPLE,
+        RGBColor(0, 0, 0),
+        RGBColor(86, 180, 233),
+        RGBColor(230, 159, 0),
+        GREY,
+        RGBColor(240, 228, 66),
+    ];
+    // (line key, law, limited, x, y or None when the run never settled)
+    let point = |r: &Row| -> Option<(String, String, bool, f64, Option<f64>)> {
+        let law = r.law.clone();
+        Some(match study {
+            Study::FixedTime { .. } => {
+                (law.clone(), law, false, r.inputs[0].log10(), r.settling[2])
+            }
+            Study::InitialConditions { .. } => (
+                law.clone(),
+                law,
+                false,
                 r.inputs[..3].iter().fold(0.0_f64, |m, v| m.max(v.abs())),
-                r.settling[2]?,
-            )),
-            Study::ModelError { .. } => Some((r.law.clone(), r.inputs[0], r.settling[1]?)),
+                r.settling[2],
+            ),
+            Study::ModelError { .. } => (law.clone(), law, false, r.inputs[0], r.settling[1]),
             Study::SamplingAndLimits { .. } => {
-                let case = if r.inputs[1].is_finite() {
-                    format!("{}, |tau| <= {:?}", r.law, &r.inputs[1..4])
+                let limited = r.inputs[1].is_finite();
+                let key = if limited {
+                    format!("{law}, |tau| <= {:?}", &r.inputs[1..4])
                 } else {
-                    r.law.clone()
+                    law.clone()
                 };
-                Some((case, r.inputs[0].log10(), r.settling[1]?))
+                (key, law, limited, r.inputs[0].log10(), r.settling[1])
             }
             Study::StepSize { .. } => {
-                let d = r.extra.first().copied().flatten().filter(|d| *d > 0.0)?;
-                Some((r.law.clone(), r.inputs[0].log10(), d.log10()))
+                let d = r.extra.first().copied().flatten().filter(|d| *d > 0.0);
+                (
+                    law.clone(),
+                    law,
+                    false,
+                    r.inputs[0].log10(),
+                    d.map(f64::log10),
+                )
             }
-        }
+        })
     };
-    let mut keys: Vec<String> = Vec::new();
+    let mut keys: Vec<(String, usize, bool)> = Vec::new();
     let mut lines: Vec<Vec<(f64, f64)>> = Vec::new();
-    for (key, x, y) in rows.iter().filter_map(point) {
-        let k = match keys.iter().position(|q| *q == key) {
+    let mut unsettled: Vec<Vec<f64>> = Vec::new();
+    for (key, _law, limited, x, y) in rows.iter().filter_map(point) {
+        let k = match keys.iter().position(|q| q.0 == key) {
             Some(k) => k,
             None => {
-                keys.push(key);
+                // Each line its own colour (nine), a limited case dashed too.
+                keys.push((key, keys.len(), limited));
                 lines.push(Vec::new());
+                unsettled.push(Vec::new());
                 keys.len() - 1
             }
         };
-        match lines[k].iter_mut().find(|p| p.0 == x) {
-            Some(p) => p.1 = p.1.max(y),
-            None => lines[k].push((x, y)),
+        match y {
+            None => unsettled[k].push(x),
+            Some(y) => match lines[k].iter_mut().find(|p| p.0 == x) {
+                Some(p) => p.1 = p.1.max(y),
+                None => lines[k].push((x, y)),
+            },
         }
     }
-    let series = keys
-        .into_iter()
-        .zip(lines)
-        .enumerate()
-        .map(|(k, (label, mut points))| {
-            points.sort_by(|a, b| a.0.total_cmp(&b.0));
-            Series {
-                label,
-                points,
-                color: colors[k % 3],
-                dashed: k >= 3,
-            }
-        })
-        .collect();
+    let top = lines
+        .iter()
+        .flatten()
+        .map(|p| p.1)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let top = if top.is_finite() {
+        top + 0.05 * top.abs().max(1.0)
+    } else {
+        1.0
+    };
+    let mut series = Vec::new();
+    let mut marker_label = "x: did not settle (at the top, in its line's colour)";
+    for (((label, color, limited), mut points), never) in keys.into_iter().zip(lines).zip(unsettled)
+    {
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let color = colors[color % colors.len()];
+        if !never.is_empty() {
+            series.push(Series {
+                label: core::mem::take(&mut marker_label).to_string(),
+                points: never.into_iter().map(|x| (x, top)).collect(),
+                color,
+                dashed: false,
+                markers: true,
+            });
+        }
+        series.push(Series {
+            label,
+            points,
+            color,
+            dashed: limited,
+            markers: false,
+        });
+    }
     let (x_label, y_label) = match study {
         Study::FixedTime { .. } => (
             "log10 initial position error r (m)",
@@ -84,7 +137,8 @@ pub fn study_figure(study: &Study, rows: &[Row]) -> Figure {
     };
     Figure {
         number: 1,
-        title: format!("Study {}", study.name()),
+        heading: format!("Study {}", study.name()),
+        title: format!("{y_label} against {x_label}"),
         panels: vec![Panel {
             x_label: x_label.into(),
             y_label: y_label.into(),
