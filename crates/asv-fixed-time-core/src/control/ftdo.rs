@@ -207,10 +207,7 @@ impl<T: RealField + Copy> Controller<T> for FtdoIsmc {
     }
     /// ż = 0; the observer keeps running on the applied τ.
     fn suspend_integral(&self, dx: ControllerState<T>) -> ControllerState<T> {
-        ControllerState {
-            z: Vector3::zeros(),
-            ..dx
-        }
+        dx.without_surface_integral()
     }
 }
 

@@ -177,10 +177,7 @@ impl Controller<f64> for dyn SimulatedController + '_ {
     }
     /// ż = 0: z comes first in every packed state.
     fn suspend_integral(&self, dx: ControllerState) -> ControllerState {
-        ControllerState {
-            z: Vector3::zeros(),
-            ..dx
-        }
+        dx.without_surface_integral()
     }
 }
 

@@ -55,6 +55,15 @@ impl<T: RealField + Copy> ControllerState<T> {
         }
     }
 
+    /// The same rate with ż of (22) zero: what anti-windup integrates
+    /// ([`super::Controller::suspend_integral`] of the observer laws).
+    pub fn without_surface_integral(self) -> Self {
+        Self {
+            z: Vector3::zeros(),
+            ..self
+        }
+    }
+
     /// The inverse of [`Self::to_array`].
     pub fn from_array(a: &[T; 9]) -> Self {
         Self {
