@@ -688,8 +688,22 @@ fn actuator_limits_bound_the_applied_thrust_and_their_effect_is_measured() {
             settle(1e-2),
             settle(1e-3)
         );
+        // Anti-windup by conditional integration: case 2 asks far beyond
+        // the limits over the first record interval, so every RK4 stage
+        // there is limited and z of (22) stays exactly 0 with anti-windup,
+        // while without it z integrates u_n from the first step.
+        let z_first = trace.samples[1].controller.z;
+        match anti_windup {
+            Some(true) => assert_eq!(z_first, Vector3::zeros(), "z moved while limited"),
+            Some(false) | None => assert!(z_first.amax() > 0.0, "{label}: z did not integrate"),
+        }
         results.push((settle(1e-3), late));
     }
+    // And the suspension changes the run: the late error differs.
+    assert_ne!(
+        results[1].1, results[2].1,
+        "anti-windup on and off ran alike"
+    );
     // Applied after the law: at t = 0 (same state) the limited τ is the
     // unlimited command clamped, axis by axis (1134 N asked in case 2).
     let free = nominal.run().unwrap().step_tau[0];
