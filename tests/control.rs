@@ -775,8 +775,10 @@ proptest! {
 
     /// No panic from the embedding API over the whole valid domain: every
     /// law with random valid gains, states and elapsed time gives, at each of
-    /// three samples, a finite τ or an error naming the controller state that
-    /// the sample's integration drove out of range (with ϱ near 0 the
+    /// three samples, a finite τ or an error naming the controller state (or
+    /// τ) whose value really is not finite (a law that always errors, or
+    /// errs on a finite value, fails here) that the sample's integration drove
+    /// out of range (with ϱ near 0 the
     /// exponents of (3) reach 1/ϱ and u_n overflows at large errors: a found
     /// limit, not a bug); after such an error the state is unchanged.
     #[test]
@@ -799,6 +801,16 @@ proptest! {
                 Ok(tau) => prop_assert!(tau.iter().all(|v| v.is_finite()), "{name}: {tau}"),
                 Err(e) => {
                     prop_assert!(["z", "observer", "estimate", "tau"].contains(&e.field.name), "{name}: {e}");
+                    // Only a value that really left the finite range: the
+                    // error carries it, and for τ the law's own output map at
+                    // the state before the step (evaluated here, outside the
+                    // sampled controller) is not finite either.
+                    prop_assert!(!e.value.is_finite(), "{name}: {e} names a finite value");
+                    if e.field.name == "tau" {
+                        let x = before.unwrap_or_else(|| law.initial_packed(&y, &yd));
+                        let raw = law.output_packed(c.time(), &x, &y, &yd);
+                        prop_assert!(!raw[e.field.index.unwrap_or(0)].is_finite(), "{name}: {e} but the law gives {raw}");
+                    }
                     prop_assert_eq!(c.state().copied(), before);
                 }
             }
