@@ -309,3 +309,75 @@ fn a_non_finite_reference_thrust_is_named() {
     let err = Scenario::from_toml(&text).unwrap_err().to_string();
     assert!(err.contains("reference.surge"), "{err}");
 }
+
+/// `[plant]` moves the plant only: the law of each of the three kinds and
+/// the reference model (13)–(14) are built from the model `[vessel]`. The
+/// law's τ at one state equals, bit for bit, the τ of the same scenario
+/// without a plant, and differs from the τ of a scenario whose model is
+/// that plant; the closed loop's reference model is the model, its plant the
+/// plant. Catches any of the three laws or the reference model built from
+/// the plant (a change of the trace alone would not tell which was used).
+#[test]
+fn the_laws_and_the_reference_model_are_built_from_the_model_not_the_plant() {
+    use asv_fixed_time::control::{ControllerState, Desired, Measurement};
+    use asv_fixed_time::scenario::{PlantSpec, Preset};
+    use nalgebra::Vector3;
+    let plant_spec = PlantSpec {
+        inertia_scale: 1.5,
+        damping_scale: 0.6,
+        ..PlantSpec::default()
+    };
+    for preset in [Preset::IsmcCase1, Preset::FtdoIsmc, Preset::FtuoIsmc] {
+        let nominal = Scenario::of(preset);
+        let with_plant = Scenario {
+            plant: Some(plant_spec),
+            ..nominal.clone()
+        };
+        let built = with_plant.build().unwrap();
+        assert_ne!(built.plant, built.model, "{preset}: the plant must differ");
+        let plant_as_model = Scenario {
+            vessel: *built.plant.params(),
+            ..nominal.clone()
+        };
+        let tau_of = |sc: &Scenario, b: &asv_fixed_time::scenario::Built| {
+            let y = Measurement {
+                eta: Vector3::new(1.3, 1.8, 0.9),
+                nu: Vector3::new(0.2, -0.1, 0.05),
+            };
+            let yd = Desired::of_model(
+                &b.model,
+                Vector3::new(1.0, 2.0, 0.7),
+                Vector3::new(0.1, 0.0, 0.02),
+                asv_fixed_time::reference::ReferenceThrust::thrust(&sc.reference, 0.3),
+            );
+            let xc = ControllerState {
+                z: Vector3::new(0.01, -0.02, 0.005),
+                observer: Vector3::new(0.1, 0.05, -0.02),
+                estimate: Vector3::new(0.3, -0.2, 0.1),
+            };
+            let xc = if preset == Preset::IsmcCase1 {
+                ControllerState {
+                    z: xc.z,
+                    ..ControllerState::default()
+                }
+            } else {
+                xc
+            };
+            b.controller.output_packed(0.3, &xc, &y, &yd)
+        };
+        let got = tau_of(&with_plant, &built);
+        let from_model = tau_of(&nominal, &nominal.build().unwrap());
+        let from_plant = tau_of(&plant_as_model, &plant_as_model.build().unwrap());
+        assert_eq!(got, from_model, "{preset}: the law is not the model's");
+        assert!(
+            (got - from_plant).amax() > 1e-6,
+            "{preset}: the plant's law gives the same τ"
+        );
+        let closed_loop = built.closed_loop();
+        assert_eq!(
+            *closed_loop.reference_model, built.model,
+            "{preset}: reference model"
+        );
+        assert_eq!(*closed_loop.plant, built.plant, "{preset}: plant");
+    }
+}
