@@ -285,7 +285,9 @@ fn scan_file(crate_name: &str, relative: &Path, text: &str, core: bool, scan: &m
                 Some(l) => scan.violations.push(format!(
                     "{at}: {top} (layer {own_layer}) uses {target} (layer {l})"
                 )),
-                None => {} // an item of the crate root (a re-export, a macro)
+                None => scan
+                    .violations
+                    .push(format!("{at}: {target} is in no layer")),
             }
         }
     }
@@ -434,6 +436,12 @@ fn a_planted_super_import_that_climbs_a_layer_fails() {
     assert_eq!(map.get("Options").map(String::as_str), Some("a"));
     assert_eq!(map.get("go").map(String::as_str), Some("a"));
     assert_eq!(map.len(), 2);
+    // A path into no module of either crate is reported, not skipped.
+    let mut unknown = Scan::default();
+    let nowhere = "use crate::nonesuch::X;\n";
+    scan_file("src", Path::new("bounds.rs"), nowhere, false, &mut unknown);
+    assert_eq!(unknown.violations.len(), 1, "{:?}", unknown.violations);
+    assert!(unknown.violations[0].contains("nonesuch is in no layer"));
     // Downward and sideways-within-a-module imports pass.
     let mut ok = Scan::default();
     scan_file(
