@@ -133,12 +133,9 @@ fn a_bad_study_file_is_refused_with_its_line() {
     }
 }
 
-/// The observed order from successive differences: differences shrinking
-/// 16× per halving are order 4, 2× order 1; levels under the floor are left
-/// out. Catches an inverted ratio or orders paired across laws.
-#[test]
-fn observed_order_is_the_mean_log2_ratio_of_successive_differences() {
-    let row = |law: &str, d: f64| Row {
+/// A row of `law` that measured nothing, for tests that set a few fields.
+fn blank_row(law: &str) -> Row {
+    Row {
         index: 0,
         law: law.into(),
         inputs: vec![],
@@ -150,10 +147,21 @@ fn observed_order_is_the_mean_log2_ratio_of_successive_differences() {
         bound: None,
         bound_held: None,
         diverged_at: None,
-        extra: vec![Some(d), None],
+        extra: vec![],
         integrator: asv_fixed_time::sweep::Integrator::Rk4,
         steps: 0,
         rejected_steps: 0,
+    }
+}
+
+/// The observed order from successive differences: differences shrinking
+/// 16× per halving are order 4, 2× order 1; levels under the floor are left
+/// out. Catches an inverted ratio or orders paired across laws.
+#[test]
+fn observed_order_is_the_mean_log2_ratio_of_successive_differences() {
+    let row = |law: &str, d: f64| Row {
+        extra: vec![Some(d), None],
+        ..blank_row(law)
     };
     let mut rows = vec![
         row("a", 1.0),
@@ -299,21 +307,11 @@ fn model_error_points_step_size_twins_and_syntax_lines() {
 fn study_figures_keep_lines_apart_and_mark_runs_that_never_settle() {
     let study = Study::preset("sampling-and-limits").unwrap();
     let row = |law: &str, limit: f64, rate: f64, settle: Option<f64>| Row {
-        index: 0,
-        law: law.into(),
         inputs: vec![rate, limit, limit, limit / 10.0],
-        step: 0.0,
         settling: [None, settle, None],
-        surface_time: None,
-        peak_tau: 0.0,
-        chattering_ratio: 0.0,
-        bound: None,
-        bound_held: None,
-        diverged_at: None,
         extra: vec![Some(0.0)],
         integrator: asv_fixed_time::sweep::Integrator::Sampled,
-        steps: 0,
-        rejected_steps: 0,
+        ..blank_row(law)
     };
     let mut rows = Vec::new();
     for law in ["ismc-case1", "ftdo-ismc", "ftuo-ismc"] {
