@@ -32,7 +32,7 @@ mod spec;
 pub use csv::rows_csv;
 pub use figure::study_figure;
 pub use points::{How, Point};
-pub use run::{mean_observed_order, run_study, Integrator, Row};
+pub use run::{join_rows, mean_observed_order, run_study, run_study_point, Integrator, Row};
 
 use std::path::Path;
 

@@ -5,6 +5,7 @@ use rayon::prelude::*;
 
 use crate::bounds::reaching_time_bound;
 use crate::control::{FixedTimeLaw, Ismc, Lemma1Terms, ReachingLaw, SimulatedController};
+use crate::error::{ParameterError, Requirement};
 use crate::report::evidence::lemma1_certificate;
 use crate::report::measurement::{chattering_ratio, measure};
 use crate::scenario::Law;
@@ -358,9 +359,43 @@ pub fn run_study(study: &Study, progress: &(dyn Fn() + Sync)) -> Result<Vec<Row>
         .collect::<Vec<_>>()
         .into_iter()
         .collect::<Result<Vec<Row>, _>>()?;
+    join_rows(study, &mut rows);
+    Ok(rows)
+}
+
+/// Runs point `index` of `study` alone: the same row as row `index` of
+/// [`run_study`], for a caller that spreads a study's points over processes or
+/// machines (the Python binding's Dask example). A step-size study's observed
+/// order joins successive rows: [`join_rows`] fills it once the rows are
+/// together. An index past the last point is an error naming it.
+pub fn run_study_point(study: &Study, index: usize) -> Result<Row, StudyError> {
+    let points = study
+        .points()
+        .map_err(|error| StudyError::Invalid { error, line: None })?;
+    let Some(point) = points.get(index) else {
+        return Err(StudyError::Invalid {
+            error: ParameterError::new(
+                "index",
+                index as f64,
+                Requirement::Derived {
+                    rule: "must be below the study's number of points",
+                    number: points.len() as f64,
+                },
+            ),
+            line: None,
+        });
+    };
+    let bound = bounds_of(std::slice::from_ref(point))?[0];
+    run_point(index, point, bound, study.extra_names().len())
+        .map_err(|error| StudyError::Run { index, error })
+}
+
+/// What joins rows run apart: for a `step-size` study, the observed order
+/// between successive levels of one law (log₂ of the ratio of their
+/// differences to the half step, in `extra[1]`); nothing for the others.
+/// Idempotent: it reads only `extra[0]`.
+pub fn join_rows(study: &Study, rows: &mut [Row]) {
     if let Study::StepSize { .. } = study {
-        // Observed order between successive levels of one law: log₂ of the
-        // ratio of their differences to the half step.
         for k in 0..rows.len().saturating_sub(1) {
             if rows[k].law == rows[k + 1].law {
                 if let (Some(a), Some(b)) = (rows[k].extra[0], rows[k + 1].extra[0]) {
@@ -371,7 +406,6 @@ pub fn run_study(study: &Study, progress: &(dyn Fn() + Sync)) -> Result<Vec<Row>
             }
         }
     }
-    Ok(rows)
 }
 
 /// The mean observed order of one law in a `step-size` study: the mean of

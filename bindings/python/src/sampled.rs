@@ -1,0 +1,163 @@
+//! `SampledController`: any of the three laws run by a caller's loop at its
+//! own rate. At each sample τ = h(t, x_c, y, y_d) of (24), (31) or (39),
+//! then x_c advanced over the period with τ, y and y_d held (RK4 in
+//! sub-steps of at most `max_substep`), optionally under actuator limits
+//! with anti-windup of z (22).
+
+use pyo3::exceptions::PyTypeError;
+use pyo3::prelude::*;
+
+use asv_fixed_time::control::{
+    Controller, FtdoIsmc, FtuoIsmc, Ismc, Measurement, SampledController,
+};
+use asv_fixed_time::error::ParameterError;
+
+use crate::convert::{array1, parameter_error, vector3};
+use crate::gains::PyActuatorLimits;
+use crate::laws::{PyFtdoIsmc, PyFtuoIsmc, PyIsmc, StateArray};
+use crate::reference::PyDesired;
+
+/// The sampled controller of one law.
+enum Sampled {
+    Ismc(SampledController<Ismc>),
+    Ftdo(SampledController<FtdoIsmc>),
+    Ftuo(SampledController<FtuoIsmc>),
+}
+
+/// Runs `$body` with `$c` bound to the inner `SampledController`, whatever the law.
+macro_rules! each_law {
+    ($self:expr, $c:ident => $body:expr) => {
+        match $self {
+            Sampled::Ismc($c) => $body,
+            Sampled::Ftdo($c) => $body,
+            Sampled::Ftuo($c) => $body,
+        }
+    };
+}
+
+fn sampled<C: Controller>(
+    law: C,
+    max_substep: f64,
+    limits: Option<&PyActuatorLimits>,
+) -> Result<SampledController<C>, ParameterError>
+where
+    C::State: asv_fixed_time::control::IntegrableState<f64>,
+{
+    let c = SampledController::new(law, max_substep)?;
+    match limits {
+        Some(l) => c.with_limits(l.inner),
+        None => Ok(c),
+    }
+}
+
+/// A law run by the caller's loop: ``SampledController(law,
+/// max_substep=1e-3, limits=None)`` with ``law`` an ``Ismc``, ``FtdoIsmc`` or
+/// ``FtuoIsmc`` and ``limits`` an ``ActuatorLimits``.
+///
+/// ``step(dt, eta, nu, desired)`` returns τ for the measurement (η, ν) and
+/// the desired state, then advances the law's state over ``dt``. The state
+/// starts at the first step from that step's measurement, as (22), (29),
+/// (37) set it. Errors name the field: ``dt`` not > 0, a non-finite input,
+/// a law whose τ or state came out non-finite (the state is then kept).
+#[pyclass(name = "SampledController", module = "asv_fixed_time")]
+pub struct PySampledController {
+    inner: Sampled,
+}
+
+#[pymethods]
+impl PySampledController {
+    #[new]
+    #[pyo3(signature = (law, max_substep = 1e-3, limits = None))]
+    fn new(
+        py: Python<'_>,
+        law: &Bound<'_, PyAny>,
+        max_substep: f64,
+        limits: Option<&PyActuatorLimits>,
+    ) -> PyResult<Self> {
+        let err = |e: ParameterError| parameter_error(py, &e);
+        let inner = if let Ok(l) = law.cast::<PyIsmc>() {
+            Sampled::Ismc(sampled(l.get().inner.clone(), max_substep, limits).map_err(err)?)
+        } else if let Ok(l) = law.cast::<PyFtdoIsmc>() {
+            Sampled::Ftdo(sampled(l.get().inner.clone(), max_substep, limits).map_err(err)?)
+        } else if let Ok(l) = law.cast::<PyFtuoIsmc>() {
+            Sampled::Ftuo(sampled(l.get().inner.clone(), max_substep, limits).map_err(err)?)
+        } else {
+            return Err(PyTypeError::new_err(
+                "law: expected Ismc, FtdoIsmc or FtuoIsmc",
+            ));
+        };
+        Ok(Self { inner })
+    }
+
+    /// One sample: τ now, then the state advanced over ``dt``.
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        dt: f64,
+        eta: &Bound<'py, PyAny>,
+        nu: &Bound<'py, PyAny>,
+        desired: &PyDesired,
+    ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+        let y = Measurement {
+            eta: vector3("eta", eta)?,
+            nu: vector3("nu", nu)?,
+        };
+        let tau = each_law!(&mut self.inner, c => c.step(dt, &y, &desired.inner))
+            .map_err(|e| parameter_error(py, &e))?;
+        Ok(array1(py, &tau))
+    }
+
+    /// Forgets the state (the next step initialises it) and restarts the
+    /// clock at ``t0``.
+    #[pyo3(signature = (t0 = 0.0))]
+    fn reset(&mut self, py: Python<'_>, t0: f64) -> PyResult<()> {
+        each_law!(&mut self.inner, c => c.reset(t0)).map_err(|e| parameter_error(py, &e))
+    }
+
+    /// The law's state x_c (see the law's ``state_len``), or None before
+    /// the first step. Setting it checks the length and that every entry is
+    /// finite.
+    #[getter]
+    fn get_state<'py>(&self, py: Python<'py>) -> Option<Bound<'py, numpy::PyArray1<f64>>> {
+        each_law!(&self.inner, c => c.state().map(|s| s.to_py(py)))
+    }
+
+    #[setter]
+    fn set_state(&mut self, py: Python<'_>, state: &Bound<'_, PyAny>) -> PyResult<()> {
+        let err = |e: ParameterError| parameter_error(py, &e);
+        match &mut self.inner {
+            Sampled::Ismc(c) => c
+                .set_state(StateArray::from_py("state", state)?)
+                .map_err(err),
+            Sampled::Ftdo(c) => c
+                .set_state(StateArray::from_py("state", state)?)
+                .map_err(err),
+            Sampled::Ftuo(c) => c
+                .set_state(StateArray::from_py("state", state)?)
+                .map_err(err),
+        }
+    }
+
+    /// The controller's clock (s): t₀ plus the sum of the steps' dt.
+    #[getter]
+    fn time(&self) -> f64 {
+        each_law!(&self.inner, c => c.time())
+    }
+
+    /// The bound on the RK4 sub-step (s).
+    #[getter]
+    fn max_substep(&self) -> f64 {
+        each_law!(&self.inner, c => c.max_substep())
+    }
+
+    /// The τ the last step returned (zero before the first).
+    fn held_thrust<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+        array1(py, &each_law!(&self.inner, c => c.held_thrust()))
+    }
+
+    /// Whether the limits changed the last step's τ.
+    #[getter]
+    fn was_limited(&self) -> bool {
+        each_law!(&self.inner, c => c.was_limited())
+    }
+}

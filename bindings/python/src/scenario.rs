@@ -1,0 +1,243 @@
+//! `Scenario` (the Section 5 presets, errata R3, and scenario files) and the
+//! `Trace` of a closed-loop run of (6)–(7), (13)–(14) and the law's state,
+//! as NumPy arrays with the report's metrics.
+
+use std::path::PathBuf;
+
+use numpy::PyArray1;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+use asv_fixed_time::report::measurement::measure;
+use asv_fixed_time::scenario::{Preset, Scenario, ScenarioError};
+use asv_fixed_time::sim::{SimConfig, Trace};
+
+use crate::convert::{file_error, parameter_error, rows3, simulation_error, to_python};
+
+/// One closed-loop run, as configured by a scenario file.
+///
+/// ``Scenario.preset(name)`` is one of the paper's runs (``Scenario.presets()``
+/// lists them); ``Scenario.load(path)`` and ``Scenario.from_toml(text)`` read
+/// a scenario file (errors name the key and line: ``FileError``).
+/// ``run()`` integrates it (releasing the GIL) and returns a ``Trace``.
+#[pyclass(name = "Scenario", module = "asv_fixed_time", frozen)]
+#[derive(Clone)]
+pub struct PyScenario {
+    pub inner: Scenario,
+}
+
+fn scenario_error(py: Python<'_>, e: ScenarioError) -> PyErr {
+    let line = match &e {
+        ScenarioError::Invalid { line, .. } => *line,
+        // toml's message carries the line and column itself.
+        ScenarioError::Parse(_) => None,
+    };
+    file_error(py, e.to_string(), line)
+}
+
+#[pymethods]
+impl PyScenario {
+    /// A Section 5 preset by name, e.g. ``"ismc-case1"``, ``"ftuo-ismc"``.
+    #[staticmethod]
+    fn preset(name: &str) -> PyResult<Self> {
+        Scenario::preset(name)
+            .map(|inner| Self { inner })
+            .ok_or_else(|| {
+                PyValueError::new_err(format!(
+                    "no scenario preset named {name:?}; the presets are {}",
+                    preset_names().join(", ")
+                ))
+            })
+    }
+
+    /// The preset names.
+    #[staticmethod]
+    fn presets() -> Vec<&'static str> {
+        preset_names()
+    }
+
+    /// A scenario file (TOML).
+    #[staticmethod]
+    fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        let text = std::fs::read_to_string(&path).map_err(|e| {
+            pyo3::exceptions::PyOSError::new_err(format!("{}: {e}", path.display()))
+        })?;
+        Self::from_toml(py, &text)
+    }
+
+    /// A scenario from TOML text.
+    #[staticmethod]
+    fn from_toml(py: Python<'_>, text: &str) -> PyResult<Self> {
+        Scenario::from_toml(text)
+            .map(|inner| Self { inner })
+            .map_err(|e| scenario_error(py, e))
+    }
+
+    /// The scenario as TOML text (``Scenario.from_toml`` reads it back).
+    fn to_toml(&self) -> String {
+        self.inner.to_toml()
+    }
+
+    /// The run's name.
+    #[getter]
+    fn name(&self) -> &str {
+        &self.inner.name
+    }
+
+    /// The law's name: ``"ismc"``, ``"ftdo-ismc"``, ``"ftuo-ismc"``, ….
+    #[getter]
+    fn law(&self) -> &'static str {
+        self.inner.law.name()
+    }
+
+    /// The scenario's integration settings as a dict (``step``,
+    /// ``horizon``, ``record_interval``, ``divergence_bound``).
+    fn sim<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_python(py, &self.inner.sim)
+    }
+
+    /// Integrates the closed loop by RK4 with the scenario's settings, or
+    /// with ``horizon`` and ``step`` (s) if given; the GIL is released while
+    /// it runs. A divergence raises ``DivergenceError`` with its time and state.
+    #[pyo3(signature = (horizon = None, step = None))]
+    fn run(&self, py: Python<'_>, horizon: Option<f64>, step: Option<f64>) -> PyResult<PyTrace> {
+        let config = SimConfig {
+            horizon: horizon.unwrap_or(self.inner.sim.horizon),
+            step: step.unwrap_or(self.inner.sim.step),
+            ..self.inner.sim
+        };
+        let scenario = &self.inner;
+        let result = py.detach(|| {
+            let built = scenario.build()?;
+            let beta = built
+                .controller
+                .observer()
+                .map(|o| o.law().switching_gain());
+            let trace = built.closed_loop().run(&scenario.initial, &config)?;
+            Ok::<_, asv_fixed_time::sim::SimulationError>((trace, beta))
+        });
+        let (trace, beta) = result.map_err(|e| simulation_error(py, &e))?;
+        Ok(PyTrace { trace, beta })
+    }
+
+    /// Checks every value's domain (raises ``InvalidParameter``).
+    fn validate(&self, py: Python<'_>) -> PyResult<()> {
+        self.inner.validate().map_err(|e| parameter_error(py, &e))
+    }
+}
+
+fn preset_names() -> Vec<&'static str> {
+    Preset::ALL.iter().map(|p| p.name()).collect()
+}
+
+/// A recorded run: samples every ``record_interval`` (10 ms in Section 5),
+/// each a row of the arrays below, shape (n,) for ``t`` and (n, 3) for the rest.
+#[pyclass(name = "Trace", module = "asv_fixed_time", frozen)]
+pub struct PyTrace {
+    trace: Trace,
+    beta: Option<[f64; 3]>,
+}
+
+/// A getter for one (n, 3) column group of the samples.
+macro_rules! columns {
+    ($($name:ident => $field:ident, $doc:literal;)*) => {
+        #[pymethods]
+        impl PyTrace {
+            $(
+                #[doc = $doc]
+                #[getter]
+                fn $name<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
+                    rows3(py, self.trace.samples.iter().map(|s| s.$field.into()))
+                }
+            )*
+        }
+    };
+}
+
+columns! {
+    eta => eta, "η = [x, y, φ] (6).";
+    nu => nu, "ν = [u, v, r] (7).";
+    eta_d => eta_d, "η_d of (13).";
+    nu_d => nu_d, "ν_d of (14).";
+    eta_e => eta_e, "η_e = η − η_d (20).";
+    sigma_e => sigma_e, "σ_e = σ − σ_d (15), (20).";
+    s => s, "The sliding surface s of (22).";
+    s_dot => s_dot, "ṡ.";
+    tau => tau, "τ at the sample instant.";
+    disturbance => disturbance, "d(t) of (7).";
+    lumped_disturbance => lumped_disturbance, "Φ of (36).";
+}
+
+#[pymethods]
+impl PyTrace {
+    /// Sample times (s), shape (n,).
+    #[getter]
+    fn t<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let t: Vec<f64> = self.trace.samples.iter().map(|s| s.t).collect();
+        PyArray1::from_vec(py, t)
+    }
+
+    /// z of (22), shape (n, 3).
+    #[getter]
+    fn z<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
+        rows3(py, self.trace.samples.iter().map(|s| s.controller.z.into()))
+    }
+
+    /// The observer's estimate (d̂ for FTDO-ISMC, Φ̂ for FTUO-ISMC), shape
+    /// (n, 3), or None for the ISMC.
+    #[getter]
+    fn estimate<'py>(&self, py: Python<'py>) -> Option<Bound<'py, numpy::PyArray2<f64>>> {
+        self.trace.estimate_kind.map(|_| {
+            rows3(
+                py,
+                self.trace
+                    .samples
+                    .iter()
+                    .map(|s| s.controller.estimate.into()),
+            )
+        })
+    }
+
+    /// What the estimate estimates (d or Φ), shape (n, 3), or None for the ISMC.
+    #[getter]
+    fn estimated_truth<'py>(&self, py: Python<'py>) -> Option<Bound<'py, numpy::PyArray2<f64>>> {
+        let kind = self.trace.estimate_kind?;
+        Some(rows3(
+            py,
+            self.trace.samples.iter().map(|s| {
+                // Cannot be None: kind is Some.
+                s.estimated_truth(Some(kind)).unwrap_or_default().into()
+            }),
+        ))
+    }
+
+    /// τ at every RK4 step (not only the samples), shape (steps + 1, 3).
+    #[getter]
+    fn step_tau<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
+        rows3(py, self.trace.step_tau.iter().copied())
+    }
+
+    /// The law that ran.
+    #[getter]
+    fn controller(&self) -> &'static str {
+        self.trace.controller
+    }
+
+    /// The run's settings as a dict.
+    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_python(py, &self.trace.config)
+    }
+
+    /// The report's measurements of this run (as in ``summary.json``):
+    /// settling times of ‖η_e‖∞ and ‖σ_e‖∞ per level, the surface time
+    /// (‖s‖∞ < 1e-3 for good), final errors, peak and total variation of τ,
+    /// the chattering ratio, and for observer laws the estimation metrics
+    /// and the check of Assumption 1 or 2.
+    fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_python(py, &measure(&self.trace, self.beta))
+    }
+
+    fn __len__(&self) -> usize {
+        self.trace.samples.len()
+    }
+}
