@@ -120,6 +120,41 @@ impl PyScenario {
         Ok(PyTrace { trace, beta })
     }
 
+    /// Runs the scenario's law sampled at ``rate`` (Hz) around its plant:
+    /// τ held over each period, the plant (6)–(7) and the law's state by RK4
+    /// in sub-steps of at most ``plant_step``, for ``horizon`` (default the
+    /// scenario's), under ``limits`` (an ``ActuatorLimits``; the scenario's
+    /// own are not applied). GIL released. Returns a dict: ``t`` (n+1,),
+    /// ``error`` = max(‖η_e‖∞, ‖σ_e‖∞) at each sample before τ (n+1,),
+    /// ``tau`` (n, 3), ``limited_samples``.
+    #[pyo3(signature = (rate, plant_step = 1e-3, horizon = None, limits = None))]
+    fn run_sampled<'py>(
+        &self,
+        py: Python<'py>,
+        rate: f64,
+        plant_step: f64,
+        horizon: Option<f64>,
+        limits: Option<&crate::gains::PyActuatorLimits>,
+    ) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+        let config = asv_fixed_time::sim::SampledConfig {
+            rate,
+            plant_step,
+            horizon: horizon.unwrap_or(self.inner.sim.horizon),
+            divergence_bound: self.inner.sim.divergence_bound,
+        };
+        let limits = limits.map(|l| l.inner);
+        let scenario = &self.inner;
+        let run = py
+            .detach(|| scenario.run_sampled(limits, &config))
+            .map_err(|e| simulation_error(py, &e))?;
+        let d = pyo3::types::PyDict::new(py);
+        d.set_item("t", PyArray1::from_vec(py, run.t))?;
+        d.set_item("error", PyArray1::from_vec(py, run.error))?;
+        d.set_item("tau", rows3(py, run.tau.into_iter()))?;
+        d.set_item("limited_samples", run.limited_samples)?;
+        Ok(d)
+    }
+
     /// Checks every value's domain (raises ``InvalidParameter``).
     fn validate(&self, py: Python<'_>) -> PyResult<()> {
         self.inner.validate().map_err(|e| parameter_error(py, &e))
