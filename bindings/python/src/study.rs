@@ -106,6 +106,28 @@ impl PyStudy {
         rows_csv(&self.inner, &rows)
     }
 
+    /// The study as a dict (its file's keys), which ``Study.from_dict`` reads
+    /// back; studies pickle through it (to travel to a cluster's workers).
+    fn as_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_python(py, &self.inner)
+    }
+
+    /// A study from its ``as_dict()``, validated like a file.
+    #[staticmethod]
+    fn from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<Self> {
+        let study: Study = pythonize::depythonize(d.as_any())
+            .map_err(|e| pyo3::exceptions::PyTypeError::new_err(format!("Study: {e}")))?;
+        study.validate().map_err(|e| parameter_error(py, &e))?;
+        Self::new(py, study)
+    }
+
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyAny>,))> {
+        let restore = slf.get_type().getattr("from_dict")?;
+        Ok((restore, (slf.get().as_dict(slf.py())?,)))
+    }
+
     /// The column names of the study's inputs and its own outputs.
     fn column_names(&self) -> (Vec<&'static str>, Vec<&'static str>) {
         (
