@@ -72,6 +72,47 @@ fn sampled(c: &mut Criterion) {
     );
 }
 
+/// The same sample as `benches/python_overhead.py` times through the Python
+/// binding: FTUO-ISMC of Section 5.3 as its concrete type, one 1 ms step with
+/// one RK4 sub-step, the state kept from step to step. The difference of the
+/// two is the binding's call overhead.
+fn sampled_concrete(c: &mut Criterion) {
+    use asv_fixed_time::control::{
+        FixedTimeGains, FixedTimeLaw, Ftuo, FtuoIsmc, InertiaModel, Measurement, ObserverGains,
+        ReachingGains, ReachingLaw, SampledController,
+    };
+    use asv_fixed_time::reference::Desired;
+    use asv_fixed_time::vessel::Vessel;
+    let v = Vessel::cybership2();
+    let law = FtuoIsmc::new(
+        FixedTimeLaw::new(FixedTimeGains::uniform(0.3, 5.0)).unwrap(),
+        ReachingLaw::new(ReachingGains {
+            xi_1: 4.0,
+            xi_2: 4.0,
+            alpha: 0.1,
+            beta: 2.0,
+        })
+        .unwrap(),
+        Ftuo::new(InertiaModel::of(&v), ObserverGains::section_5_3()).unwrap(),
+    );
+    let mut law = SampledController::new(law, 1e-3).unwrap();
+    let y = Measurement {
+        eta: Vector3::new(1.2, 1.9, 0.8),
+        nu: Vector3::new(0.1, 0.0, 0.05),
+    };
+    let yd = Desired::of_model(
+        &v,
+        Vector3::new(1.0, 2.0, 0.7),
+        Vector3::zeros(),
+        Vector3::new(5.0, 2.0, 1.0),
+    );
+    law.step(1e-3, &y, &yd).unwrap();
+    c.bench_function(
+        "SampledController::step, FtuoIsmc, 1 ms in one sub-step (as python_overhead.py)",
+        |b| b.iter(|| law.step(black_box(1e-3), &y, &yd).unwrap()),
+    );
+}
+
 fn certificate(c: &mut Criterion) {
     use asv_fixed_time::control::{FixedTimeGains, FixedTimeLaw};
     let mut group = c.benchmark_group("Lemma 1 certificate (report grid)");
@@ -91,6 +132,7 @@ criterion_group!(
     closed_loop_step,
     whole_run,
     sampled,
+    sampled_concrete,
     certificate
 );
 criterion_main!(benches);
