@@ -362,3 +362,36 @@ fn study_figures_keep_lines_apart_and_mark_runs_that_never_settle() {
         .unwrap();
     assert!(markers.iter().any(|m| m.color == ftuo_limited.color));
 }
+
+/// Each point run alone ([`run_study_point`], what the Python binding's Dask
+/// example distributes) is the row `run_study` gives at its index, bound
+/// included (the fixed-time study's points carry T₀ + t_f), and a step-size
+/// study's observed order is joined afterwards by [`join_rows`]. Catches a
+/// point run with another's inputs or bound, and an order left unjoined.
+#[test]
+fn a_point_run_alone_is_the_studys_row_at_its_index() {
+    use asv_fixed_time::sweep::{join_rows, run_study_point};
+    let fixed = Study::from_toml(
+        "study = \"fixed-time\"\nseed = 3\ndecades = [0, 1]\nsamples_per_decade = 1\nhorizon = 10.0\nlaws = [\"fixed-time\", \"exponential\"]\n",
+    )
+    .unwrap();
+    let steps = Study::from_toml(
+        "study = \"step-size\"\ncoarsest = 0.01\nlevels = 3\nhorizon = 1.0\nlaws = [\"ismc-case1\"]\n",
+    )
+    .unwrap();
+    for study in [&fixed, &steps] {
+        let all = run_study(study, &|| {}).unwrap();
+        let mut alone: Vec<Row> = (0..all.len())
+            .map(|i| run_study_point(study, i).unwrap())
+            .collect();
+        join_rows(study, &mut alone);
+        assert_eq!(format!("{alone:?}"), format!("{all:?}"), "{}", study.name());
+        let e = run_study_point(study, all.len()).unwrap_err();
+        assert!(e.to_string().contains("`index`"), "{e}");
+    }
+    // The fixed-time rows have a bound; the step-size rows an observed order.
+    let fixed_rows = run_study(&fixed, &|| {}).unwrap();
+    assert!(fixed_rows.iter().any(|r| r.bound.is_some()));
+    let step_rows = run_study(&steps, &|| {}).unwrap();
+    assert!(step_rows[0].extra[1].is_some());
+}
