@@ -75,6 +75,12 @@ pub fn file_error(py: Python<'_>, message: String, line: Option<usize>) -> PyErr
     err
 }
 
+/// A file's text, or an `OSError` naming the file.
+pub fn read_text(path: &std::path::Path) -> PyResult<String> {
+    std::fs::read_to_string(path)
+        .map_err(|e| pyo3::exceptions::PyOSError::new_err(format!("{}: {e}", path.display())))
+}
+
 /// `obj` as N floats: a float64 NumPy array of shape (N,) or a sequence of N numbers.
 pub fn floats<const N: usize>(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<[f64; N]> {
     if let Ok(array) = obj.cast::<PyUntypedArray>() {

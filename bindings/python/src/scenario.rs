@@ -12,7 +12,7 @@ use asv_fixed_time::report::measurement::measure;
 use asv_fixed_time::scenario::{Preset, Scenario, ScenarioError};
 use asv_fixed_time::sim::{SimConfig, Trace};
 
-use crate::convert::{file_error, parameter_error, rows3, simulation_error, to_python};
+use crate::convert::{file_error, parameter_error, read_text, rows3, simulation_error, to_python};
 
 /// One closed-loop run, as configured by a scenario file.
 ///
@@ -59,10 +59,7 @@ impl PyScenario {
     /// A scenario file (TOML).
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
-        let text = std::fs::read_to_string(&path).map_err(|e| {
-            pyo3::exceptions::PyOSError::new_err(format!("{}: {e}", path.display()))
-        })?;
-        Self::from_toml(py, &text)
+        Self::from_toml(py, &read_text(&path)?)
     }
 
     /// A scenario from TOML text.

@@ -16,7 +16,7 @@ use asv_fixed_time::sweep::{
     join_rows, rows_csv, run_study, run_study_point, Integrator, Row, Study, StudyError, PRESETS,
 };
 
-use crate::convert::{file_error, floats, parameter_error, simulation_error, to_python};
+use crate::convert::{file_error, floats, parameter_error, read_text, simulation_error, to_python};
 use crate::gains::{PyFixedTimeGains, PyObserverGains, PyReachingGains};
 
 /// A study file: ``Study.preset(name)`` (``fixed-time``, ``initial-conditions``,
@@ -65,10 +65,7 @@ impl PyStudy {
     /// A study file (TOML).
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
-        let text = std::fs::read_to_string(&path).map_err(|e| {
-            pyo3::exceptions::PyOSError::new_err(format!("{}: {e}", path.display()))
-        })?;
-        Self::from_toml(py, &text)
+        Self::from_toml(py, &read_text(&path)?)
     }
 
     /// A study from TOML text.
