@@ -15,7 +15,7 @@ use crate::disturbance::Disturbance;
 use crate::error::{require_positive, ParameterError};
 use crate::geometry::rotation;
 use crate::ode::rk4_step;
-use crate::reference::{ReferenceModel, ReferenceModelSpec, ReferenceThrust};
+use crate::reference::{Desired, ReferenceModel, ReferenceModelSpec, ReferenceThrust};
 use crate::vessel::Vessel;
 
 use super::{InitialConditions, SimulationError, STATE_DIM};
@@ -102,9 +102,13 @@ where
         tau: Vec::with_capacity(samples),
         limited_samples: 0,
     };
-    let diverged = |t: f64, x: &SVector<f64, 6>, reason: String| {
+    let diverged = |t: f64, x: &SVector<f64, 6>, desired: &Desired, reason: String| {
+        // η, ν of the plant and η_d, ν_d of the last sample; the law's own
+        // state stays zero (`C::State` is any law's, not the packed one).
         let mut state = [0.0; STATE_DIM];
         state[..6].copy_from_slice(x.as_slice());
+        state[6..9].copy_from_slice(desired.eta().as_slice());
+        state[9..12].copy_from_slice(desired.nu().as_slice());
         SimulationError::Diverged {
             time: t,
             reason,
@@ -124,9 +128,14 @@ where
         if k == samples {
             break;
         }
-        let tau = law
-            .step(period, &y, &desired)
-            .map_err(|e| diverged(t, &x, format!("the sampled controller refused: {e}")))?;
+        let tau = law.step(period, &y, &desired).map_err(|e| {
+            diverged(
+                t,
+                &x,
+                &desired,
+                format!("the sampled controller refused: {e}"),
+            )
+        })?;
         out.limited_samples += usize::from(law.was_limited());
         out.tau.push([tau[0], tau[1], tau[2]]);
         for j in 0..substeps {
@@ -148,6 +157,7 @@ where
             return Err(diverged(
                 t + period,
                 &x,
+                &desired,
                 format!(
                     "plant state component {i} = {:e} is not finite or exceeds {:e}",
                     x[i], config.divergence_bound

@@ -186,10 +186,29 @@ pub fn from_kwargs<T: serde::de::DeserializeOwned>(
     what: &str,
     kwargs: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<T> {
-    let empty = PyDict::new(py);
-    let dict = kwargs.unwrap_or(&empty);
-    pythonize::depythonize::<T>(dict.as_any())
-        .map_err(|e| PyTypeError::new_err(format!("{what}: {e}")))
+    // NumPy arrays become lists first (serde sees sequences of floats); each
+    // key is converted alone so that an error names it.
+    let dict = PyDict::new(py);
+    if let Some(kwargs) = kwargs {
+        for (key, value) in kwargs.iter() {
+            let value = if value.cast::<PyUntypedArray>().is_ok() {
+                value.call_method0("tolist")?
+            } else {
+                value
+            };
+            dict.set_item(&key, &value)?;
+        }
+    }
+    // serde_path_to_error names the key (and index) where conversion failed.
+    let mut de = pythonize::Depythonizer::from_object(dict.as_any());
+    serde_path_to_error::deserialize::<_, T>(&mut de).map_err(|e| {
+        let path = e.path().to_string();
+        if path == "." || path.is_empty() {
+            PyTypeError::new_err(format!("{what}: {}", e.inner()))
+        } else {
+            PyTypeError::new_err(format!("{what}: `{path}`: {}", e.inner()))
+        }
+    })
 }
 
 /// `value` as a Python object by serde (pythonize): structs become dicts.

@@ -176,10 +176,11 @@ impl PyReferenceModel {
         }
     }
 
-    /// Advances by ``dt`` > 0 and returns the desired state at the new time.
+    /// Advances by ``dt`` > 0 and returns the desired state at the new time
+    /// (GIL released).
     fn advance(&mut self, py: Python<'_>, dt: f64) -> PyResult<PyDesired> {
-        self.inner
-            .advance(dt)
+        let inner = &mut self.inner;
+        py.detach(|| inner.advance(dt))
             .map(|inner| PyDesired { inner })
             .map_err(|e| parameter_error(py, &e))
     }

@@ -102,7 +102,11 @@ impl PySampledController {
             eta: vector3("eta", eta)?,
             nu: vector3("nu", nu)?,
         };
-        let tau = each_law!(&mut self.inner, c => c.step(dt, &y, &desired.inner))
+        // A long dt over a short max_substep can take long: the GIL is released.
+        let yd = desired.inner;
+        let inner = &mut self.inner;
+        let tau = py
+            .detach(|| each_law!(inner, c => c.step(dt, &y, &yd)))
             .map_err(|e| parameter_error(py, &e))?;
         Ok(array1(py, &tau))
     }

@@ -123,7 +123,8 @@ impl PyScenario {
     /// scenario's), under ``limits`` (an ``ActuatorLimits``; the scenario's
     /// own are not applied). GIL released. Returns a dict: ``t`` (n+1,),
     /// ``error`` = max(‖η_e‖∞, ‖σ_e‖∞) at each sample before τ (n+1,),
-    /// ``tau`` (n, 3), ``limited_samples``.
+    /// ``tau`` (n, 3), ``limited_samples``. A ``DivergenceError`` here carries
+    /// η, ν, η_d, ν_d; the law's state entries are zero.
     #[pyo3(signature = (rate, plant_step = 1e-3, horizon = None, limits = None))]
     fn run_sampled<'py>(
         &self,
@@ -243,7 +244,7 @@ impl PyTrace {
         ))
     }
 
-    /// τ at every RK4 step (not only the samples), shape (steps + 1, 3).
+    /// τ at every RK4 step (not only the samples), shape (steps, 3).
     #[getter]
     fn step_tau<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
         rows3(py, self.trace.step_tau.iter().copied())

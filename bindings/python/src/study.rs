@@ -89,6 +89,12 @@ impl PyStudy {
     /// gives at that index, but a step-size study's observed order, which
     /// ``rows_csv`` joins.
     fn run_point(&self, py: Python<'_>, index: usize) -> PyResult<PyStudyRow> {
+        if index >= self.points {
+            return Err(pyo3::exceptions::PyIndexError::new_err(format!(
+                "index: {index} is past the last of the study's {} points",
+                self.points
+            )));
+        }
         let study = &self.inner;
         py.detach(|| run_study_point(study, index))
             .map(|row| PyStudyRow { row })
@@ -97,10 +103,23 @@ impl PyStudy {
 
     /// The CSV the CLI writes (``asv-fixed-time sweep``) for these rows, in
     /// the order given.
-    fn rows_csv(&self, rows: Vec<PyRef<'_, PyStudyRow>>) -> String {
+    /// A row whose inputs or outputs do not have this study's columns (a
+    /// row of another study) is a ``ValueError`` naming it.
+    fn rows_csv(&self, rows: Vec<PyRef<'_, PyStudyRow>>) -> PyResult<String> {
+        let (inputs, extras) = (self.inner.input_names(), self.inner.extra_names());
+        for (i, r) in rows.iter().enumerate() {
+            if r.row.inputs.len() != inputs.len() || r.row.extra.len() != extras.len() {
+                return Err(PyValueError::new_err(format!(
+                    "rows[{i}]: {} inputs and {} outputs, but study {} has columns {inputs:?} and {extras:?}",
+                    r.row.inputs.len(),
+                    r.row.extra.len(),
+                    self.inner.name()
+                )));
+            }
+        }
         let mut rows: Vec<Row> = rows.iter().map(|r| r.row.clone()).collect();
         join_rows(&self.inner, &mut rows);
-        rows_csv(&self.inner, &rows)
+        Ok(rows_csv(&self.inner, &rows))
     }
 
     /// The study as a dict (its file's keys), which ``Study.from_dict`` reads
@@ -140,7 +159,13 @@ impl PyStudy {
 pub fn run_sweep(py: Python<'_>, study: &Bound<'_, PyAny>) -> PyResult<Vec<PyStudyRow>> {
     let study: PyStudy = match study.extract::<String>() {
         Ok(name) => PyStudy::preset(py, &name)?,
-        Err(_) => study.cast::<PyStudy>()?.get().clone(),
+        Err(_) => study
+            .cast::<PyStudy>()
+            .map_err(|_| {
+                pyo3::exceptions::PyTypeError::new_err("study: expected a Study or a preset name")
+            })?
+            .get()
+            .clone(),
     };
     let inner = &study.inner;
     py.detach(|| run_study(inner, &|| {}))

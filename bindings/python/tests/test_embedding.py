@@ -24,15 +24,24 @@ import embed_ftuo_ismc as example
 from conftest import cargo
 
 
-def replay(run, gains) -> np.ndarray:
-    fixed_time, reaching, observer = (g.as_dict() for g in gains)
-    settings = [example.PERIOD]
-    settings += [fixed_time[k] for k in
-                 ("rho", "k1", "k1_prime", "k1_double_prime", "k2", "k2_prime", "k2_double_prime")]
-    settings += [reaching[k] for k in ("xi_1", "xi_2", "alpha", "beta")]
-    for k in ("lambda_1", "lambda_2", "beta", "gamma"):
-        settings += list(observer[k])
-    lines = [" ".join(repr(float(v)) for v in settings)]
+# The numbers of each gain set, in the replay's order, written once here;
+# the Python objects are built from the same literals by keyword.
+PAPER = [0.3] + [5.0] * 6 + [4.0, 4.0, 0.1, 2.0] + [6.0] * 6 + [9.0, 7.0, 4.0, 0.3, 0.3, 0.6]
+DISTINCT = ([0.4, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0] + [2.5, 3.5, 0.3, 1.7]
+            + [5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 9.5, 7.5, 4.5, 0.4, 0.5, 1.2])
+
+
+def gains_of(n):
+    return (
+        asv.FixedTimeGains(rho=n[0], k1=n[1], k1_prime=n[2], k1_double_prime=n[3],
+                           k2=n[4], k2_prime=n[5], k2_double_prime=n[6]),
+        asv.ReachingGains(xi_1=n[7], xi_2=n[8], alpha=n[9], beta=n[10]),
+        asv.ObserverGains(lambda_1=n[11:14], lambda_2=n[14:17], beta=n[17:20], gamma=n[20:23]),
+    )
+
+
+def replay(run, numbers) -> np.ndarray:
+    lines = [" ".join(repr(float(v)) for v in [example.PERIOD, *numbers])]
     lines += [" ".join(repr(float(v)) for v in y) for y in run["y"]]
     out = cargo("run", "-q", "--example", "replay_sampled", stdin="\n".join(lines) + "\n")
     return np.array([[float(v) for v in line.split()] for line in out.splitlines()])
@@ -49,25 +58,19 @@ def test_the_numpy_plant_follows_the_crates_sampled_loop_until_it_chatters():
 
 
 def test_tau_equals_the_rust_sampled_loop_fed_the_same_measurements():
+    assert gains_of(PAPER) == example.section_5_3_gains()
     run = example.simulate(seconds=6.0)
-    tau = replay(run, example.section_5_3_gains())
+    tau = replay(run, PAPER)
     assert tau.shape == run["tau"].shape == (300, 3)
     assert np.array_equal(tau, run["tau"])
 
 
 def test_tau_equals_the_rust_loop_with_every_gain_pair_distinct():
-    gains = (
-        asv.FixedTimeGains(rho=0.4, k1=3.0, k1_prime=4.0, k1_double_prime=5.0,
-                           k2=6.0, k2_prime=7.0, k2_double_prime=8.0),
-        asv.ReachingGains(xi_1=2.5, xi_2=3.5, alpha=0.3, beta=1.7),
-        asv.ObserverGains(lambda_1=[5.0, 6.0, 7.0], lambda_2=[8.0, 9.0, 10.0],
-                          beta=[9.5, 7.5, 4.5], gamma=[0.4, 0.5, 1.2]),
-    )
-    run = example.simulate(seconds=2.0, gains=gains)
-    tau = replay(run, gains)
+    run = example.simulate(seconds=2.0, gains=gains_of(DISTINCT))
+    tau = replay(run, DISTINCT)
     assert np.array_equal(tau, run["tau"])
     # And the gains matter: the paper's gains fed the same measurements differ.
-    paper = replay(run, example.section_5_3_gains())
+    paper = replay(run, PAPER)
     assert not np.allclose(paper[1:], run["tau"][1:])
 
 

@@ -87,7 +87,7 @@ def test_a_wrong_shape_or_dtype_names_the_argument():
 
 
 def test_an_unknown_or_missing_keyword_is_a_type_error_naming_it():
-    with pytest.raises(TypeError, match=r"Vessel: unknown field `mass`"):
+    with pytest.raises(TypeError, match=r"Vessel: `mass`: unknown field `mass`"):
         asv.Vessel(mass=20.0)
     with pytest.raises(TypeError, match=r"ReachingGains: missing field `beta`"):
         asv.ReachingGains(xi_1=4.0, xi_2=4.0, alpha=0.1)
@@ -137,8 +137,37 @@ def test_a_diverging_run_raises_with_its_time_and_state():
 
 def test_a_study_point_past_the_end_is_named():
     study = asv.Study.preset("model-error")
-    with pytest.raises(asv.FileError, match=rf"`index` = {len(study)}"):
+    with pytest.raises(IndexError, match=rf"index: {len(study)} is past the last of the study's 60 points"):
         study.run_point(len(study))
+    with pytest.raises(TypeError, match=r"study: expected a Study or a preset name"):
+        asv.run_sweep(3)
+
+
+def test_rows_of_another_study_are_refused_by_name():
+    steps = asv.Study.from_toml(
+        'study = "step-size"\ncoarsest = 0.01\nlevels = 2\nhorizon = 0.5\nlaws = ["ismc-case1"]\n'
+    )
+    other = asv.Study.from_toml(
+        'study = "model-error"\nseed = 1\nruns = 1\nhorizon = 0.5\nspread = 0.1\nlaws = ["ftuo-ismc"]\n'
+    )
+    row = other.run_point(0)
+    with pytest.raises(ValueError, match=r"rows\[0\]: 2 inputs and 0 outputs, but study step-size has"):
+        steps.rows_csv([row])
+    broken = dict(steps.run_point(0).as_dict(), extra=[])
+    with pytest.raises(ValueError, match=r"rows\[1\]"):
+        steps.rows_csv([steps.run_point(0), asv.StudyRow.from_dict(broken)])
+
+
+def test_a_per_axis_gain_of_the_wrong_length_names_its_key():
+    with pytest.raises(TypeError, match=r"ObserverGains: `lambda_1`"):
+        asv.ObserverGains(lambda_1=[6.0, 6.0], lambda_2=[6.0] * 3, beta=[9.0, 7.0, 4.0],
+                          gamma=[0.3, 0.3, 0.6])
+    with pytest.raises(TypeError, match=r"Vessel: `m`"):
+        asv.Vessel(m="30")
+    # NumPy arrays are accepted where a sequence is.
+    g = asv.ObserverGains(lambda_1=np.full(3, 6.0), lambda_2=np.full(3, 6.0),
+                          beta=np.array([9.0, 7.0, 4.0]), gamma=np.array([0.3, 0.3, 0.6]))
+    assert g == asv.ObserverGains.section_5_3()
 
 
 def test_study_rows_pickle_to_equal_rows():

@@ -82,6 +82,13 @@ def test_the_sampled_controller_is_the_laws_output_map_and_one_rk4_step(which):
     c = asv.SampledController(law, max_substep=0.01)
     x0 = law.initial_state(eta, nu, yd)
     assert x0.shape == (law.state_len,)
+    # The layout: z(0) = 0 (22); chi(0) or e(0) = sigma_e(0), estimate 0
+    # ((29), (37)); sigma_e from eq. (15), (20) in NumPy.
+    sigma_e = example.rotation(eta[2]) @ nu - example.rotation(yd.eta[2]) @ yd.nu
+    assert np.array_equal(x0[:3], np.zeros(3))
+    if which != "ismc":
+        np.testing.assert_allclose(x0[3:6], sigma_e, rtol=1e-14, atol=1e-16)
+        assert np.array_equal(x0[6:], np.zeros(3))
     tau = c.step(0.01, eta, nu, yd)
     assert np.array_equal(tau, law.output(0.0, x0, eta, nu, yd))
     # One RK4 step of x' = f(t, x, y, y_d, tau) with everything held.

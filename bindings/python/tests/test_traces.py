@@ -48,6 +48,15 @@ def test_a_preset_run_from_python_equals_the_rust_run_bit_for_bit(repo, tmp_path
         assert ours.shape == theirs.shape
         # Exact: the same library, the same operations, the same inputs.
         assert np.array_equal(ours, theirs), f"{name}: {attr} differs"
+    # The columns the CSV does not hold, from the ones it does.
+    assert np.array_equal(trace.eta_e, trace.eta - trace.eta_d)  # (20)
+    rot = lambda phi: np.array([[np.cos(phi), -np.sin(phi), 0], [np.sin(phi), np.cos(phi), 0],  # noqa: E731
+                                [0, 0, 1]])
+    sigma_e = np.array([rot(e[2]) @ n - rot(ed[2]) @ nd for e, n, ed, nd in
+                        zip(trace.eta, trace.nu, trace.eta_d, trace.nu_d)])
+    np.testing.assert_allclose(trace.sigma_e, sigma_e, rtol=0, atol=1e-12)  # (15), (20)
+    steps = round(trace.config()["horizon"] / trace.config()["step"])
+    assert trace.step_tau.shape == (steps, 3)
     if name == "ftuo-ismc":
         est = np.array([[float(r[f"est_{i}"]) for i in (1, 2, 3)] for r in rows])
         true = np.array([[float(r[f"true_{i}"]) for i in (1, 2, 3)] for r in rows])
@@ -89,7 +98,10 @@ def test_metrics_are_the_reports_metrics(repo, tmp_path):
           str(repo / "scenarios" / "ftdo-ismc.toml"), "--out", str(tmp_path))
     summary = json.loads((tmp_path / "summary.json").read_text())["runs"]["ftdo-ismc"]
     metrics = json.loads(json.dumps(asv.Scenario.preset("ftdo-ismc").run().metrics()))
-    assert set(metrics) <= set(summary)
+    # summary.json adds the report's own keys about the run; every metric
+    # is there, and only those are the report's.
+    assert set(summary) - set(metrics) == {"law", "section", "bounds", "step_halving",
+                                           "step_convergence", "warnings"}
     for key, value in metrics.items():
         assert value == summary[key], key
     assert metrics["assumption"]["beta"] == [9.0, 6.0, 3.0]
