@@ -118,6 +118,8 @@ pub trait ReferenceThrust: Sync {
 /// the paper's values are [`PeriodicThrust::paper`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+// C layout: the C ABI (bindings/c) passes this struct as it is.
+#[repr(C)]
 pub struct PeriodicThrust {
     /// Constant surge force (N).
     pub surge: f64,

@@ -32,6 +32,8 @@ pub enum Lemma1Form {
 /// Gains and exponent parameter of Lemma 1 / eq. (23).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+// C layout: the C ABI (bindings/c) passes this struct as it is.
+#[repr(C)]
 pub struct FixedTimeGains {
     /// ϱ ∈ (0, 1), from which eq. (3) computes the four exponents.
     pub rho: f64,

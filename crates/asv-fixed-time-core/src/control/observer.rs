@@ -32,6 +32,8 @@ use crate::scalar::{cst, sign, signed_powers};
 /// Observer gains of (29) and (37), one per axis.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+// C layout: the C ABI (bindings/c) passes this struct as it is.
+#[repr(C)]
 pub struct ObserverGains {
     /// λ₁ᵢ > 0 (the ⌈·⌋^(1/2) term).
     pub lambda_1: [f64; 3],
@@ -115,6 +117,8 @@ impl core::fmt::Display for ObserverWarning {
 /// k₂ᵢ((μ₁ᵢ²/2) sign(x) + 2μ₁ᵢμ₂ᵢ x + (3/2)μ₂ᵢ²⌈x⌋²).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+// C layout: the C ABI (bindings/c) passes this struct as it is.
+#[repr(C)]
 pub struct UniformObserverGains {
     /// k₁ᵢ > 0, the gain of the correction φ₁.
     pub k_1: [f64; 3],

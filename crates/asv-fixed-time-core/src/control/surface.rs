@@ -25,6 +25,8 @@ pub fn lyapunov_function(s: &Vector3<f64>) -> f64 {
 /// Reaching-law gains of eq. (24): ξ₁, ξ₂ > 0, 0 < α < 1 < β.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+// C layout: the C ABI (bindings/c) passes this struct as it is.
+#[repr(C)]
 pub struct ReachingGains {
     /// ξ₁ > 0.
     pub xi_1: f64,

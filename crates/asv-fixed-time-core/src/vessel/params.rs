@@ -12,6 +12,8 @@ use crate::error::{require_finite, require_positive, ParameterError, Requirement
 /// Y_|v|v, …). Units: SI (kg, kg m², m, and the matching damping units).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
+// C layout: the C ABI (bindings/c) passes this struct as it is.
+#[repr(C)]
 pub struct VesselParams {
     /// Mass m.
     pub m: f64,

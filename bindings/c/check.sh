@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The C ABI, checked from C: the header is cbindgen's current output, the
+# example compiles with -Wall -Werror and runs, its tau equals the Rust
+# sampled loop's fed the same measurements, and it runs clean under
+# AddressSanitizer and UndefinedBehaviorSanitizer.
+#   bash bindings/c/check.sh        (needs cbindgen: cargo install cbindgen)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+out=target/c
+mkdir -p "$out"
+
+echo "-- the header is current"
+cbindgen --quiet --config bindings/c/cbindgen.toml --crate asv-fixed-time-c --output "$out/asv_fixed_time.h"
+diff -u bindings/c/include/asv_fixed_time.h "$out/asv_fixed_time.h"
+
+echo "-- the static library, the example with -Wall -Werror"
+cargo build --quiet -p asv-fixed-time-c
+lib=target/debug/libasv_fixed_time_c.a
+cc -std=c11 -Wall -Wextra -Werror -I bindings/c/include bindings/c/examples/embed.c "$lib" \
+  -lm -lpthread -ldl -o "$out/embed"
+RUST_BACKTRACE=0 "$out/embed" "$out/embed-tau.txt" 2>"$out/embed.stderr"
+
+echo "-- its tau against the Rust sampled loop"
+python3 bindings/c/tests/compare_tau.py "$out/embed-tau.txt"
+
+echo "-- under AddressSanitizer and UndefinedBehaviorSanitizer"
+cc -std=c11 -Wall -Wextra -Werror -g -fsanitize=address,undefined -fno-sanitize-recover=all \
+  -I bindings/c/include bindings/c/examples/embed.c "$lib" -lm -lpthread -ldl -o "$out/embed-san"
+ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+  RUST_BACKTRACE=0 "$out/embed-san" "$out/embed-san-tau.txt" >"$out/embed-san.out" 2>"$out/embed-san.stderr"
+if grep -E "ERROR: (Address|Leak)Sanitizer|runtime error:" "$out/embed-san.stderr"; then
+  echo "a sanitizer reported (above)"; exit 1
+fi
+cmp "$out/embed-tau.txt" "$out/embed-san-tau.txt"
+echo "no sanitizer report; the instrumented run wrote the same tau"
