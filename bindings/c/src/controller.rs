@@ -50,6 +50,7 @@ pub struct AsvControllerConfig {
 /// A law with its sampled controller. Create with [`asv_controller_new`],
 /// free with [`asv_controller_free`]; not to be shared between threads
 /// without a lock.
+#[derive(Clone)]
 pub enum AsvController {
     /// ISMC.
     Ismc(SampledController<Ismc>),
@@ -79,6 +80,39 @@ fn observer_law(config: &AsvControllerConfig) -> Result<ObserverLaw, Failure> {
                 "`observer` = {other}: must be ASV_OBSERVER_PAPER (0) or ASV_OBSERVER_UNIFORM (1)"
             ),
         }),
+    }
+}
+
+impl AsvController {
+    /// The controller of `config` on the model `model`, every gain validated.
+    pub fn new(model: &VesselParams, config: &AsvControllerConfig) -> Result<Self, Failure> {
+        build(model, config)
+    }
+
+    /// One sample ([`SampledController::step`]).
+    pub fn step(
+        &mut self,
+        dt: f64,
+        y: &Measurement,
+        yd: &asv_fixed_time_core::reference::Desired,
+    ) -> Result<Vector3<f64>, asv_fixed_time_core::error::ParameterError> {
+        each_law!(self, s => s.step(dt, y, yd))
+    }
+
+    /// The sliding surface s = σ_e + z of (22) at (y, y_d) with the current
+    /// z (zero before the first step).
+    pub fn surface(
+        &self,
+        y: &Measurement,
+        yd: &asv_fixed_time_core::reference::Desired,
+    ) -> Vector3<f64> {
+        let e = asv_fixed_time_core::control::TrackingErrors::new(y, yd);
+        let z = match self {
+            AsvController::Ismc(s) => s.state().copied().unwrap_or_default(),
+            AsvController::Ftdo(s) => s.state().map(|x| x.z).unwrap_or_default(),
+            AsvController::Ftuo(s) => s.state().map(|x| x.z).unwrap_or_default(),
+        };
+        asv_fixed_time_core::control::sliding_surface(&e.sigma_e, &z)
     }
 }
 
@@ -198,7 +232,7 @@ pub unsafe extern "C" fn asv_controller_step(
             nu: Vector3::from(*nu),
         };
         let yd = desired_of(yd);
-        let tau = each_law!(c, s => s.step(dt, &y, &yd))?;
+        let tau = c.step(dt, &y, &yd)?;
         *tau_out = tau.into();
         Ok(())
     })
@@ -232,13 +266,7 @@ pub unsafe extern "C" fn asv_controller_surface(
             eta: Vector3::from(*eta),
             nu: Vector3::from(*nu),
         };
-        let e = asv_fixed_time_core::control::TrackingErrors::new(&y, &desired_of(yd));
-        let z = match c {
-            AsvController::Ismc(s) => s.state().copied().unwrap_or_default(),
-            AsvController::Ftdo(s) => s.state().map(|x| x.z).unwrap_or_default(),
-            AsvController::Ftuo(s) => s.state().map(|x| x.z).unwrap_or_default(),
-        };
-        *s_out = asv_fixed_time_core::control::sliding_surface(&e.sigma_e, &z).into();
+        *s_out = c.surface(&y, &desired_of(yd)).into();
         Ok(())
     })
 }

@@ -1,0 +1,508 @@
+//! The FMI 2.0 co-simulation C API over [`Instance`]: every function the
+//! standard requires of a co-simulation FMU, each body under
+//! `catch_unwind` so that no panic crosses into the master.
+//!
+//! Supported: co-simulation, fixed communication step (one sampling period),
+//! `fmi2GetFMUstate`/`fmi2SetFMUstate`/`fmi2FreeFMUstate`. Not supported
+//! (`fmi2Error`): serialized FMU states, directional derivatives, input
+//! derivatives, asynchronous steps, strings.
+
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use crate::instance::Instance;
+use crate::GUID;
+
+type Status = i32;
+const OK: Status = 0;
+const ERROR: Status = 3;
+
+type Logger =
+    unsafe extern "C" fn(*mut c_void, *const c_char, Status, *const c_char, *const c_char, ...);
+
+/// fmi2CallbackFunctions.
+#[repr(C)]
+pub struct Callbacks {
+    logger: Option<Logger>,
+    allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
+    free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
+    step_finished: Option<unsafe extern "C" fn(*mut c_void, Status)>,
+    component_environment: *mut c_void,
+}
+
+/// An instance with what the master gave at instantiation.
+pub struct Component {
+    instance: Instance,
+    name: CString,
+    logger: Option<Logger>,
+    environment: *mut c_void,
+}
+
+impl Component {
+    fn log(&self, status: Status, message: &str) {
+        if let Some(logger) = self.logger {
+            let category = c"logStatusError";
+            let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
+            // SAFETY: the master's logger, called as FMI 2.0 specifies, with
+            // the message passed through "%s" (never as a format).
+            unsafe {
+                logger(
+                    self.environment,
+                    self.name.as_ptr(),
+                    status,
+                    category.as_ptr(),
+                    c"%s".as_ptr(),
+                    text.as_ptr(),
+                )
+            };
+        }
+    }
+}
+
+/// Runs `f` on the component, logging a failure or a panic as fmi2Error.
+unsafe fn with(c: *mut c_void, f: impl FnOnce(&mut Instance) -> Result<(), String>) -> Status {
+    // SAFETY: the master passes back the pointer fmi2Instantiate returned.
+    let Some(component) = (unsafe { (c as *mut Component).as_mut() }) else {
+        return ERROR;
+    };
+    let outcome = catch_unwind(AssertUnwindSafe(|| f(&mut component.instance)))
+        .unwrap_or_else(|_| Err("panic inside the FMU (a bug)".into()));
+    match outcome {
+        Ok(()) => OK,
+        Err(message) => {
+            component.log(ERROR, &message);
+            ERROR
+        }
+    }
+}
+
+/// `n` elements at `p`, or an empty slice for n = 0.
+unsafe fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
+    if n == 0 || p.is_null() {
+        &[]
+    } else {
+        // SAFETY: the master gives n elements at p.
+        unsafe { std::slice::from_raw_parts(p, n) }
+    }
+}
+
+unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> &'a mut [T] {
+    if n == 0 || p.is_null() {
+        &mut []
+    } else {
+        // SAFETY: the master gives n writable elements at p.
+        unsafe { std::slice::from_raw_parts_mut(p, n) }
+    }
+}
+
+/// "default".
+#[no_mangle]
+pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+/// "2.0".
+#[no_mangle]
+pub extern "C" fn fmi2GetVersion() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+/// Creates an instance (co-simulation only; the GUID must match).
+///
+/// # Safety
+/// The strings are NUL-terminated or NULL; `functions` is valid or NULL.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Instantiate(
+    name: *const c_char,
+    fmu_type: i32,
+    guid: *const c_char,
+    _resource_location: *const c_char,
+    functions: *const Callbacks,
+    _visible: i32,
+    _logging_on: i32,
+) -> *mut c_void {
+    catch_unwind(|| {
+        // SAFETY: the caller's contract.
+        let callbacks = unsafe { functions.as_ref() };
+        let name = if name.is_null() {
+            CString::default()
+        } else {
+            // SAFETY: NUL-terminated.
+            unsafe { CStr::from_ptr(name) }.to_owned()
+        };
+        let component = Component {
+            instance: Instance::default(),
+            name,
+            logger: callbacks.and_then(|c| c.logger),
+            environment: callbacks.map_or(std::ptr::null_mut(), |c| c.component_environment),
+        };
+        // SAFETY: NUL-terminated or NULL.
+        let guid_ok = !guid.is_null() && unsafe { CStr::from_ptr(guid) }.to_bytes() == GUID.as_bytes();
+        if fmu_type != 1 || !guid_ok {
+            component.log(ERROR, "fmi2Instantiate: this FMU is co-simulation only, and the GUID must be the model description's");
+            return std::ptr::null_mut();
+        }
+        Box::into_raw(Box::new(component)) as *mut c_void
+    })
+    .unwrap_or(std::ptr::null_mut())
+}
+
+/// Frees an instance.
+///
+/// # Safety
+/// `c` from fmi2Instantiate, not freed before.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeInstance(c: *mut c_void) {
+    if !c.is_null() {
+        // SAFETY: the caller's contract.
+        drop(unsafe { Box::from_raw(c as *mut Component) });
+    }
+}
+
+/// Logging categories are not filtered: every error is logged.
+///
+/// # Safety
+/// `c` from fmi2Instantiate.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: *mut c_void,
+    _on: i32,
+    _n: usize,
+    _categories: *const *const c_char,
+) -> Status {
+    unsafe { with(c, |_| Ok(())) }
+}
+
+/// Sets the start time (the tolerance and stop time are not used).
+///
+/// # Safety
+/// `c` from fmi2Instantiate.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetupExperiment(
+    c: *mut c_void,
+    _tol_defined: i32,
+    _tol: f64,
+    start: f64,
+    _stop_defined: i32,
+    _stop: f64,
+) -> Status {
+    unsafe {
+        with(c, |i| {
+            i.time = start;
+            Ok(())
+        })
+    }
+}
+
+/// Nothing to do: parameters stay settable until initialization ends.
+///
+/// # Safety
+/// `c` from fmi2Instantiate.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> Status {
+    unsafe { with(c, |_| Ok(())) }
+}
+
+/// Builds the controller from the parameters (an invalid gain is an error
+/// naming it).
+///
+/// # Safety
+/// `c` from fmi2Instantiate.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2ExitInitializationMode(c: *mut c_void) -> Status {
+    unsafe { with(c, |i| i.initialize()) }
+}
+
+/// Ends the simulation.
+///
+/// # Safety
+/// `c` from fmi2Instantiate.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Terminate(c: *mut c_void) -> Status {
+    unsafe { with(c, |_| Ok(())) }
+}
+
+/// Back to the state after instantiation.
+///
+/// # Safety
+/// `c` from fmi2Instantiate.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Reset(c: *mut c_void) -> Status {
+    unsafe {
+        with(c, |i| {
+            *i = Instance::default();
+            Ok(())
+        })
+    }
+}
+
+/// Reals by value reference (outputs computed from the current inputs).
+///
+/// # Safety
+/// `vr` and `value` hold `n` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetReal(
+    c: *mut c_void,
+    vr: *const u32,
+    n: usize,
+    value: *mut f64,
+) -> Status {
+    unsafe {
+        let (vr, value) = (slice(vr, n), slice_mut(value, n));
+        with(c, |i| {
+            for (r, v) in vr.iter().zip(value.iter_mut()) {
+                *v = i.get_real(*r)?;
+            }
+            Ok(())
+        })
+    }
+}
+
+/// Sets Reals (inputs; parameters before initialization ends).
+///
+/// # Safety
+/// `vr` and `value` hold `n` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetReal(
+    c: *mut c_void,
+    vr: *const u32,
+    n: usize,
+    value: *const f64,
+) -> Status {
+    unsafe {
+        let (vr, value) = (slice(vr, n), slice(value, n));
+        with(c, |i| {
+            vr.iter()
+                .zip(value)
+                .try_for_each(|(r, v)| i.set_real(*r, *v))
+        })
+    }
+}
+
+/// Integer parameters (`law`, `observer`).
+///
+/// # Safety
+/// `vr` and `value` hold `n` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: *mut c_void,
+    vr: *const u32,
+    n: usize,
+    value: *mut i32,
+) -> Status {
+    unsafe {
+        let (vr, value) = (slice(vr, n), slice_mut(value, n));
+        with(c, |i| {
+            for (r, v) in vr.iter().zip(value.iter_mut()) {
+                *v = i.integer(*r)?;
+            }
+            Ok(())
+        })
+    }
+}
+
+/// Sets Integer parameters before initialization ends.
+///
+/// # Safety
+/// `vr` and `value` hold `n` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: *mut c_void,
+    vr: *const u32,
+    n: usize,
+    value: *const i32,
+) -> Status {
+    unsafe {
+        let (vr, value) = (slice(vr, n), slice(value, n));
+        with(c, |i| {
+            vr.iter()
+                .zip(value)
+                .try_for_each(|(r, v)| i.set_integer(*r, *v))
+        })
+    }
+}
+
+/// The Boolean parameter (`own_reference`).
+///
+/// # Safety
+/// `vr` and `value` hold `n` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: *mut c_void,
+    vr: *const u32,
+    n: usize,
+    value: *mut i32,
+) -> Status {
+    unsafe {
+        let (vr, value) = (slice(vr, n), slice_mut(value, n));
+        with(c, |i| {
+            for (r, v) in vr.iter().zip(value.iter_mut()) {
+                *v = i32::from(i.boolean(*r)?);
+            }
+            Ok(())
+        })
+    }
+}
+
+/// Sets the Boolean parameter before initialization ends.
+///
+/// # Safety
+/// `vr` and `value` hold `n` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: *mut c_void,
+    vr: *const u32,
+    n: usize,
+    value: *const i32,
+) -> Status {
+    unsafe {
+        let (vr, value) = (slice(vr, n), slice(value, n));
+        with(c, |i| {
+            vr.iter()
+                .zip(value)
+                .try_for_each(|(r, v)| i.set_boolean(*r, *v != 0))
+        })
+    }
+}
+
+/// The model has no String variables.
+///
+/// # Safety
+/// `c` from fmi2Instantiate.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetString(
+    c: *mut c_void,
+    _vr: *const u32,
+    n: usize,
+    _value: *mut *const c_char,
+) -> Status {
+    unsafe {
+        with(c, |_| {
+            if n == 0 {
+                Ok(())
+            } else {
+                Err("the model has no String variables".into())
+            }
+        })
+    }
+}
+
+/// The model has no String variables.
+///
+/// # Safety
+/// `c` from fmi2Instantiate.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetString(
+    c: *mut c_void,
+    _vr: *const u32,
+    n: usize,
+    _value: *const *const c_char,
+) -> Status {
+    unsafe {
+        with(c, |_| {
+            if n == 0 {
+                Ok(())
+            } else {
+                Err("the model has no String variables".into())
+            }
+        })
+    }
+}
+
+/// A copy of the whole instance.
+///
+/// # Safety
+/// `c` from fmi2Instantiate; `state` valid.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetFMUstate(c: *mut c_void, state: *mut *mut c_void) -> Status {
+    unsafe {
+        with(c, |i| {
+            let out = state.as_mut().ok_or("fmi2GetFMUstate: FMUstate is NULL")?;
+            if !out.is_null() {
+                drop(Box::from_raw(*out as *mut Instance));
+            }
+            *out = Box::into_raw(Box::new(i.clone())) as *mut c_void;
+            Ok(())
+        })
+    }
+}
+
+/// Restores a copy made by fmi2GetFMUstate.
+///
+/// # Safety
+/// `state` from fmi2GetFMUstate.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetFMUstate(c: *mut c_void, state: *mut c_void) -> Status {
+    unsafe {
+        with(c, |i| {
+            let saved = (state as *const Instance)
+                .as_ref()
+                .ok_or("fmi2SetFMUstate: FMUstate is NULL")?;
+            *i = saved.clone();
+            Ok(())
+        })
+    }
+}
+
+/// Frees a copy made by fmi2GetFMUstate.
+///
+/// # Safety
+/// `state` points to NULL or to a state from fmi2GetFMUstate.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeFMUstate(c: *mut c_void, state: *mut *mut c_void) -> Status {
+    unsafe {
+        with(c, |_| {
+            if let Some(s) = state.as_mut() {
+                if !s.is_null() {
+                    drop(Box::from_raw(*s as *mut Instance));
+                    *s = std::ptr::null_mut();
+                }
+            }
+            Ok(())
+        })
+    }
+}
+
+macro_rules! unsupported {
+    ($($name:ident($($arg:ident: $ty:ty),*);)*) => {$(
+        /// Not supported by this FMU (canSerializeFMUstate, directional
+        /// derivatives, input derivatives and asynchronous steps are false in
+        /// its model description): returns fmi2Error.
+        ///
+        /// # Safety
+        /// `c` from fmi2Instantiate.
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(c: *mut c_void, $(_: $ty),*) -> Status {
+            unsafe { with(c, |_| Err(concat!(stringify!($name), " is not supported by this FMU").into())) }
+        }
+    )*};
+}
+
+unsupported! {
+    fmi2SerializedFMUstateSize(s: *mut c_void, size: *mut usize);
+    fmi2SerializeFMUstate(s: *mut c_void, data: *mut u8, size: usize);
+    fmi2DeSerializeFMUstate(data: *const u8, size: usize, s: *mut *mut c_void);
+    fmi2GetDirectionalDerivative(a: *const u32, b: usize, d: *const u32, e: usize, f: *const f64, g: *mut f64);
+    fmi2SetRealInputDerivatives(a: *const u32, b: usize, d: *const i32, e: *const f64);
+    fmi2GetRealOutputDerivatives(a: *const u32, b: usize, d: *const i32, e: *mut f64);
+    fmi2CancelStep();
+    fmi2GetStatus(a: i32, b: *mut i32);
+    fmi2GetRealStatus(a: i32, b: *mut f64);
+    fmi2GetIntegerStatus(a: i32, b: *mut i32);
+    fmi2GetBooleanStatus(a: i32, b: *mut i32);
+    fmi2GetStringStatus(a: i32, b: *mut *const c_char);
+}
+
+/// One communication step of one sampling period.
+///
+/// # Safety
+/// `c` from fmi2Instantiate.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DoStep(
+    c: *mut c_void,
+    t: f64,
+    h: f64,
+    _no_prior_state: i32,
+) -> Status {
+    unsafe { with(c, |i| i.do_step(t, h)) }
+}

@@ -1,0 +1,112 @@
+//! `modelDescription.xml` of the FMU, from the variable table: units,
+//! causality, variability and start values; the outputs depend on every
+//! input (direct feedthrough at the sample).
+
+use std::fmt::Write;
+
+use crate::variables::{variables, Type};
+use crate::{GUID, MODEL_IDENTIFIER};
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// The XML text.
+pub fn model_description() -> String {
+    let vars = variables();
+    let mut x = String::new();
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_IDENTIFIER}" guid="{GUID}" description="Fixed-time trajectory tracking of CyberShip II (Cui and Sun 2020): a sampled ISMC, FTDO-ISMC or FTUO-ISMC controller" generationTool="asv-fixed-time-fmu {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="false" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>"#
+    );
+    let mut units: Vec<&str> = vars.iter().filter_map(|v| v.unit).collect();
+    units.sort();
+    units.dedup();
+    let _ = writeln!(x, "  <UnitDefinitions>");
+    for u in &units {
+        let base = match *u {
+            "m" => r#"<BaseUnit m="1"/>"#,
+            "rad" => r#"<BaseUnit rad="1"/>"#,
+            "m/s" => r#"<BaseUnit m="1" s="-1"/>"#,
+            "rad/s" => r#"<BaseUnit rad="1" s="-1"/>"#,
+            "N" => r#"<BaseUnit kg="1" m="1" s="-2"/>"#,
+            "N.m" => r#"<BaseUnit kg="1" m="2" s="-2"/>"#,
+            "s" => r#"<BaseUnit s="1"/>"#,
+            _ => "<BaseUnit/>",
+        };
+        let _ = writeln!(x, r#"    <Unit name="{u}">{base}</Unit>"#);
+    }
+    let _ = writeln!(x, "  </UnitDefinitions>");
+    let _ = writeln!(
+        x,
+        "  <DefaultExperiment startTime=\"0.0\" stopTime=\"50.0\" stepSize=\"0.02\"/>"
+    );
+    let _ = writeln!(x, "  <ModelVariables>");
+    for v in &vars {
+        let start = |s: f64| match v.kind {
+            Type::Real => format!(" start=\"{s:?}\""),
+            Type::Integer => format!(" start=\"{}\"", s as i64),
+            Type::Boolean => format!(" start=\"{}\"", if s != 0.0 { "true" } else { "false" }),
+        };
+        let element = match v.kind {
+            Type::Real => {
+                let unit = v.unit.map(|u| format!(" unit=\"{u}\"")).unwrap_or_default();
+                format!("<Real{unit}{}/>", v.start.map(start).unwrap_or_default())
+            }
+            Type::Integer => format!("<Integer{}/>", v.start.map(start).unwrap_or_default()),
+            Type::Boolean => format!("<Boolean{}/>", v.start.map(start).unwrap_or_default()),
+        };
+        let initial = match v.causality {
+            "output" => " initial=\"calculated\"",
+            _ => "",
+        };
+        let _ = writeln!(
+            x,
+            r#"    <ScalarVariable name="{}" valueReference="{}" causality="{}" variability="{}"{initial} description="{}">{element}</ScalarVariable>"#,
+            escape(&v.name),
+            v.vr,
+            v.causality,
+            v.variability,
+            escape(&v.description)
+        );
+    }
+    let _ = writeln!(x, "  </ModelVariables>");
+    // Indices (1-based) into ModelVariables.
+    let index = |pred: &dyn Fn(&str) -> bool| -> Vec<usize> {
+        vars.iter()
+            .enumerate()
+            .filter(|(_, v)| pred(v.causality))
+            .map(|(i, _)| i + 1)
+            .collect()
+    };
+    let inputs = index(&|c| c == "input");
+    let outputs = index(&|c| c == "output");
+    let deps = inputs
+        .iter()
+        .map(|i| i.to_string())
+        .collect::<Vec<_>>()
+        .join(" ");
+    let _ = writeln!(x, "  <ModelStructure>");
+    let _ = writeln!(x, "    <Outputs>");
+    for o in &outputs {
+        let _ = writeln!(x, r#"      <Unknown index="{o}" dependencies="{deps}"/>"#);
+    }
+    let _ = writeln!(x, "    </Outputs>");
+    let _ = writeln!(x, "    <InitialUnknowns>");
+    for o in &outputs {
+        let _ = writeln!(x, r#"      <Unknown index="{o}" dependencies="{deps}"/>"#);
+    }
+    let _ = writeln!(x, "    </InitialUnknowns>");
+    let _ = writeln!(x, "  </ModelStructure>");
+    let _ = writeln!(x, "</fmiModelDescription>");
+    x
+}

@@ -1,0 +1,207 @@
+"""The FMU, validated and co-simulated with FMPy.
+
+A Python master couples the controller FMU with a NumPy plant (the one of
+bindings/python/examples/embed_ftuo_ismc.py: eqs. (6)-(7), (10)-(12), (42)
+and RK4 written there) at 50 Hz. Its tau is compared with the Rust sampled
+loop fed the same measurements (examples/replay_sampled.rs, a separate Rust
+process): a value reference mapped to the wrong variable, a feedthrough
+that lags one period, or a state not committed by doStep all show.
+
+    python3 bindings/fmu/build_fmu.py && pytest bindings/fmu
+"""
+
+from __future__ import annotations
+
+import math
+import pathlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+from fmpy.validation import validate_fmu
+
+REPO = pathlib.Path(__file__).resolve().parents[3]
+FMU = REPO / "target" / "fmu" / "AsvFixedTimeController.fmu"
+sys.path.insert(0, str(REPO / "bindings" / "python" / "examples"))
+import embed_ftuo_ismc as plant_example  # noqa: E402
+
+PAPER = [0.3] + [5.0] * 6 + [4.0, 4.0, 0.1, 2.0] + [6.0] * 6 + [9.0, 7.0, 4.0, 0.3, 0.3, 0.6]
+
+
+@pytest.fixture(scope="module")
+def description():
+    assert FMU.exists(), "run python3 bindings/fmu/build_fmu.py first"
+    return read_model_description(str(FMU))
+
+
+@pytest.fixture(scope="module")
+def unzipped():
+    return extract(str(FMU))
+
+
+def vrs(description, *names):
+    by_name = {v.name: v.valueReference for v in description.modelVariables}
+    return [by_name[n] for n in names]
+
+
+def vec(name):
+    return [f"{name}[{i}]" for i in (1, 2, 3)]
+
+
+def slave(description, unzipped, name="controller"):
+    fmu = FMU2Slave(guid=description.guid, unzipDirectory=unzipped,
+                    modelIdentifier=description.coSimulation.modelIdentifier, instanceName=name)
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    return fmu
+
+
+def replay(measurements, numbers=PAPER):
+    lines = [" ".join(repr(float(v)) for v in [0.02, *numbers])]
+    lines += [" ".join(repr(float(v)) for v in y) for y in measurements]
+    done = subprocess.run(["cargo", "run", "-q", "--example", "replay_sampled"], cwd=REPO,
+                          input="\n".join(lines) + "\n", capture_output=True, text=True, check=True)
+    return np.array([[float(v) for v in line.split()] for line in done.stdout.splitlines()])
+
+
+def cosimulate(fmu, description, seconds, own_reference=True, before_step=None):
+    """The master: measurements in, tau out, the NumPy plant over the period."""
+    vessel = plant_example.NumpyVessel(__import__("asv_fixed_time").Vessel.cybership2().params())
+    eta_nu = vrs(description, *vec("eta"), *vec("nu"))
+    out = vrs(description, *vec("tau"), *vec("s"), *vec("eta_d_used"))
+    x = np.array([2.0, 1.0, math.pi / 2, 0.0, 0.0, 0.0])
+    h = 0.02 / 20
+    ys, taus, surfaces, errors = [], [], [], []
+    for k in range(round(seconds / 0.02)):
+        t = k * 0.02
+        fmu.setReal(eta_nu, list(x))
+        if before_step:
+            before_step(fmu, k)
+        got = fmu.getReal(out)
+        tau, s, eta_d = np.array(got[:3]), np.array(got[3:6]), np.array(got[6:9])
+        ys.append(x.copy())
+        taus.append(tau)
+        surfaces.append(s)
+        errors.append(np.abs(x[:3] - eta_d).max())
+        fmu.doStep(currentCommunicationPoint=t, communicationStepSize=0.02)
+        for j in range(20):
+            x = plant_example.rk4(lambda s_, z: vessel.rhs(z, tau, plant_example.disturbance(s_)), t + j * h, x, h)
+    return np.array(ys), np.array(taus), np.array(surfaces), np.array(errors)
+
+
+def test_fmpy_validation_reports_no_problem():
+    assert validate_fmu(str(FMU)) == []
+
+
+def test_the_model_description_has_units_causality_and_variability(description):
+    by_name = {v.name: v for v in description.modelVariables}
+    assert by_name["eta[3]"].unit == "rad" and by_name["eta[3]"].causality == "input"
+    assert by_name["tau[3]"].unit == "N.m" and by_name["tau[3]"].causality == "output"
+    assert by_name["tau[1]"].variability == "discrete"
+    assert by_name["period"].causality == "parameter" and by_name["period"].variability == "fixed"
+    assert by_name["law"].type == "Integer" and by_name["own_reference"].type == "Boolean"
+    assert description.coSimulation.canGetAndSetFMUstate
+    assert not description.coSimulation.canHandleVariableCommunicationStepSize
+
+
+def test_the_cosimulation_reproduces_the_rust_sampled_loop(description, unzipped):
+    fmu = slave(description, unzipped)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    ys, taus, surfaces, errors = cosimulate(fmu, description, 10.0)
+    fmu.terminate()
+    fmu.freeInstance()
+    rust = replay(ys)
+    assert rust.shape == taus.shape == (500, 3)
+    # Measured: equal bit for bit (the bound the issue sets is 1e-9).
+    assert np.abs(rust - taus).max() <= 1e-9
+    assert np.array_equal(rust, taus)
+    # And it tracks: |eta_e| below 1e-3 by 4 s, as the Rust example (a).
+    assert errors[0] == 1.0 and errors[200] < 1e-3
+    assert np.abs(surfaces[-1]).max() < np.abs(surfaces[0]).max() + 1.0
+
+
+def test_desired_inputs_instead_of_the_own_reference_give_the_same_tau(description, unzipped):
+    """own_reference = false: eta_d, nu_d, tau_d from the Python binding's
+    reference model as inputs; the same tau as the FMU's own model."""
+    import asv_fixed_time as asv
+
+    reference = asv.ReferenceModel(asv.Vessel.cybership2(), eta_d=[1.0, 2.0, math.pi / 4], nu_d=[0.0] * 3)
+    desired_vrs = vrs(description, *vec("eta_d"), *vec("nu_d"), *vec("tau_d"))
+    current = {"d": reference.desired()}
+
+    def feed(fmu, k):
+        if k > 0:
+            current["d"] = reference.advance(0.02)
+        d = current["d"]
+        fmu.setReal(desired_vrs, [*d.eta, *d.nu, *d.thrust])
+
+    fmu = slave(description, unzipped)
+    fmu.enterInitializationMode()
+    fmu.setBoolean(vrs(description, "own_reference"), [False])
+    fmu.exitInitializationMode()
+    ys, taus, _, _ = cosimulate(fmu, description, 3.0, before_step=feed)
+    fmu.freeInstance()
+    assert np.array_equal(replay(ys), taus)
+
+
+def test_distinct_gains_set_as_parameters_reach_the_law(description, unzipped):
+    numbers = ([0.4, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0] + [2.5, 3.5, 0.3, 1.7]
+               + [5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 9.5, 7.5, 4.5, 0.4, 0.5, 1.2])
+    names = (["rho", "k1", "k1_prime", "k1_double_prime", "k2", "k2_prime", "k2_double_prime",
+              "xi_1", "xi_2", "alpha", "beta"] + vec("lambda_1") + vec("lambda_2")
+             + vec("observer_beta") + vec("gamma"))
+    fmu = slave(description, unzipped)
+    fmu.enterInitializationMode()
+    fmu.setReal(vrs(description, *names), numbers)
+    fmu.exitInitializationMode()
+    ys, taus, _, _ = cosimulate(fmu, description, 2.0)
+    fmu.freeInstance()
+    assert np.array_equal(replay(ys, numbers), taus)
+    assert not np.allclose(replay(ys, PAPER)[1:], taus[1:])
+
+
+def test_a_saved_fmu_state_restores_the_same_future(description, unzipped):
+    fmu = slave(description, unzipped)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    cosimulate(fmu, description, 1.0)
+    saved = fmu.getFMUstate()
+    probe = vrs(description, *vec("tau"))
+    y = [2.1, 1.0, 1.4, 0.2, 0.1, 0.0]
+    fmu.setReal(vrs(description, *vec("eta"), *vec("nu")), y)
+    first = fmu.getReal(probe)
+    fmu.doStep(currentCommunicationPoint=1.0, communicationStepSize=0.02)
+    fmu.setReal(vrs(description, *vec("eta"), *vec("nu")), y)
+    moved = fmu.getReal(probe)
+    fmu.setFMUstate(saved)
+    fmu.setReal(vrs(description, *vec("eta"), *vec("nu")), y)
+    assert fmu.getReal(probe) == first != moved
+    fmu.freeFMUstate(saved)
+    fmu.freeInstance()
+
+
+def test_a_gain_out_of_its_domain_is_an_error_naming_it(description, unzipped, capfd):
+    """The FMU logs the library's message through the master's logger
+    (FMPy's prints it) and returns fmi2Error."""
+    fmu = slave(description, unzipped)
+    fmu.enterInitializationMode()
+    fmu.setReal(vrs(description, "alpha"), [1.5])
+    with pytest.raises(Exception, match=r"fmi2ExitInitializationMode failed with status 3"):
+        fmu.exitInitializationMode()
+    logged = capfd.readouterr().out
+    assert "invalid parameter `alpha` = 1.5: must lie in the open interval (0, 1)" in logged
+    fmu.freeInstance()
+
+
+def test_a_step_that_is_not_one_period_is_refused(description, unzipped, capfd):
+    fmu = slave(description, unzipped)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    with pytest.raises(Exception, match=r"fmi2DoStep failed with status 3"):
+        fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    assert "communicationStepSize = 0.01: must equal the parameter period = 0.02" in capfd.readouterr().out
+    fmu.freeInstance()
