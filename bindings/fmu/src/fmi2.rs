@@ -13,7 +13,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use crate::instance::Instance;
 use crate::GUID;
 
-type Status = i32;
+pub(crate) type Status = i32;
 const OK: Status = 0;
 const ERROR: Status = 3;
 
@@ -60,7 +60,10 @@ impl Component {
 }
 
 /// Runs `f` on the component, logging a failure or a panic as fmi2Error.
-unsafe fn with(c: *mut c_void, f: impl FnOnce(&mut Instance) -> Result<(), String>) -> Status {
+pub(crate) unsafe fn with(
+    c: *mut c_void,
+    f: impl FnOnce(&mut Instance) -> Result<(), String>,
+) -> Status {
     // SAFETY: the master passes back the pointer fmi2Instantiate returned.
     let Some(component) = (unsafe { (c as *mut Component).as_mut() }) else {
         return ERROR;
@@ -77,7 +80,7 @@ unsafe fn with(c: *mut c_void, f: impl FnOnce(&mut Instance) -> Result<(), Strin
 }
 
 /// `n` elements at `p`, or an empty slice for n = 0.
-unsafe fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
+pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
     if n == 0 || p.is_null() {
         &[]
     } else {
@@ -86,7 +89,8 @@ unsafe fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
     }
 }
 
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> &'a mut [T] {
+/// `n` writable elements at `p`, or an empty slice for n = 0.
+pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> &'a mut [T] {
     if n == 0 || p.is_null() {
         &mut []
     } else {
@@ -232,179 +236,6 @@ pub unsafe extern "C" fn fmi2Reset(c: *mut c_void) -> Status {
         with(c, |i| {
             *i = Instance::default();
             Ok(())
-        })
-    }
-}
-
-/// Reals by value reference (outputs computed from the current inputs).
-///
-/// # Safety
-/// `vr` and `value` hold `n` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetReal(
-    c: *mut c_void,
-    vr: *const u32,
-    n: usize,
-    value: *mut f64,
-) -> Status {
-    unsafe {
-        let (vr, value) = (slice(vr, n), slice_mut(value, n));
-        with(c, |i| {
-            for (r, v) in vr.iter().zip(value.iter_mut()) {
-                *v = i.get_real(*r)?;
-            }
-            Ok(())
-        })
-    }
-}
-
-/// Sets Reals (inputs; parameters before initialization ends).
-///
-/// # Safety
-/// `vr` and `value` hold `n` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetReal(
-    c: *mut c_void,
-    vr: *const u32,
-    n: usize,
-    value: *const f64,
-) -> Status {
-    unsafe {
-        let (vr, value) = (slice(vr, n), slice(value, n));
-        with(c, |i| {
-            vr.iter()
-                .zip(value)
-                .try_for_each(|(r, v)| i.set_real(*r, *v))
-        })
-    }
-}
-
-/// Integer parameters (`law`, `observer`).
-///
-/// # Safety
-/// `vr` and `value` hold `n` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetInteger(
-    c: *mut c_void,
-    vr: *const u32,
-    n: usize,
-    value: *mut i32,
-) -> Status {
-    unsafe {
-        let (vr, value) = (slice(vr, n), slice_mut(value, n));
-        with(c, |i| {
-            for (r, v) in vr.iter().zip(value.iter_mut()) {
-                *v = i.integer(*r)?;
-            }
-            Ok(())
-        })
-    }
-}
-
-/// Sets Integer parameters before initialization ends.
-///
-/// # Safety
-/// `vr` and `value` hold `n` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetInteger(
-    c: *mut c_void,
-    vr: *const u32,
-    n: usize,
-    value: *const i32,
-) -> Status {
-    unsafe {
-        let (vr, value) = (slice(vr, n), slice(value, n));
-        with(c, |i| {
-            vr.iter()
-                .zip(value)
-                .try_for_each(|(r, v)| i.set_integer(*r, *v))
-        })
-    }
-}
-
-/// The Boolean parameter (`own_reference`).
-///
-/// # Safety
-/// `vr` and `value` hold `n` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBoolean(
-    c: *mut c_void,
-    vr: *const u32,
-    n: usize,
-    value: *mut i32,
-) -> Status {
-    unsafe {
-        let (vr, value) = (slice(vr, n), slice_mut(value, n));
-        with(c, |i| {
-            for (r, v) in vr.iter().zip(value.iter_mut()) {
-                *v = i32::from(i.boolean(*r)?);
-            }
-            Ok(())
-        })
-    }
-}
-
-/// Sets the Boolean parameter before initialization ends.
-///
-/// # Safety
-/// `vr` and `value` hold `n` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetBoolean(
-    c: *mut c_void,
-    vr: *const u32,
-    n: usize,
-    value: *const i32,
-) -> Status {
-    unsafe {
-        let (vr, value) = (slice(vr, n), slice(value, n));
-        with(c, |i| {
-            vr.iter()
-                .zip(value)
-                .try_for_each(|(r, v)| i.set_boolean(*r, *v != 0))
-        })
-    }
-}
-
-/// The model has no String variables.
-///
-/// # Safety
-/// `c` from fmi2Instantiate.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetString(
-    c: *mut c_void,
-    _vr: *const u32,
-    n: usize,
-    _value: *mut *const c_char,
-) -> Status {
-    unsafe {
-        with(c, |_| {
-            if n == 0 {
-                Ok(())
-            } else {
-                Err("the model has no String variables".into())
-            }
-        })
-    }
-}
-
-/// The model has no String variables.
-///
-/// # Safety
-/// `c` from fmi2Instantiate.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(
-    c: *mut c_void,
-    _vr: *const u32,
-    n: usize,
-    _value: *const *const c_char,
-) -> Status {
-    unsafe {
-        with(c, |_| {
-            if n == 0 {
-                Ok(())
-            } else {
-                Err("the model has no String variables".into())
-            }
         })
     }
 }

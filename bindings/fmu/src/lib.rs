@@ -11,13 +11,15 @@
 //! |---|---|
 //! | [`variables`] | the variables and value references, which `modelDescription.xml` lists |
 //! | [`instance`] | one instance: parameters, the controller, the co-simulation step |
-//! | [`fmi2`] | the FMI 2.0 C functions |
+//! | [`fmi2`] | the FMI 2.0 C functions: instances, steps, FMU states |
+//! | [`fmi2_values`] | the FMI 2.0 get and set functions |
 //! | [`model_description`] | `modelDescription.xml` from [`variables`] |
 //!
 //! `python3 bindings/fmu/build_fmu.py` builds `target/fmu/AsvFixedTimeController.fmu`.
 #![warn(missing_docs)]
 
 pub mod fmi2;
+pub mod fmi2_values;
 pub mod instance;
 pub mod model_description;
 pub mod variables;
