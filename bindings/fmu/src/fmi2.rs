@@ -79,23 +79,31 @@ pub(crate) unsafe fn with(
     }
 }
 
-/// `n` elements at `p`, or an empty slice for n = 0.
-pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
-    if n == 0 || p.is_null() {
-        &[]
+/// `n` elements at `p` (an empty slice for n = 0); NULL with n > 0 is an error.
+pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize, name: &str) -> Result<&'a [T], String> {
+    if n == 0 {
+        Ok(&[])
+    } else if p.is_null() {
+        Err(format!("`{name}` is NULL with {n} elements"))
     } else {
         // SAFETY: the master gives n elements at p.
-        unsafe { std::slice::from_raw_parts(p, n) }
+        Ok(unsafe { std::slice::from_raw_parts(p, n) })
     }
 }
 
-/// `n` writable elements at `p`, or an empty slice for n = 0.
-pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> &'a mut [T] {
-    if n == 0 || p.is_null() {
-        &mut []
+/// `n` writable elements at `p`; NULL with n > 0 is an error.
+pub(crate) unsafe fn slice_mut<'a, T>(
+    p: *mut T,
+    n: usize,
+    name: &str,
+) -> Result<&'a mut [T], String> {
+    if n == 0 {
+        Ok(&mut [])
+    } else if p.is_null() {
+        Err(format!("`{name}` is NULL with {n} elements"))
     } else {
         // SAFETY: the master gives n writable elements at p.
-        unsafe { std::slice::from_raw_parts_mut(p, n) }
+        Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
     }
 }
 
@@ -204,7 +212,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 /// `c` from fmi2Instantiate.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> Status {
-    unsafe { with(c, |_| Ok(())) }
+    unsafe { with(c, |i| i.enter_initialization()) }
 }
 
 /// Builds the controller from the parameters (an invalid gain is an error
@@ -223,7 +231,7 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: *mut c_void) -> Status {
 /// `c` from fmi2Instantiate.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Terminate(c: *mut c_void) -> Status {
-    unsafe { with(c, |_| Ok(())) }
+    unsafe { with(c, |i| i.terminate()) }
 }
 
 /// Back to the state after instantiation.
@@ -249,10 +257,12 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: *mut c_void, state: *mut *mut c_void
     unsafe {
         with(c, |i| {
             let out = state.as_mut().ok_or("fmi2GetFMUstate: FMUstate is NULL")?;
-            if !out.is_null() {
-                drop(Box::from_raw(*out as *mut Instance));
+            if out.is_null() {
+                *out = Box::into_raw(Box::new(i.clone())) as *mut c_void;
+            } else {
+                // A state the master passes back is overwritten in place (FMI 2.0).
+                *(*out as *mut Instance) = i.clone();
             }
-            *out = Box::into_raw(Box::new(i.clone())) as *mut c_void;
             Ok(())
         })
     }

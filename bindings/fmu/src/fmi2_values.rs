@@ -17,8 +17,8 @@ pub unsafe extern "C" fn fmi2GetReal(
     value: *mut f64,
 ) -> Status {
     unsafe {
-        let (vr, value) = (slice(vr, n), slice_mut(value, n));
         with(c, |i| {
+            let (vr, value) = (slice(vr, n, "vr")?, slice_mut(value, n, "value")?);
             for (r, v) in vr.iter().zip(value.iter_mut()) {
                 *v = i.get_real(*r)?;
             }
@@ -39,8 +39,8 @@ pub unsafe extern "C" fn fmi2SetReal(
     value: *const f64,
 ) -> Status {
     unsafe {
-        let (vr, value) = (slice(vr, n), slice(value, n));
         with(c, |i| {
+            let (vr, value) = (slice(vr, n, "vr")?, slice(value, n, "value")?);
             vr.iter()
                 .zip(value)
                 .try_for_each(|(r, v)| i.set_real(*r, *v))
@@ -60,8 +60,8 @@ pub unsafe extern "C" fn fmi2GetInteger(
     value: *mut i32,
 ) -> Status {
     unsafe {
-        let (vr, value) = (slice(vr, n), slice_mut(value, n));
         with(c, |i| {
+            let (vr, value) = (slice(vr, n, "vr")?, slice_mut(value, n, "value")?);
             for (r, v) in vr.iter().zip(value.iter_mut()) {
                 *v = i.integer(*r)?;
             }
@@ -82,8 +82,8 @@ pub unsafe extern "C" fn fmi2SetInteger(
     value: *const i32,
 ) -> Status {
     unsafe {
-        let (vr, value) = (slice(vr, n), slice(value, n));
         with(c, |i| {
+            let (vr, value) = (slice(vr, n, "vr")?, slice(value, n, "value")?);
             vr.iter()
                 .zip(value)
                 .try_for_each(|(r, v)| i.set_integer(*r, *v))
@@ -103,8 +103,8 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     value: *mut i32,
 ) -> Status {
     unsafe {
-        let (vr, value) = (slice(vr, n), slice_mut(value, n));
         with(c, |i| {
+            let (vr, value) = (slice(vr, n, "vr")?, slice_mut(value, n, "value")?);
             for (r, v) in vr.iter().zip(value.iter_mut()) {
                 *v = i32::from(i.boolean(*r)?);
             }
@@ -125,8 +125,8 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     value: *const i32,
 ) -> Status {
     unsafe {
-        let (vr, value) = (slice(vr, n), slice(value, n));
         with(c, |i| {
+            let (vr, value) = (slice(vr, n, "vr")?, slice(value, n, "value")?);
             vr.iter()
                 .zip(value)
                 .try_for_each(|(r, v)| i.set_boolean(*r, *v != 0))

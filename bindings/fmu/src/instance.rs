@@ -32,9 +32,23 @@ struct Pending {
     next: AsvController,
 }
 
+/// Where an instance is in the FMI 2.0 co-simulation state machine.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Phase {
+    /// After fmi2Instantiate or fmi2Reset: parameters and inputs settable.
+    Instantiated,
+    /// Between fmi2EnterInitializationMode and fmi2ExitInitializationMode.
+    Initialization,
+    /// Stepping: parameters fixed.
+    StepMode,
+    /// After fmi2Terminate.
+    Terminated,
+}
+
 /// One instance's whole state (cloned for `fmi2GetFMUstate`).
 #[derive(Clone)]
 pub struct Instance {
+    phase: Phase,
     reals: BTreeMap<u32, f64>,
     law: i32,
     observer: i32,
@@ -62,6 +76,7 @@ impl Default for Instance {
             }
         }
         Self {
+            phase: Phase::Instantiated,
             reals,
             law,
             observer,
@@ -90,32 +105,69 @@ impl Instance {
 
     /// Sets a Real; inputs invalidate what was computed from them.
     pub fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
-        match self.reals.get_mut(&vr) {
-            Some(slot) if !(TAU..PERIOD).contains(&vr) => {
-                if vr >= PERIOD && self.controller.is_some() {
-                    return Err(format!("value reference {vr} is a fixed parameter: set it before initialization ends"));
-                }
-                *slot = value;
-                self.pending = None;
-                Ok(())
-            }
-            Some(_) => Err(format!("value reference {vr} is an output")),
-            None => Err(format!("no Real with value reference {vr}")),
+        if !self.reals.contains_key(&vr) {
+            return Err(format!("no Real with value reference {vr}"));
         }
+        if (TAU..PERIOD).contains(&vr) {
+            return Err(format!("value reference {vr} is an output"));
+        }
+        if vr >= PERIOD {
+            self.parameters_settable(vr)?;
+        } else if self.phase == Phase::Terminated {
+            return Err("the instance is terminated".into());
+        }
+        self.reals.insert(vr, value);
+        self.pending = None;
+        Ok(())
     }
 
     /// Sets an Integer parameter.
     pub fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), String> {
-        if self.controller.is_some() {
-            return Err(format!(
-                "value reference {vr} is a fixed parameter: set it before initialization ends"
-            ));
-        }
+        self.parameters_settable(vr)?;
         match vr {
             LAW => self.law = value,
             OBSERVER_KIND => self.observer = value,
             _ => return Err(format!("no Integer with value reference {vr}")),
         }
+        Ok(())
+    }
+
+    fn parameters_settable(&self, vr: u32) -> Result<(), String> {
+        match self.phase {
+            Phase::Instantiated | Phase::Initialization => Ok(()),
+            _ => Err(format!(
+                "value reference {vr} is a fixed parameter: set it before fmi2ExitInitializationMode"
+            )),
+        }
+    }
+
+    /// fmi2SetupExperiment: the start time, before initialization.
+    pub fn setup(&mut self, start: f64) -> Result<(), String> {
+        if self.phase != Phase::Instantiated {
+            return Err("fmi2SetupExperiment is allowed only after fmi2Instantiate".into());
+        }
+        if !start.is_finite() {
+            return Err(format!("startTime = {start}: must be finite"));
+        }
+        self.time = start;
+        Ok(())
+    }
+
+    /// fmi2EnterInitializationMode.
+    pub fn enter_initialization(&mut self) -> Result<(), String> {
+        if self.phase != Phase::Instantiated {
+            return Err("fmi2EnterInitializationMode is allowed only after fmi2Instantiate".into());
+        }
+        self.phase = Phase::Initialization;
+        Ok(())
+    }
+
+    /// fmi2Terminate.
+    pub fn terminate(&mut self) -> Result<(), String> {
+        if self.phase != Phase::StepMode {
+            return Err("fmi2Terminate is allowed only in step mode".into());
+        }
+        self.phase = Phase::Terminated;
         Ok(())
     }
 
@@ -130,11 +182,7 @@ impl Instance {
 
     /// Sets the Boolean parameter.
     pub fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), String> {
-        if self.controller.is_some() {
-            return Err(format!(
-                "value reference {vr} is a fixed parameter: set it before initialization ends"
-            ));
-        }
+        self.parameters_settable(vr)?;
         if vr != OWN_REFERENCE {
             return Err(format!("no Boolean with value reference {vr}"));
         }
@@ -205,9 +253,23 @@ impl Instance {
         })
     }
 
-    /// Builds the controller and the reference model from the parameters
-    /// (at the end of initialization); an error names the parameter.
+    /// fmi2ExitInitializationMode: builds the controller and the reference
+    /// model from the parameters; an error names the parameter.
     pub fn initialize(&mut self) -> Result<(), String> {
+        if self.phase != Phase::Initialization {
+            return Err("fmi2ExitInitializationMode is allowed only in initialization mode".into());
+        }
+        let (controller, reference) = self.build()?;
+        self.controller = Some(controller);
+        self.reference = reference;
+        self.pending = None;
+        self.phase = Phase::StepMode;
+        Ok(())
+    }
+
+    /// The controller and the own reference model of the current parameters.
+    #[allow(clippy::type_complexity)]
+    fn build(&self) -> Result<(AsvController, Option<ReferenceModel<PeriodicThrust>>), String> {
         let period = self.real(PERIOD);
         if !(period.is_finite() && period > 0.0) {
             return Err(format!(
@@ -216,7 +278,7 @@ impl Instance {
         }
         let model = VesselParams::cybership2();
         let c = AsvController::new(&model, &self.config()?).map_err(|f| f.message)?;
-        self.reference = if self.own_reference {
+        let reference = if self.own_reference {
             let start = three(&self.reals, REFERENCE_START);
             let nu = three(&self.reals, REFERENCE_START + 3);
             Some(
@@ -233,13 +295,11 @@ impl Instance {
         } else {
             None
         };
-        self.controller = Some(c);
-        self.pending = None;
-        Ok(())
+        Ok((c, reference))
     }
 
-    fn desired(&self) -> Desired {
-        match &self.reference {
+    fn desired(&self, reference: Option<&ReferenceModel<PeriodicThrust>>) -> Desired {
+        match reference {
             Some(r) => r.desired(),
             None => Desired::of_model(
                 &Vessel::cybership2(),
@@ -250,20 +310,32 @@ impl Instance {
         }
     }
 
-    /// τ, s and the desired state for the current inputs (computed once).
+    /// τ, s and the desired state for the current inputs (computed once per
+    /// inputs). In initialization mode from a controller of the current
+    /// parameters, built for the purpose and not kept.
     fn pending(&mut self) -> Result<&Pending, String> {
         if self.pending.is_none() {
-            if self.controller.is_none() {
-                self.initialize()?;
-            }
+            let built;
+            let (c, reference) = match self.phase {
+                Phase::StepMode => match self.controller.as_ref() {
+                    Some(c) => (c, self.reference.as_ref()),
+                    None => return Err("the controller is not initialized".into()),
+                },
+                Phase::Initialization => {
+                    built = self.build()?;
+                    (&built.0, built.1.as_ref())
+                }
+                Phase::Instantiated | Phase::Terminated => {
+                    return Err(
+                        "outputs are computed from initialization mode to termination".into(),
+                    )
+                }
+            };
             let y = Measurement {
                 eta: Vector3::from(three(&self.reals, ETA)),
                 nu: Vector3::from(three(&self.reals, NU)),
             };
-            let desired = self.desired();
-            let Some(c) = self.controller.as_ref() else {
-                return Err("the controller is not initialized".into());
-            };
+            let desired = self.desired(reference);
             let s = c.surface(&y, &desired);
             let mut next = c.clone();
             let tau = next
@@ -304,6 +376,11 @@ impl Instance {
     /// doStep(t, h): h must be one period; the law's state advances with
     /// the τ of the current inputs, the reference model by h.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+        if self.phase != Phase::StepMode {
+            return Err(
+                "fmi2DoStep is allowed only in step mode (after fmi2ExitInitializationMode)".into(),
+            );
+        }
         let period = self.real(PERIOD);
         if (h - period).abs() > 1e-9 * period {
             return Err(format!("communicationStepSize = {h}: must equal the parameter period = {period} (a sampled controller)"));
@@ -315,10 +392,13 @@ impl Instance {
             ));
         }
         let next = self.pending()?.next.clone();
-        self.controller = Some(next);
-        if let Some(r) = self.reference.as_mut() {
+        let mut reference = self.reference.clone();
+        if let Some(r) = reference.as_mut() {
             r.advance(h).map_err(|e| e.to_string())?;
         }
+        // Nothing is changed before everything has succeeded.
+        self.controller = Some(next);
+        self.reference = reference;
         self.pending = None;
         self.time = t + h;
         Ok(())

@@ -90,7 +90,18 @@ pub fn model_description() -> String {
     };
     let inputs = index(&|c| c == "input");
     let outputs = index(&|c| c == "output");
-    let deps = inputs
+    // τ and s depend on every input; the desired state used, on the
+    // desired-state inputs of the same quantity only (none with the own
+    // reference model, which FMI 2.0 cannot express per parameter value).
+    let list = |pred: &dyn Fn(&str) -> bool| -> String {
+        vars.iter()
+            .enumerate()
+            .filter(|(_, v)| v.causality == "input" && pred(&v.name))
+            .map(|(i, _)| (i + 1).to_string())
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    let all = inputs
         .iter()
         .map(|i| i.to_string())
         .collect::<Vec<_>>()
@@ -98,12 +109,22 @@ pub fn model_description() -> String {
     let _ = writeln!(x, "  <ModelStructure>");
     let _ = writeln!(x, "    <Outputs>");
     for o in &outputs {
+        let name = &vars[o - 1].name;
+        let deps = if name.starts_with("eta_d_used") {
+            list(&|n| n.starts_with("eta_d["))
+        } else if name.starts_with("nu_d_used") {
+            list(&|n| n.starts_with("nu_d["))
+        } else {
+            all.clone()
+        };
         let _ = writeln!(x, r#"      <Unknown index="{o}" dependencies="{deps}"/>"#);
     }
     let _ = writeln!(x, "    </Outputs>");
+    // No dependencies attribute: at initialization the outputs depend on
+    // the inputs and on the parameters (FMI 2.0: then on all knowns).
     let _ = writeln!(x, "    <InitialUnknowns>");
     for o in &outputs {
-        let _ = writeln!(x, r#"      <Unknown index="{o}" dependencies="{deps}"/>"#);
+        let _ = writeln!(x, r#"      <Unknown index="{o}"/>"#);
     }
     let _ = writeln!(x, "    </InitialUnknowns>");
     let _ = writeln!(x, "  </ModelStructure>");

@@ -205,3 +205,42 @@ def test_a_step_that_is_not_one_period_is_refused(description, unzipped, capfd):
         fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
     assert "communicationStepSize = 0.01: must equal the parameter period = 0.02" in capfd.readouterr().out
     fmu.freeInstance()
+
+
+def test_the_state_machine_keeps_parameters_settable_until_initialization_ends(description, unzipped, capfd):
+    """Outputs are refused before initialization mode; read during it they
+    do not fix the parameters; a step before initialization ends, or a
+    parameter set after it, is refused."""
+    fmu = slave(description, unzipped)
+    tau = vrs(description, *vec("tau"))
+    with pytest.raises(Exception, match=r"fmi2GetReal failed with status 3"):
+        fmu.getReal(tau)
+    with pytest.raises(Exception, match=r"fmi2DoStep failed with status 3"):
+        fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.02)
+    fmu.enterInitializationMode()
+    fmu.setReal(vrs(description, *vec("eta"), *vec("nu")), [2.0, 1.0, math.pi / 2, 0.0, 0.0, 0.0])
+    before = fmu.getReal(tau)
+    fmu.setReal(vrs(description, "k1"), [2.0])  # still allowed (xi would not show: s(0) = 0)
+    after = fmu.getReal(tau)
+    assert before != after
+    fmu.exitInitializationMode()
+    assert fmu.getReal(tau) == after
+    with pytest.raises(Exception, match=r"fmi2SetReal failed with status 3"):
+        fmu.setReal(vrs(description, "k1"), [3.0])
+    assert "is a fixed parameter" in capfd.readouterr().out
+    fmu.freeInstance()
+
+
+def test_a_null_buffer_is_an_error_not_a_silent_ok(description, unzipped):
+    import ctypes
+
+    fmu = slave(description, unzipped)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    lib = fmu.dll
+    lib.fmi2GetReal.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p]
+    lib.fmi2GetReal.restype = ctypes.c_int
+    values = (ctypes.c_double * 1)()
+    assert lib.fmi2GetReal(fmu.component, None, 1, values) == 3
+    assert lib.fmi2GetReal(fmu.component, None, 0, None) == 0
+    fmu.freeInstance()
