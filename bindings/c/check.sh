@@ -20,8 +20,10 @@ cc -std=c11 -Wall -Wextra -Werror -I bindings/c/include bindings/c/examples/embe
   -lm -lpthread -ldl -o "$out/embed"
 RUST_BACKTRACE=0 "$out/embed" "$out/embed-tau.txt" 2>"$out/embed.stderr"
 
-echo "-- its tau against the Rust sampled loop"
+echo "-- its tau against the Rust sampled loop, with the paper's gains and with distinct ones"
 python3 bindings/c/tests/compare_tau.py "$out/embed-tau.txt"
+RUST_BACKTRACE=0 "$out/embed" "$out/embed-distinct.txt" distinct >/dev/null 2>>"$out/embed.stderr"
+python3 bindings/c/tests/compare_tau.py "$out/embed-distinct.txt" distinct
 
 echo "-- under AddressSanitizer and UndefinedBehaviorSanitizer"
 cc -std=c11 -Wall -Wextra -Werror -g -fsanitize=address,undefined -fno-sanitize-recover=all \

@@ -9,7 +9,9 @@
  * With a file argument it also writes one line per sample: the six measured
  * numbers (eta, nu) and the three of tau, in %.17g (exact for doubles), so
  * that a test can feed the same measurements to the Rust sampled loop and
- * compare tau.
+ * compare tau. A second argument `distinct` runs gains whose every pair
+ * differs (k1 != k1', xi_1 != xi_2, lambda_1 != lambda_2, ...), so that a
+ * gain passed to the wrong field shows in that comparison.
  *
  * It also checks the ABI's failure paths: a gain out of its domain is
  * refused with a message naming it, and a panic provoked inside the library
@@ -20,6 +22,7 @@
  *   ./embed [measurements.txt]
  */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -117,6 +120,76 @@ static AsvControllerConfig section_5_3(void) {
     return config;
 }
 
+/* Every pair different: rho, k1 .. k2'', xi_1, xi_2, alpha, beta, then the
+ * observer's lambda_1, lambda_2, beta, gamma (compare_tau.py's DISTINCT). */
+static AsvControllerConfig distinct(void) {
+    AsvControllerConfig config = section_5_3();
+    config.fixed_time = (AsvFixedTimeGains){0.4, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0};
+    config.reaching = (AsvReachingGains){.xi_1 = 2.5, .xi_2 = 3.5, .alpha = 0.3, .beta = 1.7};
+    config.paper_observer = (AsvObserverGains){
+        .lambda_1 = {5.0, 6.0, 7.0},
+        .lambda_2 = {8.0, 9.0, 10.0},
+        .beta = {9.5, 7.5, 4.5},
+        .gamma = {0.4, 0.5, 1.2},
+    };
+    return config;
+}
+
+/* The rest of the ABI, each call checked: the other laws and the uniform
+ * observer, state, reset, clock, limits (with a bad anti_windup refused),
+ * the sliding surface, and an output buffer that is also an input. */
+static int other_calls(void) {
+    AsvDesired d;
+    double eta[3] = {1.3, 2.4, 0.9}, nu[3] = {0.3, -0.2, 0.1}, tau[3], s[3], x[9];
+    double eta_d[3] = {1.0, 2.0, 0.7}, nu_d[3] = {0.2, 0.1, -0.05}, tau_d[3] = {10.0, 5.0, 1.0};
+    if (check(asv_desired_of_model(&p, &eta_d, &nu_d, &tau_d, &d), "asv_desired_of_model")) return 1;
+    /* The output overlapping its inputs: they are copied first. */
+    AsvDesired same = d;
+    if (check(asv_desired_of_model(&p, &same.eta, &same.nu, &same.thrust, &same),
+              "asv_desired_of_model (aliased)") ||
+        memcmp(&same, &d, sizeof d) != 0) {
+        fprintf(stderr, "an aliased output changed the result\n");
+        return 1;
+    }
+    for (uint32_t law = ASV_LAW_ISMC; law <= ASV_LAW_FTUO_ISMC; law++) {
+        AsvControllerConfig config = distinct();
+        config.law = law;
+        config.observer = law == ASV_LAW_FTDO_ISMC ? ASV_OBSERVER_UNIFORM : ASV_OBSERVER_PAPER;
+        config.uniform_observer = (AsvUniformObserverGains){
+            .k_1 = {6.0, 6.0, 6.0}, .k_2 = {18.0, 14.0, 8.0}, .mu_1 = {1.0, 1.0, 1.0}, .mu_2 = {1.0, 1.0, 1.0}};
+        AsvController *c = NULL;
+        int has = -1;
+        double t = -1.0;
+        if (check(asv_controller_new(&p, &config, &c), "asv_controller_new (other laws)")) return 1;
+        if (check(asv_controller_state(c, &x, &has), "asv_controller_state") || has != 0) return 1;
+        if (check(asv_controller_surface(c, &eta, &nu, &d, &s), "asv_controller_surface")) return 1;
+        if (check(asv_controller_step(c, 0.02, &eta, &nu, &d, &tau), "asv_controller_step")) return 1;
+        if (check(asv_controller_state(c, &x, &has), "asv_controller_state") || has != 1) return 1;
+        if (check(asv_controller_time(c, &t), "asv_controller_time") || fabs(t - 0.02) > 1e-15) return 1;
+        if (check(asv_controller_reset(c, 0.0), "asv_controller_reset")) return 1;
+        if (check(asv_controller_state(c, &x, &has), "asv_controller_state") || has != 0) return 1;
+        AsvActuatorLimits limits = {{50.0, 60.0, 5.0}, {INFINITY, INFINITY, INFINITY}, 2};
+        if (asv_controller_set_limits(c, &limits) != ASV_INVALID_PARAMETER) {
+            fprintf(stderr, "anti_windup = 2 was not refused\n");
+            return 1;
+        }
+        limits.anti_windup = 1;
+        double free_tau[3] = {tau[0], tau[1], tau[2]};
+        if (check(asv_controller_set_limits(c, &limits), "asv_controller_set_limits")) return 1;
+        if (check(asv_controller_step(c, 0.02, &eta, &nu, &d, &tau), "asv_controller_step (limited)")) return 1;
+        for (int i = 0; i < 3; i++) {
+            double want = fmax(-limits.magnitude[i], fmin(limits.magnitude[i], free_tau[i]));
+            if (tau[i] != want) {
+                fprintf(stderr, "law %u: tau[%d] = %g, the clipped free tau is %g\n", law, i, tau[i], want);
+                return 1;
+            }
+        }
+        asv_controller_free(c);
+    }
+    printf("the three laws, both observers, state, reset, clock, limits and the surface: as documented\n");
+    return 0;
+}
+
 /* The failure paths: a named error, and a panic kept inside the library. */
 static int failure_paths(void) {
     AsvControllerConfig bad = section_5_3();
@@ -152,9 +225,9 @@ int main(int argc, char **argv) {
                       {0.0, p.m - p.y_v_dot, p.m * p.x_g - p.y_r_dot},
                       {0.0, p.m * p.x_g - p.n_v_dot, p.i_z - p.n_r_dot}};
     invert3(M, M_inv);
-    if (failure_paths()) return 1;
+    if (failure_paths() || other_calls()) return 1;
 
-    AsvControllerConfig config = section_5_3();
+    AsvControllerConfig config = argc > 2 && strcmp(argv[2], "distinct") == 0 ? distinct() : section_5_3();
     AsvController *controller = NULL;
     if (check(asv_controller_new(&p, &config, &controller), "asv_controller_new")) return 1;
     AsvPeriodicThrust thrust;

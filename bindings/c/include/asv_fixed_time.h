@@ -184,14 +184,14 @@ typedef struct {
   double theta[3];
 } AsvDesired;
 
-// Per-axis limits on τ (N, N, N m); `f64::INFINITY` leaves an axis free.
+// Per-axis limits on τ (beyond the paper), for [`asv_controller_set_limits`].
 typedef struct {
-  // τ̄ᵢ > 0: |τᵢ| ≤ τ̄ᵢ.
+  // τ̄ᵢ > 0 (N, N, N m): |τᵢ| ≤ τ̄ᵢ; INFINITY leaves an axis free.
   double magnitude[3];
-  // ṙᵢ > 0 (per second): |Δτᵢ| ≤ ṙᵢ dt between samples (sampled loops only).
+  // ṙᵢ > 0 (per second): |Δτᵢ| ≤ ṙᵢ dt between samples; INFINITY for none.
   double rate[3];
-  // Conditional integration of z while limited (default on).
-  bool anti_windup;
+  // 1: z of (22) is not integrated while τ is limited (anti-windup); 0: it is.
+  int32_t anti_windup;
 } AsvActuatorLimits;
 
 // τ_d(t) = [surge, sway cos²(ωt), yaw sin²(ωt)], the form of Section 5;
@@ -278,8 +278,8 @@ AsvStatus asv_controller_surface(const AsvController *controller,
 AsvStatus asv_controller_reset(AsvController *controller, double t0);
 
 // Sets magnitude and rate limits on τ with anti-windup of z (beyond the
-// paper); the limits are validated, and on failure the controller keeps
-// its old limits.
+// paper); the limits are validated (`anti_windup` must be 0 or 1), and on
+// failure the controller keeps its old limits.
 //
 // # Safety
 // `controller` from [`asv_controller_new`]; `limits` valid.

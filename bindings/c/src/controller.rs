@@ -143,11 +143,25 @@ fn build(model: &VesselParams, config: &AsvControllerConfig) -> Result<AsvContro
     })
 }
 
-/// `*p` or a NULL-pointer failure naming `name`.
+/// A copy of `*p`, or a NULL-pointer failure naming `name`. Inputs are
+/// copied before any output is written, so an output buffer may be the
+/// same memory as an input (no reference to both is ever held).
 ///
 /// # Safety
 /// `p` is NULL or valid for reads of `T`.
-pub unsafe fn read<'a, T>(p: *const T, name: &str) -> Result<&'a T, Failure> {
+pub unsafe fn read<T: Copy>(p: *const T, name: &str) -> Result<T, Failure> {
+    if p.is_null() {
+        return Err(Failure::null(name));
+    }
+    // SAFETY: the caller's contract; read_unaligned copies without a reference.
+    Ok(unsafe { p.read_unaligned() })
+}
+
+/// `*p` for a handle, or a NULL-pointer failure naming `name`.
+///
+/// # Safety
+/// `p` is NULL or a live handle.
+pub unsafe fn handle<'a, T>(p: *const T, name: &str) -> Result<&'a T, Failure> {
     // SAFETY: the caller's contract.
     unsafe { p.as_ref() }.ok_or_else(|| Failure::null(name))
 }
@@ -182,7 +196,7 @@ pub unsafe extern "C" fn asv_controller_new(
                 write(out, "out")?,
             )
         };
-        *out = Box::into_raw(Box::new(build(model, config)?));
+        *out = Box::into_raw(Box::new(build(&model, &config)?));
         Ok(())
     })
 }
@@ -228,10 +242,10 @@ pub unsafe extern "C" fn asv_controller_step(
             )
         };
         let y = Measurement {
-            eta: Vector3::from(*eta),
-            nu: Vector3::from(*nu),
+            eta: Vector3::from(eta),
+            nu: Vector3::from(nu),
         };
-        let yd = desired_of(yd);
+        let yd = desired_of(&yd);
         let tau = c.step(dt, &y, &yd)?;
         *tau_out = tau.into();
         Ok(())
@@ -255,7 +269,7 @@ pub unsafe extern "C" fn asv_controller_surface(
         // SAFETY: the caller's contract, for each pointer.
         let (c, eta, nu, yd, s_out) = unsafe {
             (
-                read(controller, "controller")?,
+                handle(controller, "controller")?,
                 read(eta, "eta")?,
                 read(nu, "nu")?,
                 read(desired, "desired")?,
@@ -263,10 +277,10 @@ pub unsafe extern "C" fn asv_controller_surface(
             )
         };
         let y = Measurement {
-            eta: Vector3::from(*eta),
-            nu: Vector3::from(*nu),
+            eta: Vector3::from(eta),
+            nu: Vector3::from(nu),
         };
-        *s_out = c.surface(&y, &desired_of(yd)).into();
+        *s_out = c.surface(&y, &desired_of(&yd)).into();
         Ok(())
     })
 }
@@ -289,24 +303,51 @@ pub unsafe extern "C" fn asv_controller_reset(
     })
 }
 
+/// Per-axis limits on τ (beyond the paper), for [`asv_controller_set_limits`].
+#[repr(C)]
+#[derive(Clone, Copy)]
+pub struct AsvActuatorLimits {
+    /// τ̄ᵢ > 0 (N, N, N m): |τᵢ| ≤ τ̄ᵢ; INFINITY leaves an axis free.
+    pub magnitude: [f64; 3],
+    /// ṙᵢ > 0 (per second): |Δτᵢ| ≤ ṙᵢ dt between samples; INFINITY for none.
+    pub rate: [f64; 3],
+    /// 1: z of (22) is not integrated while τ is limited (anti-windup); 0: it is.
+    pub anti_windup: i32,
+}
+
 /// Sets magnitude and rate limits on τ with anti-windup of z (beyond the
-/// paper); the limits are validated, and on failure the controller keeps
-/// its old limits.
+/// paper); the limits are validated (`anti_windup` must be 0 or 1), and on
+/// failure the controller keeps its old limits.
 ///
 /// # Safety
 /// `controller` from [`asv_controller_new`]; `limits` valid.
 #[no_mangle]
 pub unsafe extern "C" fn asv_controller_set_limits(
     controller: *mut AsvController,
-    limits: *const ActuatorLimits,
+    limits: *const AsvActuatorLimits,
 ) -> AsvStatus {
     guard(|| {
         // SAFETY: the caller's contract, for each pointer.
-        let (c, limits) = unsafe { (write(controller, "controller")?, read(limits, "limits")?) };
+        let (limits, c) = unsafe { (read(limits, "limits")?, write(controller, "controller")?) };
+        let anti_windup = match limits.anti_windup {
+            0 => false,
+            1 => true,
+            other => {
+                return Err(Failure {
+                    code: crate::status::ASV_INVALID_PARAMETER,
+                    message: format!("invalid parameter `anti_windup` = {other}: must be 0 or 1"),
+                })
+            }
+        };
+        let limits = ActuatorLimits {
+            magnitude: limits.magnitude,
+            rate: limits.rate,
+            anti_windup,
+        };
         *c = match c {
-            AsvController::Ismc(s) => AsvController::Ismc(s.clone().with_limits(*limits)?),
-            AsvController::Ftdo(s) => AsvController::Ftdo(s.clone().with_limits(*limits)?),
-            AsvController::Ftuo(s) => AsvController::Ftuo(s.clone().with_limits(*limits)?),
+            AsvController::Ismc(s) => AsvController::Ismc(s.clone().with_limits(limits)?),
+            AsvController::Ftdo(s) => AsvController::Ftdo(s.clone().with_limits(limits)?),
+            AsvController::Ftuo(s) => AsvController::Ftuo(s.clone().with_limits(limits)?),
         };
         Ok(())
     })
@@ -328,7 +369,7 @@ pub unsafe extern "C" fn asv_controller_state(
         // SAFETY: the caller's contract, for each pointer.
         let (c, out, has) = unsafe {
             (
-                read(controller, "controller")?,
+                handle(controller, "controller")?,
                 write(state_out, "state_out")?,
                 write(has_state, "has_state")?,
             )
@@ -361,7 +402,7 @@ pub unsafe extern "C" fn asv_controller_time(
         // SAFETY: the caller's contract, for each pointer.
         let (c, out) = unsafe {
             (
-                read(controller, "controller")?,
+                handle(controller, "controller")?,
                 write(time_out, "time_out")?,
             )
         };

@@ -5,7 +5,7 @@ use asv_fixed_time_core::reference::{Desired, PeriodicThrust, ReferenceModel, Re
 use asv_fixed_time_core::vessel::{Vessel, VesselParams};
 use nalgebra::Vector3;
 
-use crate::controller::{read, write};
+use crate::controller::{handle, read, write};
 use crate::status::{guard, AsvStatus};
 
 /// What a law knows of the desired trajectory at one instant: η_d, ν_d, the
@@ -96,12 +96,12 @@ pub unsafe extern "C" fn asv_desired_of_model(
                 write(out, "out")?,
             )
         };
-        let vessel = Vessel::new(*model)?;
+        let vessel = Vessel::new(model)?;
         *out = as_c(&Desired::of_model(
             &vessel,
-            Vector3::from(*eta),
-            Vector3::from(*nu),
-            Vector3::from(*thrust),
+            Vector3::from(eta),
+            Vector3::from(nu),
+            Vector3::from(thrust),
         ));
         Ok(())
     })
@@ -135,11 +135,11 @@ pub unsafe extern "C" fn asv_reference_new(
         };
         thrust.validate()?;
         let model = ReferenceModel::new(ReferenceModelSpec {
-            model: Vessel::new(*model)?,
-            thrust: *thrust,
+            model: Vessel::new(model)?,
+            thrust,
             t0,
-            eta_d: Vector3::from(*eta_d),
-            nu_d: Vector3::from(*nu_d),
+            eta_d: Vector3::from(eta_d),
+            nu_d: Vector3::from(nu_d),
             max_step,
         })?;
         *out = Box::into_raw(Box::new(AsvReferenceModel(model)));
@@ -158,7 +158,7 @@ pub unsafe extern "C" fn asv_reference_desired(
 ) -> AsvStatus {
     guard(|| {
         // SAFETY: the caller's contract, for each pointer.
-        let (r, out) = unsafe { (read(reference, "reference")?, write(out, "out")?) };
+        let (r, out) = unsafe { (handle(reference, "reference")?, write(out, "out")?) };
         *out = as_c(&r.0.desired());
         Ok(())
     })

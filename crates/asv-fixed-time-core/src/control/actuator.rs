@@ -19,8 +19,6 @@ use crate::error::{Field, ParameterError, Requirement};
 /// Per-axis limits on τ (N, N, N m); `f64::INFINITY` leaves an axis free.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-// C layout: the C ABI (bindings/c) passes this struct as it is.
-#[repr(C)]
 pub struct ActuatorLimits {
     /// τ̄ᵢ > 0: |τᵢ| ≤ τ̄ᵢ.
     #[serde(default = "unlimited")]
