@@ -1,11 +1,15 @@
 //! FTUO-ISMC (36)–(39) of Section 5.3 on f32, sampled at 50 Hz, around an
 //! f32 model of the plant (6)–(7) under the disturbance (42), with the
-//! reference model (13)–(14) in f32 too: everything a Cortex-M4F's
-//! single-precision FPU would compute, with no f64 left in the loop.
+//! reference model (13)–(14) in f32 too: the loop's own arithmetic is
+//! single precision. (The core still does some f64 per step: the sampled
+//! controller's sub-step count and its error checks convert to f64, the
+//! gains are stored as f64, and libm 0.2.16's f32 `sinf`, `cosf` work in
+//! double inside (its `powf` does not); on
+//! a Cortex-M4F those run as soft-float routines.)
 //!
 //! The same code runs as firmware under QEMU (`src/bin/firmware.rs`) and on
-//! the host (`cargo run` here, or the test below); both print τ at fixed
-//! samples, and CI compares the two. This crate uses the core alone, so its
+//! the host (`cargo run --release` here); both print τ at fixed samples, and
+//! `check.sh` (in CI) diffs the two. This crate uses the core alone, so its
 //! sin, cos, powf are libm's on both targets.
 #![no_std]
 #![warn(missing_docs)]

@@ -5,7 +5,8 @@
 //! [`SAMPLES`] samples; CI compares the two outputs. The firmware then prints
 //! what it measured of itself, each line starting with `#`:
 //! - the stack one law step uses (the stack painted, one step run, the
-//!   deepest word touched found), and the whole run's;
+//!   deepest word touched found, measured from the stack pointer at the
+//!   call), and the whole run's (from the top of the stack: every frame);
 //! - the instructions one law step and one whole sample (law, plant and
 //!   reference RK4) cost, from SysTick under `-icount shift=0` (QEMU advances
 //!   its virtual clock by 1 ns per instruction, and SysTick counts that clock
@@ -51,6 +52,8 @@ mod target {
     extern "C" {
         /// The end of .bss and .uninit (cortex-m-rt): the stack may grow down to here.
         static mut __sheap: u32;
+        /// The initial stack pointer, the top of RAM (cortex-m-rt).
+        static _stack_start: u32;
     }
 
     fn stack_pointer() -> usize {
@@ -115,13 +118,15 @@ mod target {
         };
         let mut text: heapless_line::Line = heapless_line::Line::new();
         paint();
-        let sp_main = stack_pointer();
         let result = run(SAMPLES, |k, tau, e| {
             text.clear();
             let _ = line(&mut text, k, tau, e);
             say(text.as_str());
         });
-        let run_depth = sp_main - deepest();
+        // From the top of the stack: main's own frame (which holds the loop)
+        // included.
+        let top = core::ptr::addr_of!(_stack_start) as usize;
+        let run_depth = top - deepest();
         if let Err(e) = result {
             text.clear();
             let _ = writeln!(text, "# error: {e}");
@@ -160,7 +165,7 @@ mod target {
             let mut tau = None;
             law_ticks += ticks(&mut cp.SYST, || tau = l.law_step().ok());
             let tau = tau.unwrap_or_default();
-            sample_ticks += law_ticks_of(&mut cp.SYST, &mut l, &tau);
+            sample_ticks += advance_ticks(&mut cp.SYST, &mut l, &tau);
         }
         sample_ticks += law_ticks;
         let per_instruction = calibration as f32 / 2.0e6;
@@ -183,7 +188,7 @@ mod target {
     }
 
     /// Ticks of advancing the plant and the reference over one period.
-    fn law_ticks_of(syst: &mut SYST, l: &mut Loop, tau: &nalgebra::Vector3<f32>) -> u32 {
+    fn advance_ticks(syst: &mut SYST, l: &mut Loop, tau: &nalgebra::Vector3<f32>) -> u32 {
         ticks(syst, || l.advance(tau))
     }
 
