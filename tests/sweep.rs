@@ -395,3 +395,49 @@ fn a_point_run_alone_is_the_studys_row_at_its_index() {
     let step_rows = run_study(&steps, &|| {}).unwrap();
     assert!(step_rows[0].extra[1].is_some());
 }
+
+/// `join_rows` by hand-built rows: the order is log₂ of successive
+/// differences of one law, never across two laws, not where a difference is
+/// zero (either side), and a row without the order's slot is left as it is.
+/// Catches the law test inverted or read from the wrong row, and the
+/// positivity guards loosened to ≥ or joined by "or" (each mutation of
+/// cargo-mutants that the runs above missed).
+#[test]
+fn join_rows_pairs_only_successive_levels_of_one_law_with_positive_differences() {
+    use asv_fixed_time::sweep::join_rows;
+    let steps = Study::from_toml(
+        "study = \"step-size\"\ncoarsest = 0.01\nlevels = 2\nhorizon = 1.0\nlaws = [\"ismc-case1\"]\n",
+    )
+    .unwrap();
+    let row = |law: &str, d: Option<f64>| Row {
+        extra: vec![d, None],
+        ..blank_row(law)
+    };
+    let mut rows = vec![
+        row("a", Some(8.0)),
+        row("a", Some(1.0)), // a's last level: the next row is another law's
+        row("b", Some(4.0)),
+        row("b", Some(0.0)), // a zero difference on the right
+        row("c", Some(0.0)),
+        row("c", Some(2.0)), // a zero difference on the left
+        row("d", Some(3.0)),
+        Row {
+            extra: vec![Some(1.5)], // no slot for the order
+            ..blank_row("d")
+        },
+    ];
+    let short = rows[6].clone();
+    join_rows(&steps, &mut rows);
+    assert_eq!(rows[0].extra[1], Some(3.0)); // log₂(8/1)
+    assert_eq!(rows[1].extra[1], None, "joined across laws a and b");
+    assert_eq!(rows[2].extra[1], None, "joined over a zero difference (right)");
+    assert_eq!(rows[4].extra[1], None, "joined over a zero difference (left)");
+    assert_eq!(rows[6].extra[1], Some((3.0_f64 / 1.5).log2()));
+    assert_eq!(rows[7].extra, vec![Some(1.5)]);
+    assert_eq!(short.extra[1], None);
+    // Another study's rows are not joined at all.
+    let model = Study::preset("model-error").unwrap();
+    let mut untouched = vec![row("a", Some(8.0)), row("a", Some(1.0))];
+    join_rows(&model, &mut untouched);
+    assert_eq!(untouched[0].extra[1], None);
+}
