@@ -430,8 +430,14 @@ fn join_rows_pairs_only_successive_levels_of_one_law_with_positive_differences()
     join_rows(&steps, &mut rows);
     assert_eq!(rows[0].extra[1], Some(3.0)); // log₂(8/1)
     assert_eq!(rows[1].extra[1], None, "joined across laws a and b");
-    assert_eq!(rows[2].extra[1], None, "joined over a zero difference (right)");
-    assert_eq!(rows[4].extra[1], None, "joined over a zero difference (left)");
+    assert_eq!(
+        rows[2].extra[1], None,
+        "joined over a zero difference (right)"
+    );
+    assert_eq!(
+        rows[4].extra[1], None,
+        "joined over a zero difference (left)"
+    );
     assert_eq!(rows[6].extra[1], Some((3.0_f64 / 1.5).log2()));
     assert_eq!(rows[7].extra, vec![Some(1.5)]);
     assert_eq!(short.extra[1], None);
