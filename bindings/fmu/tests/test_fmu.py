@@ -121,7 +121,24 @@ def test_the_cosimulation_reproduces_the_rust_sampled_loop(description, unzipped
     assert np.array_equal(rust, taus)
     # And it tracks: |eta_e| below 1e-3 by 4 s, as the Rust example (a).
     assert errors[0] == 1.0 and errors[200] < 1e-3
-    assert np.abs(surfaces[-1]).max() < np.abs(surfaces[0]).max() + 1.0
+    # s of (22) = sigma_e + z: sigma_e from (15), (20) in NumPy, z from the
+    # Python binding's sampled controller fed the same measurements.
+    import asv_fixed_time as asv
+
+    vessel = asv.Vessel.cybership2()
+    law = asv.FtuoIsmc(asv.InertiaModel.of(vessel), *plant_example.section_5_3_gains())
+    c = asv.SampledController(law, max_substep=1e-3)
+    reference = asv.ReferenceModel(vessel, eta_d=[1.0, 2.0, math.pi / 4], nu_d=[0.0] * 3)
+    d = reference.desired()
+    rot = plant_example.rotation
+    for k, y in enumerate(ys):
+        z = np.zeros(3) if c.state is None else c.state[:3]
+        sigma_e = rot(y[2]) @ y[3:] - rot(d.eta[2]) @ d.nu
+        np.testing.assert_allclose(surfaces[k], sigma_e + z, rtol=0, atol=1e-12, err_msg=f"sample {k}")
+        c.step(0.02, y[:3], y[3:], d)
+        d = reference.advance(0.02)
+    # At 50 Hz the surface chatters and is not reached: |s| after 5 s, measured 0.084.
+    assert 0.01 < np.abs(surfaces[250:]).max() < 0.2
 
 
 def test_desired_inputs_instead_of_the_own_reference_give_the_same_tau(description, unzipped):
