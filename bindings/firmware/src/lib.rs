@@ -43,14 +43,13 @@ pub struct Loop {
     sample: usize,
 }
 
-/// d(t) of (42) in f32.
+/// d(t) of (42) in f32: dᵢ = aᵢ sin(ωᵢt + φᵢ) with the numbers of
+/// `SinusoidalDisturbance::paper` (rounded to f32).
 fn disturbance(t: f32) -> Vector3<f32> {
-    let pi = core::f32::consts::PI;
-    Vector3::new(
-        9.0 * (0.1 * pi * t - pi / 5.0).sin(),
-        6.0 * (0.3 * pi * t + pi / 6.0).sin(),
-        3.0 * (0.2 * pi * t + pi / 3.0).sin(),
-    )
+    let d = asv_fixed_time_core::disturbance::SinusoidalDisturbance::paper();
+    Vector3::from_fn(|i, _| {
+        d.amplitude[i] as f32 * (d.angular_frequency[i] as f32 * t + d.phase[i] as f32).sin()
+    })
 }
 
 /// τ_d(t) of Section 5 in f32: [surge, sway·cos²(ωt), yaw·sin²(ωt)] with
