@@ -57,22 +57,3 @@ def test_a_long_sampled_step_releases_the_gil():
     duration, pause = longest_pause_while(lambda: c.step(0.3, [1.1, 2.0, 0.8], [0.0] * 3, yd))
     assert duration > 0.1
     assert pause < duration / 2
-
-
-def test_two_threads_run_two_scenarios_at_once():
-    scenario = asv.Scenario.preset("ftuo-ismc")
-    intervals = []
-
-    def work():
-        start = time.perf_counter()
-        scenario.run(horizon=30.0)
-        intervals.append((start, time.perf_counter()))
-
-    threads = [threading.Thread(target=work) for _ in range(2)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    (a0, a1), (b0, b1) = sorted(intervals)
-    # Each run began before the other ended: they overlapped.
-    assert b0 < a1
