@@ -381,3 +381,48 @@ fn the_laws_and_the_reference_model_are_built_from_the_model_not_the_plant() {
         assert_eq!(*closed_loop.plant, built.plant, "{preset}: plant");
     }
 }
+
+/// `[plant.set]` takes every vessel field by its serde name (an independent
+/// list) and sets that field of the plant alone, leaving the model nominal.
+#[test]
+fn each_plant_set_key_sets_its_own_field_of_the_plant_only() {
+    let base = preset_file("ftuo-ismc");
+    let nominal = Scenario::preset("ftuo-ismc").unwrap().vessel;
+    let serde = serde_json::to_value(nominal).unwrap();
+    for (name, value) in serde.as_object().unwrap() {
+        // Apart from every nominal value, near enough to keep M > 0.
+        let set_to = value.as_f64().unwrap() * 1.1 + 0.01;
+        // M of (10) is symmetric only with y_r_dot = n_v_dot: those two are
+        // set together.
+        let partner = match name.as_str() {
+            "y_r_dot" => Some("n_v_dot"),
+            "n_v_dot" => Some("y_r_dot"),
+            _ => None,
+        };
+        let mut table = format!("{name} = {set_to}\n");
+        if let Some(p) = partner {
+            table += &format!("{p} = {set_to}\n");
+        }
+        let sc = Scenario::from_toml(&format!("{base}\n[plant.set]\n{table}"))
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let built = sc.build().unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(*built.model.params(), nominal, "{name} moved the model");
+        let plant = serde_json::to_value(*built.plant.params()).unwrap();
+        for (key, v) in plant.as_object().unwrap() {
+            let set_here = key == name || Some(key.as_str()) == partner;
+            let expected = if set_here {
+                set_to
+            } else {
+                serde[key].as_f64().unwrap()
+            };
+            assert_eq!(v.as_f64(), Some(expected), "[plant.set] {name} moved {key}");
+        }
+        // It writes back the way it was read.
+        let again = Scenario::from_toml(&toml::to_string(&sc).unwrap()).unwrap();
+        assert_eq!(again, sc, "{name} did not round-trip");
+    }
+    let err = Scenario::from_toml(&format!("{base}\n[plant.set]\nmass = 30.0\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("`mass`") && err.contains("x_abs_u_u"), "{err}");
+}

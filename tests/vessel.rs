@@ -344,3 +344,34 @@ fn the_plant_step_does_not_allocate() {
     assert!(out.is_finite());
     assert_eq!(count, 0, "the plant allocated {count} times in 100 steps");
 }
+
+/// `fields()` and `fields_mut()` name each field as serde's derive does (an
+/// independent list): a name paired with the wrong field, or a field left
+/// out, fails here.
+#[test]
+fn every_field_is_listed_once_under_its_serde_name() {
+    let params = VesselParams::cybership2();
+    let names: Vec<&str> = params.fields().iter().map(|(n, _)| *n).collect();
+    let serde = serde_json::to_value(params).unwrap();
+    let serde = serde.as_object().unwrap();
+    assert_eq!(names.len(), serde.len());
+    for (i, name) in names.iter().enumerate() {
+        let mut p = params;
+        let marker = 1000.0 + i as f64;
+        *p.fields_mut()[i].1 = marker;
+        let set = serde_json::to_value(p).unwrap();
+        for (key, value) in set.as_object().unwrap() {
+            let expected = if key == name {
+                marker
+            } else {
+                serde[key].as_f64().unwrap()
+            };
+            assert_eq!(value.as_f64(), Some(expected), "setting {name} moved {key}");
+        }
+        assert_eq!(
+            p.fields()[i],
+            (*name, marker),
+            "fields() reads {name} elsewhere"
+        );
+    }
+}

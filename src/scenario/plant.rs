@@ -6,159 +6,89 @@ use serde::{Deserialize, Serialize};
 use crate::error::ParameterError;
 use crate::vessel::VesselParams;
 
-/// Single vessel parameters set on the plant (`[plant.set]`), after scaling.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// Single vessel parameters set on the plant (`[plant.set]`), after scaling:
+/// any field of [`VesselParams`], by the name [`VesselParams::fields`] gives
+/// it. In a file it is a table of those names; another key is refused with
+/// its line and the list of names.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct VesselOverrides {
-    /// Sets `m` of the plant.
-    pub m: Option<f64>,
-    /// Sets `i_z` of the plant.
-    pub i_z: Option<f64>,
-    /// Sets `x_g` of the plant.
-    pub x_g: Option<f64>,
-    /// Sets `x_u_dot` of the plant.
-    pub x_u_dot: Option<f64>,
-    /// Sets `y_v_dot` of the plant.
-    pub y_v_dot: Option<f64>,
-    /// Sets `y_r_dot` of the plant.
-    pub y_r_dot: Option<f64>,
-    /// Sets `n_v_dot` of the plant.
-    pub n_v_dot: Option<f64>,
-    /// Sets `n_r_dot` of the plant.
-    pub n_r_dot: Option<f64>,
-    /// Sets `x_u` of the plant.
-    pub x_u: Option<f64>,
-    /// Sets `x_abs_u_u` of the plant.
-    pub x_abs_u_u: Option<f64>,
-    /// Sets `x_uuu` of the plant.
-    pub x_uuu: Option<f64>,
-    /// Sets `y_v` of the plant.
-    pub y_v: Option<f64>,
-    /// Sets `y_abs_v_v` of the plant.
-    pub y_abs_v_v: Option<f64>,
-    /// Sets `y_abs_r_v` of the plant.
-    pub y_abs_r_v: Option<f64>,
-    /// Sets `y_r` of the plant.
-    pub y_r: Option<f64>,
-    /// Sets `y_abs_v_r` of the plant.
-    pub y_abs_v_r: Option<f64>,
-    /// Sets `y_abs_r_r` of the plant.
-    pub y_abs_r_r: Option<f64>,
-    /// Sets `n_v` of the plant.
-    pub n_v: Option<f64>,
-    /// Sets `n_abs_v_v` of the plant.
-    pub n_abs_v_v: Option<f64>,
-    /// Sets `n_abs_r_v` of the plant.
-    pub n_abs_r_v: Option<f64>,
-    /// Sets `n_r` of the plant.
-    pub n_r: Option<f64>,
-    /// Sets `n_abs_v_r` of the plant.
-    pub n_abs_v_r: Option<f64>,
-    /// Sets `n_abs_r_r` of the plant.
-    pub n_abs_r_r: Option<f64>,
+    /// The value set on each field, in the order of [`VesselParams::fields`].
+    values: [Option<f64>; 23],
+}
+
+/// The field names of [`VesselParams`], in the order of its `fields()`.
+fn field_names() -> &'static [&'static str; 23] {
+    // Static: serde's unknown-field error lists them by a `'static` slice.
+    static NAMES: std::sync::OnceLock<[&'static str; 23]> = std::sync::OnceLock::new();
+    NAMES.get_or_init(|| VesselParams::cybership2().fields().map(|(name, _)| name))
 }
 
 impl VesselOverrides {
-    /// Whether this sets the field `name`.
-    pub(super) fn names(&self, name: &str) -> bool {
-        match name {
-            "m" => self.m.is_some(),
-            "i_z" => self.i_z.is_some(),
-            "x_g" => self.x_g.is_some(),
-            "x_u_dot" => self.x_u_dot.is_some(),
-            "y_v_dot" => self.y_v_dot.is_some(),
-            "y_r_dot" => self.y_r_dot.is_some(),
-            "n_v_dot" => self.n_v_dot.is_some(),
-            "n_r_dot" => self.n_r_dot.is_some(),
-            "x_u" => self.x_u.is_some(),
-            "x_abs_u_u" => self.x_abs_u_u.is_some(),
-            "x_uuu" => self.x_uuu.is_some(),
-            "y_v" => self.y_v.is_some(),
-            "y_abs_v_v" => self.y_abs_v_v.is_some(),
-            "y_abs_r_v" => self.y_abs_r_v.is_some(),
-            "y_r" => self.y_r.is_some(),
-            "y_abs_v_r" => self.y_abs_v_r.is_some(),
-            "y_abs_r_r" => self.y_abs_r_r.is_some(),
-            "n_v" => self.n_v.is_some(),
-            "n_abs_v_v" => self.n_abs_v_v.is_some(),
-            "n_abs_r_v" => self.n_abs_r_v.is_some(),
-            "n_r" => self.n_r.is_some(),
-            "n_abs_v_r" => self.n_abs_v_r.is_some(),
-            "n_abs_r_r" => self.n_abs_r_r.is_some(),
-            _ => false,
-        }
+    /// Sets the field `name` of the plant to `value`; `None` if `name` is no
+    /// field of [`VesselParams`].
+    pub fn with(mut self, name: &str, value: f64) -> Option<Self> {
+        let i = field_names().iter().position(|n| *n == name)?;
+        self.values[i] = Some(value);
+        Some(self)
     }
 
+    /// The value this sets the field `name` to, if it sets it.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        let i = field_names().iter().position(|n| *n == name)?;
+        self.values[i]
+    }
+
+    /// Sets the fields this names on `p`.
     pub(super) fn apply(&self, p: &mut VesselParams) {
-        if let Some(v) = self.m {
-            p.m = v;
+        for ((_, field), value) in p.fields_mut().into_iter().zip(self.values) {
+            if let Some(v) = value {
+                *field = v;
+            }
         }
-        if let Some(v) = self.i_z {
-            p.i_z = v;
+    }
+}
+
+impl Serialize for VesselOverrides {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let set = field_names().iter().zip(self.values);
+        let mut map = serializer.serialize_map(None)?;
+        for (name, value) in set {
+            if let Some(v) = value {
+                map.serialize_entry(name, &v)?;
+            }
         }
-        if let Some(v) = self.x_g {
-            p.x_g = v;
+        map.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for VesselOverrides {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Fields;
+        impl<'de> serde::de::Visitor<'de> for Fields {
+            type Value = VesselOverrides;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a table of vessel parameters")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<VesselOverrides, A::Error> {
+                let names = field_names();
+                let mut set = VesselOverrides::default();
+                while let Some(key) = map.next_key::<String>()? {
+                    let Some(i) = names.iter().position(|n| *n == key) else {
+                        return Err(serde::de::Error::unknown_field(&key, names));
+                    };
+                    if set.values[i].is_some() {
+                        return Err(serde::de::Error::duplicate_field(names[i]));
+                    }
+                    set.values[i] = Some(map.next_value()?);
+                }
+                Ok(set)
+            }
         }
-        if let Some(v) = self.x_u_dot {
-            p.x_u_dot = v;
-        }
-        if let Some(v) = self.y_v_dot {
-            p.y_v_dot = v;
-        }
-        if let Some(v) = self.y_r_dot {
-            p.y_r_dot = v;
-        }
-        if let Some(v) = self.n_v_dot {
-            p.n_v_dot = v;
-        }
-        if let Some(v) = self.n_r_dot {
-            p.n_r_dot = v;
-        }
-        if let Some(v) = self.x_u {
-            p.x_u = v;
-        }
-        if let Some(v) = self.x_abs_u_u {
-            p.x_abs_u_u = v;
-        }
-        if let Some(v) = self.x_uuu {
-            p.x_uuu = v;
-        }
-        if let Some(v) = self.y_v {
-            p.y_v = v;
-        }
-        if let Some(v) = self.y_abs_v_v {
-            p.y_abs_v_v = v;
-        }
-        if let Some(v) = self.y_abs_r_v {
-            p.y_abs_r_v = v;
-        }
-        if let Some(v) = self.y_r {
-            p.y_r = v;
-        }
-        if let Some(v) = self.y_abs_v_r {
-            p.y_abs_v_r = v;
-        }
-        if let Some(v) = self.y_abs_r_r {
-            p.y_abs_r_r = v;
-        }
-        if let Some(v) = self.n_v {
-            p.n_v = v;
-        }
-        if let Some(v) = self.n_abs_v_v {
-            p.n_abs_v_v = v;
-        }
-        if let Some(v) = self.n_abs_r_v {
-            p.n_abs_r_v = v;
-        }
-        if let Some(v) = self.n_r {
-            p.n_r = v;
-        }
-        if let Some(v) = self.n_abs_v_r {
-            p.n_abs_v_r = v;
-        }
-        if let Some(v) = self.n_abs_r_r {
-            p.n_abs_r_r = v;
-        }
+        deserializer.deserialize_map(Fields)
     }
 }
 
@@ -230,7 +160,7 @@ impl PlantSpec {
         // A field the file sets in [plant.set] is named there; one that only
         // the scaling moved is named in [plant].
         p.validate().map_err(|e| {
-            if self.set.names(e.field.name) {
+            if self.set.get(e.field.name).is_some() {
                 e.in_table("plant.set")
             } else {
                 e

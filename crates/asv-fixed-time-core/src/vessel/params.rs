@@ -96,30 +96,37 @@ impl VesselParams {
 
     /// Every field with its name, in declaration order.
     pub fn fields(&self) -> [(&'static str, f64); 23] {
+        let mut copy = *self;
+        copy.fields_mut().map(|(name, value)| (name, *value))
+    }
+
+    /// Every field with its name, in declaration order, to be set: the one
+    /// list of the names, which [`fields`](Self::fields) reads too.
+    pub fn fields_mut(&mut self) -> [(&'static str, &mut f64); 23] {
         [
-            ("m", self.m),
-            ("i_z", self.i_z),
-            ("x_g", self.x_g),
-            ("x_u_dot", self.x_u_dot),
-            ("y_v_dot", self.y_v_dot),
-            ("y_r_dot", self.y_r_dot),
-            ("n_v_dot", self.n_v_dot),
-            ("n_r_dot", self.n_r_dot),
-            ("x_u", self.x_u),
-            ("x_abs_u_u", self.x_abs_u_u),
-            ("x_uuu", self.x_uuu),
-            ("y_v", self.y_v),
-            ("y_abs_v_v", self.y_abs_v_v),
-            ("y_abs_r_v", self.y_abs_r_v),
-            ("y_r", self.y_r),
-            ("y_abs_v_r", self.y_abs_v_r),
-            ("y_abs_r_r", self.y_abs_r_r),
-            ("n_v", self.n_v),
-            ("n_abs_v_v", self.n_abs_v_v),
-            ("n_abs_r_v", self.n_abs_r_v),
-            ("n_r", self.n_r),
-            ("n_abs_v_r", self.n_abs_v_r),
-            ("n_abs_r_r", self.n_abs_r_r),
+            ("m", &mut self.m),
+            ("i_z", &mut self.i_z),
+            ("x_g", &mut self.x_g),
+            ("x_u_dot", &mut self.x_u_dot),
+            ("y_v_dot", &mut self.y_v_dot),
+            ("y_r_dot", &mut self.y_r_dot),
+            ("n_v_dot", &mut self.n_v_dot),
+            ("n_r_dot", &mut self.n_r_dot),
+            ("x_u", &mut self.x_u),
+            ("x_abs_u_u", &mut self.x_abs_u_u),
+            ("x_uuu", &mut self.x_uuu),
+            ("y_v", &mut self.y_v),
+            ("y_abs_v_v", &mut self.y_abs_v_v),
+            ("y_abs_r_v", &mut self.y_abs_r_v),
+            ("y_r", &mut self.y_r),
+            ("y_abs_v_r", &mut self.y_abs_v_r),
+            ("y_abs_r_r", &mut self.y_abs_r_r),
+            ("n_v", &mut self.n_v),
+            ("n_abs_v_v", &mut self.n_abs_v_v),
+            ("n_abs_r_v", &mut self.n_abs_r_v),
+            ("n_r", &mut self.n_r),
+            ("n_abs_v_r", &mut self.n_abs_v_r),
+            ("n_abs_r_r", &mut self.n_abs_r_r),
         ]
     }
 
