@@ -946,3 +946,30 @@ fn a_sampled_run_records_errors_limits_peaks_and_divergence() {
         other => panic!("{other:?}"),
     }
 }
+
+/// `ClosedLoop::tracking_errors`, which the closed-loop decade sweeps judge
+/// settling by, equals η − η_d and R(φ)ν − R(φ_d)ν_d of (15), (20) written
+/// here from the documented layout [η, ν, η_d, ν_d, …] of the state, with
+/// nalgebra's rotation: catches errors read from the wrong part of the state
+/// or the wrong heading.
+#[test]
+fn the_closed_loops_tracking_errors_are_those_of_its_state() {
+    let sc = Scenario::preset("ftuo-ismc").unwrap();
+    let built = sc.build().unwrap();
+    let cl = built.closed_loop();
+    let mut x = cl.initial_state(&sc.initial);
+    let h = 1e-3;
+    let part = |x: &ClosedLoopState, i: usize| Vector3::new(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+    let rot = |phi: f64| nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), phi);
+    for k in 0..1500 {
+        let t = k as f64 * h;
+        if k % 100 == 0 {
+            let (eta, nu, eta_d, nu_d) = (part(&x, 0), part(&x, 1), part(&x, 2), part(&x, 3));
+            let e = cl.tracking_errors(&x);
+            let sigma_e = rot(eta[2]) * nu - rot(eta_d[2]) * nu_d;
+            assert!((e.eta_e - (eta - eta_d)).amax() < 1e-15, "t = {t}");
+            assert!((e.sigma_e - sigma_e).amax() < 1e-12, "t = {t}");
+        }
+        x = cl.step(t, &x, h);
+    }
+}

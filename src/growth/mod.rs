@@ -16,10 +16,12 @@
 //! scenario.
 
 mod closed_loop_decades;
+mod decade_integration;
 mod law_decades;
 mod observer_decades;
 
 pub use closed_loop_decades::*;
+pub use decade_integration::*;
 pub use law_decades::*;
 pub use observer_decades::*;
 
@@ -51,25 +53,6 @@ pub struct Growth {
     /// closed-loop sweeps; empty for the others).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub integration: Vec<DecadeIntegration>,
-}
-
-/// The integration work of one decade of a closed-loop sweep
-/// ([`closed_loop_growth`]): its step statistics.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
-pub struct DecadeIntegration {
-    /// Accepted steps of the adaptive descent (0 where it did not run).
-    pub adaptive_accepted: usize,
-    /// Rejected steps of the adaptive descent.
-    pub adaptive_rejected: usize,
-    /// Where the descent handed over to RK4 (s; 0 where it did not run).
-    pub handover: f64,
-    /// RK4 steps after the hand-over.
-    pub rk4_steps: usize,
-    /// 10 ms intervals RK4 integrated.
-    pub rk4_intervals: usize,
-    /// Where the run stopped (s): the end of the settling window, the
-    /// horizon, or the divergence.
-    pub end: f64,
 }
 
 /// Judges `times` against `bound` (or, with none, against shrinking

@@ -99,6 +99,12 @@ impl ClosedLoop<'_> {
         )
     }
 
+    /// The tracking errors (15), (20) of the true state `x` (no noise).
+    pub fn tracking_errors(&self, x: &ClosedLoopState) -> TrackingErrors {
+        let (y, yd, _) = self.unpack_forced(x, Vector3::zeros());
+        TrackingErrors::new(&y, &yd)
+    }
+
     /// x(0) from the initial conditions; x_c(0) from the controller.
     pub fn initial_state(&self, ic: &InitialConditions) -> ClosedLoopState {
         self.initial_state_measured(ic, None)
