@@ -56,12 +56,13 @@ pub use asv_fixed_time_core::{
 };
 
 // Simulation, analysis, the decade sweeps, scenario files.
-pub mod bounds;
-pub mod certificate;
+pub mod analysis;
 pub mod growth;
 pub mod scenario;
 pub mod sim;
-pub mod verdict;
+
+// The analysis modules at the paths they had before the folder.
+pub use analysis::{bounds, certificate, verdict};
 
 // The Section 5 report, its figures and the study engine.
 #[cfg(feature = "report")]

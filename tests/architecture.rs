@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 
 /// Bottom to top; a module may use only modules of lower layers. Layers
 /// 0–5 are the core crate, the rest the root crate.
-const LAYERS: [&[&str]; 13] = [
+const LAYERS: [&[&str]; 12] = [
     &["error", "scalar", "ode"],
     &["geometry"],
     &["vessel"],
@@ -21,8 +21,7 @@ const LAYERS: [&[&str]; 13] = [
     &["reference", "disturbance"],
     &["control"],
     &["sim"],
-    &["bounds"],
-    &["certificate", "verdict"],
+    &["analysis"],
     &["growth"],
     &["scenario"],
     &["report"],
@@ -367,7 +366,7 @@ fn every_module_imports_only_from_the_layers_below_it() {
 
 #[test]
 fn a_planted_super_import_that_climbs_a_layer_fails() {
-    // A file of `sim` (layer 6) that reaches the report (layer 11) through
+    // A file of `sim` (layer 6) that reaches the report (layer 10) through
     // `super::`, a core file that names std, and two report files that
     // import each other: each must be reported.
     let mut scan = Scan::default();
@@ -380,8 +379,8 @@ fn a_planted_super_import_that_climbs_a_layer_fails() {
     );
     scan_file(
         "src",
-        Path::new("bounds.rs"),
-        "use super::sweep::Study;\n",
+        Path::new("analysis/bounds.rs"),
+        "use super::super::sweep::Study;\n",
         false,
         &mut scan,
     );
@@ -425,10 +424,10 @@ fn a_planted_super_import_that_climbs_a_layer_fails() {
     );
     let report_cycles = cycles(&scan.siblings["src/report"]);
     assert_eq!(scan.violations.len(), 5, "{:?}", scan.violations);
-    assert!(scan.violations[0].contains("sim (layer 6) uses report (layer 11)"));
-    assert!(scan.violations[1].contains("bounds (layer 7) uses sweep (layer 12)"));
+    assert!(scan.violations[0].contains("sim (layer 6) uses report (layer 10)"));
+    assert!(scan.violations[1].contains("analysis (layer 7) uses sweep (layer 11)"));
     assert!(scan.violations[2].contains("names std::"));
-    assert!(scan.violations[3].contains("sim/grouped.rs:1: sim (layer 6) uses sweep (layer 12)"));
+    assert!(scan.violations[3].contains("sim/grouped.rs:1: sim (layer 6) uses sweep (layer 11)"));
     assert!(scan.violations[4].contains("names extern crate alloc"));
     assert_eq!(report_cycles, ["a -> b", "b -> a"]);
     // Through an item the module's mod.rs re-exports from a file.
@@ -439,7 +438,13 @@ fn a_planted_super_import_that_climbs_a_layer_fails() {
     // A path into no module of either crate is reported, not skipped.
     let mut unknown = Scan::default();
     let nowhere = "use crate::nonesuch::X;\n";
-    scan_file("src", Path::new("bounds.rs"), nowhere, false, &mut unknown);
+    scan_file(
+        "src",
+        Path::new("analysis/bounds.rs"),
+        nowhere,
+        false,
+        &mut unknown,
+    );
     assert_eq!(unknown.violations.len(), 1, "{:?}", unknown.violations);
     assert!(unknown.violations[0].contains("nonesuch is in no layer"));
     // Downward and sideways-within-a-module imports pass.

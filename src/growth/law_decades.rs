@@ -5,8 +5,8 @@ use nalgebra::{Vector2, Vector3};
 use rayon::prelude::*;
 
 use super::{assess, decades, Growth};
-use crate::bounds::exact_reaching_time;
-use crate::certificate::lemma1_settling_time;
+use crate::analysis::bounds::exact_reaching_time;
+use crate::analysis::certificate::lemma1_settling_time;
 use crate::control::{FixedTimeLaw, ReachingGains, ReachingLaw};
 use crate::sim::{integrate_adaptive_until, AdaptiveTolerances, SimulationError};
 
@@ -91,7 +91,7 @@ pub fn measured_reaching_time(gains: &ReachingGains, s0: f64) -> Result<f64, Sim
         max_step: 0.01,
         ..AdaptiveTolerances::default()
     };
-    let horizon = 10.0 * crate::bounds::reaching_time_bound(gains);
+    let horizon = 10.0 * crate::analysis::bounds::reaching_time_bound(gains);
     let sol = integrate_adaptive_until(
         f,
         0.0,

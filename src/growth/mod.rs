@@ -27,7 +27,7 @@ pub use observer_decades::*;
 
 use serde::Serialize;
 
-use crate::verdict::{bounded_growth, running_max, Criteria, Verdict};
+use crate::analysis::verdict::{bounded_growth, running_max, Criteria, Verdict};
 
 /// Convergence time per initial-error scale.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -13,13 +13,13 @@ use plotters::style::RGBColor;
 
 use super::figures::{Figure, Panel, Series, BLUE, GREEN, ORANGE};
 use super::schema::{BeyondThePaper, ObserverPair, RunOutcome};
+use crate::analysis::verdict::Verdict;
 use crate::control::{EstimateKind, ObserverLaw, UniformCondition};
 use crate::error::ParameterError;
 use crate::growth::{observer_growth, Growth, ObserverErrorSweep};
 use crate::scenario::DisturbanceSpec;
 use crate::scenario::Preset;
 use crate::sim::SimulationError;
-use crate::verdict::Verdict;
 
 /// The paper's runs with an observer and their uniform-observer reruns.
 pub const OBSERVER_PAIRS: [(&str, &str, &str); 2] = [

@@ -1,13 +1,15 @@
 //! Claim judging: each claim of the paper, its verdict computed from the
-//! measured runs and sweeps by the functions of [`crate::verdict`], with the
+//! measured runs and sweeps by the functions of [`crate::analysis::verdict`], with the
 //! thresholds of one [`Criteria`], and its evidence in numbers.
 
 use std::collections::BTreeMap;
 
 use super::{Claim, RunSummary};
+use crate::analysis::verdict::{
+    all_below, converged_below, level_key, similar, within, Criteria, Verdict,
+};
 use crate::growth::Growth;
 use crate::scenario::Preset;
-use crate::verdict::{all_below, converged_below, level_key, similar, within, Criteria, Verdict};
 
 /// Settling time of both ‖η_e‖∞ and ‖σ_e‖∞ below `level`: `None` if the
 /// level was not measured on this run; `Some(None)` if either did not

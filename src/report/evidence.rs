@@ -9,7 +9,7 @@ use rayon::prelude::*;
 
 use super::measurement::AssumptionCheck;
 use super::schema::{RunOutcome, CERTIFICATE_DIRECTIONS, CERTIFICATE_TOLERANCE};
-use crate::certificate::{lemma1_settling_certificate, SettlingCertificate};
+use crate::analysis::certificate::{lemma1_settling_certificate, SettlingCertificate};
 use crate::control::{EstimateKind, FixedTimeLaw, Lemma1Form, ObserverLaw};
 use crate::error::ParameterError;
 use crate::growth::{

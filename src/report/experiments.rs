@@ -10,17 +10,17 @@ use super::measurement::{measure, RunMetrics};
 use super::schema::{
     ObserverVariant, RunBounds, RunOutcome, RunSummary, StepConvergence, StepHalving,
 };
-use crate::bounds::{
+use crate::analysis::bounds::{
     observer_time_bounds, reaching_time_bound, reaching_time_least_upper_bound,
     ObserverBoundUndefined,
 };
-use crate::certificate::SettlingCertificate;
+use crate::analysis::certificate::SettlingCertificate;
+use crate::analysis::verdict::within;
 use crate::control::ObserverLaw;
 use crate::error::ParameterError;
 use crate::growth::measured_reaching_time;
 use crate::scenario::{Law, Preset, Scenario};
 use crate::sim::{SimConfig, SimulationError, StepSeries, STEP_LEVELS};
-use crate::verdict::within;
 
 use super::evidence::{
     certificate_key, missing_certificate, not_an_observer_run, observer_rate_bound,

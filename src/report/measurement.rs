@@ -7,8 +7,8 @@ use std::collections::BTreeMap;
 use nalgebra::Vector3;
 use serde::Serialize;
 
+use crate::analysis::verdict::{level_key, Criteria};
 use crate::sim::{settling_time, total_variation, Trace};
-use crate::verdict::{level_key, Criteria};
 
 /// Settling times of ‖η_e‖∞ and ‖σ_e‖∞ (s); `None` = not settled by the horizon.
 #[derive(Debug, Clone, PartialEq, Serialize)]

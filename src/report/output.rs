@@ -18,9 +18,9 @@ use super::paper_figures::{self, write_paper_figures, Drawn, FIRST};
 use super::schema::{
     derivations, CertificateSummary, Integration, RunOutcome, RunSummary, Summary,
 };
+use crate::analysis::verdict::Criteria;
 use crate::scenario::{Scenario, SECTION5_RUNS, UNIFORM_OBSERVER_RUNS};
 use crate::sim::SimulationError;
-use crate::verdict::Criteria;
 use rayon::prelude::*;
 
 /// Errors of the report commands.
@@ -85,7 +85,7 @@ fn mkdir(path: &Path) -> Result<(), ReportError> {
 /// uniform-observer study of the report's runs (at h).
 #[allow(clippy::type_complexity)]
 fn variants_and_sweeps(
-    certificates: &BTreeMap<String, crate::certificate::SettlingCertificate>,
+    certificates: &BTreeMap<String, crate::analysis::certificate::SettlingCertificate>,
     outcomes: &BTreeMap<String, RunOutcome>,
     progress: &mut dyn FnMut(&str),
 ) -> Result<

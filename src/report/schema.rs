@@ -6,12 +6,12 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use super::measurement::RunMetrics;
-use crate::certificate::SettlingCertificate;
+use crate::analysis::certificate::SettlingCertificate;
+use crate::analysis::verdict::{Criteria, Verdict};
 use crate::control::UniformCondition;
 use crate::growth::Growth;
 use crate::scenario::{Law, Scenario};
 use crate::sim::{SimConfig, StepSeries, Trace};
-use crate::verdict::{Criteria, Verdict};
 
 /// The SymPy derivation records of `verification/derivations.json`.
 pub const DERIVATIONS_JSON: &str = include_str!("../../verification/derivations.json");

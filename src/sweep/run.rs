@@ -3,7 +3,7 @@
 
 use rayon::prelude::*;
 
-use crate::bounds::reaching_time_bound;
+use crate::analysis::bounds::reaching_time_bound;
 use crate::control::{FixedTimeLaw, Ismc, Lemma1Terms, ReachingLaw, SimulatedController};
 use crate::error::{ParameterError, Requirement};
 use crate::report::evidence::lemma1_certificate;

@@ -1,7 +1,7 @@
 //! The paper's time bounds as formulas: the reaching time T₀ of Lemma 2
 //! applied to (27), the exact reaching time of (25) and its supremum, and the
 //! observer time bound after (30). The Lemma 1 settling time t_f, for which
-//! the paper gives no formula, is a numerical certificate, one layer up
+//! the paper gives no formula, is a numerical certificate, beside this file
 //! (`certificate`); Assumptions 1 and 2 are measured along runs by the report.
 
 use nalgebra::Vector3;

@@ -72,7 +72,7 @@ pub struct Criteria {
     /// ‖s‖∞ below this counts as on the surface (Theorem 1's reaching).
     pub surface_level: f64,
     /// The levels at which settling times of ‖η_e‖∞ and ‖σ_e‖∞ are measured
-    /// (keys of `summary.json` as [`crate::verdict::level_key`] writes them).
+    /// (keys of `summary.json` as [`crate::analysis::verdict::level_key`] writes them).
     pub settling_levels: [f64; 3],
     /// An observer has converged once |x − x̂| stays within this multiple of
     /// its post-convergence band …
