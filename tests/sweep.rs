@@ -187,13 +187,13 @@ fn observed_order_is_the_mean_log2_ratio_of_successive_differences() {
 /// no panic on a law that is not a preset, no negative box.
 #[test]
 fn an_unvalidated_study_is_refused_not_run() {
-    let study = Study::ModelError {
+    let study = Study::ModelError(asv_fixed_time::sweep::ModelErrorStudy {
         seed: 1,
         runs: 2,
         horizon: 1.0,
         spread: -0.5,
         laws: vec![asv_fixed_time::scenario::Preset::FtdoIsmc],
-    };
+    });
     assert!(matches!(
         run_study(&study, &|| {}),
         Err(StudyError::Invalid { .. })

@@ -29,46 +29,12 @@ pub fn study_figure(study: &Study, rows: &[Row]) -> Figure {
         GREY,
         RGBColor(240, 228, 66),
     ];
-    // (line key, law, limited, x, y or None when the run never settled)
-    let point = |r: &Row| -> Option<(String, String, bool, f64, Option<f64>)> {
-        let law = r.law.clone();
-        Some(match study {
-            Study::FixedTime { .. } => {
-                (law.clone(), law, false, r.inputs[0].log10(), r.settling[2])
-            }
-            Study::InitialConditions { .. } => (
-                law.clone(),
-                law,
-                false,
-                r.inputs[..3].iter().fold(0.0_f64, |m, v| m.max(v.abs())),
-                r.settling[2],
-            ),
-            Study::ModelError { .. } => (law.clone(), law, false, r.inputs[0], r.settling[1]),
-            Study::SamplingAndLimits { .. } => {
-                let limited = r.inputs[1].is_finite();
-                let key = if limited {
-                    format!("{law}, |tau| <= {:?}", &r.inputs[1..4])
-                } else {
-                    law.clone()
-                };
-                (key, law, limited, r.inputs[0].log10(), r.settling[1])
-            }
-            Study::StepSize { .. } => {
-                let d = r.extra.first().copied().flatten().filter(|d| *d > 0.0);
-                (
-                    law.clone(),
-                    law,
-                    false,
-                    r.inputs[0].log10(),
-                    d.map(f64::log10),
-                )
-            }
-        })
-    };
+    let kind = study.kind();
     let mut keys: Vec<(String, usize, bool)> = Vec::new();
     let mut lines: Vec<Vec<(f64, f64)>> = Vec::new();
     let mut unsettled: Vec<Vec<f64>> = Vec::new();
-    for (key, _law, limited, x, y) in rows.iter().filter_map(point) {
+    for row in rows {
+        let kinds::FigurePoint { key, limited, x, y } = kind.figure_point(row);
         let k = match keys.iter().position(|q| q.0 == key) {
             Some(k) => k,
             None => {
@@ -120,21 +86,7 @@ pub fn study_figure(study: &Study, rows: &[Row]) -> Figure {
             markers: false,
         });
     }
-    let (x_label, y_label) = match study {
-        Study::FixedTime { .. } => (
-            "log10 initial position error r (m)",
-            "settling time to 1e-3 (s)",
-        ),
-        Study::InitialConditions { .. } => (
-            "largest pose offset |eta(0) - eta_d(0)|",
-            "settling time to 1e-3 (s)",
-        ),
-        Study::ModelError { .. } => ("plant inertia scale", "settling time to 1e-2 (s)"),
-        Study::SamplingAndLimits { .. } => {
-            ("log10 sampling rate (Hz)", "settling time to 1e-2 (s)")
-        }
-        Study::StepSize { .. } => ("log10 RK4 step h (s)", "log10 max state difference to h/2"),
-    };
+    let (x_label, y_label) = kind.axes();
     Figure {
         number: 1,
         heading: format!("Study {}", study.name()),

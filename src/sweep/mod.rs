@@ -25,12 +25,16 @@
 
 mod csv;
 mod figure;
+mod kinds;
 mod points;
 mod run;
 mod spec;
 
 pub use csv::rows_csv;
 pub use figure::study_figure;
+pub use kinds::{
+    FixedTimeStudy, InitialConditionsStudy, ModelErrorStudy, SamplingAndLimitsStudy, StepSizeStudy,
+};
 pub use points::{How, Point};
 pub use run::{join_rows, mean_observed_order, run_study, run_study_point, Integrator, Row};
 
@@ -38,7 +42,6 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::control::Lemma1Terms;
 use crate::error::ParameterError;
 use crate::report::figures::write_figure;
 use crate::scenario::Preset;
@@ -51,84 +54,21 @@ pub const MAX_STEPS_PER_RUN: f64 = 2e7;
 /// Settling levels reported per run, on max(‖η_e‖∞, ‖σ_e‖∞) sampled every 10 ms.
 pub const LEVELS: [f64; 3] = [1e-1, 1e-2, 1e-3];
 
-/// A study file.
+/// A study file: its kind (the `study` tag) and that kind's fields. What
+/// each kind checks, draws and computes is in its own file under `kinds/`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "study", rename_all = "kebab-case", deny_unknown_fields)]
+#[serde(tag = "study", rename_all = "kebab-case")]
 pub enum Study {
-    /// Initial position errors r = 10^k m over decades, in random directions,
-    /// with heading errors uniform in ±min(r, π), for the ISMC of case 1 with
-    /// the terms of (2) that `laws` keeps.
-    FixedTime {
-        /// Seed of the directions and headings.
-        seed: u64,
-        /// Lowest and highest decade k of the error 10^k m.
-        decades: [i32; 2],
-        /// Random directions (and headings) per decade.
-        samples_per_decade: usize,
-        /// Simulated time per run (s).
-        horizon: f64,
-        /// The laws compared: "fixed-time", "finite-time", "exponential".
-        laws: Vec<Lemma1Terms>,
-    },
-    /// Random initial states in a box around the reference, for each law
-    /// (the Section 5 preset of the law: case 1's gains and reference).
-    InitialConditions {
-        /// Seed of the initial states.
-        seed: u64,
-        /// Runs per law.
-        runs: usize,
-        /// Simulated time per run (s).
-        horizon: f64,
-        /// Half-width of the box of x(0) − x_d(0) and y(0) − y_d(0) (m).
-        position_box: f64,
-        /// Half-width of the box of φ(0) − φ_d(0) (rad).
-        heading_box: f64,
-        /// Half-width of the box of ν(0) and ν_d(0) components (m/s, rad/s).
-        velocity_box: f64,
-        /// The laws, by preset name: "ismc-case1", "ftdo-ismc", "ftuo-ismc", …
-        laws: Vec<Preset>,
-    },
-    /// Plants whose inertia and damping are scaled by random factors in
-    /// [1 − spread, 1 + spread]; the controller keeps the nominal model.
-    ModelError {
-        /// Seed of the factors.
-        seed: u64,
-        /// Runs per law.
-        runs: usize,
-        /// Simulated time per run (s).
-        horizon: f64,
-        /// Largest relative change of a coefficient group (0.3 = ±30 %).
-        spread: f64,
-        /// The laws, by preset name.
-        laws: Vec<Preset>,
-    },
-    /// Each law sampled at each rate, without limits (if `unlimited`) and
-    /// under each per-axis magnitude limit on τ (with conditional
-    /// integration of z), from the law's Section 5 initial state.
-    SamplingAndLimits {
-        /// Sampling rates (Hz).
-        rates: Vec<f64>,
-        /// Per-axis magnitude limits [surge N, sway N, yaw N·m].
-        limits: Vec<[f64; 3]>,
-        /// Whether to include the unlimited runs.
-        unlimited: bool,
-        /// Simulated time per run (s).
-        horizon: f64,
-        /// The laws, by preset name.
-        laws: Vec<Preset>,
-    },
-    /// Each law at h = `coarsest`/2^k, k = 0 … `levels` − 1, each against its
-    /// own run at h/2: the state difference and the observed order.
-    StepSize {
-        /// The largest step (s).
-        coarsest: f64,
-        /// Number of halvings.
-        levels: usize,
-        /// Simulated time per run (s).
-        horizon: f64,
-        /// The laws, by preset name.
-        laws: Vec<Preset>,
-    },
+    /// Theorem 1's fixed time over decades of initial position error.
+    FixedTime(FixedTimeStudy),
+    /// Random initial states in a box around the reference, for each law.
+    InitialConditions(InitialConditionsStudy),
+    /// Plants scaled apart from the model the law keeps.
+    ModelError(ModelErrorStudy),
+    /// Each law sampled, with and without thrust limits.
+    SamplingAndLimits(SamplingAndLimitsStudy),
+    /// Each law at halving RK4 steps: the observed order.
+    StepSize(StepSizeStudy),
 }
 
 /// A study file that could not be used, with its line where known.

@@ -396,19 +396,7 @@ pub fn run_study_point(study: &Study, index: usize) -> Result<Row, StudyError> {
 /// Idempotent: it reads only `extra[0]`; a row without those entries is
 /// left as it is.
 pub fn join_rows(study: &Study, rows: &mut [Row]) {
-    if let Study::StepSize { .. } = study {
-        for k in 0..rows.len().saturating_sub(1) {
-            if rows[k].law != rows[k + 1].law {
-                continue;
-            }
-            let next = rows[k + 1].extra.first().copied().flatten();
-            if let (Some(a), Some(b)) = (rows[k].extra.first().copied().flatten(), next) {
-                if let Some(order) = rows[k].extra.get_mut(1).filter(|_| a > 0.0 && b > 0.0) {
-                    *order = Some((a / b).log2());
-                }
-            }
-        }
-    }
+    study.kind().join(rows);
 }
 
 /// The mean observed order of one law in a `step-size` study: the mean of

@@ -1,0 +1,132 @@
+//! The `sampling-and-limits` study: what a real loop does to each law, a
+//! sampling rate and a per-axis thrust limit.
+
+use serde::{Deserialize, Serialize};
+
+use crate::control::Lemma1Terms;
+use crate::error::{Field, ParameterError};
+use crate::scenario::{Preset, Scenario};
+
+use super::super::points::{How, Point};
+use super::super::run::Row;
+use super::super::spec::{check_runs_and_laws, rule};
+use super::{FigurePoint, StudyKind};
+
+/// Each law sampled at each rate, without limits (if `unlimited`) and
+/// under each per-axis magnitude limit on τ (with conditional integration
+/// of z), from the law's Section 5 initial state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SamplingAndLimitsStudy {
+    /// Sampling rates (Hz).
+    pub rates: Vec<f64>,
+    /// Per-axis magnitude limits [surge N, sway N, yaw N·m].
+    pub limits: Vec<[f64; 3]>,
+    /// Whether to include the unlimited runs.
+    pub unlimited: bool,
+    /// Simulated time per run (s).
+    pub horizon: f64,
+    /// The laws, by preset name.
+    pub laws: Vec<Preset>,
+}
+
+impl StudyKind for SamplingAndLimitsStudy {
+    fn name(&self) -> &'static str {
+        "sampling-and-limits"
+    }
+
+    fn validate_fields(&self) -> Result<(), ParameterError> {
+        check_runs_and_laws(1, &self.laws)?;
+        if self.rates.is_empty() {
+            return Err(rule("rates", 0.0, "must name at least one rate"));
+        }
+        for (i, r) in self.rates.iter().enumerate() {
+            if !(r.is_finite() && (1.0..=1e5).contains(r)) {
+                return Err(ParameterError::rule(
+                    Field::at("rates", i),
+                    *r,
+                    "must lie in [1, 1e5] Hz",
+                ));
+            }
+        }
+        for (i, l) in self.limits.iter().enumerate() {
+            if let Some(v) = l.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
+                return Err(ParameterError::rule(
+                    Field::at("limits", i),
+                    *v,
+                    "every limit must be finite and > 0",
+                ));
+            }
+        }
+        if self.limits.is_empty() && !self.unlimited {
+            return Err(rule(
+                "unlimited",
+                0.0,
+                "with no limits, the unlimited runs are the only ones: set it true",
+            ));
+        }
+        Ok(())
+    }
+
+    fn horizon(&self) -> f64 {
+        self.horizon
+    }
+
+    fn finest_step(&self) -> f64 {
+        1e-3
+    }
+
+    fn points(&self) -> Vec<Point> {
+        let mut cases: Vec<Option<[f64; 3]>> = Vec::new();
+        if self.unlimited {
+            cases.push(None);
+        }
+        cases.extend(self.limits.iter().map(|l| Some(*l)));
+        let mut out = Vec::new();
+        for name in &self.laws {
+            let sc = Scenario::of(*name);
+            for &rate in &self.rates {
+                for &limit in &cases {
+                    let l = limit.unwrap_or([f64::INFINITY; 3]);
+                    out.push(Point {
+                        law: name.name().to_string(),
+                        terms: Lemma1Terms::FixedTime,
+                        inputs: vec![rate, l[0], l[1], l[2]],
+                        scenario: sc.clone(),
+                        horizon: self.horizon,
+                        scale: 1.0,
+                        how: How::Sampled { rate, limit },
+                    });
+                }
+            }
+        }
+        out
+    }
+
+    fn input_names(&self) -> &'static [&'static str] {
+        &["rate", "limit_surge", "limit_sway", "limit_yaw"]
+    }
+
+    fn extra_names(&self) -> &'static [&'static str] {
+        &["limited_fraction"]
+    }
+
+    fn figure_point(&self, row: &Row) -> FigurePoint {
+        let limited = row.inputs[1].is_finite();
+        let key = if limited {
+            format!("{}, |tau| <= {:?}", row.law, &row.inputs[1..4])
+        } else {
+            row.law.clone()
+        };
+        FigurePoint {
+            key,
+            limited,
+            x: row.inputs[0].log10(),
+            y: row.settling[1],
+        }
+    }
+
+    fn axes(&self) -> (&'static str, &'static str) {
+        ("log10 sampling rate (Hz)", "settling time to 1e-2 (s)")
+    }
+}
