@@ -39,6 +39,36 @@ fn same_seed_same_csv_on_one_and_two_threads() {
     assert_ne!(csv_on(2, &other), two);
 }
 
+/// More work than threads, and uneven: 64 runs whose costs differ (pose
+/// offsets up to 400 m shrink the step rule's h to 0.5 ms, and the ISMC's
+/// large offsets take the adaptive pair while the FTUO-ISMC's take fixed
+/// RK4), on 1, 2 and 4 threads: the same CSV byte for byte. With 6 tasks
+/// on 2 threads a schedule-dependent bug (a point drawn inside a task, rows
+/// in completion order) shows only by chance; here the schedules differ
+/// from run to run. Every thread count also checks that rows come in point
+/// order and that the paths differ (so the runs are uneven).
+#[test]
+fn sixty_four_uneven_runs_give_one_csv_on_one_two_and_four_threads() {
+    let study = Study::from_toml(
+        "study = \"initial-conditions\"\nseed = 11\nruns = 32\nhorizon = 1.0\nposition_box = 400.0\nheading_box = 3.0\nvelocity_box = 2.0\nlaws = [\"ismc-case1\", \"ftuo-ismc\"]\n",
+    )
+    .unwrap();
+    let one = csv_on(1, &study);
+    assert_eq!(one.lines().count(), 1 + 64);
+    let integrators: std::collections::BTreeSet<&str> = one
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(12).unwrap())
+        .collect();
+    assert!(integrators.len() >= 2, "{integrators:?}: the runs are not uneven");
+    for (k, line) in one.lines().skip(1).enumerate() {
+        assert!(line.starts_with(&format!("{k},")), "row {k} out of order");
+    }
+    for threads in [2, 4] {
+        assert_eq!(csv_on(threads, &study), one, "{threads} threads");
+    }
+}
+
 /// Theorem 1's fixed time against the same surface with the k'' terms
 /// removed and with the linear terms alone. Independent expectation for the
 /// linear law: once on the surface the errors obey ẍ = −k₁'x − k₂'ẋ, whose
