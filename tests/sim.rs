@@ -973,3 +973,57 @@ fn the_closed_loops_tracking_errors_are_those_of_its_state() {
         x = cl.step(t, &x, h);
     }
 }
+
+/// Noise goes to the law's input, not to the plant, and the record holds
+/// the true state. With a bias b on x and y alone (no noise), the law of a
+/// run from η(0) sees η + b, exactly what the law of a noise-free run from
+/// η(0) + b sees; neither the plant (6)–(7) nor the reference depends on x
+/// or y, so the two runs have the same τ at every step and the first's true
+/// η is the second's minus b throughout. Catches the offset added to the
+/// plant's state (the recorded η would carry b), the offset missing from
+/// the law's input (τ would differ at the first step), and a first record
+/// that is the measurement rather than the exact initial state. Over 0.5 s:
+/// from about 0.6 s on, the observer's sign() turns the last-bit difference
+/// of η + b against η(0) + b into 1e-1 N (measured).
+#[test]
+fn a_bias_reaches_the_law_not_the_plant_and_the_record_is_true() {
+    let b = [0.5, -0.3];
+    let base = Scenario::preset("ftdo-ismc").unwrap();
+    let noisy = Scenario {
+        noise: Some(MeasurementNoise {
+            eta_bias: [b[0], b[1], 0.0],
+            seed: 3,
+            ..MeasurementNoise::default_off()
+        }),
+        ..base.clone()
+    };
+    let mut shifted = base.clone();
+    shifted.initial.eta[0] += b[0];
+    shifted.initial.eta[1] += b[1];
+    let config = SimConfig {
+        horizon: 0.5,
+        ..base.sim
+    };
+    let (a, s) = (
+        noisy.run_with(&config).unwrap(),
+        shifted.run_with(&config).unwrap(),
+    );
+    // The first record is the exact initial state, not the measurement.
+    assert_eq!(a.samples[0].eta, Vector3::from(base.initial.eta));
+    assert_eq!(a.samples[0].nu, Vector3::from(base.initial.nu));
+    // The law saw η + b: the same τ as the shifted run, from the first step
+    // on, and not the τ of the exact run from η(0).
+    assert_eq!(a.step_tau[0], s.step_tau[0]);
+    let exact = base.run_with(&config).unwrap();
+    assert_ne!(a.step_tau[0], exact.step_tau[0]);
+    for (k, (p, q)) in a.step_tau.iter().zip(&s.step_tau).enumerate() {
+        let gap = (0..3).map(|i| (p[i] - q[i]).abs()).fold(0.0, f64::max);
+        assert!(gap < 1e-6, "tau at step {k} differs by {gap}");
+    }
+    // The plant integrated the true state: η is the shifted run's minus b.
+    for (p, q) in a.samples.iter().zip(&s.samples) {
+        let d = Vector3::new(q.eta[0] - b[0], q.eta[1] - b[1], q.eta[2]) - p.eta;
+        assert!(d.amax() < 1e-9, "t = {}: eta off by {}", p.t, d.amax());
+        assert!((p.nu - q.nu).amax() < 1e-9, "t = {}", p.t);
+    }
+}
