@@ -66,6 +66,14 @@ fn reproduce_writes_every_file() {
             } else {
                 let text = String::from_utf8(bytes).unwrap();
                 assert!(text.contains("<svg") && text.contains(&format!("Figure {k}:")));
+                // No tick or legend text reads "-0", "-0.0", …: a zero is 0.
+                for piece in text.split("</text>") {
+                    let label = piece.rsplit('>').next().unwrap_or("").trim();
+                    let negative_zero = label.starts_with('-')
+                        && label.len() > 1
+                        && label[1..].chars().all(|c| c == '0' || c == '.');
+                    assert!(!negative_zero, "fig{k:02}.svg has the label {label:?}");
+                }
             }
         }
     }

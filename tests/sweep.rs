@@ -60,7 +60,10 @@ fn sixty_four_uneven_runs_give_one_csv_on_one_two_and_four_threads() {
         .skip(1)
         .map(|l| l.split(',').nth(12).unwrap())
         .collect();
-    assert!(integrators.len() >= 2, "{integrators:?}: the runs are not uneven");
+    assert!(
+        integrators.len() >= 2,
+        "{integrators:?}: the runs are not uneven"
+    );
     for (k, line) in one.lines().skip(1).enumerate() {
         assert!(line.starts_with(&format!("{k},")), "row {k} out of order");
     }
@@ -329,15 +332,18 @@ fn model_error_points_step_size_twins_and_syntax_lines() {
 }
 
 /// The study figure a person reads without the text: every drawn line apart
-/// by colour or dash (nine lines: three laws in three limit cases, where a
-/// palette of three repeated itself), a run that never settled marked × at
-/// the top of the panel in its line's colour instead of left out, one
-/// legend entry for all the markers, and a heading that names the study.
+/// by colour or dash (nine lines: three laws, one colour each, in three
+/// limit cases, solid, dashed and dotted), a run that never settled marked
+/// × above the data in its line's colour and in its line's own row instead
+/// of left out, a line that never settled still named, and a heading that
+/// names the study.
 #[test]
 fn study_figures_keep_lines_apart_and_mark_runs_that_never_settle() {
+    use asv_fixed_time::report::figures::{Mark, Stroke};
     let study = Study::preset("sampling-and-limits").unwrap();
+    // The preset's limits: [100, 100, 20] and [50, 50, 10].
     let row = |law: &str, limit: f64, rate: f64, settle: Option<f64>| Row {
-        inputs: vec![rate, limit, limit, limit / 10.0],
+        inputs: vec![rate, limit, limit, limit / 5.0],
         settling: [None, settle, None],
         extra: vec![Some(0.0)],
         integrator: asv_fixed_time::sweep::Integrator::Sampled,
@@ -352,45 +358,86 @@ fn study_figures_keep_lines_apart_and_mark_runs_that_never_settle() {
     }
     rows.push(row("ftuo-ismc", 50.0, 10.0, None));
     rows.push(row("ismc-case1", f64::INFINITY, 10.0, None));
+    // A line none of whose runs settled (ftdo-ismc at its first limit).
+    rows.retain(|r| !(r.law == "ftdo-ismc" && r.inputs[1] == 100.0));
+    rows.push(row("ftdo-ismc", 100.0, 50.0, None));
     let figure = asv_fixed_time::sweep::study_figure(&study, &rows);
     assert_eq!(figure.heading, "Study sampling-and-limits");
     let panel = &figure.panels[0];
-    let lines: Vec<_> = panel.series.iter().filter(|s| !s.markers).collect();
+    let lines: Vec<_> = panel
+        .series
+        .iter()
+        .filter(|s| s.mark != Mark::Crosses)
+        .collect();
     assert_eq!(lines.len(), 9);
     for (i, a) in lines.iter().enumerate() {
         for b in &lines[i + 1..] {
             assert!(
-                a.color != b.color || a.dashed != b.dashed,
+                a.color != b.color || a.stroke != b.stroke,
                 "{} and {} look alike",
                 a.label,
                 b.label
             );
         }
-        assert_eq!(a.dashed, a.label.contains("|tau|"), "{}", a.label);
+        // One colour per law, its limit cases dashed, then dotted.
+        let same_law = lines.iter().filter(|b| b.color == a.color).count();
+        assert_eq!(same_law, 3, "{}", a.label);
+        if a.points.is_empty() {
+            continue; // its name went to its crosses
+        }
+        let expected = if a.label.contains("100 N") {
+            Stroke::Dashed
+        } else if a.label.contains("50 N") {
+            Stroke::Dotted
+        } else {
+            Stroke::Solid
+        };
+        assert_eq!(a.stroke, expected, "{}", a.label);
     }
-    let markers: Vec<_> = panel.series.iter().filter(|s| s.markers).collect();
+    let markers: Vec<_> = panel
+        .series
+        .iter()
+        .filter(|s| s.mark == Mark::Crosses)
+        .collect();
     assert_eq!(
         markers.len(),
-        2,
-        "one marker series per line with unsettled runs"
+        3,
+        "one cross series per line with unsettled runs"
     );
-    assert_eq!(markers.iter().filter(|s| !s.label.is_empty()).count(), 1);
+    // The line with no settled run is named by its crosses; the others'
+    // crosses share the panel's note.
+    let named: Vec<_> = markers.iter().filter(|s| !s.label.is_empty()).collect();
+    assert_eq!(named.len(), 1);
+    assert!(
+        named[0].label.starts_with("ftdo-ismc, |tau| <= 100 N"),
+        "{}",
+        named[0].label
+    );
+    assert!(panel.note.is_some());
     let top = lines
         .iter()
         .flat_map(|s| &s.points)
         .map(|p| p.1)
         .fold(0.0, f64::max);
+    let mut rows_at: Vec<f64> = markers.iter().map(|m| m.points[0].1).collect();
     for m in &markers {
-        assert_eq!(m.points.len(), 1);
-        assert_eq!(m.points[0].0, 10.0_f64.log10());
         assert!(m.points[0].1 > top, "drawn above every settled run");
+        // Each in the colour of its own line.
+        assert!(lines.iter().any(|l| l.color == m.color), "{}", m.label);
     }
-    // Each marker in the colour of its own line.
+    rows_at.dedup();
+    assert_eq!(
+        rows_at.len(),
+        3,
+        "each line's crosses in a row of their own"
+    );
     let ftuo_limited = lines
         .iter()
-        .find(|s| s.label.starts_with("ftuo-ismc") && s.label.contains("50.0, 50.0"))
+        .find(|s| s.label.starts_with("ftuo-ismc") && s.label.contains("50 N"))
         .unwrap();
-    assert!(markers.iter().any(|m| m.color == ftuo_limited.color));
+    assert!(markers
+        .iter()
+        .any(|m| m.color == ftuo_limited.color && m.points[0].0 == 1.0));
 }
 
 /// Each point run alone ([`run_study_point`], what the Python binding's Dask

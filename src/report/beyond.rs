@@ -11,7 +11,9 @@ use std::collections::BTreeMap;
 
 use plotters::style::RGBColor;
 
-use super::figures::{Figure, Panel, Series, BLUE, GREEN, ORANGE};
+use super::figures::{
+    add_unsettled_rows, Figure, Mark, Panel, Series, Stroke, BLUE, GREEN, ORANGE, UNSETTLED_NOTE,
+};
 use super::schema::{BeyondThePaper, ObserverPair, RunOutcome};
 use crate::analysis::verdict::Verdict;
 use crate::control::{EstimateKind, ObserverLaw, UniformCondition};
@@ -176,7 +178,8 @@ pub fn uniform_observer_study(
 /// Figure 18 (beyond the paper): log₁₀ of the observer convergence time
 /// against log₁₀ of the initial estimation error, one panel per section;
 /// the paper's observer solid, the uniform observer dashed (its 1e0 … 1e8
-/// sweep), one colour per axis. A decade that did not settle is left out.
+/// sweep), one colour per axis, a dot at every decade swept. A decade that
+/// did not settle is a cross in its line's colour above the data.
 pub fn convergence_figure(b: &BeyondThePaper) -> Figure {
     const AXIS_COLORS: [RGBColor; 3] = [BLUE, ORANGE, GREEN];
     let points = |g: &Growth| -> Vec<(f64, f64)> {
@@ -186,42 +189,63 @@ pub fn convergence_figure(b: &BeyondThePaper) -> Figure {
             .filter_map(|(r, t)| t.filter(|t| *t > 0.0).map(|t| (r.log10(), t.log10())))
             .collect()
     };
+    let unsettled = |g: &Growth| -> Vec<f64> {
+        g.scales
+            .iter()
+            .zip(&g.times)
+            .filter(|(_, t)| !t.is_some_and(|t| t > 0.0))
+            .map(|(r, _)| r.log10())
+            .collect()
+    };
     let panels = b
         .pairs
         .iter()
         .enumerate()
         .map(|(k, p)| {
             let mut series = Vec::new();
+            let mut never = Vec::new();
             for (axis, color) in AXIS_COLORS.into_iter().enumerate() {
                 // The study's layout: per pair and axis, sweeps holds the
                 // paper's observer then the uniform one, extended_sweeps the
                 // uniform one alone; a shorter (hand-built) value draws less.
-                if let Some(paper) = b.sweeps.get(6 * k + 2 * axis) {
+                let swept = [
+                    (
+                        b.sweeps.get(6 * k + 2 * axis),
+                        "paper's observer",
+                        Stroke::Solid,
+                    ),
+                    (
+                        b.extended_sweeps.get(3 * k + axis),
+                        "uniform observer",
+                        Stroke::Dashed,
+                    ),
+                ];
+                for (sweep, which, stroke) in swept {
+                    let Some(sweep) = sweep else { continue };
+                    let last = sweep.scales.last().map_or(0.0, |r| r.log10());
+                    never.push((series.len(), unsettled(sweep)));
                     series.push(Series {
-                        label: format!("{} axis {} paper's observer", p.section, axis + 1),
-                        points: points(paper),
+                        label: format!(
+                            "{} axis {} {which} (swept to 1e{last:.0})",
+                            p.section,
+                            axis + 1
+                        ),
+                        points: points(sweep),
                         color,
-                        dashed: false,
-                        markers: false,
-                    });
-                }
-                if let Some(uniform) = b.extended_sweeps.get(3 * k + axis) {
-                    series.push(Series {
-                        label: format!("{} axis {} uniform observer", p.section, axis + 1),
-                        points: points(uniform),
-                        color,
-                        dashed: true,
-                        markers: false,
+                        stroke,
+                        mark: Mark::LineAndDots,
                     });
                 }
             }
+            add_unsettled_rows(&mut series, &never);
             Panel {
-                x_label: "log10 initial estimation error |chi_1(0)|".into(),
-                y_label: "log10 convergence time (s)".into(),
+                x_label: "log10 initial estimation error |χ₁(0)|".into(),
+                y_label: format!("log10 time to |e| < {SWEEP_THRESHOLD} (s)"),
                 series,
                 vertical_lines: vec![],
                 x_range: None,
                 equal_aspect: false,
+                note: Some(UNSETTLED_NOTE.into()),
             }
         })
         .collect();

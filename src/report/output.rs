@@ -292,7 +292,7 @@ pub fn simulate(
         .summary
         .bounds
         .total
-        .map(|t| vec![(t, format!("T_f = {t:.2} s"))])
+        .map(|t| vec![(t, paper_figures::total_bound_label(&run.summary.bounds, t))])
         .unwrap_or_default();
     let mut figs = vec![
         paper_figures::planar(

@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::figures::{write_figure, FigureError};
-use super::schema::RunOutcome;
+use super::schema::{RunBounds, RunOutcome};
 use plotters::style::RGBColor;
 
 use super::figures::{Figure, Panel, Series, BLUE, GREEN, ORANGE, PURPLE};
@@ -34,13 +34,12 @@ fn series(
     dashed: bool,
     f: impl Fn(&crate::sim::Sample) -> f64,
 ) -> Series {
-    Series {
+    Series::line(
         label,
-        points: trace.samples.iter().map(|p| (p.t, f(p))).collect(),
+        trace.samples.iter().map(|p| (p.t, f(p))).collect(),
         color,
         dashed,
-        markers: false,
-    }
+    )
 }
 
 fn time_panel(
@@ -56,6 +55,7 @@ fn time_panel(
         vertical_lines,
         x_range,
         equal_aspect: false,
+        note: None,
     }
 }
 
@@ -63,31 +63,22 @@ fn time_panel(
 pub fn planar(number: u8, title: &str, runs: &[Drawn]) -> Figure {
     let mut s: Vec<Series> = runs
         .iter()
-        .map(|r| Series {
-            label: r.name.to_string(),
-            points: r
-                .trace
-                .samples
-                .iter()
-                .map(|p| (p.eta[0], p.eta[1]))
-                .collect(),
-            color: r.color,
-            dashed: false,
-            markers: false,
+        .map(|r| {
+            let path = r.trace.samples.iter().map(|p| (p.eta[0], p.eta[1]));
+            Series::line(r.name, path.collect(), r.color, false)
         })
         .collect();
-    s.push(Series {
-        label: "desired".into(),
-        points: runs[0]
-            .trace
-            .samples
-            .iter()
-            .map(|p| (p.eta_d[0], p.eta_d[1]))
-            .collect(),
-        color: RGBColor(0, 0, 0),
-        dashed: true,
-        markers: false,
-    });
+    let desired = runs[0]
+        .trace
+        .samples
+        .iter()
+        .map(|p| (p.eta_d[0], p.eta_d[1]));
+    s.push(Series::line(
+        "desired",
+        desired.collect(),
+        RGBColor(0, 0, 0),
+        true,
+    ));
     Figure {
         number,
         heading: format!("Figure {number}"),
@@ -99,6 +90,7 @@ pub fn planar(number: u8, title: &str, runs: &[Drawn]) -> Figure {
             vertical_lines: vec![],
             x_range: None,
             equal_aspect: true,
+            note: None,
         }],
     }
 }
@@ -331,7 +323,7 @@ pub fn write_paper_figures(
     let tf = |r: &RunOutcome| -> Vec<(f64, String)> {
         match r.summary.bounds.total {
             Some(t) => vec![
-                (t, format!("T_f = {t:.2} s")),
+                (t, total_bound_label(&r.summary.bounds, t)),
                 (
                     r.summary.bounds.reaching,
                     format!("T₀ = {:.2} s", r.summary.bounds.reaching),
@@ -439,4 +431,14 @@ pub fn write_paper_figures(
         write_figure(dir, f)?;
     }
     Ok(())
+}
+
+/// The legend text of a run's whole-time bound: T_f1 = T₀ + t_f of
+/// Theorem 1, or T_f = t_obs + T₀ + t_f where an observer's time adds to it.
+pub fn total_bound_label(bounds: &RunBounds, total: f64) -> String {
+    if bounds.observer.is_some() {
+        format!("T_f = t_obs + T₀ + t_f = {total:.2} s")
+    } else {
+        format!("T_f1 = T₀ + t_f = {total:.2} s")
+    }
 }

@@ -2,44 +2,60 @@
 
 use plotters::style::RGBColor;
 
-use crate::report::figures::{Figure, Panel, Series, BLUE, GREEN, GREY, ORANGE, PURPLE};
+use crate::report::figures::{
+    add_unsettled_rows, Figure, Mark, Panel, Series, Stroke, BLUE, GREEN, GREY, ORANGE, PURPLE,
+    UNSETTLED_NOTE,
+};
 
 use super::*;
 
-/// The study's figure, one line per law (and limit case), through the
-/// largest value at each input: `fixed-time` the settling time to 1e-3
-/// against log₁₀ r; `initial-conditions` the settling time to 1e-3 against
-/// the largest pose offset |η(0) − η_d(0)|∞; `model-error` the settling time
-/// to 1e-2 against the plant's inertia scale; `sampling-and-limits` the
-/// settling time to 1e-2 against log₁₀ of the rate; `step-size` log₁₀ of the
-/// difference to the half step against log₁₀ h. Each line has its own
-/// colour; a limited case is dashed as well. Runs that did not settle (or
-/// diverged) are marked × at the top of the panel, in their line's colour.
-pub fn study_figure(study: &Study, rows: &[Row]) -> Figure {
-    // The Okabe–Ito palette and a grey: nine lines apart by colour (the
-    // sampling study has three laws in three limit cases).
-    let colors = [
-        BLUE,
-        ORANGE,
-        GREEN,
-        PURPLE,
-        RGBColor(0, 0, 0),
-        RGBColor(86, 180, 233),
-        RGBColor(230, 159, 0),
-        GREY,
-        RGBColor(240, 228, 66),
+/// The colour of a law, the same in every study's figure: the Okabe–Ito
+/// palette by preset (and by the fixed-time study's three laws); `None`
+/// for a name not listed.
+fn law_color(law: &str) -> Option<RGBColor> {
+    const BY_NAME: [(&str, RGBColor); 10] = [
+        ("ismc-case1", BLUE),
+        ("fixed-time", BLUE),
+        ("ftdo-ismc", ORANGE),
+        ("finite-time", ORANGE),
+        ("ftuo-ismc", GREEN),
+        ("exponential", GREEN),
+        ("ismc-case2", RGBColor(86, 180, 233)),
+        ("ismc-disturbed", RGBColor(0, 0, 0)),
+        ("ftdo-ismc-uniform", PURPLE),
+        ("ftuo-ismc-uniform", RGBColor(230, 159, 0)),
     ];
+    BY_NAME
+        .iter()
+        .find(|(name, _)| *name == law)
+        .map(|(_, c)| *c)
+}
+
+/// Colours for lines whose law [`law_color`] does not list, in turn.
+const OTHERS: [RGBColor; 2] = [GREY, RGBColor(240, 228, 66)];
+
+/// The study's figure, one line per law (and limit case), through the
+/// largest value at each input, a dot at each: `fixed-time` the settling
+/// time to 1e-3 against log₁₀ r; `initial-conditions` the settling time to
+/// 1e-3 against the largest pose offset; `model-error` the settling time to
+/// 1e-2 against the plant's inertia scale; `sampling-and-limits` the
+/// settling time to 1e-2 against log₁₀ of the rate; `step-size` log₁₀ of the
+/// difference to the half step against log₁₀ h. A law has one colour in
+/// every study; its limited cases are dashed, then dotted. Runs that did not
+/// settle (or diverged) are crosses above the data, a row per line, in its
+/// colour.
+pub fn study_figure(study: &Study, rows: &[Row]) -> Figure {
     let kind = study.kind();
-    let mut keys: Vec<(String, usize, bool)> = Vec::new();
+    // (key, law, case) per line, its settled points and its unsettled inputs.
+    let mut keys: Vec<(String, String, usize)> = Vec::new();
     let mut lines: Vec<Vec<(f64, f64)>> = Vec::new();
     let mut unsettled: Vec<Vec<f64>> = Vec::new();
     for row in rows {
-        let kinds::FigurePoint { key, limited, x, y } = kind.figure_point(row);
+        let kinds::FigurePoint { key, case, x, y } = kind.figure_point(row);
         let k = match keys.iter().position(|q| q.0 == key) {
             Some(k) => k,
             None => {
-                // Each line its own colour (nine), a limited case dashed too.
-                keys.push((key, keys.len(), limited));
+                keys.push((key, row.law.clone(), case));
                 lines.push(Vec::new());
                 unsettled.push(Vec::new());
                 keys.len() - 1
@@ -53,39 +69,28 @@ pub fn study_figure(study: &Study, rows: &[Row]) -> Figure {
             },
         }
     }
-    let top = lines
-        .iter()
-        .flatten()
-        .map(|p| p.1)
-        .fold(f64::NEG_INFINITY, f64::max);
-    let top = if top.is_finite() {
-        top + 0.05 * top.abs().max(1.0)
-    } else {
-        1.0
-    };
     let mut series = Vec::new();
-    let mut marker_label = "x: did not settle (at the top, in its line's colour)";
-    for (((label, color, limited), mut points), never) in keys.into_iter().zip(lines).zip(unsettled)
-    {
+    let mut others = 0;
+    for ((label, law, case), mut points) in keys.into_iter().zip(lines) {
         points.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let color = colors[color % colors.len()];
-        if !never.is_empty() {
-            series.push(Series {
-                label: core::mem::take(&mut marker_label).to_string(),
-                points: never.into_iter().map(|x| (x, top)).collect(),
-                color,
-                dashed: false,
-                markers: true,
-            });
-        }
+        let color = law_color(&law).unwrap_or_else(|| {
+            others += 1;
+            OTHERS[(others - 1) % OTHERS.len()]
+        });
         series.push(Series {
             label,
             points,
             color,
-            dashed: limited,
-            markers: false,
+            stroke: match case {
+                0 => Stroke::Solid,
+                c if c % 2 == 1 => Stroke::Dashed,
+                _ => Stroke::Dotted,
+            },
+            mark: Mark::LineAndDots,
         });
     }
+    let never: Vec<(usize, Vec<f64>)> = unsettled.into_iter().enumerate().collect();
+    add_unsettled_rows(&mut series, &never);
     let (x_label, y_label) = kind.axes();
     Figure {
         number: 1,
@@ -98,6 +103,7 @@ pub fn study_figure(study: &Study, rows: &[Row]) -> Figure {
             vertical_lines: Vec::new(),
             x_range: None,
             equal_aspect: false,
+            note: Some(UNSETTLED_NOTE.into()),
         }],
     }
 }

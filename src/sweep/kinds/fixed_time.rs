@@ -106,7 +106,15 @@ impl StudyKind for FixedTimeStudy {
     }
 
     fn figure_point(&self, row: &Row) -> FigurePoint {
-        law_line(row, row.inputs[0].log10(), row.settling[2])
+        let mut point = law_line(row, row.inputs[0].log10(), row.settling[2]);
+        // The legend says which terms of (2) each law keeps.
+        point.key += match row.law.as_str() {
+            "fixed-time" => " (every term of (2))",
+            "finite-time" => " (k₁'', k₂'' terms dropped)",
+            "exponential" => " (k₁'x₁ + k₂'x₂ alone)",
+            _ => "",
+        };
+        point
     }
 
     fn axes(&self) -> (&'static str, &'static str) {

@@ -131,7 +131,7 @@ impl StudyKind for InitialConditionsStudy {
 
     fn axes(&self) -> (&'static str, &'static str) {
         (
-            "largest pose offset |eta(0) - eta_d(0)|",
+            "largest pose offset max(|x - x_d|, |y - y_d| in m, |φ - φ_d| in rad) at t = 0",
             "settling time to 1e-3 (s)",
         )
     }

@@ -24,8 +24,9 @@ use super::Study;
 pub(in crate::sweep) struct FigurePoint {
     /// The line it belongs to (its legend label).
     pub key: String,
-    /// Whether the line is a limited case (drawn dashed).
-    pub limited: bool,
+    /// Which case of the law the line is: 0 the law alone (solid), 1, 2, …
+    /// its limited cases (dashed, dotted).
+    pub case: usize,
     /// The abscissa.
     pub x: f64,
     /// The ordinate, or `None` where the run never settled.
@@ -77,7 +78,7 @@ impl Study {
 pub(super) fn law_line(row: &Row, x: f64, y: Option<f64>) -> FigurePoint {
     FigurePoint {
         key: row.law.clone(),
-        limited: false,
+        case: 0,
         x,
         y,
     }

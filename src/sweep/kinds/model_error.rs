@@ -94,6 +94,9 @@ impl StudyKind for ModelErrorStudy {
     }
 
     fn axes(&self) -> (&'static str, &'static str) {
-        ("plant inertia scale", "settling time to 1e-2 (s)")
+        (
+            "plant inertia scale (× the model's M)",
+            "settling time to 1e-2 (s)",
+        )
     }
 }

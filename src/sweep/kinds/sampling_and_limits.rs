@@ -112,15 +112,26 @@ impl StudyKind for SamplingAndLimitsStudy {
     }
 
     fn figure_point(&self, row: &Row) -> FigurePoint {
-        let limited = row.inputs[1].is_finite();
-        let key = if limited {
-            format!("{}, |tau| <= {:?}", row.law, &row.inputs[1..4])
+        let limit = &row.inputs[1..4];
+        // The limited cases in the file's order: 1, 2, … (0 unlimited; a
+        // limit not in the file, from a row built by hand, after them).
+        let case = if limit[0].is_finite() {
+            let listed = self.limits.iter().position(|l| l.as_slice() == limit);
+            listed.unwrap_or(self.limits.len()) + 1
+        } else {
+            0
+        };
+        let key = if case > 0 {
+            format!(
+                "{}, |tau| <= {} N, {} N, {} N·m",
+                row.law, limit[0], limit[1], limit[2]
+            )
         } else {
             row.law.clone()
         };
         FigurePoint {
             key,
-            limited,
+            case,
             x: row.inputs[0].log10(),
             y: row.settling[1],
         }

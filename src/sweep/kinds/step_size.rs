@@ -98,7 +98,10 @@ impl StudyKind for StepSizeStudy {
     }
 
     fn axes(&self) -> (&'static str, &'static str) {
-        ("log10 RK4 step h (s)", "log10 max state difference to h/2")
+        (
+            "log10 RK4 step h (s)",
+            "log10 max |η, ν difference| to h/2 (m, rad, m/s, rad/s)",
+        )
     }
 
     /// The observed order between successive levels of one law (log₂ of
