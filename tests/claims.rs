@@ -419,3 +419,57 @@ fn the_assumption_claim_uses_the_step_study_when_there_is_one() {
     r.step_convergence.as_mut().unwrap().initial_rate[2] = 3.0;
     assert_eq!(claim(&judged(r), "ftdo-assumption-1").verdict, Fails);
 }
+
+/// The FTDO's estimation and tracking claims on their Fails side too, and
+/// the FTUO's claims through the same judging code (the FTUO run under its
+/// own name, estimating Φ, Assumption 2): a band at 10 % of the peak fails
+/// (strict), just below holds; tracking that never reaches 1e-3 fails, an
+/// unmeasured level is not checkable. Catches claims judged only on the
+/// Holds side, a threshold off by its strictness, and an FTUO branch that
+/// reads the FTDO's run or names its claims after it.
+#[test]
+fn both_observer_runs_fail_and_hold_their_estimation_and_tracking_claims() {
+    let c = Criteria::REPORT;
+    for (name, id, law, estimates, assumption) in [
+        ("ftdo-ismc", "ftdo", Law::FtdoIsmc, "d", "1"),
+        ("ftuo-ismc", "ftuo", Law::FtuoIsmc, "Phi", "2"),
+    ] {
+        let judged = |band: f64, tracked: Option<Option<f64>>| {
+            let mut r = observer_run([None; 3], [Some(1.0); 3], 1.0);
+            r.law = law;
+            let o = r.metrics.observer.as_mut().unwrap();
+            o.estimates = estimates.into();
+            o.band = [0.01, band, 0.01];
+            o.peak_truth = [1.0; 3];
+            r.metrics.assumption.as_mut().unwrap().assumption = assumption.into();
+            let times = match tracked {
+                None => BTreeMap::new(),
+                Some(t) => BTreeMap::from([("1e-3".to_string(), t)]),
+            };
+            r.metrics.settling_time.eta = times.clone();
+            r.metrics.settling_time.sigma = times;
+            judge(&BTreeMap::from([(name.to_string(), r)]), &c)
+        };
+        let at = |band, tracked, claim_id: &str| {
+            let claims = judged(band, tracked);
+            assert!(
+                claims.iter().all(|k| k.id.starts_with(id)),
+                "{name}: {:?}",
+                claims.iter().map(|k| &k.id).collect::<Vec<_>>()
+            );
+            claim(&claims, &format!("{id}-{claim_id}")).verdict
+        };
+        let fraction = c.estimation_band_fraction;
+        assert_eq!(at(fraction, Some(Some(4.0)), "estimation"), Fails, "{name}");
+        assert_eq!(
+            at(fraction * 0.999, Some(Some(4.0)), "estimation"),
+            Holds,
+            "{name}"
+        );
+        assert_eq!(at(0.01, Some(None), "ismc-tracking"), Fails, "{name}");
+        assert_eq!(at(0.01, Some(Some(49.0)), "ismc-tracking"), Holds, "{name}");
+        assert_eq!(at(0.01, None, "ismc-tracking"), NotCheckable, "{name}");
+        let assumed = format!("assumption-{assumption}");
+        assert_eq!(at(0.01, Some(Some(4.0)), &assumed), Fails, "{name}");
+    }
+}

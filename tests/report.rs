@@ -178,7 +178,100 @@ fn reproduce_writes_every_file() {
     for c in &summary.claims {
         assert!(c.evidence.chars().any(|ch| ch.is_ascii_digit()), "{c:?}");
     }
+    // Every verdict is the README's: a change that flips one fails here,
+    // naming it, until the README's claims table says so too.
+    let readme = readme_verdicts();
+    let mut covered = Vec::new();
+    for (row, ids, verdict) in &readme {
+        for id in ids {
+            let c = summary
+                .claims
+                .iter()
+                .find(|c| c.id == *id)
+                .unwrap_or_else(|| panic!("README row {row:?}: the report has no claim {id}"));
+            let measured = serde_json::to_value(c.verdict).unwrap();
+            assert_eq!(
+                measured.as_str(),
+                Some(verdict.as_str()),
+                "claim {id} is {measured} in the report but {verdict} in the README ({row:?})"
+            );
+            covered.push(id.to_string());
+        }
+    }
+    for c in &summary.claims {
+        assert!(
+            covered.contains(&c.id),
+            "claim {} ({}) has no row in the README's claims table",
+            c.id,
+            c.verdict
+        );
+    }
     let _ = std::fs::remove_dir_all(&out);
+}
+
+/// The README's claims table ("What `reproduce` found"): per row, its
+/// first cell, the report's claim ids it stands for, and its verdict.
+fn readme_verdicts() -> Vec<(String, Vec<&'static str>, String)> {
+    // The README's rows by the start of their first cell.
+    const ROWS: [(&str, &[&str]); 14] = [
+        ("ISMC reaches s = 0", &["ismc-reaching"]),
+        ("ISMC errors converge", &["ismc-fixed-time"]),
+        (
+            "similar convergence time",
+            &["initial-condition-independence"],
+        ),
+        ("FTDO estimates d(t)", &["ftdo-estimation"]),
+        ("FTUO estimates the lumped", &["ftuo-estimation"]),
+        (
+            "observers converge within the fixed times",
+            &["ftdo-fixed-time-observer", "ftuo-fixed-time-observer"],
+        ),
+        ("observer time independent", &["observers-fixed-time"]),
+        ("Assumption 1", &["ftdo-assumption-1"]),
+        ("Assumption 2", &["ftuo-assumption-2"]),
+        (
+            "FTDO-ISMC / FTUO-ISMC track",
+            &["ftdo-ismc-tracking", "ftuo-ismc-tracking"],
+        ),
+        ("FTDO-ISMC input chattering-free", &["ftdo-chattering-free"]),
+        ("FTUO-ISMC input chattering-free", &["ftuo-chattering-free"]),
+        ("corrected Lemma 1, ISMC, FTDO-ISMC", &["laws-fixed-time"]),
+        ("the printed law (2)", &["printed-lemma1"]),
+    ];
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let table = text
+        .split("## What `reproduce` found")
+        .nth(1)
+        .expect("the README has its claims table");
+    let rows: Vec<(String, String)> = table
+        .lines()
+        .skip_while(|l| !l.starts_with('|'))
+        .take_while(|l| l.starts_with('|'))
+        .skip(2)
+        .map(|l| {
+            let cells: Vec<&str> = l.split(" | ").collect();
+            let first = cells[0].trim_start_matches('|').trim().to_string();
+            let verdict = cells[1].trim().trim_matches('*').to_string();
+            (first, verdict)
+        })
+        .collect();
+    assert_eq!(
+        rows.len(),
+        ROWS.len(),
+        "the README's claims table has {} rows",
+        rows.len()
+    );
+    rows.into_iter()
+        .map(|(first, verdict)| {
+            let ids = ROWS
+                .iter()
+                .find(|(start, _)| first.starts_with(start))
+                .unwrap_or_else(|| panic!("README row {first:?} is mapped to no claim"))
+                .1
+                .to_vec();
+            (first, ids, verdict)
+        })
+        .collect()
 }
 
 #[test]
