@@ -424,8 +424,12 @@ fn a_one_percent_change_of_every_gain_group_is_caught() {
 /// written in NumPy from the paper's equations (6)–(7), (10)–(14), (17),
 /// (22)–(24) and Lemma 1, wrote `golden/independent/ismc-case1-numpy.csv`
 /// (its plant state every 0.1 s of the case-1 run). The crate's run must
-/// agree within the golden state tolerance of ismc-case1 (measured
-/// agreement: 1.8e-11). Catches what the crate's own golden files cannot: an
+/// agree at the measured agreement, 5.1e-12 (the largest |difference| of
+/// η, ν over the 501 rows; printed), with a factor 10 for another libm:
+/// 5e-11. The two differ only by
+/// the rounding of two orders of the same arithmetic, where the golden
+/// state tolerance of ismc-case1 would let 1e-5 through. Catches what the
+/// crate's own golden files cannot: an
 /// error present since the files were first written (a sign in C(ν), a
 /// swapped exponent of (3), R where Rᵀ belongs).
 #[test]
@@ -445,7 +449,7 @@ fn an_independent_numpy_implementation_agrees() {
         .collect();
     assert_eq!(rows.len(), 501, "0 to 50 s every 0.1 s");
     let trace = Scenario::preset("ismc-case1").unwrap().run().unwrap();
-    let tolerance = tolerances()["ismc-case1"].state;
+    let tolerance = 5e-11;
     let mut worst = 0.0_f64;
     for (k, row) in rows.iter().enumerate() {
         let p = &trace.samples[10 * k];
@@ -455,6 +459,7 @@ fn an_independent_numpy_implementation_agrees() {
             worst = worst.max((a - b).abs());
         }
     }
+    println!("ismc-case1, crate vs NumPy: largest |difference| {worst:e}");
     assert!(
         worst <= tolerance,
         "crate vs NumPy: {worst:e} > tolerance {tolerance:e}"

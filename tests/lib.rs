@@ -10,6 +10,7 @@ mod common;
 mod control;
 mod geometry;
 mod golden;
+mod independent_observers;
 mod lyapunov;
 mod notation;
 mod report;
