@@ -1,21 +1,28 @@
-//! The Lyapunov inequality (27), corrected (errata: (27)'s exponents), as an
-//! assertion that can fail:
+//! The Lyapunov inequalities of Theorems 1–3 as assertions that can fail,
+//! with V and V̇ computed here, independently of the crate's monitor and of
+//! the ṡ it records: Vᵢ = sᵢ²/2 with s = R(φ)ν − R(φ_d)ν_d + z of (22)
+//! written out from the closed-loop state (its documented layout), and V̇ᵢ
+//! by automatic differentiation (num-dual) of Vᵢ along the closed loop's own
+//! right-hand side, V̇ᵢ = ∇Vᵢ · f(x). Theorem 1 (ISMC) and the corrected (27)
+//! (errata: (27)'s exponents):
 //!
-//! V̇ᵢ ≤ −2^((α+1)/2) ξ₁ Vᵢ^((α+1)/2) − 2^((β+1)/2) ξ₂ Vᵢ^((β+1)/2),  Vᵢ = sᵢ²/2,
+//! V̇ᵢ ≤ −2^((α+1)/2) ξ₁ Vᵢ^((α+1)/2) − 2^((β+1)/2) ξ₂ Vᵢ^((β+1)/2),
 //!
-//! per component, with the right-hand side written out here (not the
-//! library's `lyapunov_rate`), V̇ᵢ = sᵢṡᵢ from the closed-loop right-hand
-//! side at random states and random, unequal gains (so a ξ₁ ↔ ξ₂ or α ↔ β
-//! swap, invisible with the paper's ξ₁ = ξ₂, fails), and along the golden
-//! trace of the one run with a reaching phase (5.1 case 2). For the observer
-//! laws, (33)/(41): V̇ᵢ = sᵢ(xᵢ − x̂ᵢ) − (the same), with x − x̂ taken from the
-//! plant's own d or Φ, so V̇ᵢ ≤ −(27)ᵢ + |sᵢ||xᵢ − x̂ᵢ| pointwise.
+//! per component, the right-hand side written out here (not the library's
+//! `lyapunov_rate`), at random states and random, unequal gains (so a
+//! ξ₁ ↔ ξ₂ or α ↔ β swap, invisible with the paper's ξ₁ = ξ₂, fails), and
+//! along the golden trace of the one run with a reaching phase (5.1 case
+//! 2). Theorems 2 and 3 (FTDO-ISMC, FTUO-ISMC): where their premise holds,
+//! the observer converged (x̂ = x), the same inequality; elsewhere (33)/(41),
+//! V̇ᵢ = (27)ᵢ + sᵢ(xᵢ − x̂ᵢ), with x the FTDO's d of (42) written out here
+//! or the FTUO's lumped Φ of (36) from the plant's C and D.
 
 use asv_fixed_time::bounds::exact_reaching_time;
 use asv_fixed_time::control::ReachingGains;
 use asv_fixed_time::scenario::Scenario;
 use asv_fixed_time::sim::{ClosedLoopState, Sample};
 use nalgebra::Vector3;
+use num_dual::{Dual64, DualNum};
 use proptest::prelude::*;
 
 use crate::common::*;
@@ -49,17 +56,52 @@ fn surface_component() -> impl Strategy<Value = f64> {
     (-3.0_f64..2.0, any::<bool>()).prop_map(|(e, neg)| if neg { -1.0 } else { 1.0 } * 10f64.powf(e))
 }
 
-/// The closed loop of `run` with reaching gains `g`, sampled at a state with
-/// η, ν, η_d, ν_d drawn by the caller and z chosen so that s = `s`;
-/// `observer` sets the observer state and estimate (observer laws only).
-fn sample_at(
+/// d(t) of (42), written out here: [9 sin(0.1πt − π/5), 6 sin(0.3πt + π/6),
+/// 3 sin(0.2πt + π/3)].
+fn disturbance_42(t: f64) -> Vector3<f64> {
+    use std::f64::consts::PI;
+    Vector3::new(
+        9.0 * (0.1 * PI * t - PI / 5.0).sin(),
+        6.0 * (0.3 * PI * t + PI / 6.0).sin(),
+        3.0 * (0.2 * PI * t + PI / 3.0).sin(),
+    )
+}
+
+/// s of (22) from the closed-loop state [η, ν, η_d, ν_d, z, …], over any
+/// dual number: s = R(φ)ν − R(φ_d)ν_d + z (R of (8) written with cos, sin).
+fn surface<D: DualNum + Copy>(x: &[D; 21]) -> [D; 3] {
+    let (phi, u, v, r) = (x[2], x[3], x[4], x[5]);
+    let (phi_d, u_d, v_d, r_d) = (x[8], x[9], x[10], x[11]);
+    [
+        phi.cos() * u - phi.sin() * v - (phi_d.cos() * u_d - phi_d.sin() * v_d) + x[12],
+        phi.sin() * u + phi.cos() * v - (phi_d.sin() * u_d + phi_d.cos() * v_d) + x[13],
+        r - r_d + x[14],
+    ]
+}
+
+/// (Vᵢ, V̇ᵢ) per component at x: Vᵢ = sᵢ²/2 and its derivative along the
+/// closed loop's right-hand side `f`, by a dual number in the direction f(x).
+fn lyapunov_by_ad(x: &ClosedLoopState, f: &ClosedLoopState) -> [(f64, f64); 3] {
+    let dual: [Dual64; 21] = core::array::from_fn(|k| Dual64::new(x[k], f[k]));
+    surface(&dual).map(|s| {
+        let v = s * s * 0.5;
+        (v.re, v.eps)
+    })
+}
+
+/// The closed loop of `run` with reaching gains `g` at a state with η, ν,
+/// η_d, ν_d drawn by the caller, z chosen so that s = `s`, and `observer`
+/// (observer state and estimate) set: `check` gets the state, f(x), τ and
+/// the recorded sample there.
+fn at_state<R>(
     run: &str,
     g: ReachingGains,
     state: [Vector3<f64>; 4],
     s: Vector3<f64>,
     observer: [Vector3<f64>; 2],
     t: f64,
-) -> Sample {
+    check: impl FnOnce(&ClosedLoopState, &ClosedLoopState, Vector3<f64>, &Sample) -> R,
+) -> R {
     let mut sc = Scenario::preset(run).unwrap();
     sc.reaching = g;
     let built = sc.build().unwrap();
@@ -68,25 +110,26 @@ fn sample_at(
     for (k, v) in state.iter().enumerate() {
         x.fixed_rows_mut::<3>(3 * k).copy_from(v);
     }
-    // s = σ_e + z: pick z from the wanted s (σ_e written out with cos/sin).
-    let earth = |phi: f64, nu: &Vector3<f64>| {
-        Vector3::new(
-            phi.cos() * nu[0] - phi.sin() * nu[1],
-            phi.sin() * nu[0] + phi.cos() * nu[1],
-            nu[2],
-        )
-    };
-    let sigma_e = earth(state[0][2], &state[1]) - earth(state[2][2], &state[3]);
+    let mut plain = [0.0; 21];
+    plain.copy_from_slice(x.as_slice());
+    let sigma_e = Vector3::from(surface(&plain));
     x.fixed_rows_mut::<3>(12).copy_from(&(s - sigma_e));
     x.fixed_rows_mut::<3>(15).copy_from(&observer[0]);
     x.fixed_rows_mut::<3>(18).copy_from(&observer[1]);
-    let p = cl.sample(t, &x);
+    plain.copy_from_slice(x.as_slice());
     assert!(
-        (p.s - s).amax() <= 1e-12 * (1.0 + s.amax()),
-        "s = {} vs {s}",
-        p.s
+        (Vector3::from(surface(&plain)) - s).amax() <= 1e-12 * (1.0 + s.amax()),
+        "s is not the one asked for"
     );
-    p
+    let (f, tau) = cl.rhs(t, &x);
+    check(&x, &f, tau, &cl.sample(t, &x))
+}
+
+/// The rounding allowance on V̇ᵢ: ṡ is a sum of terms of size ‖M⁻¹τ‖ ≲ |τ|/25
+/// that cancel: 1e-11 (1 + |τ|/10) absolute on ṡ, about 1e4 × the rounding
+/// of those terms.
+fn allowance(s: f64, tau: &Vector3<f64>) -> f64 {
+    1e-11 * s.abs() * (1.0 + tau.amax() / 10.0)
 }
 
 fn states() -> impl Strategy<Value = [Vector3<f64>; 4]> {
@@ -105,18 +148,20 @@ proptest! {
         t in 0.0_f64..50.0,
     ) {
         let s = Vector3::new(s.0, s.1, s.2);
-        let p = sample_at("ismc-case2", g, state, s, [Vector3::zeros(); 2], t);
-        for i in 0..3 {
-            let v = s[i] * s[i] / 2.0;
-            let v_dot = s[i] * p.s_dot[i];
-            let rhs = corrected_27(&g, v);
-            // Equality in exact arithmetic (ṡ = (25)); the closed loop computes
-            // ṡ as a sum of terms of size ‖M⁻¹τ‖ ≲ |τ|/25 that cancel: 1e-11
-            // (1 + |τ|/10) absolute on ṡ, about 1e4 × the rounding of those terms.
-            let tol = 1e-11 * s[i].abs() * (1.0 + p.tau.amax() / 10.0);
-            prop_assert!(v_dot <= rhs + tol, "axis {i}: V̇ = {v_dot:e} > (27) = {rhs:e}");
-            prop_assert!((v_dot - rhs).abs() <= tol, "axis {i}: V̇ = {v_dot:e} vs (27) = {rhs:e}");
-        }
+        let none = [Vector3::zeros(); 2];
+        let failures = at_state("ismc-case2", g, state, s, none, t, |x, f, tau, _| {
+            let mut failures = Vec::new();
+            for (i, (v, v_dot)) in lyapunov_by_ad(x, f).into_iter().enumerate() {
+                // Theorem 1: an equality in exact arithmetic (ṡ = (25)).
+                let rhs = corrected_27(&g, v);
+                let tol = allowance(s[i], &tau);
+                if v_dot > rhs + tol || (v_dot - rhs).abs() > tol {
+                    failures.push(format!("axis {i}: V̇ = {v_dot:e} vs (27) = {rhs:e}"));
+                }
+            }
+            failures
+        });
+        prop_assert!(failures.is_empty(), "{}", failures.join("; "));
     }
 
     #[test]
@@ -131,53 +176,81 @@ proptest! {
     ) {
         let run = if ftuo { "ftuo-ismc" } else { "ftdo-ismc" };
         let s = Vector3::new(s.0, s.1, s.2);
-        let p = sample_at(run, g, state, s, [chi, estimate], t);
-        // x − x̂: the plant's own d(t) (FTDO) or Φ of (36) from the plant's C, D
-        // (FTUO, whose law knows only M), minus the law's estimate.
-        let truth = if ftuo { p.lumped_disturbance } else { p.disturbance };
-        let e = truth - estimate;
-        for i in 0..3 {
-            let v = s[i] * s[i] / 2.0;
-            let v_dot = s[i] * p.s_dot[i];
-            let rhs = corrected_27(&g, v) + s[i] * e[i];
-            let tol = 1e-11 * s[i].abs() * (1.0 + p.tau.amax() / 10.0);
-            prop_assert!((v_dot - rhs).abs() <= tol, "{run} axis {i}: V̇ = {v_dot:e} vs (33)/(41) = {rhs:e}");
-            prop_assert!(v_dot <= corrected_27(&g, v) + s[i].abs() * e[i].abs() + tol);
+        // x: the FTDO's d(t) of (42), written out here; the FTUO's Φ of (36)
+        // from the plant's C and D (its law knows only M), as recorded.
+        let truth = |p: &Sample| if ftuo { p.lumped_disturbance } else { disturbance_42(t) };
+        // The premise of Theorems 2 and 3 at this state: the observer has
+        // converged, x̂ = x (found from the state with the estimate 0, which
+        // x does not depend on), and an estimate off by `estimate`.
+        let converged = at_state(run, g, state, s, [chi, Vector3::zeros()], t, |_, _, _, p| truth(p));
+        for (x_hat, premise) in [(converged, true), (converged + estimate, false)] {
+            let failures = at_state(run, g, state, s, [chi, x_hat], t, |x, f, tau, p| {
+                let e = truth(p) - x_hat;
+                let mut failures = Vec::new();
+                for (i, (v, v_dot)) in lyapunov_by_ad(x, f).into_iter().enumerate() {
+                    let tol = allowance(s[i], &tau);
+                    // (33)/(41): V̇ᵢ = (27)ᵢ + sᵢeᵢ, and so at most (27)ᵢ + |sᵢ||eᵢ|.
+                    let rhs = corrected_27(&g, v) + s[i] * e[i];
+                    if (v_dot - rhs).abs() > tol || v_dot > corrected_27(&g, v) + s[i].abs() * e[i].abs() + tol {
+                        failures.push(format!("{run} axis {i}: V̇ = {v_dot:e} vs (33)/(41) = {rhs:e}"));
+                    }
+                    // Theorems 2, 3: with x̂ = x, (27) itself.
+                    if premise && v_dot > corrected_27(&g, v) + tol {
+                        failures.push(format!("{run} axis {i}: converged, V̇ = {v_dot:e} > (27)"));
+                    }
+                }
+                failures
+            });
+            prop_assert!(failures.is_empty(), "{}", failures.join("; "));
         }
     }
 }
 
 #[test]
 fn printed_27_and_its_vector_form_fail_where_the_corrected_form_holds() {
-    // Errata (27): the printed exponents. At |s| = 10 with the 5.1 gains the
-    // law's V̇ = −ξ₁|s|^(α+1) − ξ₂|s|^(β+1) is far above the printed bound.
+    // Errata (27): the printed exponents. The ISMC closed loop of 5.1 at
+    // s = (c, c, c), c from 1e-3 to 1e2, V̇ by automatic differentiation
+    // along its right-hand side: the corrected (27) holds per component (as
+    // an equality), the printed (27) fails for some c; and the bound on
+    // V = ½sᵀs of the whole vector (errata (27), vector form) fails at
+    // c = 10, where V̇'s β term is 3c^(β+1) but the bound asks 3^((β+1)/2)
+    // c^(β+1).
     let g = Scenario::preset("ismc-case2").unwrap().reaching;
-    let v_dot =
-        |s: f64| -(g.xi_1 * s.abs().powf(g.alpha + 1.0)) - g.xi_2 * s.abs().powf(g.beta + 1.0);
+    let state = [
+        Vector3::new(1.0, -0.5, 0.3),
+        Vector3::new(0.2, 0.1, -0.05),
+        Vector3::new(0.0, 0.0, 0.0),
+        Vector3::new(0.1, 0.0, 0.02),
+    ];
+    let none = [Vector3::zeros(); 2];
     let mut printed_fails = 0;
     for k in -30..=20 {
-        let s = 10f64.powf(k as f64 / 10.0);
-        let v = s * s / 2.0;
-        assert!(
-            (v_dot(s) - corrected_27(&g, v)).abs() <= 1e-12 * v_dot(s).abs(),
-            "corrected (27) at s = {s}"
-        );
-        if v_dot(s) > printed_27(&g, v) {
-            printed_fails += 1;
+        let c = 10f64.powf(k as f64 / 10.0);
+        let s = Vector3::new(c, -c, c);
+        let (per_axis, tau) = at_state("ismc-case2", g, state, s, none, 1.0, |x, f, tau, _| {
+            (lyapunov_by_ad(x, f), tau)
+        });
+        for (i, (v, v_dot)) in per_axis.into_iter().enumerate() {
+            let tol = allowance(c, &tau);
+            assert!(
+                (v_dot - corrected_27(&g, v)).abs() <= tol,
+                "corrected (27) at c = {c}, axis {i}: V̇ = {v_dot:e}"
+            );
+            if v_dot > printed_27(&g, v) + tol {
+                printed_fails += 1;
+            }
+        }
+        if k == 10 {
+            let v: f64 = per_axis.iter().map(|p| p.0).sum();
+            let v_dot: f64 = per_axis.iter().map(|p| p.1).sum();
+            assert!(
+                v_dot > corrected_27(&g, v),
+                "vector V̇ = {v_dot} ≤ {}",
+                corrected_27(&g, v)
+            );
         }
     }
     assert!(printed_fails > 0, "the printed (27) never fails");
-    // The bound on V = ½sᵀs of the whole vector (errata (27), vector form):
-    // at s = c(1, 1, 1) the β term of V̇ is 3c^(β+1) but the bound asks
-    // 3^((β+1)/2) c^(β+1): it fails for β > 1 and large c.
-    let c = 10.0;
-    let v = 1.5 * c * c;
-    let v_dot_vector = 3.0 * v_dot(c);
-    assert!(
-        v_dot_vector > corrected_27(&g, v),
-        "vector V̇ = {v_dot_vector} ≤ {}",
-        corrected_27(&g, v)
-    );
 }
 
 #[test]
@@ -253,48 +326,81 @@ fn the_observer_runs_satisfy_the_identity_with_the_recorded_estimation_error() {
 
 #[test]
 fn the_lyapunov_monitor_reports_v_its_rate_and_the_estimation_term() {
-    // The public monitor of (26)–(27), (33), (41), field by field against the
-    // recorded samples, with the formulas written out here.
+    // The public monitor of (26)–(27), (33), (41), field by field against
+    // what this file computes from the closed-loop state itself: the same
+    // run integrated step by step beside it (`ClosedLoop::step` is the
+    // simulator's RK4, bit for bit), V and V̇ by automatic differentiation
+    // of V along the right-hand side, the rate written out, and the
+    // estimation term from d of (42) written out here and the estimate in
+    // the state. Catches a monitor that reads another sample's s or ṡ, an
+    // ṡ recorded without ż, or an estimation term with the wrong truth.
     use asv_fixed_time::control::ReachingLaw;
     use asv_fixed_time::sim::lyapunov_monitor;
     for run in ["ismc-case2", "ftdo-ismc"] {
         let sc = Scenario::preset(run).unwrap();
         let g = sc.reaching;
-        let trace = sc
-            .run_with(&asv_fixed_time::sim::SimConfig {
-                horizon: 2.0,
-                ..sc.sim
-            })
-            .unwrap();
+        let config = asv_fixed_time::sim::SimConfig {
+            horizon: 2.0,
+            ..sc.sim
+        };
+        let trace = sc.run_with(&config).unwrap();
         let points = lyapunov_monitor(&trace, &ReachingLaw::new(g).unwrap());
         assert_eq!(points.len(), trace.samples.len());
-        for (m, p) in points.iter().zip(&trace.samples) {
-            let v = 0.5 * (p.s[0] * p.s[0] + p.s[1] * p.s[1] + p.s[2] * p.s[2]);
+        let built = sc.build().unwrap();
+        let cl = built.closed_loop();
+        let mut x = cl.initial_state(&sc.initial);
+        let stride = (config.record_interval / config.step).round() as usize;
+        for (k, m) in points.iter().enumerate() {
+            let t = k as f64 * config.record_interval;
+            let (f, tau) = cl.rhs(t, &x);
+            let per_axis = lyapunov_by_ad(&x, &f);
+            let v: f64 = per_axis.iter().map(|p| p.0).sum();
+            let v_dot: f64 = per_axis.iter().map(|p| p.1).sum();
+            let mut plain = [0.0; 21];
+            plain.copy_from_slice(x.as_slice());
+            let s = Vector3::from(surface(&plain));
             let rate: f64 = (0..3)
                 .map(|i| {
-                    -g.xi_1 * p.s[i].abs().powf(g.alpha + 1.0)
-                        - g.xi_2 * p.s[i].abs().powf(g.beta + 1.0)
+                    -g.xi_1 * s[i].abs().powf(g.alpha + 1.0)
+                        - g.xi_2 * s[i].abs().powf(g.beta + 1.0)
                 })
                 .sum();
-            let unmatched = match p.estimated_truth(trace.estimate_kind) {
-                Some(truth) => truth - p.controller.estimate,
-                None => p.disturbance,
+            let d = disturbance_42(t);
+            let estimate = Vector3::new(x[18], x[19], x[20]);
+            // The ISMC of 5.1 runs undisturbed, where the unmatched term is
+            // d = 0; the FTDO's is d − d̂.
+            let unmatched = if run == "ftdo-ismc" {
+                d - estimate
+            } else {
+                Vector3::zeros()
             };
             let scale = 1e-12 * (1.0 + v + rate.abs());
-            assert_eq!(m.t, p.t);
+            let tol = scale + (0..3).map(|i| allowance(s[i], &tau)).sum::<f64>();
+            assert_eq!(m.t, t);
             assert!(
                 (m.v - v).abs() <= scale,
-                "{run} t = {}: V = {} vs {v}",
-                p.t,
+                "{run} t = {t}: V = {} vs {v}",
                 m.v
             );
-            assert!((m.v_dot - p.s.dot(&p.s_dot)).abs() <= scale);
+            assert!(
+                (m.v_dot - v_dot).abs() <= tol,
+                "{run} t = {t}: V̇ = {} vs {v_dot}",
+                m.v_dot
+            );
             assert!(
                 (m.reaching_rate - rate).abs() <= scale,
                 "{run}: rate {} vs {rate}",
                 m.reaching_rate
             );
-            assert!((m.estimation_term - p.s.dot(&unmatched)).abs() <= scale);
+            assert!(
+                (m.estimation_term - s.dot(&unmatched)).abs() <= 1e-9 * (1.0 + s.amax()),
+                "{run} t = {t}: estimation term {} vs {}",
+                m.estimation_term,
+                s.dot(&unmatched)
+            );
+            for j in 0..stride {
+                x = cl.step(t + j as f64 * config.step, &x, config.step);
+            }
         }
         // Not vacuous: V is not identically 0 along these runs.
         assert!(points.iter().any(|m| m.v > 1e-6), "{run}");
