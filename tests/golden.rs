@@ -5,9 +5,16 @@
 //!   column group with the tolerances of `golden/tolerances.toml`, on every
 //!   platform ([`golden_traces_match`]).
 //! - **What is for review:** the insta snapshots of rounded values in
-//!   `golden/snapshots/` (`cargo insta review`). They are written beside the
-//!   CSV but never fail a test (`.config/insta.yaml` sets `force_pass`): the
-//!   rounded observer runs differ in their last digit between platforms.
+//!   `golden/snapshots/` (`cargo insta review`), written beside the CSV and
+//!   never failing a test (`.config/insta.yaml` sets `force_pass`; CI fails
+//!   on a pending `.snap.new` instead). A cell keeps its committed text
+//!   wherever its value is within its group's deciding tolerance of the
+//!   committed CSV ([`snapshot`]): a last-bit change rewrites nothing
+//!   ([`golden_tolerances_are_measured`] checks it for every one-ulp probe),
+//!   a 1 % gain change the comparison catches rewrites the lines it moved
+//!   ([`a_one_percent_change_of_every_gain_group_is_caught`] checks that
+//!   too and prints how many). The FTUO run, whose chattering τ no
+//!   tolerance guards pointwise, shows τ's 0.1 s mean instead.
 //! - **Where the tolerances come from:** [`golden_tolerances_are_measured`]
 //!   perturbs one input by one ulp and prints the largest differences it
 //!   makes; each tolerance must lie above them and below what a 1 % change
@@ -160,40 +167,126 @@ fn run(sc: &Scenario) -> Trace {
     sc.run().unwrap()
 }
 
-/// Rounded values for the insta snapshot: what a reviewer reads.
-fn rounded(trace: &Trace) -> String {
-    let mut out = String::from("   t |       x       y     phi |       u       v       r |     x_d     y_d   phi_d |      s_1      s_2      s_3 |    tau_1    tau_2   tau_3 | est_1  est_2  est_3\n");
-    let clean = |v: f64, d: usize| {
-        let s = format!("{v:.d$}");
-        if s.trim_start_matches('-')
-            .chars()
-            .all(|c| c == '0' || c == '.')
-        {
-            s.trim_start_matches('-').to_string()
-        } else {
-            s
-        }
+/// The text of a snapshot file without insta's header.
+fn committed_snapshot(name: &str) -> Option<String> {
+    let path = golden_dir().join("snapshots").join(format!("{name}.snap"));
+    let text = std::fs::read_to_string(path).ok()?;
+    // insta's header: "---", its fields, "---", then the snapshot.
+    text.splitn(3, "---\n").nth(2).map(str::to_string)
+}
+
+/// `v` with `d` decimals, a zero without its sign.
+fn decimals(v: f64, d: usize) -> String {
+    let s = format!("{v:.d$}");
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        s.trim_start_matches('-').to_string()
+    } else {
+        s
+    }
+}
+
+/// One snapshot line's cells: (value, decimals, tolerance of its group).
+/// τ is the value at the sample where the run guards it pointwise, and the
+/// mean over the 0.1 s before it where only the mean is stable (the FTUO's
+/// chattering input: `thrust` unguarded in golden/tolerances.toml).
+fn snapshot_cells(
+    row: &GoldenRow,
+    estimate: bool,
+    tol: &Tolerance,
+) -> Vec<(f64, usize, Option<f64>)> {
+    let state = tol.of("state");
+    let mut cells = vec![(row.t, 1, None)];
+    for v in [
+        row.x, row.y, row.phi, row.u, row.v, row.r, row.x_d, row.y_d, row.phi_d,
+    ] {
+        cells.push((v, 4, state));
+    }
+    for v in [row.s_1, row.s_2, row.s_3] {
+        cells.push((v, 5, tol.of("surface")));
+    }
+    let (tau, t) = match tol.of("thrust") {
+        Some(t) => ([row.tau_1, row.tau_2, row.tau_3], Some(t)),
+        None => (row.tau_mean, tol.of("thrust_mean")),
     };
-    for p in trace.samples.iter().step_by(GOLDEN_STRIDE) {
-        let est = if trace.estimate_kind.is_some() {
-            format!(
-                " | {:>6} {:>6} {:>6}",
-                clean(p.controller.estimate[0], 3),
-                clean(p.controller.estimate[1], 3),
-                clean(p.controller.estimate[2], 3)
-            )
-        } else {
-            String::new()
-        };
-        out.push_str(&format!(
-            "{:>4} | {:>7} {:>7} {:>7} | {:>7} {:>7} {:>7} | {:>7} {:>7} {:>7} | {:>8} {:>8} {:>8} | {:>8} {:>8} {:>7}{est}\n",
-            clean(p.t, 1),
-            clean(p.eta[0], 4), clean(p.eta[1], 4), clean(p.eta[2], 4),
-            clean(p.nu[0], 4), clean(p.nu[1], 4), clean(p.nu[2], 4),
-            clean(p.eta_d[0], 4), clean(p.eta_d[1], 4), clean(p.eta_d[2], 4),
-            clean(p.s[0], 5), clean(p.s[1], 5), clean(p.s[2], 5),
-            clean(p.tau[0], 2), clean(p.tau[1], 2), clean(p.tau[2], 2),
-        ));
+    cells.extend(tau.map(|v| (v, 2, t)));
+    if estimate {
+        let e = tol.of("estimate");
+        for v in [row.est_1, row.est_2, row.est_3] {
+            cells.push((v.unwrap_or(f64::NAN), 3, e));
+        }
+    }
+    cells
+}
+
+/// The snapshot a reviewer reads: the run every 0.1 s, rounded. Each cell
+/// keeps the committed snapshot's text wherever its value lies within the
+/// run's deciding tolerance of that group (golden/tolerances.toml, 3–10×
+/// the measured one-ulp noise) of the committed golden file's value: a cell
+/// is rewritten exactly where the golden comparison sees it move. So a
+/// last-bit change (another libm, a reordered sum) rewrites no cell, a
+/// change the comparison catches rewrites what it moved, and `cargo insta
+/// review` shows only what a change moved. `committed` (the snapshot text
+/// and the golden rows it was written from) is `None` when the golden files
+/// are regenerated.
+fn snapshot(
+    fresh: &[GoldenRow],
+    estimate: bool,
+    committed: Option<(&str, &[GoldenRow])>,
+    tol: &Tolerance,
+) -> String {
+    let pointwise = tol.of("thrust").is_some();
+    let tau = if pointwise {
+        "   tau_1    tau_2   tau_3"
+    } else {
+        "  mean tau_1 mean tau_2 mean tau_3"
+    };
+    let mut out = format!(
+        "   t |       x       y     phi |       u       v       r |     x_d     y_d   phi_d |      s_1      s_2      s_3 | {tau}{}\n",
+        if estimate { " | est_1  est_2  est_3" } else { "" }
+    );
+    let old_text: Vec<Vec<&str>> = committed
+        .map(|(text, _)| {
+            text.lines()
+                .skip(1)
+                .map(|l| l.split(" |").flat_map(str::split_whitespace).collect())
+                .collect()
+        })
+        .unwrap_or_default();
+    let widths = [4, 7, 7, 7, 7, 7, 7, 7, 7, 7, 8, 8, 8, 8, 8, 7, 6, 6, 6];
+    let separators = [1, 4, 7, 10, 13, 16];
+    for (k, row) in fresh.iter().enumerate() {
+        let cells = snapshot_cells(row, estimate, tol);
+        let golden = committed.and_then(|(_, rows)| rows.get(k));
+        let golden_cells = golden.map(|g| snapshot_cells(g, estimate, tol));
+        for (j, &(v, d, allowed)) in cells.iter().enumerate() {
+            let old = old_text.get(k).and_then(|r| r.get(j));
+            let within = match (&golden_cells, allowed) {
+                (Some(g), Some(a)) => (v - g[j].0).abs() <= a,
+                // Time, and a group no tolerance decides: as written.
+                (Some(g), None) => v == g[j].0,
+                _ => false,
+            };
+            let text = match old {
+                Some(o) if within => o.to_string(),
+                _ => decimals(v, d),
+            };
+            if separators.contains(&j) {
+                out.push_str(" |");
+            }
+            if j > 0 {
+                out.push(' ');
+            }
+            let w = if pointwise || !(13..16).contains(&j) {
+                widths[j]
+            } else {
+                10
+            };
+            out.push_str(&format!("{text:>w$}"));
+        }
+        out.push('\n');
     }
     out
 }
@@ -238,9 +331,16 @@ fn golden_traces_match() {
         for f in exceeded(tol, &diff) {
             failures.push(format!("{name}: {f}"));
         }
-        // For review only (force_pass): `cargo insta review` shows what moved.
+        // For review (force_pass): `cargo insta review` shows what moved.
+        let committed = if update {
+            None
+        } else {
+            committed_snapshot(name)
+        };
+        let committed = committed.as_deref().map(|c| (c, golden.as_slice()));
+        let text = snapshot(&fresh, trace.estimate_kind.is_some(), committed, tol);
         insta::with_settings!({ snapshot_path => "../golden/snapshots", prepend_module_to_snapshot => false }, {
-            insta::assert_snapshot!(name.to_string(), rounded(&trace));
+            insta::assert_snapshot!(name.to_string(), text);
         });
     }
     assert!(
@@ -282,7 +382,24 @@ fn golden_tolerances_are_measured() {
         let mut worst: BTreeMap<&str, f64> = GROUPS.iter().map(|g| (*g, 0.0)).collect();
         for input in inputs {
             for up in [true, false] {
-                let perturbed = rows_of(&run(&last_bit(name, input, up)));
+                let trace = run(&last_bit(name, input, up));
+                let perturbed = rows_of(&trace);
+                // A last-bit change shows nothing in `cargo insta review`.
+                let committed = committed_snapshot(name).expect("committed snapshot");
+                let golden = golden_rows(name);
+                let estimate = trace.estimate_kind.is_some();
+                let text = snapshot(
+                    &perturbed,
+                    estimate,
+                    Some((&committed, &golden)),
+                    &tolerances[name],
+                );
+                if text != committed {
+                    failures.push(format!(
+                        "{name}: {input} one ulp {} rewrites the snapshot",
+                        if up { "up" } else { "down" }
+                    ));
+                }
                 for (g, (d, _)) in differences(&perturbed, &reference) {
                     let w = worst.get_mut(g).unwrap();
                     *w = w.max(d);
@@ -391,10 +508,27 @@ fn a_one_percent_change_of_every_gain_group_is_caught() {
             let Some(sc) = one_percent(name, group) else {
                 continue;
             };
-            let diff = differences(&rows_of(&run(&sc)), &golden);
+            let trace = run(&sc);
+            let rows = rows_of(&trace);
+            let diff = differences(&rows, &golden);
             let caught = exceeded(tol, &diff);
+            // What `cargo insta review` would show: the snapshot's lines it
+            // rewrites (a change the comparison catches must show there too).
+            let committed = committed_snapshot(name).expect("committed snapshot");
+            let estimate = trace.estimate_kind.is_some();
+            let fresh = snapshot(&rows, estimate, Some((&committed, &golden)), tol);
+            let moved = fresh
+                .lines()
+                .zip(committed.lines())
+                .filter(|(a, b)| a != b)
+                .count();
+            if !caught.is_empty() && moved == 0 {
+                failures.push(format!(
+                    "{name}: {group} × 1.01 is caught but rewrites no snapshot line"
+                ));
+            }
             table.push(format!(
-                "  {name:15} {group:12} state {:.1e}  surface {:.1e}  thrust {:.1e}  mean thrust {:.1e}  estimate {:.1e}: {}",
+                "  {name:15} {group:12} state {:.1e}  surface {:.1e}  thrust {:.1e}  mean thrust {:.1e}  estimate {:.1e}: {}, {moved} snapshot lines move",
                 diff["state"].0,
                 diff["surface"].0,
                 diff["thrust"].0,
