@@ -13,6 +13,7 @@ mod golden;
 mod independent_observers;
 mod lyapunov;
 mod notation;
+mod precision;
 mod report;
 mod scalar;
 mod scenario;
