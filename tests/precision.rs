@@ -221,8 +221,8 @@ proptest! {
         x in inputs(),
     ) {
         let vessel = Vessel::cybership2();
-        let ismc = Ismc::new(vessel.clone(), FixedTimeLaw::new(fixed).unwrap(), ReachingLaw::new(reaching).unwrap());
-        let ftdo = FtdoIsmc::new(ismc.clone(), Ftdo::new(observer).unwrap());
+        let ismc = Ismc::new(vessel, FixedTimeLaw::new(fixed).unwrap(), ReachingLaw::new(reaching).unwrap());
+        let ftdo = FtdoIsmc::new(ismc, Ftdo::new(observer).unwrap());
         let ftuo = FtuoIsmc::new(
             FixedTimeLaw::new(fixed).unwrap(),
             ReachingLaw::new(reaching).unwrap(),
@@ -259,7 +259,7 @@ fn the_f32_bound_is_within_three_decades_of_the_gaps() {
         let reaching = reaching_gains().new_tree(&mut runner).unwrap().current();
         let x = inputs().new_tree(&mut runner).unwrap().current();
         let ismc = Ismc::new(
-            vessel.clone(),
+            vessel,
             FixedTimeLaw::new(fixed).unwrap(),
             ReachingLaw::new(reaching).unwrap(),
         );
@@ -272,7 +272,7 @@ fn the_f32_bound_is_within_three_decades_of_the_gaps() {
             ..reaching
         };
         let defect = Ismc::new(
-            vessel.clone(),
+            vessel,
             FixedTimeLaw::new(fixed).unwrap(),
             ReachingLaw::new(off).unwrap(),
         );
