@@ -222,7 +222,7 @@ proptest! {
     ) {
         let vessel = Vessel::cybership2();
         let ismc = Ismc::new(vessel, FixedTimeLaw::new(fixed).unwrap(), ReachingLaw::new(reaching).unwrap());
-        let ftdo = FtdoIsmc::new(ismc, Ftdo::new(observer).unwrap());
+        let ftdo = FtdoIsmc::new(ismc.clone(), Ftdo::new(observer).unwrap());
         let ftuo = FtuoIsmc::new(
             FixedTimeLaw::new(fixed).unwrap(),
             ReachingLaw::new(reaching).unwrap(),
