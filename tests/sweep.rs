@@ -524,3 +524,75 @@ fn join_rows_pairs_only_successive_levels_of_one_law_with_positive_differences()
     join_rows(&model, &mut untouched);
     assert_eq!(untouched[0].extra[1], None);
 }
+
+/// The model-error study's own columns, against the run they come from: a
+/// study with spread 0 runs the presets on the nominal plant, so its pose
+/// and velocity settling times to 1e-3 are those of ‖η_e‖∞ and ‖σ_e‖∞ of
+/// the preset's trace (the later of the two is the combined column), and
+/// its Assumption ratio is max over axes of sup|Φ̇ᵢ|/βᵢ (FTUO) or
+/// sup|ḋᵢ|/βᵢ (FTDO) from the trace and the scenario's β. Catches the two
+/// norms swapped or merged, a ratio of the wrong rate or the wrong β, and
+/// columns in the wrong order.
+#[test]
+fn model_error_rows_name_pose_velocity_and_the_assumption_apart() {
+    use asv_fixed_time::scenario::Scenario;
+    let study = Study::from_toml(
+        "study = \"model-error\"\nseed = 1\nruns = 1\nhorizon = 50.0\nspread = 0.0\nlaws = [\"ftdo-ismc\", \"ftuo-ismc\"]\n",
+    )
+    .unwrap();
+    assert_eq!(
+        study.extra_names(),
+        [
+            "settle_eta_1e-3",
+            "settle_sigma_1e-3",
+            "assumption_rate_over_beta"
+        ]
+    );
+    let rows = run_study(&study, &|| {}).unwrap();
+    let settle = |t: &[f64], v: &[f64]| {
+        let last = v.iter().rposition(|x| *x >= 1e-3);
+        last.map_or(Some(t[0]), |i| t.get(i + 1).copied())
+    };
+    for row in &rows {
+        let sc = Scenario::preset(&row.law).unwrap();
+        let trace = sc.run().unwrap();
+        let t: Vec<f64> = trace.samples.iter().map(|p| p.t).collect();
+        let eta: Vec<f64> = trace.samples.iter().map(|p| p.eta_e.amax()).collect();
+        let sigma: Vec<f64> = trace.samples.iter().map(|p| p.sigma_e.amax()).collect();
+        let beta = sc.observer.unwrap().beta;
+        let lumped = row.law == "ftuo-ismc";
+        let ratio = (0..3)
+            .map(|i| {
+                let sup = trace
+                    .samples
+                    .iter()
+                    .map(|p| {
+                        let rate = if lumped {
+                            p.lumped_disturbance_rate
+                        } else {
+                            p.disturbance_rate
+                        };
+                        rate[i].abs()
+                    })
+                    .fold(0.0, f64::max);
+                sup / beta[i]
+            })
+            .fold(0.0, f64::max);
+        assert_eq!(row.extra[0], settle(&t, &eta), "{}: pose", row.law);
+        assert_eq!(row.extra[1], settle(&t, &sigma), "{}: velocity", row.law);
+        let later = row.extra[0].zip(row.extra[1]).map(|(a, b)| a.max(b));
+        assert_eq!(row.settling[2], later, "{}: the combined column", row.law);
+        assert_eq!(
+            row.extra[2],
+            Some(ratio),
+            "{}: the assumption ratio",
+            row.law
+        );
+        // The 5.3 run's Assumption 2 fails (|Φ̇₃(0)| = 7.11 > β₃ = 4); 5.2's holds.
+        assert_eq!(ratio > 1.0, lumped, "{}: ratio {ratio}", row.law);
+    }
+    let csv = rows_csv(&study, &rows);
+    assert!(csv.lines().next().unwrap().ends_with(
+        "settle_max_eta_sigma_1e-3,surface_time,peak_tau,chattering_ratio,bound,bound_held,diverged_at,settle_eta_1e-3,settle_sigma_1e-3,assumption_rate_over_beta"
+    ));
+}

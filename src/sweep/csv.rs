@@ -10,13 +10,14 @@ pub(super) fn cell(v: Option<f64>) -> String {
 
 /// The rows as CSV: one row per run, the inputs by name, empty cells for
 /// "none" (not settled, no bound, not diverged), NaN peak and chattering for
-/// a diverged run.
+/// a diverged run. `settle_max_eta_sigma_L` is the settling time of
+/// max(‖η_e‖∞, ‖σ_e‖∞) of (20) to the level L, sampled every 10 ms.
 pub fn rows_csv(study: &Study, rows: &[Row]) -> String {
     let mut out = String::from("index,law,");
     for n in study.input_names() {
         let _ = write!(out, "{n},");
     }
-    out.push_str("integrator,steps,rejected_steps,step,settle_1e-1,settle_1e-2,settle_1e-3,surface_time,peak_tau,chattering_ratio,bound,bound_held,diverged_at");
+    out.push_str("integrator,steps,rejected_steps,step,settle_max_eta_sigma_1e-1,settle_max_eta_sigma_1e-2,settle_max_eta_sigma_1e-3,surface_time,peak_tau,chattering_ratio,bound,bound_held,diverged_at");
     for n in study.extra_names() {
         let _ = write!(out, ",{n}");
     }

@@ -113,8 +113,9 @@ pub(super) fn run_point(
     index: usize,
     p: &Point,
     bound: Option<f64>,
-    extras: usize,
+    kind: &dyn kinds::StudyKind,
 ) -> Result<Row, SimulationError> {
+    let extras = kind.extra_names().len();
     let built = p.scenario.build()?;
     if let How::Sampled { rate, limit } = p.how {
         let limits = limit
@@ -202,7 +203,16 @@ pub(super) fn run_point(
         Err(e) => return Err(e),
     };
     let beta = controller.observer().map(|o| o.law().switching_gain());
-    fill_from_trace(&mut row, &trace, beta);
+    let metrics = fill_from_trace(&mut row, &trace, beta);
+    if matches!(p.how, How::Continuous) {
+        for (slot, value) in row
+            .extra
+            .iter_mut()
+            .zip(kind.extras_of_trace(&trace, &metrics))
+        {
+            *slot = value;
+        }
+    }
     if let How::StepHalving { step } = p.how {
         // The same run at h/2: max over the common 10 ms records of the
         // plant state's difference (a diverged twin leaves it empty).
@@ -226,7 +236,11 @@ pub(super) fn run_point(
 /// The row's measurements from a recorded run, by the report's
 /// [`measure`]: settling per [`LEVELS`] of max(‖η_e‖∞, ‖σ_e‖∞), the surface
 /// time, peak |τ|, the chattering ratio, and whether the bound held.
-pub(super) fn fill_from_trace(row: &mut Row, trace: &crate::sim::Trace, beta: Option<[f64; 3]>) {
+pub(super) fn fill_from_trace(
+    row: &mut Row,
+    trace: &crate::sim::Trace,
+    beta: Option<[f64; 3]>,
+) -> crate::report::measurement::RunMetrics {
     let m = measure(trace, beta);
     let t: Vec<f64> = trace.samples.iter().map(|s| s.t).collect();
     let err: Vec<f64> = trace
@@ -239,6 +253,7 @@ pub(super) fn fill_from_trace(row: &mut Row, trace: &crate::sim::Trace, beta: Op
     row.peak_tau = m.peak_tau.iter().copied().fold(0.0, f64::max);
     row.chattering_ratio = m.chattering_ratio.iter().copied().fold(0.0, f64::max);
     row.bound_held = row.bound.map(|b| row.settling[2].is_some_and(|s| s <= b));
+    m
 }
 
 /// The adaptive Dormand–Prince 5(4) run of a continuous point (rtol 1e-8,
@@ -288,7 +303,7 @@ pub(super) fn adaptive_row(
             .collect(),
         step_tau: Vec::new(),
     };
-    fill_from_trace(&mut row, &trace, None);
+    let _ = fill_from_trace(&mut row, &trace, None);
     row.integrator = Integrator::Dopri5;
     row.steps = sol.accepted_steps;
     row.rejected_steps = sol.rejected_steps;
@@ -345,14 +360,13 @@ pub fn run_study(study: &Study, progress: &(dyn Fn() + Sync)) -> Result<Vec<Row>
         .points()
         .map_err(|error| StudyError::Invalid { error, line: None })?;
     let bounds = bounds_of(&points)?;
-    let extras = study.extra_names().len();
+    let kind = study.kind();
     let mut rows = points
         .par_iter()
         .zip(bounds.par_iter())
         .enumerate()
         .map(|(i, (p, b))| {
-            let r =
-                run_point(i, p, *b, extras).map_err(|error| StudyError::Run { index: i, error });
+            let r = run_point(i, p, *b, kind).map_err(|error| StudyError::Run { index: i, error });
             progress();
             r
         })
@@ -386,8 +400,7 @@ pub fn run_study_point(study: &Study, index: usize) -> Result<Row, StudyError> {
         });
     };
     let bound = bounds_of(std::slice::from_ref(point))?[0];
-    run_point(index, point, bound, study.extra_names().len())
-        .map_err(|error| StudyError::Run { index, error })
+    run_point(index, point, bound, study.kind()).map_err(|error| StudyError::Run { index, error })
 }
 
 /// What joins rows run apart: for a `step-size` study, the observed order

@@ -15,6 +15,8 @@ pub use sampling_and_limits::SamplingAndLimitsStudy;
 pub use step_size::StepSizeStudy;
 
 use crate::error::ParameterError;
+use crate::report::measurement::RunMetrics;
+use crate::sim::Trace;
 
 use super::points::Point;
 use super::run::Row;
@@ -36,7 +38,7 @@ pub(in crate::sweep) struct FigurePoint {
 /// What a kind of study is made of. Every method reads only the kind's own
 /// fields; the checks every study shares (the horizon, the step budget) are
 /// [`Study::validate`]'s.
-pub(in crate::sweep) trait StudyKind {
+pub(in crate::sweep) trait StudyKind: Sync {
     /// The `study` tag of its file.
     fn name(&self) -> &'static str;
     /// Its own fields checked against their domains, naming the field.
@@ -57,6 +59,12 @@ pub(in crate::sweep) trait StudyKind {
     fn figure_point(&self, row: &Row) -> FigurePoint;
     /// The figure's axis labels (x, y).
     fn axes(&self) -> (&'static str, &'static str);
+    /// Its own outputs of a continuous run, from the recorded trace and the
+    /// report's measurements of it, in the order of [`Self::extra_names`]
+    /// (the sampled and step-halving runs fill theirs where they run).
+    fn extras_of_trace(&self, _trace: &Trace, _metrics: &RunMetrics) -> Vec<Option<f64>> {
+        Vec::new()
+    }
     /// What joins rows run apart (nothing, for most kinds).
     fn join(&self, _rows: &mut [Row]) {}
 }

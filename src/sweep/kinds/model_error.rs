@@ -7,7 +7,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::Lemma1Terms;
 use crate::error::ParameterError;
+use crate::report::measurement::RunMetrics;
 use crate::scenario::{PlantSpec, Preset, Scenario};
+use crate::sim::{settling_time, Trace};
 
 use super::super::points::{How, Point};
 use super::super::run::Row;
@@ -87,6 +89,34 @@ impl StudyKind for ModelErrorStudy {
 
     fn input_names(&self) -> &'static [&'static str] {
         &["inertia_scale", "damping_scale"]
+    }
+
+    fn extra_names(&self) -> &'static [&'static str] {
+        &[
+            "settle_eta_1e-3",
+            "settle_sigma_1e-3",
+            "assumption_rate_over_beta",
+        ]
+    }
+
+    /// The settling times of ‖η_e‖∞ (pose) and ‖σ_e‖∞ (velocity) of (20) to
+    /// 1e-3 apart, and max over axes of sup|rateᵢ|/βᵢ along the run: the
+    /// rate is Φ̇ of the plant's lumped disturbance (36) for the FTUO
+    /// (Assumption 2, which fails where it reaches 1), ḋ for the FTDO
+    /// (Assumption 1); empty for a law without an observer.
+    fn extras_of_trace(&self, trace: &Trace, metrics: &RunMetrics) -> Vec<Option<f64>> {
+        let t: Vec<f64> = trace.samples.iter().map(|p| p.t).collect();
+        let norm = |f: fn(&crate::sim::Sample) -> f64| -> Vec<f64> {
+            trace.samples.iter().map(f).collect()
+        };
+        let eta = settling_time(&t, &norm(|p| p.eta_e.amax()), 1e-3);
+        let sigma = settling_time(&t, &norm(|p| p.sigma_e.amax()), 1e-3);
+        let ratio = metrics.assumption.as_ref().map(|a| {
+            (0..3)
+                .map(|i| a.sup_rate[i] / a.beta[i])
+                .fold(0.0, f64::max)
+        });
+        vec![eta, sigma, ratio]
     }
 
     fn figure_point(&self, row: &Row) -> FigurePoint {
