@@ -151,7 +151,7 @@ def test_rows_of_another_study_are_refused_by_name():
         'study = "model-error"\nseed = 1\nruns = 1\nhorizon = 0.5\nspread = 0.1\nlaws = ["ftuo-ismc"]\n'
     )
     row = other.run_point(0)
-    with pytest.raises(ValueError, match=r"rows\[0\]: 2 inputs and 0 outputs, but study step-size has"):
+    with pytest.raises(ValueError, match=r"rows\[0\]: 2 inputs and 3 outputs, but study step-size has"):
         steps.rows_csv([row])
     broken = dict(steps.run_point(0).as_dict(), extra=[])
     with pytest.raises(ValueError, match=r"rows\[1\]"):
