@@ -1027,3 +1027,35 @@ fn a_bias_reaches_the_law_not_the_plant_and_the_record_is_true() {
         assert!((p.nu - q.nu).amax() < 1e-9, "t = {}", p.t);
     }
 }
+
+/// The noise stream is bias + std × the seeded ChaCha8 standard normals, η
+/// then ν, one normal per component in that order (drawn here from the
+/// same crates, not through the crate's stream). The statistics test cannot
+/// see a sign flip of the normal (a symmetric law); this pins the stream.
+/// Found by cargo-mutants (`+` → `-` in `next_offset`, two survivors).
+#[test]
+fn the_noise_stream_is_bias_plus_std_times_the_seeded_normals() {
+    use rand::SeedableRng;
+    use rand_distr::Distribution;
+    let noise = MeasurementNoise {
+        eta_std: [0.01, 0.02, 0.005],
+        nu_std: [0.03, 0.04, 0.002],
+        eta_bias: [0.1, -0.2, 0.3],
+        nu_bias: [-0.05, 0.06, 0.07],
+        seed: 11,
+    };
+    let mut stream = noise.stream();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    for step in 0..100 {
+        let offset = stream.next_offset();
+        for i in 0..6 {
+            let normal: f64 = rand_distr::StandardNormal.sample(&mut rng);
+            let (bias, std) = if i < 3 {
+                (noise.eta_bias[i], noise.eta_std[i])
+            } else {
+                (noise.nu_bias[i - 3], noise.nu_std[i - 3])
+            };
+            assert_eq!(offset[i], bias + std * normal, "step {step}, component {i}");
+        }
+    }
+}
