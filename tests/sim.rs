@@ -1048,14 +1048,14 @@ fn the_noise_stream_is_bias_plus_std_times_the_seeded_normals() {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
     for step in 0..100 {
         let offset = stream.next_offset();
-        for i in 0..6 {
+        for (i, value) in offset.iter().enumerate() {
             let normal: f64 = rand_distr::StandardNormal.sample(&mut rng);
             let (bias, std) = if i < 3 {
                 (noise.eta_bias[i], noise.eta_std[i])
             } else {
                 (noise.nu_bias[i - 3], noise.nu_std[i - 3])
             };
-            assert_eq!(offset[i], bias + std * normal, "step {step}, component {i}");
+            assert_eq!(*value, bias + std * normal, "step {step}, component {i}");
         }
     }
 }
