@@ -421,8 +421,11 @@ fn each_plant_set_key_sets_its_own_field_of_the_plant_only() {
         let again = Scenario::from_toml(&toml::to_string(&sc).unwrap()).unwrap();
         assert_eq!(again, sc, "{name} did not round-trip");
     }
-    let err = Scenario::from_toml(&format!("{base}\n[plant.set]\nmass = 30.0\n"))
-        .unwrap_err()
-        .to_string();
+    // An unknown key is named with its own line, not the table's, and the
+    // names it could have been.
+    let text = format!("{base}\n[plant.set]\nx_g = 0.05\nmass = 30.0\n");
+    let line = text.lines().position(|l| l.starts_with("mass")).unwrap() + 1;
+    let err = Scenario::from_toml(&text).unwrap_err().to_string();
     assert!(err.contains("`mass`") && err.contains("x_abs_u_u"), "{err}");
+    assert!(err.contains(&format!("line {line}")), "{err}");
 }

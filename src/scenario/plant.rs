@@ -62,6 +62,22 @@ impl Serialize for VesselOverrides {
     }
 }
 
+/// A key of `[plant.set]`: its field's index, or the error naming it,
+/// raised while the key is read so that the parser gives the key's line.
+struct FieldKey;
+
+impl<'de> serde::de::DeserializeSeed<'de> for FieldKey {
+    type Value = usize;
+    fn deserialize<D: serde::Deserializer<'de>>(self, deserializer: D) -> Result<usize, D::Error> {
+        let key = String::deserialize(deserializer)?;
+        let names = field_names();
+        names
+            .iter()
+            .position(|n| *n == key)
+            .ok_or_else(|| serde::de::Error::unknown_field(&key, names))
+    }
+}
+
 impl<'de> Deserialize<'de> for VesselOverrides {
     fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
         struct Fields;
@@ -74,14 +90,10 @@ impl<'de> Deserialize<'de> for VesselOverrides {
                 self,
                 mut map: A,
             ) -> Result<VesselOverrides, A::Error> {
-                let names = field_names();
                 let mut set = VesselOverrides::default();
-                while let Some(key) = map.next_key::<String>()? {
-                    let Some(i) = names.iter().position(|n| *n == key) else {
-                        return Err(serde::de::Error::unknown_field(&key, names));
-                    };
+                while let Some(i) = map.next_key_seed(FieldKey)? {
                     if set.values[i].is_some() {
-                        return Err(serde::de::Error::duplicate_field(names[i]));
+                        return Err(serde::de::Error::duplicate_field(field_names()[i]));
                     }
                     set.values[i] = Some(map.next_value()?);
                 }
