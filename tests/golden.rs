@@ -262,7 +262,14 @@ fn snapshot(
         let golden = committed.and_then(|(_, rows)| rows.get(k));
         let golden_cells = golden.map(|g| snapshot_cells(g, estimate, tol));
         for (j, &(v, d, allowed)) in cells.iter().enumerate() {
-            let old = old_text.get(k).and_then(|r| r.get(j));
+            // The committed text counts only where it is the committed
+            // golden value as this function writes it (a changed format,
+            // header or decimals is written afresh).
+            let old = old_text.get(k).and_then(|r| r.get(j)).filter(|o| {
+                golden_cells
+                    .as_ref()
+                    .is_some_and(|g| **o == decimals(g[j].0, g[j].1))
+            });
             let within = match (&golden_cells, allowed) {
                 (Some(g), Some(a)) => (v - g[j].0).abs() <= a,
                 // Time, and a group no tolerance decides: as written.
@@ -557,13 +564,15 @@ fn a_one_percent_change_of_every_gain_group_is_caught() {
 /// A second implementation that shares no code: `benches/numpy_rk4.py`,
 /// written in NumPy from the paper's equations (6)–(7), (10)–(14), (17),
 /// (22)–(24) and Lemma 1, wrote `golden/independent/ismc-case1-numpy.csv`
-/// (its plant state every 0.1 s of the case-1 run). The crate's run must
-/// agree at the measured agreement, 5.1e-12 (the largest |difference| of
-/// η, ν over the 501 rows; printed), with a factor 10 for another libm:
-/// 5e-11. The two differ only by
-/// the rounding of two orders of the same arithmetic, where the golden
-/// state tolerance of ismc-case1 would let 1e-5 through. Catches what the
-/// crate's own golden files cannot: an
+/// (its plant state every 0.1 s of the case-1 run). On the platform that
+/// wrote the file (glibc on x86-64: NumPy and the crate call the same libm)
+/// the crate's run must agree at the measured agreement, 5.1e-12 (the
+/// largest |difference| of η, ν over the 501 rows; printed), with a factor
+/// 10: 5e-11, where the golden state tolerance of ismc-case1 would let 1e-5
+/// through. Elsewhere, at that tolerance: another libm moves this run by up
+/// to 1.4e-6 (the one-ulp probes of golden/tolerances.toml; s(0) = 0 puts
+/// it in the RK4 chatter of |s|^0.5 from the start), which the committed
+/// file does not follow. Catches what the crate's own golden files cannot: an
 /// error present since the files were first written (a sign in C(ν), a
 /// swapped exponent of (3), R where Rᵀ belongs).
 #[test]
@@ -583,7 +592,8 @@ fn an_independent_numpy_implementation_agrees() {
         .collect();
     assert_eq!(rows.len(), 501, "0 to 50 s every 0.1 s");
     let trace = Scenario::preset("ismc-case1").unwrap().run().unwrap();
-    let tolerance = 5e-11;
+    let same_libm = cfg!(all(target_os = "linux", target_env = "gnu", target_arch = "x86_64"));
+    let tolerance = if same_libm { 5e-11 } else { tolerances()["ismc-case1"].state };
     let mut worst = 0.0_f64;
     for (k, row) in rows.iter().enumerate() {
         let p = &trace.samples[10 * k];
