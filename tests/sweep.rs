@@ -361,6 +361,9 @@ fn study_figures_keep_lines_apart_and_mark_runs_that_never_settle() {
     // A line none of whose runs settled (ftdo-ismc at its first limit).
     rows.retain(|r| !(r.law == "ftdo-ismc" && r.inputs[1] == 100.0));
     rows.push(row("ftdo-ismc", 100.0, 50.0, None));
+    // A third limited case of one law (a limit not in the file): neither
+    // dashed nor dotted in the law's colour again.
+    rows.push(row("ismc-case1", 25.0, 50.0, Some(4.2)));
     let figure = asv_fixed_time::sweep::study_figure(&study, &rows);
     assert_eq!(figure.heading, "Study sampling-and-limits");
     let panel = &figure.panels[0];
@@ -369,7 +372,7 @@ fn study_figures_keep_lines_apart_and_mark_runs_that_never_settle() {
         .iter()
         .filter(|s| s.mark != Mark::Crosses)
         .collect();
-    assert_eq!(lines.len(), 9);
+    assert_eq!(lines.len(), 10);
     for (i, a) in lines.iter().enumerate() {
         for b in &lines[i + 1..] {
             assert!(
@@ -381,11 +384,12 @@ fn study_figures_keep_lines_apart_and_mark_runs_that_never_settle() {
         }
         // One colour per law, its limit cases dashed, then dotted.
         let same_law = lines.iter().filter(|b| b.color == a.color).count();
-        assert_eq!(same_law, 3, "{}", a.label);
+        let expected_lines = if a.label.contains("25 N") { 1 } else { 3 };
+        assert_eq!(same_law, expected_lines, "{}", a.label);
         if a.points.is_empty() {
             continue; // its name went to its crosses
         }
-        let expected = if a.label.contains("100 N") {
+        let expected = if a.label.contains("100 N") || a.label.contains("25 N") {
             Stroke::Dashed
         } else if a.label.contains("50 N") {
             Stroke::Dotted

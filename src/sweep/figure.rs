@@ -32,7 +32,13 @@ fn law_color(law: &str) -> Option<RGBColor> {
 }
 
 /// Colours for lines whose law [`law_color`] does not list, in turn.
-const OTHERS: [RGBColor; 2] = [GREY, RGBColor(240, 228, 66)];
+const OTHERS: [RGBColor; 5] = [
+    GREY,
+    RGBColor(240, 228, 66),
+    RGBColor(0, 0, 0),
+    RGBColor(120, 60, 20),
+    RGBColor(150, 150, 255),
+];
 
 /// The study's figure, one line per law (and limit case), through the
 /// largest value at each input, a dot at each: `fixed-time` the settling
@@ -71,21 +77,46 @@ pub fn study_figure(study: &Study, rows: &[Row]) -> Figure {
     }
     let mut series = Vec::new();
     let mut others = 0;
+    let mut next_other = || {
+        others += 1;
+        OTHERS[(others - 1) % OTHERS.len()]
+    };
+    // A law's limited lines by their case (the file's order of limits): the
+    // first dashed, the second dotted, any more in a colour of their own; a
+    // case number a line of the same law already took moves past the
+    // highest taken, so that no two lines of one law share a style.
+    let mut taken: Vec<(String, usize)> = Vec::new();
     for ((label, law, case), mut points) in keys.into_iter().zip(lines) {
         points.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let color = law_color(&law).unwrap_or_else(|| {
-            others += 1;
-            OTHERS[(others - 1) % OTHERS.len()]
-        });
+        let mut nth = case;
+        if taken.iter().any(|(l, c)| *l == law && *c == nth) {
+            nth = 1 + taken
+                .iter()
+                .filter(|(l, _)| *l == law)
+                .map(|(_, c)| *c)
+                .max()
+                .unwrap_or(0);
+        }
+        taken.push((law.clone(), nth));
+        let own = law_color(&law);
+        let (color, stroke) = match nth {
+            0 => (own.unwrap_or_else(&mut next_other), Stroke::Solid),
+            1 => (own.unwrap_or_else(&mut next_other), Stroke::Dashed),
+            2 => (own.unwrap_or_else(&mut next_other), Stroke::Dotted),
+            n => (
+                next_other(),
+                if n % 2 == 1 {
+                    Stroke::Dashed
+                } else {
+                    Stroke::Dotted
+                },
+            ),
+        };
         series.push(Series {
             label,
             points,
             color,
-            stroke: match case {
-                0 => Stroke::Solid,
-                c if c % 2 == 1 => Stroke::Dashed,
-                _ => Stroke::Dotted,
-            },
+            stroke,
             mark: Mark::LineAndDots,
         });
     }

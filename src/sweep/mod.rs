@@ -27,6 +27,7 @@ mod csv;
 mod figure;
 mod kinds;
 mod points;
+mod row;
 mod run;
 mod spec;
 
@@ -36,7 +37,8 @@ pub use kinds::{
     FixedTimeStudy, InitialConditionsStudy, ModelErrorStudy, SamplingAndLimitsStudy, StepSizeStudy,
 };
 pub use points::{How, Point};
-pub use run::{join_rows, mean_observed_order, run_study, run_study_point, Integrator, Row};
+pub use row::{Integrator, Row};
+pub use run::{join_rows, mean_observed_order, run_study, run_study_point};
 
 use std::path::Path;
 

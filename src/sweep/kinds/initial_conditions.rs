@@ -10,7 +10,7 @@ use crate::error::ParameterError;
 use crate::scenario::{Preset, Scenario};
 
 use super::super::points::{How, Point};
-use super::super::run::{step_for, Row};
+use super::super::row::{step_for, Row};
 use super::super::spec::{check_runs_and_laws, rule};
 use super::{law_line, FigurePoint, StudyKind};
 

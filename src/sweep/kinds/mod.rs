@@ -19,7 +19,7 @@ use crate::report::measurement::RunMetrics;
 use crate::sim::Trace;
 
 use super::points::Point;
-use super::run::Row;
+use super::row::Row;
 use super::Study;
 
 /// Where one row lands in its study's figure.

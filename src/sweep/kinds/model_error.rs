@@ -12,7 +12,7 @@ use crate::scenario::{PlantSpec, Preset, Scenario};
 use crate::sim::{settling_time, Trace};
 
 use super::super::points::{How, Point};
-use super::super::run::Row;
+use super::super::row::Row;
 use super::super::spec::{check_runs_and_laws, rule};
 use super::{law_line, FigurePoint, StudyKind};
 

@@ -8,7 +8,7 @@ use crate::error::{ParameterError, Requirement};
 use crate::scenario::{Preset, Scenario};
 
 use super::super::points::{How, Point};
-use super::super::run::Row;
+use super::super::row::Row;
 use super::super::spec::{check_runs_and_laws, rule};
 use super::{law_line, FigurePoint, StudyKind};
 
