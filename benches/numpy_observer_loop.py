@@ -15,15 +15,10 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LAWS = ("ftdo-ismc", "ftuo-ismc")
 STEPS = (1e-3, 5e-4, 2.5e-4)
 FINEST = STEPS[-1]
-EARLY_END = 0.5
-BAND_FROM = 10.0
-LEVELS = (1e-2, 1e-3)
-SURFACE_LEVEL = 1e-3
 # The round-off probes: x(0), phi(0) and x_d(0) (state indices 0, 2, 6)
 # moved by one ulp up and down, each run beside the unperturbed one at every
 # step.
 PERTURBATIONS = ((0, 1), (0, -1), (2, 1), (2, -1), (6, 1), (6, -1))
-COMMAND = "python3 benches/numpy_observers.py --write golden/independent/observers-numpy.json"
 
 
 

@@ -592,8 +592,16 @@ fn an_independent_numpy_implementation_agrees() {
         .collect();
     assert_eq!(rows.len(), 501, "0 to 50 s every 0.1 s");
     let trace = Scenario::preset("ismc-case1").unwrap().run().unwrap();
-    let same_libm = cfg!(all(target_os = "linux", target_env = "gnu", target_arch = "x86_64"));
-    let tolerance = if same_libm { 5e-11 } else { tolerances()["ismc-case1"].state };
+    let same_libm = cfg!(all(
+        target_os = "linux",
+        target_env = "gnu",
+        target_arch = "x86_64"
+    ));
+    let tolerance = if same_libm {
+        5e-11
+    } else {
+        tolerances()["ismc-case1"].state
+    };
     let mut worst = 0.0_f64;
     for (k, row) in rows.iter().enumerate() {
         let p = &trace.samples[10 * k];

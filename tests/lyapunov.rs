@@ -1,6 +1,7 @@
 //! The Lyapunov inequalities of Theorems 1–3 as assertions that can fail,
 //! with V and V̇ computed here, independently of the crate's monitor and of
-//! the ṡ it records: Vᵢ = sᵢ²/2 with s = R(φ)ν − R(φ_d)ν_d + z of (22)
+//! the ṡ the simulator records (except in the one test along the observer
+//! runs, which says so): Vᵢ = sᵢ²/2 with s = R(φ)ν − R(φ_d)ν_d + z of (22)
 //! written out from the closed-loop state (its documented layout), and V̇ᵢ
 //! by automatic differentiation (num-dual) of Vᵢ along the closed loop's own
 //! right-hand side, V̇ᵢ = ∇Vᵢ · f(x). Theorem 1 (ISMC) and the corrected (27)
@@ -12,10 +13,13 @@
 //! `lyapunov_rate`), at random states and random, unequal gains (so a
 //! ξ₁ ↔ ξ₂ or α ↔ β swap, invisible with the paper's ξ₁ = ξ₂, fails), and
 //! along the golden trace of the one run with a reaching phase (5.1 case
-//! 2). Theorems 2 and 3 (FTDO-ISMC, FTUO-ISMC): where their premise holds,
-//! the observer converged (x̂ = x), the same inequality; elsewhere (33)/(41),
-//! V̇ᵢ = (27)ᵢ + sᵢ(xᵢ − x̂ᵢ), with x the FTDO's d of (42) written out here
-//! or the FTUO's lumped Φ of (36) from the plant's C and D.
+//! 2). Theorems 2 and 3 (FTDO-ISMC, FTUO-ISMC): (33)/(41), V̇ᵢ = (27)ᵢ +
+//! sᵢ(xᵢ − x̂ᵢ), with x the FTDO's d of (42) written out here or the FTUO's
+//! lumped Φ of (36) as the simulator records it from the plant's C and D;
+//! at x̂ = x (the observer converged, the theorems' conclusion after t_obs)
+//! that is (27) itself. The theorems' own premise for the FTUO, Assumption
+//! 2, does not hold for the paper's 5.3 gains (the report's claims table);
+//! the identity (33)/(41) holds whatever the gains.
 
 use asv_fixed_time::bounds::exact_reaching_time;
 use asv_fixed_time::control::ReachingGains;
@@ -393,7 +397,9 @@ fn the_lyapunov_monitor_reports_v_its_rate_and_the_estimation_term() {
                 m.reaching_rate
             );
             assert!(
-                (m.estimation_term - s.dot(&unmatched)).abs() <= 1e-9 * (1.0 + s.amax()),
+                // The rounding of d (two sin orders) and of the dot product.
+                (m.estimation_term - s.dot(&unmatched)).abs()
+                    <= 1e-12 * (1.0 + s.amax() * (d.amax() + estimate.amax())),
                 "{run} t = {t}: estimation term {} vs {}",
                 m.estimation_term,
                 s.dot(&unmatched)

@@ -5,16 +5,21 @@
 //!
 //! - **What is compared.** Every input (gains, η, ν, η_d, ν_d, τ_d, Θ_d, z,
 //!   the estimate) is drawn, then rounded to f32; the f64 law gets those
-//!   f32 values exactly. So the input rounding is the same on both sides,
-//!   and what differs is the f32 arithmetic inside the law.
+//!   f32 values exactly. So the rounding of these inputs is the same on
+//!   both sides, and what differs is the f32 arithmetic inside the law and
+//!   the constants the law derives in f64 and rounds on the f32 side only
+//!   (the vessel's M, the exponents of (3) from ρ).
 //! - **The bound.** Each f32 operation rounds its result with a relative
 //!   error of at most u = 2⁻²⁴ (libm's f32 powf, sin and cos to within a
 //!   few ulp). To first order, a chain of d dependent operations moves τᵢ
 //!   by at most d·u times the sensitivity of τᵢ to relative changes of its
 //!   operands. The componentwise condition number κᵢ = Σₖ |∂τᵢ/∂xₖ| |xₖ|
 //!   measures that sensitivity for the inputs, and |τᵢ| measures it for the
-//!   output's own rounding. ∂τ/∂x comes from automatic differentiation of
-//!   the f64 map (num-dual), not from the code under test. The bound is
+//!   output's own rounding. It is an estimate, not a proof: an
+//!   intermediate's sensitivity can exceed the inputs' where terms cancel,
+//!   which the depth allowance is there to cover. ∂τ/∂x comes from
+//!   automatic differentiation of the f64 map (num-dual), not from the code
+//!   under test. The bound is
 //!   |τᵢ,f32 − τᵢ,f64| ≤ D·u·(κᵢ + |τᵢ|), where D = 64 is the operation
 //!   depth allowed: the longest dependent chain of the FTUO-ISMC output map
 //!   is about 40 operations (R(φ) 2, Θ of (17) about 10 with a 3×3 solve,
@@ -242,11 +247,11 @@ proptest! {
 /// The measured ratio of the gap to its bound over fixed draws, printed, and
 /// required to be above 1e-3 somewhere (a bound a thousand times looser than
 /// every gap could not fail on an f32 defect of a few ulp); and a planted
-/// f32-side defect, the reaching gains read with four significant digits
-/// (a relative error of 1e-4, about 1700 ulp of f32), fails the bound.
-/// Measured: gaps reach 2.4e-2 of the bound; the defect 6.3 times it at
-/// 1e-4, 0.63 times at 1e-5 (which the bound therefore does not catch: it
-/// is derived, with a depth of 64, not fitted to the gaps).
+/// f32-side defect, the reaching gains off by a relative 1e-4 (about 1700
+/// ulp of f32), fails the bound. Measured on the ISMC: gaps reach 2.4e-2 of
+/// the bound (2.2e-2 and 1.9e-2 on the observer laws); the defect 7.3 times it at 1e-4, 0.74 times at 1e-5 (which
+/// the bound therefore does not catch: its depth of 64 is counted, not
+/// fitted to the gaps). The observer laws' ratios are printed too.
 #[test]
 fn the_f32_bound_is_within_three_decades_of_the_gaps() {
     use proptest::strategy::ValueTree;
@@ -254,10 +259,31 @@ fn the_f32_bound_is_within_three_decades_of_the_gaps() {
     let mut runner = TestRunner::deterministic();
     let vessel = Vessel::cybership2();
     let (mut worst, mut planted) = (0.0_f64, 0.0_f64);
+    let mut observers = [0.0_f64; 2];
     for _ in 0..200 {
         let fixed = fixed_time_gains().new_tree(&mut runner).unwrap().current();
         let reaching = reaching_gains().new_tree(&mut runner).unwrap().current();
+        let observer = observer_gains().new_tree(&mut runner).unwrap().current();
         let x = inputs().new_tree(&mut runner).unwrap().current();
+        let ftdo = FtdoIsmc::new(
+            Ismc::new(
+                vessel,
+                FixedTimeLaw::new(fixed).unwrap(),
+                ReachingLaw::new(reaching).unwrap(),
+            ),
+            Ftdo::new(observer).unwrap(),
+        );
+        let ftuo = FtuoIsmc::new(
+            FixedTimeLaw::new(fixed).unwrap(),
+            ReachingLaw::new(reaching).unwrap(),
+            Ftuo::new(InertiaModel::of(&vessel), observer).unwrap(),
+        );
+        for (gap, bound) in gaps(&ftdo, &x) {
+            observers[0] = observers[0].max(gap / bound);
+        }
+        for (gap, bound) in gaps(&ftuo, &x) {
+            observers[1] = observers[1].max(gap / bound);
+        }
         let ismc = Ismc::new(
             vessel,
             FixedTimeLaw::new(fixed).unwrap(),
@@ -280,7 +306,8 @@ fn the_f32_bound_is_within_three_decades_of_the_gaps() {
             planted = planted.max(gap / bound);
         }
     }
-    println!("largest |tau_f32 - tau_f64| / bound over 200 ISMC draws: {worst:.3e}; with the planted defect: {planted:.3e}");
+    println!("largest |tau_f32 - tau_f64| / bound over 200 draws: ISMC {worst:.3e}, FTDO-ISMC {:.3e}, FTUO-ISMC {:.3e}; the ISMC with the planted defect: {planted:.3e}", observers[0], observers[1]);
+    assert!(observers.iter().all(|w| *w <= 1.0), "{observers:?}");
     assert!(worst > 1e-3 && worst <= 1.0, "{worst:e}");
     assert!(
         planted > 1.0,
