@@ -1112,3 +1112,66 @@ fn sample_state(vessel: &Vessel) -> (Measurement, Desired) {
         ),
     )
 }
+
+/// A law whose state grows at the rate t (ẋ = t, its output x): the
+/// sampled controller must hand each RK4 sub-step its own time, t_k + j·h,
+/// so that after periods of 0.1 s cut into ten sub-steps x is ∫₀ᵗ s ds =
+/// t²/2 (exact for RK4 on a polynomial of degree 1). The paper's laws do
+/// not read t, so a sub-step time written wrongly (t − j·h, t·j·h, t + j + h,
+/// t + j/h: cargo-mutants' survivors) passes every other test.
+#[test]
+fn each_sub_step_of_a_sample_sees_its_own_time() {
+    struct Clock;
+    impl Controller<f64> for Clock {
+        type State = Vector3<f64>;
+        fn initial_state(
+            &self,
+            _: &Measurement,
+            _: &asv_fixed_time::reference::Desired,
+        ) -> Vector3<f64> {
+            Vector3::zeros()
+        }
+        fn output(
+            &self,
+            _: f64,
+            x: &Vector3<f64>,
+            _: &Measurement,
+            _: &asv_fixed_time::reference::Desired,
+        ) -> Vector3<f64> {
+            *x
+        }
+        fn derivative(
+            &self,
+            t: f64,
+            _: &Vector3<f64>,
+            _: &Measurement,
+            _: &asv_fixed_time::reference::Desired,
+            _: &Vector3<f64>,
+        ) -> Vector3<f64> {
+            Vector3::repeat(t)
+        }
+    }
+    let vessel = Vessel::cybership2();
+    let y = Measurement {
+        eta: Vector3::zeros(),
+        nu: Vector3::zeros(),
+    };
+    let yd = asv_fixed_time::reference::Desired::of_model(
+        &vessel,
+        Vector3::zeros(),
+        Vector3::zeros(),
+        Vector3::zeros(),
+    );
+    let mut sampled = SampledController::new(Clock, 0.01).unwrap();
+    for k in 0..20 {
+        // The output at the start of sample k is x(t_k) = t_k²/2.
+        let t = 0.1 * k as f64;
+        let tau = sampled.step(0.1, &y, &yd).unwrap();
+        assert!(
+            (tau[0] - t * t / 2.0).abs() < 1e-12,
+            "sample {k}: {} vs {}",
+            tau[0],
+            t * t / 2.0
+        );
+    }
+}
