@@ -192,6 +192,9 @@ struct Scan {
     siblings: BTreeMap<String, BTreeSet<(String, String)>>,
     /// Per folder module, the items its mod.rs re-exports and their file.
     reexports: BTreeMap<String, BTreeMap<String, String>>,
+    /// Per folder module, the names of its files' modules: a file with
+    /// `use super::*;` reaches a sibling by its bare name (`kinds::X`).
+    children: BTreeMap<String, BTreeSet<String>>,
 }
 
 /// `pub use file::{A, B};` and `pub use file::A;` of a mod.rs: item → file.
@@ -241,9 +244,33 @@ fn scan_file(crate_name: &str, relative: &Path, text: &str, core: bool, scan: &m
             relative.display()
         ));
     }
+    // Through the parent's glob (`use super::*;`) a file names a sibling
+    // module by its bare name: `kinds::StudyKind`.
+    let glob = own.len() > 1 && text.contains("use super::*;");
+    let siblings: Vec<String> = match (glob, scan.children.get(&format!("{crate_name}/{top}"))) {
+        (true, Some(c)) => c.iter().filter(|c| **c != own[1]).cloned().collect(),
+        _ => Vec::new(),
+    };
     for (n, line) in statements(text) {
         let line = line.as_str();
         let at = format!("{crate_name}/{}:{n}", relative.display());
+        if glob && !line.trim_start().starts_with("//") {
+            for sibling in &siblings {
+                let bare = format!("{sibling}::");
+                let named = line.match_indices(&bare).any(|(p, _)| {
+                    p == 0 || {
+                        let b = line.as_bytes()[p - 1];
+                        !(b.is_ascii_alphanumeric() || b == b'_' || b == b':')
+                    }
+                });
+                if named {
+                    scan.siblings
+                        .entry(format!("{crate_name}/{top}"))
+                        .or_default()
+                        .insert((own[1].clone(), sibling.clone()));
+                }
+            }
+        }
         if core && !line.trim_start().starts_with("//") {
             for bad in [
                 "std::",
@@ -315,6 +342,15 @@ fn cycles(edges: &BTreeSet<(String, String)>) -> Vec<String> {
 fn scan_crate(crate_name: &str, src: &Path, core: bool, scan: &mut Scan) {
     let mut files = Vec::new();
     sources(src, &mut files);
+    for file in &files {
+        let module = module_path(file.strip_prefix(src).unwrap());
+        if module.len() > 1 {
+            scan.children
+                .entry(format!("{crate_name}/{}", module[0]))
+                .or_default()
+                .insert(module[1].clone());
+        }
+    }
     for file in &files {
         let relative = file.strip_prefix(src).unwrap();
         let text = std::fs::read_to_string(file).unwrap();
@@ -421,6 +457,30 @@ fn a_planted_super_import_that_climbs_a_layer_fails() {
         alloc,
         true,
         &mut scan,
+    );
+    // A bare sibling path through the parent's glob, in a circle with an
+    // import back: reported as a cycle too.
+    scan.children.insert(
+        "src/sweep".into(),
+        ["kinds", "run"].map(String::from).into_iter().collect(),
+    );
+    scan_file(
+        "src",
+        Path::new("sweep/run.rs"),
+        "use super::*;\nfn f(k: &dyn kinds::StudyKind) {}\n",
+        false,
+        &mut scan,
+    );
+    scan_file(
+        "src",
+        Path::new("sweep/kinds/mod.rs"),
+        "use super::run::Row;\n",
+        false,
+        &mut scan,
+    );
+    assert_eq!(
+        cycles(&scan.siblings["src/sweep"]),
+        ["kinds -> run", "run -> kinds"]
     );
     let report_cycles = cycles(&scan.siblings["src/report"]);
     assert_eq!(scan.violations.len(), 5, "{:?}", scan.violations);
