@@ -183,3 +183,24 @@ fn the_bound_t_f_agrees_with_the_one_the_independent_times_give() {
         assert!(cert.bound >= worst + SETTLING_RESOLUTION - 1e-9);
     }
 }
+
+/// A run that gets below the threshold but not to the early stop
+/// (threshold × 1e-3) before the horizon is not certified settled: `None`,
+/// not the time it crossed the threshold, since |x| could still rise above
+/// it again. The horizon is put between the two times, each measured by the
+/// function itself with a long horizon. Catches the acceptance test of the
+/// stop loosened (cargo-mutants: `stop * 1.01` → `stop + 1.01` survived).
+#[test]
+fn a_run_stopped_between_the_threshold_and_the_early_stop_is_not_settled() {
+    let law = FixedTimeLaw::new(FixedTimeGains::uniform(0.7, 5.0)).unwrap();
+    let x0 = Vector2::new(1.0, -0.5);
+    let crossed = lemma1_settling_time(&law, x0, 1e-3, 100.0)
+        .unwrap()
+        .unwrap();
+    let stopped = lemma1_settling_time(&law, x0, 1e-6, 100.0)
+        .unwrap()
+        .unwrap();
+    assert!(stopped > crossed + 0.1, "{crossed} vs {stopped}");
+    let between = 0.5 * (crossed + stopped);
+    assert_eq!(lemma1_settling_time(&law, x0, 1e-3, between).unwrap(), None);
+}
