@@ -204,3 +204,81 @@ fn a_run_stopped_between_the_threshold_and_the_early_stop_is_not_settled() {
     let between = 0.5 * (crossed + stopped);
     assert_eq!(lemma1_settling_time(&law, x0, 1e-3, between).unwrap(), None);
 }
+
+/// The certificate's decade times are the independent implementation's
+/// along the argmax direction, decade by decade, within the agreement
+/// window (the Section 5 argmax lies at angle 0). And its bookkeeping on a
+/// law whose slowest state lies off angle 0: the argmax is the grid state
+/// of the largest settling time (found here by `lemma1_settling_time` over
+/// the same grid, the function the SciPy test checks), and the decade times
+/// are those along its direction. Catches the argmax or the decade times
+/// taken at another angle or radius (cargo-mutants: with the argmax at
+/// angle 0, `r * c` → `r / c` and the angle's `/` → `*` or `%` are
+/// equivalent, and the decade times' start `r * c` → `r + c` passed the
+/// tail-ratio check).
+#[test]
+fn the_decade_times_and_argmax_are_those_of_the_grid() {
+    use asv_fixed_time::certificate::lemma1_settling_certificate;
+    for law in independent().laws {
+        let cert = section5_certificate(law.gains.rho);
+        assert_eq!(cert.decade_times.len(), law.decade_times.len());
+        for (a, b) in cert.decade_times.iter().zip(&law.decade_times) {
+            assert_eq!(a.0, b.0);
+            let d = a.1 - b.1;
+            assert!(
+                d >= AGREEMENT.0 && d <= AGREEMENT.1,
+                "rho {}: decade {:e}: {} vs independent {}",
+                law.gains.rho,
+                a.0,
+                a.1,
+                b.1
+            );
+        }
+    }
+    // Its slowest grid state lies at angle 3π/7 (found by a scan of gain
+    // sets; the paper's and four others have theirs at angle 0).
+    let gains = FixedTimeGains {
+        rho: 0.6,
+        k1: 2.0,
+        k1_prime: 0.2,
+        k1_double_prime: 2.0,
+        k2: 0.2,
+        k2_prime: 6.0,
+        k2_double_prime: 0.2,
+    };
+    let law = FixedTimeLaw::new(gains).unwrap();
+    let (directions, decades, tolerance, horizon) = (7, (-1, 2), 1e-3, 100.0);
+    let cert =
+        lemma1_settling_certificate(&law, directions, decades.0, decades.1, tolerance, horizon)
+            .unwrap();
+    let mut best = (f64::NEG_INFINITY, 0usize, (0.0, 0.0));
+    for k in 0..directions {
+        let angle = std::f64::consts::PI * k as f64 / directions as f64;
+        for d in decades.0..=decades.1 {
+            let r = 10f64.powi(d);
+            let x0 = Vector2::new(r * angle.cos(), r * angle.sin());
+            let t = lemma1_settling_time(&law, x0, tolerance, horizon)
+                .unwrap()
+                .unwrap();
+            if t > best.0 {
+                best = (t, k, (x0[0], x0[1]));
+            }
+        }
+    }
+    assert_ne!(
+        best.1, 0,
+        "the slowest state must lie off angle 0 for this check"
+    );
+    assert_eq!(cert.argmax, best.2);
+    assert_eq!(cert.grid_supremum, best.0);
+    let angle = std::f64::consts::PI * best.1 as f64 / directions as f64;
+    for (d, (r, t)) in (decades.0..=decades.1).zip(&cert.decade_times) {
+        let radius = 10f64.powi(d);
+        let x0 = Vector2::new(radius * angle.cos(), radius * angle.sin());
+        assert_eq!(*r, radius);
+        assert_eq!(
+            Some(*t),
+            lemma1_settling_time(&law, x0, tolerance, horizon).unwrap()
+        );
+    }
+}
