@@ -281,4 +281,19 @@ fn the_decade_times_and_argmax_are_those_of_the_grid() {
             lemma1_settling_time(&law, x0, tolerance, horizon).unwrap()
         );
     }
+    // t_f by the documented formula from those times: sup + Δ₂q/(1 − q) +
+    // the resolution, q = Δ₂/Δ₁ of the last three (catches a term's sign).
+    let n = cert.decade_times.len();
+    let (d1, d2) = (
+        cert.decade_times[n - 2].1 - cert.decade_times[n - 3].1,
+        cert.decade_times[n - 1].1 - cert.decade_times[n - 2].1,
+    );
+    let q = (d2 / d1).clamp(0.0, 1.0);
+    let expected = best.0 + d2.max(0.0) * q / (1.0 - q) + SETTLING_RESOLUTION;
+    assert!(q < 1.0, "q = {q}");
+    assert!(
+        (cert.bound - expected).abs() <= 1e-12 * expected,
+        "{} vs {expected}",
+        cert.bound
+    );
 }
