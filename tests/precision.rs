@@ -203,16 +203,14 @@ where
     })
 }
 
-fn check(name: &str, found: [(f64, f64); 3]) -> Result<f64, TestCaseError> {
-    let mut worst = 0.0_f64;
+fn check(name: &str, found: [(f64, f64); 3]) -> Result<(), TestCaseError> {
     for (i, (gap, bound)) in found.into_iter().enumerate() {
         prop_assert!(
             gap <= bound,
             "{name} axis {i}: |tau_f32 - tau_f64| = {gap:e} > {bound:e}"
         );
-        worst = worst.max(gap / bound);
     }
-    Ok(worst)
+    Ok(())
 }
 
 proptest! {
@@ -233,14 +231,11 @@ proptest! {
             ReachingLaw::new(reaching).unwrap(),
             Ftuo::new(InertiaModel::of(&vessel), observer).unwrap(),
         );
-        let worst = [
-            check("ISMC (24)", gaps(&ismc, &x))?,
-            check("FTDO-ISMC (31)", gaps(&ftdo, &x))?,
-            check("FTUO-ISMC (39)", gaps(&ftuo, &x))?,
-        ];
-        // The bound is not vacuous: the worst case of a run is printed by
-        // the unit test below; here every case must lie within it.
-        prop_assert!(worst.iter().all(|w| w.is_finite()));
+        // Each check fails the case when a gap exceeds its bound; the
+        // measured ratios are printed by the test below.
+        check("ISMC (24)", gaps(&ismc, &x))?;
+        check("FTDO-ISMC (31)", gaps(&ftdo, &x))?;
+        check("FTUO-ISMC (39)", gaps(&ftuo, &x))?;
     }
 }
 

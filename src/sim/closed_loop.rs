@@ -99,9 +99,15 @@ impl ClosedLoop<'_> {
         )
     }
 
-    /// The tracking errors (15), (20) of the true state `x` (no noise).
+    /// The tracking errors (15), (20) of the true state `x` (no noise): η_e
+    /// and σ_e need η, ν, η_d and ν_d only, so the desired state is built
+    /// without τ_d and Θ_d of (19), which they do not read.
     pub fn tracking_errors(&self, x: &ClosedLoopState) -> TrackingErrors {
-        let (y, yd, _) = self.unpack_forced(x, Vector3::zeros());
+        let y = Measurement {
+            eta: v3(x, 0),
+            nu: v3(x, 3),
+        };
+        let yd = Desired::from_parts(v3(x, 6), v3(x, 9), Vector3::zeros(), Vector3::zeros());
         TrackingErrors::new(&y, &yd)
     }
 
