@@ -13,6 +13,7 @@ mod golden;
 mod independent_observers;
 mod lyapunov;
 mod notation;
+mod observer_supremum;
 mod precision;
 mod report;
 mod scalar;

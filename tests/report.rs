@@ -166,6 +166,54 @@ fn reproduce_writes_every_file() {
         .flat_map(|p| p.condition.iter().map(|c| c.holds()))
         .collect();
     assert_eq!(holds, [true, true, true, true, false, false]);
+    // The worst case over phases and starts, and the condition's margins,
+    // exactly where the condition holds; each supremum at least what the
+    // decade sweep's own starts show, over every run of its grid. The
+    // README's numbers are the report's: a change that moves them fails
+    // here until the README says so.
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))
+        .unwrap()
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    for p in &beyond.pairs {
+        for i in 0..3 {
+            let holds = p.condition[i].holds();
+            assert_eq!(p.margin[i].is_some(), holds, "{} axis {}", p.section, i + 1);
+            assert_eq!(
+                p.supremum[i].is_some(),
+                holds,
+                "{} axis {}",
+                p.section,
+                i + 1
+            );
+            if let Some(e) = &p.supremum[i] {
+                let s = &e.supremum;
+                assert_eq!(s.runs, 192);
+                assert!(s.unsettled.is_empty(), "{:?}", s.unsettled);
+                assert!(s.time >= s.one_direction, "{} axis {}", p.section, i + 1);
+                assert_eq!(e.at_finer_steps.len(), 3);
+            }
+        }
+    }
+    let sup_52: Vec<String> = beyond.pairs[0]
+        .supremum
+        .iter()
+        .map(|e| format!("{:.2}", e.as_ref().unwrap().supremum.time))
+        .collect();
+    let quoted = format!("5.2 axes 2 and 3 is {} and {} s", sup_52[1], sup_52[2]);
+    assert!(
+        readme.contains(&quoted),
+        "the README does not say {quoted:?}"
+    );
+    let margin = format!(
+        "axis 2's condition holds by {:.0} %",
+        100.0 * beyond.pairs[0].margin[1].unwrap().switching
+    );
+    assert!(
+        readme.contains(&margin),
+        "the README does not say {margin:?}"
+    );
     for (k, g) in beyond.sweeps.iter().enumerate() {
         let expected = if k % 2 == 0 {
             "beyond-paper-observer"

@@ -10,6 +10,7 @@
 //! | reaching law | (25), Lemma 2 | [`reaching_growth`] |
 //! | closed loop under a law | Theorems 1–3 | [`closed_loop_growth`] |
 //! | observer error dynamics | (30), (38) | [`observer_growth`] |
+//! | the uniform observer's worst case | beyond the paper | [`observer_supremum`] |
 //!
 //! This layer sits above the simulator, the bounds and the certificate and
 //! below scenarios and the report: a sweep takes a built closed loop, not a
@@ -19,11 +20,13 @@ mod closed_loop_decades;
 mod decade_integration;
 mod law_decades;
 mod observer_decades;
+mod observer_supremum;
 
 pub use closed_loop_decades::*;
 pub use decade_integration::*;
 pub use law_decades::*;
 pub use observer_decades::*;
+pub use observer_supremum::*;
 
 use serde::Serialize;
 

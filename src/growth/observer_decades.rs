@@ -13,9 +13,10 @@ use super::*;
 
 /// A decade sweep of an observer's error dynamics on one axis, with the
 /// law's own correction ψ and estimate rate (the code the laws run):
-/// χ̇₀ = χ₁ − ψ(χ₀), χ̇₁ = −(estimate rate)(χ₀) + ḋ(t), ḋ = κ cos(ωt), from
-/// χ₀(0) = 0, χ₁(0) = 10^k. For the paper's observer this is (30) (and (38),
-/// which has the same form); for the uniform observer its error system.
+/// χ̇₀ = χ₁ − ψ(χ₀), χ̇₁ = −(estimate rate)(χ₀) + ḋ(t), ḋ = κ cos(ωt + φ),
+/// from χ₀(0) = 0, χ₁(0) = 10^k. For the paper's observer this is (30) (and
+/// (38), which has the same form); for the uniform observer its error system.
+/// [`observer_settling_time`] runs the same system from any initial state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ObserverErrorSweep {
     /// The observer law and its gains.
@@ -26,6 +27,8 @@ pub struct ObserverErrorSweep {
     pub kappa: f64,
     /// ω of ḋ (rad/s).
     pub omega: f64,
+    /// φ, the phase of ḋ at t = 0 (rad); the report's decade sweeps use 0.
+    pub phase: f64,
     /// Lowest and highest decade k.
     pub decades: (i32, i32),
     /// |χ₁| below this counts as converged.
@@ -53,44 +56,24 @@ pub const OBSERVER_SETTLING_WINDOW: f64 = 20.0;
 pub const OBSERVER_FIXED_STEP_BUDGET: usize = 600_000;
 
 /// The time after which |χ₁| stays below the threshold for
-/// [`OBSERVER_SETTLING_WINDOW`] s, per decade of `sweep`. Two integrators,
-/// because the error spans decades: where |χ₁| ≥ 4× the threshold,
-/// Dormand–Prince 5(4) (rtol 1e-10) until it falls below that (outside the
-/// sliding phase sign(χ₀) switches rarely — the paper's law from 1e4
-/// crosses χ₀ = 0 once, at χ₁ ≈ −234 — and the error control rejects the
-/// steps across a switch); inside, fixed-step RK4 at `sweep.step` through
-/// the sliding phase, where sign(χ₀) switches at step level, back to the
-/// adaptive pair if |χ₁| leaves 8× the threshold (an overshoot).
+/// [`OBSERVER_SETTLING_WINDOW`] s, per decade of `sweep` (from χ₀(0) = 0,
+/// χ₁(0) = 10^k, by [`observer_settling_time`]).
 ///
-/// A decade that does not settle is `None`, and the evidence says why:
-/// not settled by 3·10^k/β + 10 + the window (s), β the sign term's gain;
-/// the adaptive pair's step budget used up; [`OBSERVER_FIXED_STEP_BUDGET`]
-/// fixed steps used up (|χ₁| kept inside 8× the threshold without
-/// settling: the sign term does not cover ḋ); or a non-finite state.
-/// Invalid sweep settings (axis ≥ 3, threshold or step not > 0, decades
-/// out of order) are a parameter error.
+/// A decade that does not settle is `None`, and the evidence says why (see
+/// [`NotSettled`]). Invalid sweep settings (axis ≥ 3, a threshold or step
+/// that is not positive, non-finite κ, ω or φ, decades out of order) are a
+/// parameter error.
 pub fn observer_growth(sweep: &ObserverErrorSweep) -> Result<Growth, SimulationError> {
     let ObserverErrorSweep {
         observer,
         axis,
         kappa,
-        omega,
         decades: (lo, hi),
         threshold,
-        step,
         bound,
+        ..
     } = *sweep;
-    if axis >= 3 {
-        return Err(SimulationError::Parameter(ParameterError::rule(
-            "axis",
-            axis as f64,
-            "must be 0, 1 or 2",
-        )));
-    }
-    require_positive("threshold", threshold)?;
-    require_positive("step", step)?;
-    require_finite("kappa", kappa)?;
-    require_finite("omega", omega)?;
+    validate(sweep)?;
     if lo > hi {
         return Err(SimulationError::Parameter(ParameterError::rule(
             "decades",
@@ -98,86 +81,12 @@ pub fn observer_growth(sweep: &ObserverErrorSweep) -> Result<Growth, SimulationE
             "the lowest decade must not exceed the highest",
         )));
     }
-    let beta = observer.switching_gain()[axis];
     let scales = decades(lo, hi);
-    let error_rate = |x: &Vector2<f64>, rate: f64| {
-        Vector2::new(
-            x[1] - observer.correction_axis(axis, x[0]),
-            -observer.estimate_rate_axis(axis, x[0]) + rate,
-        )
-    };
-    // ḋ(t) = κ cos(ωt), the rate of a sinusoidal disturbance of (42).
-    let disturbance_rate = |t: f64| kappa * (omega * t).cos();
-    let f = |t: f64, x: &Vector2<f64>| error_rate(x, disturbance_rate(t));
-    let tolerances = AdaptiveTolerances {
-        rtol: 1e-10,
-        atol: 1e-10 * threshold,
-        max_step: 0.5,
-        ..AdaptiveTolerances::default()
-    };
-    let measure = |x: &Vector2<f64>| x[1].abs();
-    let (enter, leave) = (4.0 * threshold, 8.0 * threshold);
-    let settle = |c: f64| -> Result<Result<f64, NotSettled>, SimulationError> {
-        let horizon = 3.0 * c / beta + 10.0 + OBSERVER_SETTLING_WINDOW;
-        let (mut t, mut x, mut last_above) = (0.0, Vector2::new(0.0, c), 0.0);
-        let mut fixed_steps = 0usize;
-        // The fixed steps' right-hand side, with ḋ(t) once per distinct
-        // stage time (two cosines a step, the same numbers as `f`).
-        let rate = StageMemo::new(disturbance_rate);
-        let fixed = |t: f64, x: &Vector2<f64>| error_rate(x, rate.at(t));
-        while t < horizon {
-            if measure(&x) >= enter {
-                let descent = match integrate_adaptive_until(
-                    f,
-                    t,
-                    horizon,
-                    x,
-                    horizon - t,
-                    tolerances,
-                    Some((&measure, enter)),
-                ) {
-                    Ok(d) => d,
-                    Err(SimulationError::StepBudgetExceeded { time, .. }) => {
-                        return Ok(Err(NotSettled::AdaptiveBudget(time)))
-                    }
-                    Err(SimulationError::Diverged { time, .. }) => {
-                        return Ok(Err(NotSettled::NonFinite(time)))
-                    }
-                    Err(e) => return Err(e),
-                };
-                match (descent.t.last(), descent.y.last()) {
-                    (Some(&t1), Some(&x1)) if t1 < horizon => (t, x, last_above) = (t1, x1, t1),
-                    _ => return Ok(Err(NotSettled::Horizon(horizon))),
-                }
-            }
-            while t < horizon {
-                if fixed_steps == OBSERVER_FIXED_STEP_BUDGET {
-                    return Ok(Err(NotSettled::FixedStepBudget(t)));
-                }
-                fixed_steps += 1;
-                x = rk4_step(fixed, t, &x, step);
-                t += step;
-                if !x.iter().all(|v| v.is_finite()) {
-                    return Ok(Err(NotSettled::NonFinite(t)));
-                }
-                if measure(&x) >= threshold {
-                    last_above = t;
-                }
-                if t - last_above >= OBSERVER_SETTLING_WINDOW {
-                    return Ok(Ok(last_above));
-                }
-                if measure(&x) > leave {
-                    break;
-                }
-            }
-        }
-        Ok(Err(NotSettled::Horizon(horizon)))
-    };
     // Collected per decade, then the first error in decade order (not the
     // first a thread met), so the outcome does not depend on scheduling.
     let outcomes = scales
         .par_iter()
-        .map(|&c| settle(c))
+        .map(|&c| observer_settling_time(sweep, [0.0, c]))
         .collect::<Vec<_>>()
         .into_iter()
         .collect::<Result<Vec<_>, _>>()?;
@@ -203,9 +112,137 @@ pub fn observer_growth(sweep: &ObserverErrorSweep) -> Result<Growth, SimulationE
     Ok(growth)
 }
 
-/// Why a decade of [`observer_growth`] did not settle, with the time (s).
+/// The sweep settings every start shares, checked: axis < 3, threshold and
+/// step > 0, κ, ω and φ finite.
+fn validate(sweep: &ObserverErrorSweep) -> Result<(), SimulationError> {
+    if sweep.axis >= 3 {
+        return Err(SimulationError::Parameter(ParameterError::rule(
+            "axis",
+            sweep.axis as f64,
+            "must be 0, 1 or 2",
+        )));
+    }
+    require_positive("threshold", sweep.threshold)?;
+    require_positive("step", sweep.step)?;
+    require_finite("kappa", sweep.kappa)?;
+    require_finite("omega", sweep.omega)?;
+    require_finite("phase", sweep.phase)?;
+    Ok(())
+}
+
+/// The time after which |χ₁| stays below `sweep.threshold` for
+/// [`OBSERVER_SETTLING_WINDOW`] s, from (χ₀(0), χ₁(0)) = `start`, under
+/// ḋ = κ cos(ωt + φ) (`sweep.decades` is not read). Two integrators,
+/// because the error spans decades: where |χ₁| ≥ 4× the threshold,
+/// Dormand–Prince 5(4) (rtol 1e-10) until it falls below that (outside the
+/// sliding phase sign(χ₀) switches rarely — the paper's law from 1e4
+/// crosses χ₀ = 0 once, at χ₁ ≈ −234 — and the error control rejects the
+/// steps across a switch); inside, fixed-step RK4 at `sweep.step` through
+/// the sliding phase, where sign(χ₀) switches at step level, back to the
+/// adaptive pair if |χ₁| leaves 8× the threshold (an overshoot).
+///
+/// Not settled (the inner `Err`): not settled by the horizon
+/// 3·max(|χ₀(0)|, |χ₁(0)|)/β plus 10 s plus the window, β the sign term's
+/// gain; the adaptive pair's step
+/// budget used up; [`OBSERVER_FIXED_STEP_BUDGET`] fixed steps used up
+/// (|χ₁| kept inside 8× the threshold without settling: the sign term does
+/// not cover ḋ); or a non-finite state. Invalid settings or a non-finite
+/// start are a parameter error.
+pub fn observer_settling_time(
+    sweep: &ObserverErrorSweep,
+    start: [f64; 2],
+) -> Result<Result<f64, NotSettled>, SimulationError> {
+    validate(sweep)?;
+    require_finite("start[0]", start[0])?;
+    require_finite("start[1]", start[1])?;
+    let ObserverErrorSweep {
+        observer,
+        axis,
+        kappa,
+        omega,
+        phase,
+        threshold,
+        step,
+        ..
+    } = *sweep;
+    let beta = observer.switching_gain()[axis];
+    let error_rate = |x: &Vector2<f64>, rate: f64| {
+        Vector2::new(
+            x[1] - observer.correction_axis(axis, x[0]),
+            -observer.estimate_rate_axis(axis, x[0]) + rate,
+        )
+    };
+    // ḋ(t) = κ cos(ωt + φ), the rate of a sinusoidal disturbance of (42).
+    let disturbance_rate = |t: f64| kappa * (omega * t + phase).cos();
+    let f = |t: f64, x: &Vector2<f64>| error_rate(x, disturbance_rate(t));
+    let tolerances = AdaptiveTolerances {
+        rtol: 1e-10,
+        atol: 1e-10 * threshold,
+        max_step: 0.5,
+        ..AdaptiveTolerances::default()
+    };
+    let measure = |x: &Vector2<f64>| x[1].abs();
+    let (enter, leave) = (4.0 * threshold, 8.0 * threshold);
+    let size = start[0].abs().max(start[1].abs());
+    let horizon = 3.0 * size / beta + 10.0 + OBSERVER_SETTLING_WINDOW;
+    let (mut t, mut x, mut last_above) = (0.0, Vector2::new(start[0], start[1]), 0.0);
+    let mut fixed_steps = 0usize;
+    // The fixed steps' right-hand side, with ḋ(t) once per distinct
+    // stage time (two cosines a step, the same numbers as `f`).
+    let rate = StageMemo::new(disturbance_rate);
+    let fixed = |t: f64, x: &Vector2<f64>| error_rate(x, rate.at(t));
+    while t < horizon {
+        if measure(&x) >= enter {
+            let descent = match integrate_adaptive_until(
+                f,
+                t,
+                horizon,
+                x,
+                horizon - t,
+                tolerances,
+                Some((&measure, enter)),
+            ) {
+                Ok(d) => d,
+                Err(SimulationError::StepBudgetExceeded { time, .. }) => {
+                    return Ok(Err(NotSettled::AdaptiveBudget(time)))
+                }
+                Err(SimulationError::Diverged { time, .. }) => {
+                    return Ok(Err(NotSettled::NonFinite(time)))
+                }
+                Err(e) => return Err(e),
+            };
+            match (descent.t.last(), descent.y.last()) {
+                (Some(&t1), Some(&x1)) if t1 < horizon => (t, x, last_above) = (t1, x1, t1),
+                _ => return Ok(Err(NotSettled::Horizon(horizon))),
+            }
+        }
+        while t < horizon {
+            if fixed_steps == OBSERVER_FIXED_STEP_BUDGET {
+                return Ok(Err(NotSettled::FixedStepBudget(t)));
+            }
+            fixed_steps += 1;
+            x = rk4_step(fixed, t, &x, step);
+            t += step;
+            if !x.iter().all(|v| v.is_finite()) {
+                return Ok(Err(NotSettled::NonFinite(t)));
+            }
+            if measure(&x) >= threshold {
+                last_above = t;
+            }
+            if t - last_above >= OBSERVER_SETTLING_WINDOW {
+                return Ok(Ok(last_above));
+            }
+            if measure(&x) > leave {
+                break;
+            }
+        }
+    }
+    Ok(Err(NotSettled::Horizon(horizon)))
+}
+
+/// Why a run of [`observer_settling_time`] did not settle, with the time (s).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) enum NotSettled {
+pub enum NotSettled {
     /// Not settled by the horizon.
     Horizon(f64),
     /// The adaptive pair's step budget was used up at this time.

@@ -14,11 +14,14 @@ use plotters::style::RGBColor;
 use super::figures::{
     add_unsettled_rows, Figure, Mark, Panel, Series, Stroke, BLUE, GREEN, ORANGE, UNSETTLED_NOTE,
 };
-use super::schema::{BeyondThePaper, ObserverPair, RunOutcome};
+use super::schema::{BeyondThePaper, ConditionMargin, ObserverPair, RunOutcome, SupremumEvidence};
 use crate::analysis::verdict::Verdict;
-use crate::control::{EstimateKind, ObserverLaw, UniformCondition};
+use crate::control::{EstimateKind, ObserverLaw, UniformCondition, UniformObserverGains};
 use crate::error::ParameterError;
-use crate::growth::{observer_growth, Growth, ObserverErrorSweep};
+use crate::growth::{
+    observer_growth, observer_settling_time, observer_supremum, Growth, ObserverErrorSweep,
+    SupremumGrid,
+};
 use crate::scenario::DisturbanceSpec;
 use crate::scenario::Preset;
 use crate::sim::SimulationError;
@@ -46,6 +49,57 @@ pub const EXTENDED_DECADES: (i32, i32) = (0, 8);
 
 /// |χ₁| below this counts as converged (as in the report's observer sweeps).
 pub const SWEEP_THRESHOLD: f64 = 0.2;
+
+/// The RK4 step of the supremum's grid runs (s): 10× the decade sweeps'
+/// 1e-4, which keeps the 192 runs per axis of [`SupremumGrid::report`] to
+/// about a second of `reproduce`; the largest run is rerun at h/2, h/4 and
+/// 1e-4 beside it.
+pub const SUPREMUM_STEP: f64 = 1e-3;
+
+/// The relative margins of the condition on `axis` at rate bound `rate_bound`
+/// (`None` where the condition fails).
+pub fn condition_margin(
+    gains: &UniformObserverGains,
+    axis: usize,
+    rate_bound: f64,
+) -> Result<Option<ConditionMargin>, ParameterError> {
+    let UniformCondition::Holds { k_1_min } = gains.condition(axis, rate_bound)? else {
+        return Ok(None);
+    };
+    let delta = 2.0 * rate_bound / (gains.mu_1[axis] * gains.mu_1[axis]);
+    Ok(Some(ConditionMargin {
+        switching: gains.k_2[axis] / delta - 1.0,
+        correction: gains.k_1[axis] / k_1_min - 1.0,
+    }))
+}
+
+/// The supremum of `sweep`'s settling time over [`SupremumGrid::report`] at
+/// [`SUPREMUM_STEP`], and its largest run again at h/2, h/4 and `sweep.step`.
+pub fn supremum_evidence(sweep: &ObserverErrorSweep) -> Result<SupremumEvidence, SimulationError> {
+    let grid = SupremumGrid::report();
+    let coarse = ObserverErrorSweep {
+        step: SUPREMUM_STEP,
+        ..*sweep
+    };
+    let supremum = observer_supremum(&coarse, &grid)?;
+    let at_finer_steps = [SUPREMUM_STEP / 2.0, SUPREMUM_STEP / 4.0, sweep.step]
+        .into_iter()
+        .map(|step| {
+            let rerun = ObserverErrorSweep {
+                step,
+                phase: supremum.phase,
+                ..*sweep
+            };
+            Ok((step, observer_settling_time(&rerun, supremum.start)?.ok()))
+        })
+        .collect::<Result<Vec<_>, SimulationError>>()?;
+    Ok(SupremumEvidence {
+        grid,
+        step: SUPREMUM_STEP,
+        supremum,
+        at_finer_steps,
+    })
+}
 
 fn missing(what: &'static str) -> SimulationError {
     SimulationError::Parameter(ParameterError::rule("uniform_observer", f64::NAN, what))
@@ -106,6 +160,8 @@ pub fn uniform_observer_study(
         }
         let paper_assumption_holds: [bool; 3] =
             core::array::from_fn(|i| paper_gains.beta[i] > kappa[i]);
+        let mut margin = [None; 3];
+        let mut supremum = [None, None, None];
         for axis in 0..3 {
             progress(&format!(
                 "uniform observer vs paper's, {section} axis {}",
@@ -116,6 +172,7 @@ pub fn uniform_observer_study(
                 axis,
                 kappa: kappa[axis],
                 omega: omega[axis],
+                phase: 0.0,
                 decades,
                 threshold: SWEEP_THRESHOLD,
                 step: 1e-4,
@@ -147,6 +204,16 @@ pub fn uniform_observer_study(
             if condition[axis].holds() {
                 uniform_verdicts.push(u.verdict);
                 extended_verdicts.push(x.verdict);
+                progress(&format!(
+                    "uniform observer's supremum over phases and starts, {section} axis {}",
+                    axis + 1
+                ));
+                margin[axis] = condition_margin(&uniform_gains, axis, kappa[axis])
+                    .map_err(SimulationError::Parameter)?;
+                supremum[axis] = Some(supremum_evidence(&sweep(
+                    ObserverLaw::Uniform(uniform_gains),
+                    EXTENDED_DECADES,
+                ))?);
             }
             sweeps.push(p);
             sweeps.push(u);
@@ -159,6 +226,8 @@ pub fn uniform_observer_study(
             rate_bound: kappa,
             paper_assumption: paper_assumption_holds,
             condition,
+            margin,
+            supremum,
         });
     }
     if pairs.is_empty() {

@@ -188,6 +188,7 @@ pub fn fixed_time_evidence(
                 axis,
                 kappa: a.sup_rate[axis],
                 omega,
+                phase: 0.0,
                 decades: (0, 4),
                 threshold: 0.2,
                 step: 1e-4,

@@ -136,6 +136,7 @@ fn beyond_section(b: &BeyondThePaper, summary: &Summary) -> String {
             ));
         }
     }
+    md.push_str(&supremum_table(b));
     md.push_str(&format!(
         concat!(
             "\nThe error dynamics of both observers over decades of initial estimation error χ₁(0) (χ₀(0) = 0, ḋ = κ cos ωt with the paper run's κ and ω), judged like the fixed-time claims (last three decade increments of the running maximum of the time shrinking by {} up to {} s; `—` = not settled). ",
@@ -150,6 +151,42 @@ fn beyond_section(b: &BeyondThePaper, summary: &Summary) -> String {
     ));
     for g in b.sweeps.iter().chain(&b.extended_sweeps) {
         md.push_str(&growth_row(g));
+    }
+    md
+}
+
+/// The uniform observer's condition margins and its settling time's
+/// supremum over phases and initial states, per axis where the condition
+/// holds.
+fn supremum_table(b: &BeyondThePaper) -> String {
+    let mut md = String::from("\nWhere the condition holds: its margins (k₂/δ − 1, k₁/(√(k₂ + δ) − √(k₂ − δ)) − 1), and the uniform observer's time to |χ₁| < 0.2 (held 20 s), supremum over 8 phases φ of ḋ = κ cos(ωt + φ) and over the initial states (χ₀, χ₁) with each of 0, ±1, ±1e4, ±1e8 (of x and −x one: the error system is odd, and −x at φ settles as x at φ + π), at h = 1 ms; that run again at h/2, h/4 and at the decade sweeps' 0.1 ms; beside it the largest time of the decade sweep's own starts (φ = 0, χ₀ = 0, χ₁ = 1e0 … 1e8) in the same grid.\n\n| section | axis | margin k₂/δ − 1 | margin k₁ | supremum (s) | at φ (rad) | at (χ₀, χ₁) | h/2, h/4, 0.1 ms (s) | φ = 0, χ₀ = 0 only (s) | unsettled |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    for p in &b.pairs {
+        for i in 0..3 {
+            let (Some(m), Some(e)) = (p.margin[i], p.supremum[i].as_ref()) else {
+                continue;
+            };
+            let s = &e.supremum;
+            let finer: Vec<String> = e
+                .at_finer_steps
+                .iter()
+                .map(|(_, t)| t.map_or("—".to_string(), |v| format!("{v:.3}")))
+                .collect();
+            md.push_str(&format!(
+                "| {} | {} | {:.1} % | {:.1} % | {:.3} | {:.3} | ({:e}, {:e}) | {} | {:.3} | {} of {} |\n",
+                p.section,
+                i + 1,
+                100.0 * m.switching,
+                100.0 * m.correction,
+                s.time,
+                s.phase,
+                s.start[0],
+                s.start[1],
+                finer.join(", "),
+                s.one_direction,
+                s.unsettled.len(),
+                s.runs
+            ));
+        }
     }
     md
 }

@@ -9,7 +9,7 @@ use super::measurement::RunMetrics;
 use crate::analysis::certificate::SettlingCertificate;
 use crate::analysis::verdict::{Criteria, Verdict};
 use crate::control::UniformCondition;
-use crate::growth::Growth;
+use crate::growth::{Growth, ObserverSupremum, SupremumGrid};
 use crate::scenario::{Law, Scenario};
 use crate::sim::{SimConfig, StepSeries, Trace};
 
@@ -257,6 +257,37 @@ pub struct ObserverPair {
     pub paper_assumption: [bool; 3],
     /// Per axis: the uniform observer's convergence condition at that L.
     pub condition: [UniformCondition; 3],
+    /// Per axis where the condition holds: how far each of its two
+    /// inequalities holds.
+    pub margin: [Option<ConditionMargin>; 3],
+    /// Per axis where the condition holds: the uniform observer's settling
+    /// time, supremum over phases of ḋ and initial states.
+    pub supremum: [Option<SupremumEvidence>; 3],
+}
+
+/// The relative margins of the uniform observer's condition on one axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ConditionMargin {
+    /// k₂μ₁²/(2L) − 1 = k₂/δ − 1: how far the sign gain exceeds the rate
+    /// bound L (k₂ > δ).
+    pub switching: f64,
+    /// k₁/(√(k₂ + δ) − √(k₂ − δ)) − 1: how far k₁ exceeds its lower limit.
+    pub correction: f64,
+}
+
+/// The uniform observer's worst case on one axis: the supremum over the
+/// grid at one step, and its largest run again at finer steps.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SupremumEvidence {
+    /// The phases and initial states.
+    pub grid: SupremumGrid,
+    /// The RK4 step of the grid's runs (s).
+    pub step: f64,
+    /// The supremum, where and what the decade sweep's direction shows.
+    pub supremum: ObserverSupremum,
+    /// (step, time) of the supremum's run at h/2, h/4 and the decade
+    /// sweep's step; `None` where it did not settle.
+    pub at_finer_steps: Vec<(f64, Option<f64>)>,
 }
 
 /// The uniform observer against the paper's: runs, conditions and sweeps.
