@@ -159,28 +159,60 @@ fn beyond_section(b: &BeyondThePaper, summary: &Summary) -> String {
 /// supremum over phases and initial states, per axis where the condition
 /// holds.
 fn supremum_table(b: &BeyondThePaper) -> String {
-    let mut md = String::from("\nWhere the condition holds: its margins (k₂/δ − 1, k₁/(√(k₂ + δ) − √(k₂ − δ)) − 1), and the uniform observer's time to |χ₁| < 0.2 (held 20 s), supremum over 8 phases φ of ḋ = κ cos(ωt + φ) and over the initial states (χ₀, χ₁) with each of 0, ±1, ±1e4, ±1e8 (of x and −x one: the error system is odd, and −x at φ settles as x at φ + π), at h = 1 ms; that run again at h/2, h/4 and at the decade sweeps' 0.1 ms; beside it the largest time of the decade sweep's own starts (φ = 0, χ₀ = 0, χ₁ = 1e0 … 1e8) in the same grid.\n\n| section | axis | margin k₂/δ − 1 | margin k₁ | supremum (s) | at φ (rad) | at (χ₀, χ₁) | h/2, h/4, 0.1 ms (s) | φ = 0, χ₀ = 0 only (s) | unsettled |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    let Some(first) = b
+        .pairs
+        .iter()
+        .flat_map(|p| p.supremum.iter().flatten())
+        .next()
+    else {
+        return String::new();
+    };
+    let magnitudes: Vec<String> = first
+        .grid
+        .exponents
+        .iter()
+        .map(|e| format!("±1e{e}"))
+        .collect();
+    let mut md = format!(
+        concat!(
+            "\nWhere the condition holds: its margins (k₂/δ − 1, k₁/(√(k₂ + δ) − √(k₂ − δ)) − 1), and the uniform observer's time to |χ₁| < {threshold} (held {window} s), supremum over {phases} phases φ of ḋ = κ cos(ωt + φ) and over the initial states (χ₀, χ₁) with each of 0, {magnitudes} (of x and −x one: the error system is odd, and −x at φ settles as x at φ + π), at h = {step} s; that run again at h/2, h/4 and at the decade sweeps' step; beside it the largest time of the decade sweep's own starts (φ = 0, χ₀ = 0, χ₁ > 0) in the same grid.\n\n",
+            "| section | axis | margin k₂/δ − 1 | margin k₁ | supremum (s) | at φ (rad) | at (χ₀, χ₁) | h/2, h/4, sweep step (s) | φ = 0, χ₀ = 0 only (s) | unsettled |\n|---|---|---|---|---|---|---|---|---|---|\n"
+        ),
+        threshold = super::beyond::SWEEP_THRESHOLD,
+        window = crate::growth::OBSERVER_SETTLING_WINDOW,
+        phases = first.grid.phases,
+        magnitudes = magnitudes.join(", "),
+        step = first.step,
+    );
     for p in &b.pairs {
         for i in 0..3 {
             let (Some(m), Some(e)) = (p.margin[i], p.supremum[i].as_ref()) else {
                 continue;
             };
             let s = &e.supremum;
+            // 0 as 0, the grid's ±10^e as ±1e…
+            let state = |x: f64| {
+                if x == 0.0 {
+                    "0".to_string()
+                } else {
+                    format!("{x:e}")
+                }
+            };
             let finer: Vec<String> = e
                 .at_finer_steps
                 .iter()
                 .map(|(_, t)| t.map_or("—".to_string(), |v| format!("{v:.3}")))
                 .collect();
             md.push_str(&format!(
-                "| {} | {} | {:.1} % | {:.1} % | {:.3} | {:.3} | ({:e}, {:e}) | {} | {:.3} | {} of {} |\n",
+                "| {} | {} | {:.1} % | {:.1} % | {:.3} | {:.3} | ({}, {}) | {} | {:.3} | {} of {} |\n",
                 p.section,
                 i + 1,
                 100.0 * m.switching,
                 100.0 * m.correction,
                 s.time,
                 s.phase,
-                s.start[0],
-                s.start[1],
+                state(s.start[0]),
+                state(s.start[1]),
                 finer.join(", "),
                 s.one_direction,
                 s.unsettled.len(),
