@@ -90,8 +90,7 @@ fn each_run_is_the_error_system_from_its_phase_and_start() {
     // steps from t = 0 as the integration written here does; the two then
     // differ only by rounding, which the sign() switching can move by a step
     // or two. Catches ḋ's phase entering with the wrong sign or not at all,
-    // the start's two states swapped or a sign of one lost, and a run that
-    // reads the sweep's φ instead of its own.
+    // and the start's two states swapped or a sign of one lost.
     let g = lopsided();
     let (threshold, h) = (0.05, 1e-4);
     for (axis, phase, start) in [
@@ -111,7 +110,8 @@ fn each_run_is_the_error_system_from_its_phase_and_start() {
             "axis {axis}, phase {phase}, start {start:?}: {crate_time} vs {here}"
         );
         // The same start at φ + 1 rad and with the states swapped settles
-        // elsewhere, so the comparison above can tell them apart.
+        // elsewhere, so the comparison above can tell a wrong phase or a
+        // swapped start apart.
         let moved = settling_written_here(
             &g,
             axis,
@@ -157,6 +157,54 @@ fn the_grid_holds_its_phases_and_one_of_each_pair_of_opposite_starts() {
     assert_eq!(SupremumGrid::report().starts().len(), 24);
 }
 
+/// Every run of `grid` recomputed one by one: (time, phase, start) in the
+/// grid's order, over its halved starts, or over every start of
+/// {0, ±10^e}² but (0, 0) when `full`.
+fn runs_one_by_one(
+    s: &ObserverErrorSweep,
+    grid: &SupremumGrid,
+    full: bool,
+) -> Vec<(f64, f64, [f64; 2])> {
+    let starts = if full {
+        let mut values = vec![0.0];
+        for &e in &grid.exponents {
+            values.extend([10f64.powi(e), -(10f64.powi(e))]);
+        }
+        let mut all = Vec::new();
+        for &a in &values {
+            for &b in &values {
+                if a != 0.0 || b != 0.0 {
+                    all.push([a, b]);
+                }
+            }
+        }
+        all
+    } else {
+        grid.starts()
+    };
+    let mut runs = Vec::new();
+    for phase in grid.phase_values() {
+        for &start in &starts {
+            let t = observer_settling_time(&ObserverErrorSweep { phase, ..*s }, start)
+                .unwrap()
+                .unwrap();
+            runs.push((t, phase, start));
+        }
+    }
+    runs
+}
+
+/// The first largest of `runs`.
+fn first_largest(runs: &[(f64, f64, [f64; 2])]) -> (f64, f64, [f64; 2]) {
+    let mut best = runs[0];
+    for &r in &runs[1..] {
+        if r.0 > best.0 {
+            best = r;
+        }
+    }
+    best
+}
+
 #[test]
 fn the_supremum_is_the_largest_run_of_its_grid_with_its_phase_and_start() {
     let gains = UniformObserverGains::matching(&ObserverGains::section_5_2()).unwrap();
@@ -170,24 +218,11 @@ fn the_supremum_is_the_largest_run_of_its_grid_with_its_phase_and_start() {
         exponents: vec![0, 3],
     };
     let sup = observer_supremum(&s, &grid).unwrap();
-    let mut runs = Vec::new();
-    for phase in grid.phase_values() {
-        for start in grid.starts() {
-            let t = observer_settling_time(&ObserverErrorSweep { phase, ..s }, start)
-                .unwrap()
-                .unwrap();
-            runs.push((t, phase, start));
-        }
-    }
+    let runs = runs_one_by_one(&s, &grid, false);
     assert_eq!(sup.runs, runs.len());
     assert!(sup.unsettled.is_empty(), "{:?}", sup.unsettled);
-    let mut best = runs[0];
-    for &r in &runs[1..] {
-        if r.0 > best.0 {
-            best = r;
-        }
-    }
-    assert_eq!((sup.time, sup.phase, sup.start), best);
+    let w = sup.worst.unwrap();
+    assert_eq!((w.time, w.phase, w.start), first_largest(&runs));
     let one_direction = runs
         .iter()
         .filter(|(_, phase, start)| *phase == 0.0 && start[0] == 0.0 && start[1] > 0.0)
@@ -196,7 +231,34 @@ fn the_supremum_is_the_largest_run_of_its_grid_with_its_phase_and_start() {
     assert_eq!(sup.one_direction, one_direction);
     // On this grid the worst case lies off the decade sweep's direction:
     // a supremum that looked at φ = 0, χ₀ = 0 only would fail here.
-    assert!(sup.time > one_direction, "{} vs {one_direction}", sup.time);
+    assert!(w.time > one_direction, "{} vs {one_direction}", w.time);
+    // The halving loses nothing: the largest run over every start, x and
+    // −x, is the halved grid's, to the cosine's rounding (2 steps).
+    let full = first_largest(&runs_one_by_one(&s, &grid, true));
+    assert!((full.0 - w.time).abs() <= 2.0 * s.step, "{full:?} vs {w:?}");
+}
+
+#[test]
+fn among_equal_times_the_first_run_in_grid_order_is_the_worst() {
+    // With κ = 0 the phase changes nothing, so every start ties across the
+    // four phases bit for bit: the worst run must be at φ = 0 (a `>=` in
+    // place of `>` would report the last phase).
+    let s = ObserverErrorSweep {
+        kappa: 0.0,
+        ..sweep(ObserverLaw::Uniform(lopsided()), 1, 0.2, 1e-3)
+    };
+    let grid = SupremumGrid {
+        phases: 4,
+        exponents: vec![0, 2],
+    };
+    let sup = observer_supremum(&s, &grid).unwrap();
+    let w = sup.worst.unwrap();
+    assert_eq!(w.phase, 0.0);
+    let at_zero: Vec<_> = runs_one_by_one(&s, &grid, false)
+        .into_iter()
+        .filter(|r| r.1 == 0.0)
+        .collect();
+    assert_eq!((w.time, w.phase, w.start), first_largest(&at_zero));
 }
 
 #[test]
@@ -246,6 +308,18 @@ fn a_grid_or_start_outside_its_domain_is_refused_by_name() {
     assert_eq!(field(observer_supremum(&s, &grid(0, vec![0]))), "phases");
     assert_eq!(field(observer_supremum(&s, &grid(2, vec![]))), "exponents");
     assert_eq!(
+        field(observer_supremum(&s, &grid(2, vec![0, 0]))),
+        "exponents"
+    );
+    assert_eq!(
+        field(observer_supremum(&s, &grid(2, vec![101]))),
+        "exponents"
+    );
+    assert_eq!(
+        field(observer_supremum(&s, &grid(2, vec![-101]))),
+        "exponents"
+    );
+    assert_eq!(
         field(observer_settling_time(&s, [f64::NAN, 1.0])),
         "start[0]"
     );
@@ -289,5 +363,43 @@ proptest! {
             prop_assert!((m.switching - switching).abs() <= 1e-12 * switching.abs().max(1.0));
             prop_assert!((m.correction - correction).abs() <= 1e-9 * correction.abs().max(1.0));
         }
+    }
+}
+
+/// The uniform observer's error system, as in [`settling_written_here`],
+/// by RK4 at the fine step `h` (stable where the crate's step is not).
+fn settling_at_fine_step(
+    g: &UniformObserverGains,
+    s: &ObserverErrorSweep,
+    start: [f64; 2],
+    h: f64,
+) -> f64 {
+    settling_written_here(g, s.axis, &ObserverErrorSweep { step: h, ..*s }, start)
+}
+
+#[test]
+fn a_large_initial_correction_state_is_integrated_stably() {
+    // From (χ₀, χ₁) = (1e8, 0), 5.2 axis 3's gains (k₁ = k₂ = 6): the
+    // linearisation's eigenvalues are about −3e4 and −6e4, so a fixed RK4
+    // step of 0.1 ms (hλ ≈ −3 … −6) is unstable and one of 1 ms more so; a
+    // run that starts fixed-step because |χ₁(0)| is small integrates
+    // garbage (one step at 1 ms: (7e19, 5e27)). Against the error system at
+    // 10 µs (hλ ≈ −0.6), written here, within one crate step plus one
+    // reference step (each time is read on its own step grid): measured
+    // 6e-5 … 9e-5 s; with the fixed steps starting at (1e8, 0) it was 2.5e-4.
+    let gains = UniformObserverGains::matching(&ObserverGains::section_5_2()).unwrap();
+    let s = ObserverErrorSweep {
+        kappa: 0.6 * std::f64::consts::PI,
+        omega: 0.2 * std::f64::consts::PI,
+        phase: 0.5 * std::f64::consts::PI,
+        ..sweep(ObserverLaw::Uniform(gains), 2, 0.2, 1e-4)
+    };
+    for start in [[1e8, 0.0], [1e6, 0.0], [-1e8, 0.5]] {
+        let crate_time = observer_settling_time(&s, start).unwrap().unwrap();
+        let reference = settling_at_fine_step(&gains, &s, start, 1e-5);
+        assert!(
+            (crate_time - reference).abs() <= s.step + 1e-5,
+            "start {start:?}: {crate_time} vs {reference} at 10 µs"
+        );
     }
 }

@@ -167,17 +167,26 @@ fn reproduce_writes_every_file() {
         .collect();
     assert_eq!(holds, [true, true, true, true, false, false]);
     // The worst case over phases and starts, and the condition's margins,
-    // exactly where the condition holds; each supremum at least what the
-    // decade sweep's own starts show, over every run of its grid. The
-    // README's numbers are the report's: a change that moves them fails
-    // here until the README says so.
+    // exactly where the condition holds, every run settled; the worst run
+    // is that run when rerun here from its phase and start (at the grid's
+    // step, and at the three finer steps the report lists, which stay
+    // within 2 ms of it): catches a rerun from another phase or start, or
+    // the steps mislabelled. The README's numbers are the report's: a
+    // change that moves them fails here until the README says so.
     let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))
         .unwrap()
         .split_whitespace()
         .collect::<Vec<_>>()
         .join(" ");
     for p in &beyond.pairs {
-        for i in 0..3 {
+        let uniform = asv_fixed_time::scenario::Scenario::preset(&p.uniform_run).unwrap();
+        let omega = match uniform.disturbance {
+            asv_fixed_time::scenario::DisturbanceSpec::Sinusoidal {
+                angular_frequency, ..
+            } => angular_frequency,
+            other => panic!("{other:?}"),
+        };
+        for (i, &omega) in omega.iter().enumerate() {
             let holds = p.condition[i].holds();
             assert_eq!(p.margin[i].is_some(), holds, "{} axis {}", p.section, i + 1);
             assert_eq!(
@@ -187,19 +196,52 @@ fn reproduce_writes_every_file() {
                 p.section,
                 i + 1
             );
-            if let Some(e) = &p.supremum[i] {
-                let s = &e.supremum;
-                assert_eq!(s.runs, 192);
-                assert!(s.unsettled.is_empty(), "{:?}", s.unsettled);
-                assert!(s.time >= s.one_direction, "{} axis {}", p.section, i + 1);
-                assert_eq!(e.at_finer_steps.len(), 3);
+            let Some(e) = &p.supremum[i] else { continue };
+            assert_eq!(e.supremum.runs, 192);
+            assert!(
+                e.supremum.unsettled.is_empty(),
+                "{:?}",
+                e.supremum.unsettled
+            );
+            let w = e.supremum.worst.unwrap();
+            let rerun = |step: f64| {
+                asv_fixed_time::growth::observer_settling_time(
+                    &asv_fixed_time::growth::ObserverErrorSweep {
+                        observer: asv_fixed_time::control::ObserverLaw::Uniform(
+                            uniform.uniform_observer.unwrap(),
+                        ),
+                        axis: i,
+                        kappa: p.rate_bound[i],
+                        omega,
+                        phase: w.phase,
+                        decades: (0, 0),
+                        threshold: 0.2,
+                        step,
+                        bound: None,
+                    },
+                    w.start,
+                )
+                .unwrap()
+                .ok()
+            };
+            assert_eq!(rerun(e.step), Some(w.time), "{} axis {}", p.section, i + 1);
+            let steps: Vec<f64> = e.at_finer_steps.iter().map(|(h, _)| *h).collect();
+            assert_eq!(steps, [5e-4, 2.5e-4, 1e-4]);
+            for &(h, t) in &e.at_finer_steps {
+                assert_eq!(t, rerun(h), "{} axis {} at {h}", p.section, i + 1);
+                assert!(
+                    (t.unwrap() - w.time).abs() < 2e-3,
+                    "{} axis {}",
+                    p.section,
+                    i + 1
+                );
             }
         }
     }
     let sup_52: Vec<String> = beyond.pairs[0]
         .supremum
         .iter()
-        .map(|e| format!("{:.2}", e.as_ref().unwrap().supremum.time))
+        .map(|e| format!("{:.2}", e.as_ref().unwrap().supremum.worst.unwrap().time))
         .collect();
     let quoted = format!("5.2 axes 2 and 3 is {} and {} s", sup_52[1], sup_52[2]);
     assert!(

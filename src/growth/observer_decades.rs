@@ -139,13 +139,16 @@ fn validate(sweep: &ObserverErrorSweep) -> Result<(), SimulationError> {
 /// crosses χ₀ = 0 once, at χ₁ ≈ −234 — and the error control rejects the
 /// steps across a switch); inside, fixed-step RK4 at `sweep.step` through
 /// the sliding phase, where sign(χ₀) switches at step level, back to the
-/// adaptive pair if |χ₁| leaves 8× the threshold (an overshoot).
+/// adaptive pair if |χ₁| leaves 8× the threshold (an overshoot). A fixed
+/// step from a large, stiff χ₀ (the uniform observer's from 1e6 up) is cut
+/// into RK4 sub-steps that keep it stable. The handover's time counts as a
+/// time above the threshold.
 ///
 /// Not settled (the inner `Err`): not settled by the horizon
 /// 3·max(|χ₀(0)|, |χ₁(0)|)/β plus 10 s plus the window, β the sign term's
-/// gain; the adaptive pair's step
-/// budget used up; [`OBSERVER_FIXED_STEP_BUDGET`] fixed steps used up
-/// (|χ₁| kept inside 8× the threshold without settling: the sign term does
+/// gain; the adaptive pair's step budget used up;
+/// [`OBSERVER_FIXED_STEP_BUDGET`] fixed steps used up (|χ₁| kept
+/// inside 8× the threshold without settling: the sign term does
 /// not cover ḋ); or a non-finite state. Invalid settings or a non-finite
 /// start are a parameter error.
 pub fn observer_settling_time(
@@ -182,6 +185,31 @@ pub fn observer_settling_time(
         ..AdaptiveTolerances::default()
     };
     let measure = |x: &Vector2<f64>| x[1].abs();
+    // RK4 sub-steps per fixed step: one, unless |χ₀| is outside the sliding
+    // band (≥ 4× the threshold) and the error system is stiff there. From a
+    // large χ₀ the uniform observer's correction is (from χ₀ = 1e8 with
+    // k₁ = 6 its eigenvalues lie near −3e4 and −6e4, where a fixed step of
+    // 0.1 ms is unstable). The stiffness estimate is |ψ(χ₀)/χ₀| +
+    // √|rate(χ₀)/χ₀| (the secant slopes bound the linearisation's
+    // eigenvalues within the powers' factor 3/2); above 0.5/h the step is
+    // cut into ⌈2h·stiffness⌉ sub-steps. Near χ₀ = 0, where ⌈x⌋^½'s slope
+    // is unbounded, the sliding phase is stepped as before, and every run of
+    // the decade sweeps (χ₀(0) = 0) keeps one step: their numbers are
+    // unchanged bit for bit (summary.json compared).
+    let substeps = |x0: f64| -> usize {
+        if x0.abs() < 4.0 * threshold {
+            return 1;
+        }
+        let stiffness = (observer.correction_axis(axis, x0) / x0).abs()
+            + (observer.estimate_rate_axis(axis, x0) / x0).abs().sqrt();
+        let ratio = step * stiffness;
+        if ratio > 0.5 {
+            // At most 1e6 sub-steps (a χ₀ near 1e20 at a 1 ms step).
+            (2.0 * ratio).ceil().min(1e6) as usize
+        } else {
+            1
+        }
+    };
     let (enter, leave) = (4.0 * threshold, 8.0 * threshold);
     let size = start[0].abs().max(start[1].abs());
     let horizon = 3.0 * size / beta + 10.0 + OBSERVER_SETTLING_WINDOW;
@@ -221,7 +249,15 @@ pub fn observer_settling_time(
                 return Ok(Err(NotSettled::FixedStepBudget(t)));
             }
             fixed_steps += 1;
-            x = rk4_step(fixed, t, &x, step);
+            let n = substeps(x[0]);
+            if n == 1 {
+                x = rk4_step(fixed, t, &x, step);
+            } else {
+                let h = step / n as f64;
+                for k in 0..n {
+                    x = rk4_step(fixed, t + k as f64 * h, &x, h);
+                }
+            }
             t += step;
             if !x.iter().all(|v| v.is_finite()) {
                 return Ok(Err(NotSettled::NonFinite(t)));

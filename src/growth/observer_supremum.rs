@@ -15,14 +15,19 @@ use crate::sim::SimulationError;
 
 use super::{observer_settling_time, ObserverErrorSweep};
 
+/// The largest |e| of a [`SupremumGrid`]'s magnitudes 10^e: far inside the
+/// f64 range, so that no start is rounded to 0 or ∞.
+pub const MAX_EXPONENT: i32 = 100;
+
 /// The grid of the supremum: `phases` phases φ = 2πj/`phases` of
 /// ḋ = κ cos(ωt + φ), and each observer state from {0} ∪ {±10^e : e in
 /// `exponents`}, every pair but (0, 0).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SupremumGrid {
-    /// The number of evenly spaced phases (at least 1).
+    /// The number of evenly spaced phases (even, at least 2).
     pub phases: usize,
-    /// The decades e of the initial magnitudes 10^e (not empty).
+    /// The decades e of the initial magnitudes 10^e (not empty, distinct,
+    /// |e| ≤ [`MAX_EXPONENT`]).
     pub exponents: Vec<i32>,
 }
 
@@ -45,11 +50,12 @@ impl SupremumGrid {
     }
 
     /// The initial states (χ₀(0), χ₁(0)), in grid order: χ₀ outer, χ₁
-    /// inner, each 0 then +10^e and −10^e by increasing e; of each pair x,
-    /// −x only the one with χ₁ > 0, or χ₁ = 0 and χ₀ > 0. The error system
-    /// is odd (ψ and the estimate rate are odd, and ḋ(t; φ + π) = −ḋ(t; φ)),
-    /// so −x at φ settles as x at φ + π, which the grid's even phase count
-    /// holds.
+    /// inner, each 0 then +10^e and −10^e in the order of `exponents`; of
+    /// each pair x, −x only the one with χ₁ > 0, or χ₁ = 0 and χ₀ > 0. The
+    /// error system is odd (ψ and the estimate rate are odd, and
+    /// ḋ(t; φ + π) = −ḋ(t; φ)), so −x at φ settles as x at φ + π up to the
+    /// rounding of the cosine (measured within 2 steps), and the grid's even
+    /// phase count holds φ + π beside φ.
     pub fn starts(&self) -> Vec<[f64; 2]> {
         let mut values = vec![0.0];
         for &e in &self.exponents {
@@ -69,19 +75,30 @@ impl SupremumGrid {
     }
 }
 
-/// The supremum of [`observer_settling_time`] over a [`SupremumGrid`].
+/// The run of a [`SupremumGrid`] that settled last.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct WorstRun {
+    /// Its settling time (s).
+    pub time: f64,
+    /// Its φ (rad).
+    pub phase: f64,
+    /// Its (χ₀(0), χ₁(0)).
+    pub start: [f64; 2],
+}
+
+/// The supremum of [`observer_settling_time`] over a [`SupremumGrid`]: a
+/// lower bound of the supremum over every phase and start, the tighter the
+/// finer the grid.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ObserverSupremum {
-    /// The largest settling time of the settled runs (s); 0 if none settled.
-    pub time: f64,
-    /// φ (rad) of the run that reached it (the first in grid order).
-    pub phase: f64,
-    /// (χ₀(0), χ₁(0)) of that run.
-    pub start: [f64; 2],
+    /// The settled run with the largest time, the first in grid order among
+    /// equal ones; `None` if no run settled.
+    pub worst: Option<WorstRun>,
     /// The runs in the grid.
     pub runs: usize,
-    /// The largest time over the decade sweep's own starts (φ = 0,
-    /// χ₀(0) = 0, χ₁(0) > 0): what one phase and one direction show.
+    /// The largest time of the grid's starts along the decade sweep's
+    /// direction (φ = 0, χ₀(0) = 0, χ₁(0) > 0), at the grid's step; 0 if
+    /// none of them settled.
     pub one_direction: f64,
     /// The runs that did not settle: phase, start and why.
     pub unsettled: Vec<String>,
@@ -90,7 +107,9 @@ pub struct ObserverSupremum {
 /// Runs `sweep`'s error system (its observer, axis, κ, ω, threshold and
 /// step; its `phase` and `decades` are replaced by the grid's) from every
 /// phase and start of `grid`, in parallel, and returns the largest settling
-/// time with the phase and start where it is reached. The outcome does not
+/// time with the phase and start where it is reached. Invalid grids (see
+/// [`SupremumGrid`]) are a parameter error naming `phases` or `exponents`.
+/// The outcome does not
 /// depend on the thread count: the runs are collected in grid order and the
 /// first largest time wins.
 pub fn observer_supremum(
@@ -111,6 +130,15 @@ pub fn observer_supremum(
             "must name at least one decade",
         )));
     }
+    for (k, &e) in grid.exponents.iter().enumerate() {
+        if !(-MAX_EXPONENT..=MAX_EXPONENT).contains(&e) || grid.exponents[..k].contains(&e) {
+            return Err(SimulationError::Parameter(ParameterError::rule(
+                "exponents",
+                f64::from(e),
+                "each decade once, within -100 ..= 100",
+            )));
+        }
+    }
     let cases: Vec<(f64, [f64; 2])> = grid
         .phase_values()
         .into_iter()
@@ -125,22 +153,23 @@ pub fn observer_supremum(
         .into_iter()
         .collect::<Result<Vec<_>, _>>()?;
     let mut best = ObserverSupremum {
-        time: 0.0,
-        phase: 0.0,
-        start: [0.0, 0.0],
+        worst: None,
         runs: cases.len(),
         one_direction: 0.0,
         unsettled: Vec::new(),
     };
-    let mut found = false;
     for (&(phase, start), outcome) in cases.iter().zip(&outcomes) {
         match outcome {
-            Ok(t) => {
-                if !found || *t > best.time {
-                    (best.time, best.phase, best.start, found) = (*t, phase, start, true);
+            Ok(time) => {
+                if best.worst.is_none_or(|w| *time > w.time) {
+                    best.worst = Some(WorstRun {
+                        time: *time,
+                        phase,
+                        start,
+                    });
                 }
                 if phase == 0.0 && start[0] == 0.0 && start[1] > 0.0 {
-                    best.one_direction = best.one_direction.max(*t);
+                    best.one_direction = best.one_direction.max(*time);
                 }
             }
             Err(why) => best.unsettled.push(format!(

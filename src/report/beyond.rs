@@ -52,8 +52,8 @@ pub const SWEEP_THRESHOLD: f64 = 0.2;
 
 /// The RK4 step of the supremum's grid runs (s): 10× the decade sweeps'
 /// 1e-4, which keeps the 192 runs per axis of [`SupremumGrid::report`] to
-/// about a second of `reproduce`; the largest run is rerun at h/2, h/4 and
-/// 1e-4 beside it.
+/// about 0.35 s of `reproduce` each (2 cores); the largest run is rerun at
+/// h/2, h/4 and 1e-4 beside it.
 pub const SUPREMUM_STEP: f64 = 1e-3;
 
 /// The relative margins of the condition on `axis` at rate bound `rate_bound`
@@ -74,7 +74,8 @@ pub fn condition_margin(
 }
 
 /// The supremum of `sweep`'s settling time over [`SupremumGrid::report`] at
-/// [`SUPREMUM_STEP`], and its largest run again at h/2, h/4 and `sweep.step`.
+/// [`SUPREMUM_STEP`], and its largest run again at h/2, h/4 and `sweep.step`
+/// (none if no run settled).
 pub fn supremum_evidence(sweep: &ObserverErrorSweep) -> Result<SupremumEvidence, SimulationError> {
     let grid = SupremumGrid::report();
     let coarse = ObserverErrorSweep {
@@ -82,17 +83,17 @@ pub fn supremum_evidence(sweep: &ObserverErrorSweep) -> Result<SupremumEvidence,
         ..*sweep
     };
     let supremum = observer_supremum(&coarse, &grid)?;
-    let at_finer_steps = [SUPREMUM_STEP / 2.0, SUPREMUM_STEP / 4.0, sweep.step]
-        .into_iter()
-        .map(|step| {
+    let mut at_finer_steps = Vec::new();
+    if let Some(worst) = supremum.worst {
+        for step in [SUPREMUM_STEP / 2.0, SUPREMUM_STEP / 4.0, sweep.step] {
             let rerun = ObserverErrorSweep {
                 step,
-                phase: supremum.phase,
+                phase: worst.phase,
                 ..*sweep
             };
-            Ok((step, observer_settling_time(&rerun, supremum.start)?.ok()))
-        })
-        .collect::<Result<Vec<_>, SimulationError>>()?;
+            at_finer_steps.push((step, observer_settling_time(&rerun, worst.start)?.ok()));
+        }
+    }
     Ok(SupremumEvidence {
         grid,
         step: SUPREMUM_STEP,

@@ -203,16 +203,20 @@ fn supremum_table(b: &BeyondThePaper) -> String {
                 .iter()
                 .map(|(_, t)| t.map_or("—".to_string(), |v| format!("{v:.3}")))
                 .collect();
+            let (time, phase, start) = match s.worst {
+                Some(w) => (
+                    format!("{:.3}", w.time),
+                    format!("{:.3}", w.phase),
+                    format!("({}, {})", state(w.start[0]), state(w.start[1])),
+                ),
+                None => ("none settled".into(), "—".into(), "—".into()),
+            };
             md.push_str(&format!(
-                "| {} | {} | {:.1} % | {:.1} % | {:.3} | {:.3} | ({}, {}) | {} | {:.3} | {} of {} |\n",
+                "| {} | {} | {:.1} % | {:.1} % | {time} | {phase} | {start} | {} | {:.3} | {} of {} |\n",
                 p.section,
                 i + 1,
                 100.0 * m.switching,
                 100.0 * m.correction,
-                s.time,
-                s.phase,
-                state(s.start[0]),
-                state(s.start[1]),
                 finer.join(", "),
                 s.one_direction,
                 s.unsettled.len(),

@@ -286,7 +286,8 @@ pub struct SupremumEvidence {
     /// The supremum, where and what the decade sweep's direction shows.
     pub supremum: ObserverSupremum,
     /// (step, time) of the supremum's run at h/2, h/4 and the decade
-    /// sweep's step; `None` where it did not settle.
+    /// sweep's step; the time `None` where it did not settle; empty if no
+    /// run of the grid settled.
     pub at_finer_steps: Vec<(f64, Option<f64>)>,
 }
 
