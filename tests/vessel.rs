@@ -6,7 +6,7 @@ use asv_fixed_time::vessel::{
     dissipated_power, is_dissipative, passivity_boundary_speed, Vessel, VesselParams,
 };
 use nalgebra::{SVector, Vector3, Vector6};
-use num_dual::{jacobian, DualSVec64};
+use num_dual::{gradient, jacobian, DualSVec64};
 use proptest::prelude::*;
 
 use crate::alloc_counter::allocations_during;
@@ -109,6 +109,31 @@ proptest! {
         assert_relative_eq!(c, -c.transpose(), epsilon = 0.0);
         let work = nu.dot(&(c * nu));
         prop_assert!(work.abs() <= 1e-12 * (1.0 + nu.norm_squared() * c.amax()), "νᵀCν = {work}");
+    }
+
+    #[test]
+    fn kinetic_energy_is_half_nu_m_nu_and_changes_at_the_power_balance(
+        phi in angle(), nu in vector(3.0), tau in vector(20.0), d in vector(10.0)
+    ) {
+        // ½ Σᵢⱼ Mᵢⱼνᵢνⱼ written out (M from the SymPy-checked mass matrix),
+        // and dE/dt = ∇E·ν̇ by num-dual AD through the generic kinetic_energy
+        // equal to νᵀ(τ − D(ν)ν) + νᵀMRᵀd. Catches a lost or wrong ½ (a
+        // factor 2 or 4, or ½ added) in kinetic_energy.
+        let vessel = Vessel::cybership2();
+        let m = vessel.mass_matrix();
+        let mut written = 0.0;
+        for i in 0..3 {
+            for j in 0..3 {
+                written += 0.5 * m[(i, j)] * nu[i] * nu[j];
+            }
+        }
+        let e = vessel.kinetic_energy(&nu);
+        prop_assert!((e - written).abs() <= 1e-12 * (1.0 + written.abs()), "{e} vs {written}");
+        let (_, grad) = gradient(|x: SVector<DualSVec64<3>, 3>| vessel.kinetic_energy(&x), &nu);
+        let rate = grad.dot(&vessel.acceleration(phi, &nu, &tau, &d));
+        let r = asv_fixed_time::geometry::rotation(phi);
+        let balance = nu.dot(&tau) - dissipated_power(&vessel, &nu) + nu.dot(&(m * r.transpose() * d));
+        prop_assert!((rate - balance).abs() <= 1e-11 * (1.0 + balance.abs()), "{rate} vs {balance}");
     }
 
     #[test]
