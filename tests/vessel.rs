@@ -3,7 +3,8 @@
 
 use approx::assert_relative_eq;
 use asv_fixed_time::vessel::{
-    dissipated_power, is_dissipative, passivity_boundary_speed, Vessel, VesselParams,
+    dissipated_power, failing_speed_along, is_dissipative, passivity_boundary_speed, Vessel,
+    VesselParams,
 };
 use nalgebra::{SVector, Vector3, Vector6};
 use num_dual::{gradient, jacobian, DualSVec64};
@@ -165,7 +166,6 @@ proptest! {
 /// dissipate up to its largest root; the boundary is the sup of that root
 /// (1200 × 1200 directions, ψ ∈ [0, π/2] by the symmetry u → −u).
 fn independent_passivity_boundary() -> f64 {
-    let p = asv_fixed_time::vessel::VesselParams::cybership2();
     let n = 1200;
     let mut worst = 0.0_f64;
     for i in 0..=n {
@@ -174,38 +174,44 @@ fn independent_passivity_boundary() -> f64 {
         for k in 0..2 * n {
             let th = std::f64::consts::PI * k as f64 / n as f64;
             let (s, c) = th.sin_cos();
-            let (u, v, r) = (su, cu * c, cu * s);
-            let q2 = -p.x_u * u * u - p.y_v * v * v - (p.y_r + p.n_v) * v * r - p.n_r * r * r;
-            let q3 = -p.x_abs_u_u * u.abs() * u * u
-                - (p.y_abs_v_v * v.abs() + p.y_abs_r_v * r.abs()) * v * v
-                - (p.y_abs_v_r * v.abs()
-                    + p.y_abs_r_r * r.abs()
-                    + p.n_abs_v_v * v.abs()
-                    + p.n_abs_r_v * r.abs())
-                    * v
-                    * r
-                - (p.n_abs_v_r * v.abs() + p.n_abs_r_r * r.abs()) * r * r;
-            let q4 = -p.x_uuu * u * u * u * u;
-            // Largest root of q4 ρ² + q3 ρ + q2 = 0 with ρ > 0, if the
-            // polynomial is negative somewhere on ρ > 0.
-            let root = if q4 > 1e-15 {
-                let disc = q3 * q3 - 4.0 * q4 * q2;
-                if disc < 0.0 {
-                    0.0
-                } else {
-                    ((-q3 + disc.sqrt()) / (2.0 * q4)).max(0.0)
-                }
-            } else if q3 > 0.0 {
-                (-q2 / q3).max(0.0)
-            } else if q2 < 0.0 || q3 < 0.0 {
-                f64::INFINITY
-            } else {
-                0.0
-            };
-            worst = worst.max(root);
+            worst = worst.max(independent_failing_speed(su, cu * c, cu * s));
         }
     }
     worst
+}
+
+/// Along the unit direction (u, v, r), the largest ρ > 0 at which
+/// q₂ + q₃ρ + q₄ρ² ≤ 0 (0 if none, ∞ if unbounded), with the coefficients
+/// of (12) written out as in [`independent_passivity_boundary`].
+fn independent_failing_speed(u: f64, v: f64, r: f64) -> f64 {
+    let p = asv_fixed_time::vessel::VesselParams::cybership2();
+    let q2 = -p.x_u * u * u - p.y_v * v * v - (p.y_r + p.n_v) * v * r - p.n_r * r * r;
+    let q3 = -p.x_abs_u_u * u.abs() * u * u
+        - (p.y_abs_v_v * v.abs() + p.y_abs_r_v * r.abs()) * v * v
+        - (p.y_abs_v_r * v.abs()
+            + p.y_abs_r_r * r.abs()
+            + p.n_abs_v_v * v.abs()
+            + p.n_abs_r_v * r.abs())
+            * v
+            * r
+        - (p.n_abs_v_r * v.abs() + p.n_abs_r_r * r.abs()) * r * r;
+    let q4 = -p.x_uuu * u * u * u * u;
+    // Largest root of q4 ρ² + q3 ρ + q2 = 0 with ρ > 0, if the
+    // polynomial is negative somewhere on ρ > 0.
+    if q4 > 1e-15 {
+        let disc = q3 * q3 - 4.0 * q4 * q2;
+        if disc < 0.0 {
+            0.0
+        } else {
+            ((-q3 + disc.sqrt()) / (2.0 * q4)).max(0.0)
+        }
+    } else if q3 > 0.0 {
+        (-q2 / q3).max(0.0)
+    } else if q2 < 0.0 || q3 < 0.0 {
+        f64::INFINITY
+    } else {
+        0.0
+    }
 }
 
 /// The boundary speed (regression guard: the value both scans give, 0.3894,
@@ -399,4 +405,92 @@ fn every_field_is_listed_once_under_its_serde_name() {
             "fields() reads {name} elsewhere"
         );
     }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn the_failing_speed_along_a_direction_is_the_closed_form_root(dir in vector(1.0)) {
+        // Every direction with surge (the X_uuu u² term makes the form a
+        // quadratic in ρ), where the boundary's own direction (u = 0) says
+        // nothing: catches a wrong root (−b − √disc), a wrong coefficient
+        // (c, b from the three evaluations) or a flipped branch.
+        prop_assume!(dir.norm() > 1e-3);
+        let w = dir.normalize();
+        prop_assume!(w[0].abs() > 1e-2);
+        let expected = independent_failing_speed(w[0], w[1], w[2]);
+        let got = failing_speed_along(&Vessel::cybership2(), &w).unwrap_or(f64::INFINITY);
+        prop_assert!(
+            (got - expected).abs() <= 1e-9 * (1.0 + expected.abs()),
+            "along {w}: {got} vs {expected}"
+        );
+    }
+
+    #[test]
+    fn the_mass_matrix_check_is_sylvester_on_the_matrix_of_10(
+        coupling in -3.0_f64..3.0, x_g in -0.5_f64..0.5, log_gap in -6.0_f64..0.0, above in any::<bool>(),
+    ) {
+        // n_r_dot put 10^log_gap above or below the value that makes M of
+        // (10) singular, with Y_ṙ = N_v̇ ≠ 0 and x_g ≠ 0.046: validate
+        // accepts exactly where a Cholesky factorisation of M, written out
+        // here from the fields, exists. Catches m x_g − Y_ṙ or I_z − N_ṙ
+        // with a flipped sign and the minor's product read as a sum.
+        let mut p = VesselParams::cybership2();
+        p.x_g = x_g;
+        p.y_r_dot = coupling;
+        p.n_v_dot = coupling;
+        let m22 = p.m - p.y_v_dot;
+        let m23 = p.m * x_g - coupling;
+        let singular = p.i_z - m23 * m23 / m22;
+        let gap = 10f64.powf(log_gap);
+        p.n_r_dot = if above { singular + gap } else { singular - gap };
+        let m = nalgebra::Matrix3::new(
+            p.m - p.x_u_dot, 0.0, 0.0,
+            0.0, p.m - p.y_v_dot, p.m * p.x_g - p.y_r_dot,
+            0.0, p.m * p.x_g - p.n_v_dot, p.i_z - p.n_r_dot,
+        );
+        let positive_definite = m.cholesky().is_some();
+        prop_assert_eq!(positive_definite, !above);
+        prop_assert_eq!(p.validate().is_ok(), positive_definite, "{:?}", p.validate());
+    }
+}
+
+#[test]
+fn the_boundary_scan_returns_the_first_unit_direction_of_its_grid_with_its_speed() {
+    // The scan's grid as its doc states it, walked here: catches a direction
+    // that is not a unit vector (a product of the angles' sines and cosines
+    // read as a sum), a later direction among equal speeds, and a speed that
+    // is not the one along the direction returned; −w fails up to the same
+    // speed (the form is even in ν). Not dissipative at ν = 0 (νᵀDν = 0 is not > 0).
+    let vessel = Vessel::cybership2();
+    let polar = 60;
+    let (speed, direction) = passivity_boundary_speed(&vessel, polar);
+    let speed = speed.unwrap();
+    assert!((direction.norm() - 1.0).abs() < 1e-12, "{direction}");
+    assert_eq!(failing_speed_along(&vessel, &direction), Some(speed));
+    let expected = independent_failing_speed(direction[0], direction[1], direction[2]);
+    assert!((speed - expected).abs() <= 1e-9, "{speed} vs {expected}");
+    let pi = std::f64::consts::PI;
+    let mut first = None;
+    for i in 0..=polar {
+        let theta = pi * i as f64 / polar as f64;
+        for j in 0..2 * polar {
+            let psi = pi * j as f64 / polar as f64;
+            let w = Vector3::new(
+                theta.cos(),
+                theta.sin() * psi.cos(),
+                theta.sin() * psi.sin(),
+            );
+            // The scan's own per-direction speeds (held to the closed form
+            // by the proptest above): w and −w differ in their last bits.
+            if first.is_none() && failing_speed_along(&vessel, &w) == Some(speed) {
+                first = Some(w);
+            }
+        }
+    }
+    assert_eq!(first, Some(direction));
+    let opposite = failing_speed_along(&vessel, &-direction).unwrap();
+    assert!((opposite - speed).abs() <= 1e-12, "{opposite} vs {speed}");
+    assert!(!is_dissipative(&vessel, &Vector3::zeros()));
 }

@@ -11,7 +11,9 @@ mod params;
 mod passivity;
 
 pub use params::VesselParams;
-pub use passivity::{dissipated_power, is_dissipative, passivity_boundary_speed};
+pub use passivity::{
+    dissipated_power, failing_speed_along, is_dissipative, passivity_boundary_speed,
+};
 
 use nalgebra::{Matrix3, Matrix6, RealField, Vector3};
 

@@ -36,9 +36,12 @@ pub fn is_dissipative(vessel: &Vessel, nu: &Vector3<f64>) -> bool {
 }
 
 /// The largest speed ‖ν‖ at which νᵀD(ν)ν ≤ 0 for some direction of a
-/// `polar × 2·polar` grid of unit directions, with the direction where it is
-/// reached. `None` for the speed means dissipation fails at unbounded speed
-/// along some sampled direction.
+/// `polar × 2·polar` grid of unit directions
+/// w = (cos θ, sin θ cos ψ, sin θ sin ψ), θ = πi/`polar` (i = 0 … `polar`),
+/// ψ = πj/`polar` (j = 0 … 2·`polar` − 1), i outer, with the direction where
+/// it is reached (the first in that order among equal speeds; `polar` below
+/// 2 counts as 2). `None` for the speed means dissipation fails at unbounded
+/// speed along some sampled direction (the first such direction).
 pub fn passivity_boundary_speed(vessel: &Vessel, polar: usize) -> (Option<f64>, Vector3<f64>) {
     let polar = polar.max(2);
     let mut worst = 0.0_f64;
@@ -52,7 +55,7 @@ pub fn passivity_boundary_speed(vessel: &Vessel, polar: usize) -> (Option<f64>, 
                 theta.sin() * psi.cos(),
                 theta.sin() * psi.sin(),
             );
-            let speed = largest_failing_speed(vessel, &w);
+            let speed = failing_speed_along(vessel, &w);
             match speed {
                 None => return (None, w),
                 Some(s) if s > worst => {
@@ -66,9 +69,11 @@ pub fn passivity_boundary_speed(vessel: &Vessel, polar: usize) -> (Option<f64>, 
     (Some(worst), worst_direction)
 }
 
-/// Along the ray ρw, the largest ρ ≥ 0 with A + Bρ + Cρ² ≤ 0 (0 if none),
-/// `None` if the quadratic is ≤ 0 for all large ρ.
-fn largest_failing_speed(vessel: &Vessel, w: &Vector3<f64>) -> Option<f64> {
+/// Along the ray ν = ρw (w a unit direction), the largest ρ ≥ 0 with
+/// A(w) + B(w)ρ + C(w)ρ² ≤ 0, where νᵀD(ν)ν = ρ²(A + Bρ + Cρ²) (0 if there
+/// is none); `None` if the quadratic is ≤ 0 for all large ρ (dissipation
+/// fails at unbounded speed).
+pub fn failing_speed_along(vessel: &Vessel, w: &Vector3<f64>) -> Option<f64> {
     // Exact polynomial coefficients from three evaluations of the form.
     let form = |rho: f64| {
         if rho == 0.0 {
