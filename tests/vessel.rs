@@ -184,6 +184,32 @@ fn independent_passivity_boundary() -> f64 {
 /// q₂ + q₃ρ + q₄ρ² ≤ 0 (0 if none, ∞ if unbounded), with the coefficients
 /// of (12) written out as in [`independent_passivity_boundary`].
 fn independent_failing_speed(u: f64, v: f64, r: f64) -> f64 {
+    let (q2, q3, q4) = independent_form_coefficients(u, v, r);
+    // Largest root of q4 ρ² + q3 ρ + q2 = 0 with ρ > 0, if the
+    // polynomial is negative somewhere on ρ > 0.
+    if q4 > 1e-15 {
+        let disc = q3 * q3 - 4.0 * q4 * q2;
+        if disc < 0.0 {
+            0.0
+        } else if q3 <= 0.0 {
+            ((-q3 + disc.sqrt()) / (2.0 * q4)).max(0.0)
+        } else {
+            // The product of the roots is q2/q4: the larger one without
+            // the cancellation of −q3 + √disc.
+            ((2.0 * q2) / (-q3 - disc.sqrt())).max(0.0)
+        }
+    } else if q3 > 0.0 {
+        (-q2 / q3).max(0.0)
+    } else if q2 < 0.0 || q3 < 0.0 {
+        f64::INFINITY
+    } else {
+        0.0
+    }
+}
+
+/// (q₂, q₃, q₄) of νᵀD(ν)ν = ρ²q₂ + ρ³q₃ + ρ⁴q₄ along the unit direction
+/// (u, v, r), from the coefficients of (12).
+fn independent_form_coefficients(u: f64, v: f64, r: f64) -> (f64, f64, f64) {
     let p = asv_fixed_time::vessel::VesselParams::cybership2();
     let q2 = -p.x_u * u * u - p.y_v * v * v - (p.y_r + p.n_v) * v * r - p.n_r * r * r;
     let q3 = -p.x_abs_u_u * u.abs() * u * u
@@ -196,22 +222,7 @@ fn independent_failing_speed(u: f64, v: f64, r: f64) -> f64 {
             * r
         - (p.n_abs_v_r * v.abs() + p.n_abs_r_r * r.abs()) * r * r;
     let q4 = -p.x_uuu * u * u * u * u;
-    // Largest root of q4 ρ² + q3 ρ + q2 = 0 with ρ > 0, if the
-    // polynomial is negative somewhere on ρ > 0.
-    if q4 > 1e-15 {
-        let disc = q3 * q3 - 4.0 * q4 * q2;
-        if disc < 0.0 {
-            0.0
-        } else {
-            ((-q3 + disc.sqrt()) / (2.0 * q4)).max(0.0)
-        }
-    } else if q3 > 0.0 {
-        (-q2 / q3).max(0.0)
-    } else if q2 < 0.0 || q3 < 0.0 {
-        f64::INFINITY
-    } else {
-        0.0
-    }
+    (q2, q3, q4)
 }
 
 /// The boundary speed (regression guard: the value both scans give, 0.3894,
@@ -415,15 +426,30 @@ proptest! {
         // Every direction with surge (the X_uuu u² term makes the form a
         // quadratic in ρ), where the boundary's own direction (u = 0) says
         // nothing: catches a wrong root (−b − √disc), a wrong coefficient
-        // (c, b from the three evaluations) or a flipped branch.
+        // (c, b from the three evaluations) or a flipped branch. It also
+        // found −b + √disc losing seven digits where b > 0 and C ∝ u⁴ is
+        // small (both sides now take the root from the product of the
+        // roots there; the exact root of the saved case, 0.0204928687371,
+        // by 50-digit arithmetic, is what both give).
         prop_assume!(dir.norm() > 1e-3);
         let w = dir.normalize();
         prop_assume!(w[0].abs() > 1e-2);
         let expected = independent_failing_speed(w[0], w[1], w[2]);
         let got = failing_speed_along(&Vessel::cybership2(), &w).unwrap_or(f64::INFINITY);
+        // The scan reads its coefficients off three evaluations of the
+        // form, each rounded to about 64 ulps of the largest damping term
+        // (|Y_|v|v|| = 36.5); a coefficient error δ moves the root by
+        // δ(1 + ρ + ρ²)/|q₃ + 2q₄ρ|, which is large near a double root.
+        let (_, q3, q4) = independent_form_coefficients(w[0], w[1], w[2]);
+        let delta = 64.0 * f64::EPSILON * 36.5;
+        let tolerance = if expected.is_finite() && expected > 0.0 {
+            delta * (1.0 + expected + expected * expected) / (q3 + 2.0 * q4 * expected).abs()
+        } else {
+            0.0
+        };
         prop_assert!(
-            (got - expected).abs() <= 1e-9 * (1.0 + expected.abs()),
-            "along {w}: {got} vs {expected}"
+            got == expected || (got - expected).abs() <= tolerance + 1e-12,
+            "along {w}: {got} vs {expected} (tolerance {tolerance})"
         );
     }
 

@@ -93,7 +93,15 @@ pub fn failing_speed_along(vessel: &Vessel, w: &Vector3<f64>) -> Option<f64> {
         if disc < 0.0 {
             Some(0.0)
         } else {
-            Some(((-b + disc.sqrt()) / (2.0 * c)).max(0.0))
+            // The larger root without cancellation: where b > 0, −b + √disc
+            // loses the digits of 4ac (seven of them from a direction of
+            // small surge, where C ∝ u⁴), so it is 2a/(−b − √disc) there.
+            let root = if b <= 0.0 {
+                (-b + disc.sqrt()) / (2.0 * c)
+            } else {
+                (2.0 * a) / (-b - disc.sqrt())
+            };
+            Some(root.max(0.0))
         }
     } else if c < -tiny {
         // The quadratic is negative for all large ρ: dissipation fails at unbounded speed.
