@@ -1059,3 +1059,41 @@ fn the_noise_stream_is_bias_plus_std_times_the_seeded_normals() {
         }
     }
 }
+
+/// The measurement offset in the closed loop's right-hand side, η and ν
+/// both: the law's τ from the true state x with offset o is the τ of the
+/// offset-free right-hand side at the state whose η and ν are x's plus o
+/// (the law reads only the measurement, the desired state and its own
+/// state), bit for bit, and unlike the τ at x itself; the plant's part of ẋ
+/// is that of the true state (η̇ = R(ψ)ν of x). `unpack_measured` hands out
+/// η + o and ν + o. Catches an offset subtracted, or added to ν's place
+/// from η's, in either (cargo-mutants: `y.nu += …` → `-=` survived in both;
+/// the bias test above moves η only).
+#[test]
+fn a_measurement_offset_reaches_the_law_as_eta_plus_o_and_nu_plus_o() {
+    for name in ["ismc-case1", "ftdo-ismc", "ftuo-ismc"] {
+        let sc = Scenario::preset(name).unwrap();
+        let built = sc.build().unwrap();
+        let cl = built.closed_loop();
+        let x = cl.initial_state(&sc.initial);
+        let o = [0.05, -0.04, 0.03, 0.2, -0.1, 0.07];
+        let mut shifted = x;
+        for i in 0..6 {
+            shifted[i] += o[i];
+        }
+        let t = 0.3;
+        let (dx, tau) = cl.rhs_measured(t, &x, Some(&o));
+        let (_, tau_shifted) = cl.rhs(t, &shifted);
+        let (_, tau_true) = cl.rhs(t, &x);
+        assert_eq!(tau, tau_shifted, "{name}");
+        assert_ne!(tau, tau_true, "{name}");
+        let (true_dx, _) = cl.rhs(t, &x);
+        let eta_dot = Vector3::new(dx[0], dx[1], dx[2]);
+        let true_eta_dot = Vector3::new(true_dx[0], true_dx[1], true_dx[2]);
+        assert_eq!(eta_dot, true_eta_dot, "{name}: η̇ is the true state's");
+        let (y, _, _) = cl.unpack_measured(t, &x, Some(&o));
+        let (y_true, _, _) = cl.unpack(t, &x);
+        assert_eq!(y.eta, y_true.eta + Vector3::new(o[0], o[1], o[2]), "{name}");
+        assert_eq!(y.nu, y_true.nu + Vector3::new(o[3], o[4], o[5]), "{name}");
+    }
+}
