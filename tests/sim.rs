@@ -1097,3 +1097,63 @@ fn a_measurement_offset_reaches_the_law_as_eta_plus_o_and_nu_plus_o() {
         assert_eq!(y.nu, y_true.nu + Vector3::new(o[3], o[4], o[5]), "{name}");
     }
 }
+
+/// The recorded lumped disturbance's rate Φ̇ (which Assumption 2's sup|Φ̇|
+/// is measured from) is the time derivative of the recorded Φ along the
+/// closed loop: a central difference of Φ at x ± δẋ, t ± δ (δ = 1e-6; Φ
+/// depends on the state through ψ and ν only, so this is dΦ/dt to O(δ²),
+/// also where τ switches), at four states along each run, away from ν = 0. Catches a
+/// sign of the S(r) term or of the Jacobian term, or ḋ dropped
+/// (cargo-mutants: three such mutants survived).
+#[test]
+fn the_lumped_disturbance_rate_is_the_derivative_of_the_lumped_disturbance() {
+    for name in ["ismc-case1", "ftdo-ismc", "ftuo-ismc"] {
+        let sc = Scenario::preset(name).unwrap();
+        let built = sc.build().unwrap();
+        let cl = built.closed_loop();
+        let mut x = cl.initial_state(&sc.initial);
+        let (h, delta) = (1e-3, 1e-6);
+        for k in 0..2000 {
+            let t = k as f64 * h;
+            // Not at t = 0, where ν = 0 sits on the kinks of |u|, |v|, |r|.
+            if k % 500 == 250 {
+                let (dx, _) = cl.rhs(t, &x);
+                let s = cl.sample(t, &x);
+                let plus = cl.sample(t + delta, &(x + dx * delta));
+                let minus = cl.sample(t - delta, &(x - dx * delta));
+                let fd = (plus.lumped_disturbance - minus.lumped_disturbance) / (2.0 * delta);
+                let gap = (fd - s.lumped_disturbance_rate).amax();
+                assert!(
+                    gap <= 1e-6 * (1.0 + s.lumped_disturbance_rate.amax()),
+                    "{name}, t = {t}: {fd} vs {}",
+                    s.lumped_disturbance_rate
+                );
+            }
+            x = cl.step(t, &x, h);
+        }
+    }
+}
+
+/// A state at the divergence bound is not beyond it: a run whose largest
+/// initial |component| equals the bound passes the check at t = 0 (any
+/// divergence comes later). Catches `>` read as `>=` in the bound's check.
+#[test]
+fn a_state_exactly_at_the_divergence_bound_has_not_diverged() {
+    let sc = Scenario::preset("ismc-case1").unwrap();
+    let built = sc.build().unwrap();
+    let x0 = built.closed_loop().initial_state(&sc.initial);
+    let bound = x0.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    assert!(bound > 0.0);
+    let config = SimConfig {
+        horizon: sc.sim.step,
+        divergence_bound: bound,
+        ..sc.sim
+    };
+    match sc.run_with(&config) {
+        Ok(_) => {}
+        Err(SimulationError::Diverged { time, .. }) => {
+            assert!(time > 0.0, "diverged at t = {time}")
+        }
+        Err(other) => panic!("{other}"),
+    }
+}
