@@ -184,7 +184,12 @@ fn independent_passivity_boundary() -> f64 {
 /// q₂ + q₃ρ + q₄ρ² ≤ 0 (0 if none, ∞ if unbounded), with the coefficients
 /// of (12) written out as in [`independent_passivity_boundary`].
 fn independent_failing_speed(u: f64, v: f64, r: f64) -> f64 {
-    let (q2, q3, q4) = independent_form_coefficients(u, v, r);
+    independent_failing_speed_of(&VesselParams::cybership2(), u, v, r)
+}
+
+/// [`independent_failing_speed`] for the vessel of `p`.
+fn independent_failing_speed_of(p: &VesselParams, u: f64, v: f64, r: f64) -> f64 {
+    let (q2, q3, q4) = independent_form_coefficients(p, u, v, r);
     // Largest root of q4 ρ² + q3 ρ + q2 = 0 with ρ > 0, if the
     // polynomial is negative somewhere on ρ > 0.
     if q4 > 1e-15 {
@@ -209,8 +214,7 @@ fn independent_failing_speed(u: f64, v: f64, r: f64) -> f64 {
 
 /// (q₂, q₃, q₄) of νᵀD(ν)ν = ρ²q₂ + ρ³q₃ + ρ⁴q₄ along the unit direction
 /// (u, v, r), from the coefficients of (12).
-fn independent_form_coefficients(u: f64, v: f64, r: f64) -> (f64, f64, f64) {
-    let p = asv_fixed_time::vessel::VesselParams::cybership2();
+fn independent_form_coefficients(p: &VesselParams, u: f64, v: f64, r: f64) -> (f64, f64, f64) {
     let q2 = -p.x_u * u * u - p.y_v * v * v - (p.y_r + p.n_v) * v * r - p.n_r * r * r;
     let q3 = -p.x_abs_u_u * u.abs() * u * u
         - (p.y_abs_v_v * v.abs() + p.y_abs_r_v * r.abs()) * v * v
@@ -440,7 +444,7 @@ proptest! {
         // form, each rounded to about 64 ulps of the largest damping term
         // (|Y_|v|v|| = 36.5); a coefficient error δ moves the root by
         // δ(1 + ρ + ρ²)/|q₃ + 2q₄ρ|, which is large near a double root.
-        let (_, q3, q4) = independent_form_coefficients(w[0], w[1], w[2]);
+        let (_, q3, q4) = independent_form_coefficients(&VesselParams::cybership2(), w[0], w[1], w[2]);
         let delta = 64.0 * f64::EPSILON * 36.5;
         let tolerance = if expected.is_finite() && expected > 0.0 {
             delta * (1.0 + expected + expected * expected) / (q3 + 2.0 * q4 * expected).abs()
@@ -450,6 +454,33 @@ proptest! {
         prop_assert!(
             got == expected || (got - expected).abs() <= tolerance + 1e-12,
             "along {w}: {got} vs {expected} (tolerance {tolerance})"
+        );
+    }
+
+    #[test]
+    fn the_failing_speed_with_negative_quadratic_surge_damping_is_the_closed_form_root(
+        dir in vector(1.0), x_abs_u_u in 0.5_f64..5.0,
+    ) {
+        // X_|u|u > 0 (a vessel whose quadratic surge damping pushes): along
+        // directions of mostly surge the form's ρ³ coefficient is negative,
+        // the branch (−b + √disc)/(2c) that CyberShip II never takes.
+        prop_assume!(dir.norm() > 1e-3);
+        let w = dir.normalize();
+        prop_assume!(w[0].abs() > 0.5);
+        let mut p = VesselParams::cybership2();
+        p.x_abs_u_u = x_abs_u_u;
+        let (_, q3, q4) = independent_form_coefficients(&p, w[0], w[1], w[2]);
+        let expected = independent_failing_speed_of(&p, w[0], w[1], w[2]);
+        let got = failing_speed_along(&Vessel::new(p).unwrap(), &w).unwrap_or(f64::INFINITY);
+        let delta = 64.0 * f64::EPSILON * 36.5;
+        let tolerance = if expected.is_finite() && expected > 0.0 {
+            delta * (1.0 + expected + expected * expected) / (q3 + 2.0 * q4 * expected).abs()
+        } else {
+            0.0
+        };
+        prop_assert!(
+            got == expected || (got - expected).abs() <= tolerance + 1e-12,
+            "along {w}, X_|u|u = {x_abs_u_u}: {got} vs {expected} (q3 = {q3})"
         );
     }
 
@@ -499,6 +530,7 @@ fn the_boundary_scan_returns_the_first_unit_direction_of_its_grid_with_its_speed
     assert!((speed - expected).abs() <= 1e-9, "{speed} vs {expected}");
     let pi = std::f64::consts::PI;
     let mut first = None;
+    let mut largest = 0.0_f64;
     for i in 0..=polar {
         let theta = pi * i as f64 / polar as f64;
         for j in 0..2 * polar {
@@ -510,11 +542,16 @@ fn the_boundary_scan_returns_the_first_unit_direction_of_its_grid_with_its_speed
             );
             // The scan's own per-direction speeds (held to the closed form
             // by the proptest above): w and −w differ in their last bits.
-            if first.is_none() && failing_speed_along(&vessel, &w) == Some(speed) {
+            let along = failing_speed_along(&vessel, &w).unwrap();
+            largest = largest.max(along);
+            if first.is_none() && along == speed {
                 first = Some(w);
             }
         }
     }
+    // The largest over the whole grid (w and −w differ in their last bits:
+    // a scan over half the ψ range returns the smaller of a pair).
+    assert_eq!(speed, largest);
     assert_eq!(first, Some(direction));
     let opposite = failing_speed_along(&vessel, &-direction).unwrap();
     assert!((opposite - speed).abs() <= 1e-12, "{opposite} vs {speed}");
