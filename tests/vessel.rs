@@ -192,7 +192,10 @@ fn independent_failing_speed_of(p: &VesselParams, u: f64, v: f64, r: f64) -> f64
     let (q2, q3, q4) = independent_form_coefficients(p, u, v, r);
     // Largest root of q4 ρ² + q3 ρ + q2 = 0 with ρ > 0, if the
     // polynomial is negative somewhere on ρ > 0.
-    if q4 > 1e-15 {
+    if q4 < -1e-15 {
+        // Negative for all large ρ: dissipation fails at unbounded speed.
+        f64::INFINITY
+    } else if q4 > 1e-15 {
         let disc = q3 * q3 - 4.0 * q4 * q2;
         if disc < 0.0 {
             0.0
@@ -459,16 +462,21 @@ proptest! {
 
     #[test]
     fn the_failing_speed_with_negative_quadratic_surge_damping_is_the_closed_form_root(
-        dir in vector(1.0), x_abs_u_u in 0.5_f64..5.0,
+        dir in vector(1.0), x_abs_u_u in 0.5_f64..5.0, cubic_pushes in any::<bool>(),
     ) {
         // X_|u|u > 0 (a vessel whose quadratic surge damping pushes): along
         // directions of mostly surge the form's ρ³ coefficient is negative,
-        // the branch (−b + √disc)/(2c) that CyberShip II never takes.
+        // the branch (−b + √disc)/(2c) that CyberShip II never takes; with
+        // X_uuu > 0 as well the ρ⁴ coefficient is negative and dissipation
+        // fails at unbounded speed (`None`).
         prop_assume!(dir.norm() > 1e-3);
         let w = dir.normalize();
         prop_assume!(w[0].abs() > 0.5);
         let mut p = VesselParams::cybership2();
         p.x_abs_u_u = x_abs_u_u;
+        if cubic_pushes {
+            p.x_uuu = -p.x_uuu;
+        }
         let (_, q3, q4) = independent_form_coefficients(&p, w[0], w[1], w[2]);
         let expected = independent_failing_speed_of(&p, w[0], w[1], w[2]);
         let got = failing_speed_along(&Vessel::new(p).unwrap(), &w).unwrap_or(f64::INFINITY);
