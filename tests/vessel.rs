@@ -493,6 +493,35 @@ proptest! {
     }
 
     #[test]
+    fn the_failing_speed_without_surge_is_the_closed_form_root_for_any_damping_signs(
+        psi in 0.0_f64..std::f64::consts::TAU, linear in -1.0_f64..1.0, quadratic in 0usize..3,
+    ) {
+        // Along u = 0 the form has no ρ⁴ term, so its branches for a linear
+        // or constant A + Bρ decide: sway–yaw's linear damping scaled by
+        // `linear` (A of either sign), its quadratic damping by −1, 0 or 1
+        // (B < 0, B = 0, B > 0). Catches the B ≤ 0 branches' tests
+        // (`a > 0 && b >= −tiny`) read another way.
+        let w = Vector3::new(0.0, psi.cos(), psi.sin());
+        let mut p = VesselParams::cybership2();
+        let q = [-1.0, 0.0, 1.0][quadratic];
+        for (name, value) in p.fields_mut() {
+            if ["y_v", "y_r", "n_v", "n_r"].contains(&name) {
+                *value *= linear;
+            } else if name.starts_with("y_abs") || name.starts_with("n_abs") {
+                *value *= q;
+            }
+        }
+        let expected = independent_failing_speed_of(&p, w[0], w[1], w[2]);
+        let (a, b, _) = independent_form_coefficients(&p, w[0], w[1], w[2]);
+        prop_assume!(a.abs() > 1e-9 && (b == 0.0 || b.abs() > 1e-9));
+        let got = failing_speed_along(&Vessel::new(p).unwrap(), &w).unwrap_or(f64::INFINITY);
+        prop_assert!(
+            got == expected || (got - expected).abs() <= 1e-12 * (1.0 + expected),
+            "along {w}, A = {a}, B = {b}: {got} vs {expected}"
+        );
+    }
+
+    #[test]
     fn the_mass_matrix_check_is_sylvester_on_the_matrix_of_10(
         coupling in -3.0_f64..3.0, x_g in -0.5_f64..0.5, log_gap in -6.0_f64..0.0, above in any::<bool>(),
     ) {
