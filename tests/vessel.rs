@@ -515,10 +515,12 @@ proptest! {
         let (a, b, _) = independent_form_coefficients(&p, w[0], w[1], w[2]);
         prop_assume!(a.abs() > 1e-9 && (b == 0.0 || b.abs() > 1e-9));
         let got = failing_speed_along(&Vessel::new(p).unwrap(), &w).unwrap_or(f64::INFINITY);
-        prop_assert!(
-            got == expected || (got - expected).abs() <= 1e-12 * (1.0 + expected),
-            "along {w}, A = {a}, B = {b}: {got} vs {expected}"
-        );
+        let agree = if expected.is_finite() {
+            (got - expected).abs() <= 1e-12 * (1.0 + expected)
+        } else {
+            got == expected
+        };
+        prop_assert!(agree, "along {w}, A = {a}, B = {b}: {got} vs {expected}");
     }
 
     #[test]
