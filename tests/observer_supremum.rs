@@ -208,9 +208,12 @@ fn first_largest(runs: &[(f64, f64, [f64; 2])]) -> (f64, f64, [f64; 2]) {
 #[test]
 fn the_supremum_is_the_largest_run_of_its_grid_with_its_phase_and_start() {
     let gains = UniformObserverGains::matching(&ObserverGains::section_5_2()).unwrap();
+    // The template's own phase, 1 rad, is not one of the grid's: the grid
+    // replaces it (a run that kept it would settle elsewhere).
     let s = ObserverErrorSweep {
         kappa: 0.9 * std::f64::consts::PI,
         omega: 0.1 * std::f64::consts::PI,
+        phase: 1.0,
         ..sweep(ObserverLaw::Uniform(gains), 0, 0.2, 1e-3)
     };
     let grid = SupremumGrid {
