@@ -1118,6 +1118,15 @@ fn the_lumped_disturbance_rate_is_the_derivative_of_the_lumped_disturbance() {
             // Not at t = 0, where ν = 0 sits on the kinks of |u|, |v|, |r|.
             if k % 500 == 250 {
                 let (dx, _) = cl.rhs(t, &x);
+                // The premise: no component of ν crosses 0 (a kink of |·|)
+                // within x ± δẋ.
+                for i in 0..3 {
+                    assert!(
+                        x[3 + i].abs() > 1e3 * delta * dx[3 + i].abs(),
+                        "{name}, t = {t}: ν[{i}] = {} is at a kink",
+                        x[3 + i]
+                    );
+                }
                 let s = cl.sample(t, &x);
                 let plus = cl.sample(t + delta, &(x + dx * delta));
                 let minus = cl.sample(t - delta, &(x - dx * delta));

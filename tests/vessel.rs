@@ -449,11 +449,15 @@ proptest! {
         // δ(1 + ρ + ρ²)/|q₃ + 2q₄ρ|, which is large near a double root.
         let (_, q3, q4) = independent_form_coefficients(&VesselParams::cybership2(), w[0], w[1], w[2]);
         let delta = 64.0 * f64::EPSILON * 36.5;
+        // Near a double root the first-order shift is capped by the
+        // square-root one, 2√(δ(1 + ρ + ρ²)/q₄).
         let tolerance = if expected.is_finite() && expected > 0.0 {
-            delta * (1.0 + expected + expected * expected) / (q3 + 2.0 * q4 * expected).abs()
+            let shift = delta * (1.0 + expected + expected * expected);
+            (shift / (q3 + 2.0 * q4 * expected).abs()).min(2.0 * (shift / q4.abs()).sqrt())
         } else {
             0.0
         };
+        prop_assert!(tolerance.is_finite(), "tolerance {tolerance} along {w}");
         prop_assert!(
             got == expected || (got - expected).abs() <= tolerance + 1e-12,
             "along {w}: {got} vs {expected} (tolerance {tolerance})"
@@ -481,11 +485,15 @@ proptest! {
         let expected = independent_failing_speed_of(&p, w[0], w[1], w[2]);
         let got = failing_speed_along(&Vessel::new(p).unwrap(), &w).unwrap_or(f64::INFINITY);
         let delta = 64.0 * f64::EPSILON * 36.5;
+        // Near a double root the first-order shift is capped by the
+        // square-root one, 2√(δ(1 + ρ + ρ²)/q₄).
         let tolerance = if expected.is_finite() && expected > 0.0 {
-            delta * (1.0 + expected + expected * expected) / (q3 + 2.0 * q4 * expected).abs()
+            let shift = delta * (1.0 + expected + expected * expected);
+            (shift / (q3 + 2.0 * q4 * expected).abs()).min(2.0 * (shift / q4.abs()).sqrt())
         } else {
             0.0
         };
+        prop_assert!(tolerance.is_finite(), "tolerance {tolerance} along {w}");
         prop_assert!(
             got == expected || (got - expected).abs() <= tolerance + 1e-12,
             "along {w}, X_|u|u = {x_abs_u_u}: {got} vs {expected} (q3 = {q3})"

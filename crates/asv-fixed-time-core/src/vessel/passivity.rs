@@ -101,7 +101,8 @@ pub fn failing_speed_along(vessel: &Vessel, w: &Vector3<f64>) -> Option<f64> {
             } else {
                 (2.0 * a) / (-b - disc.sqrt())
             };
-            Some(root.max(0.0))
+            // A root at or below 0 (−0.0 from a = −0) is 0.
+            Some(if root > 0.0 { root } else { 0.0 })
         }
     } else if c < -tiny {
         // The quadratic is negative for all large ρ: dissipation fails at unbounded speed.
