@@ -215,6 +215,21 @@ fn independent_failing_speed_of(p: &VesselParams, u: f64, v: f64, r: f64) -> f64
     }
 }
 
+/// How far the scan's root along `w` may lie from the closed form's
+/// `expected` (0 where that is 0 or unbounded, compared exactly): the scan
+/// reads its coefficients off three evaluations of the form, each rounded to
+/// about 64 ulps of the largest damping term (|Y_|v|v|| = 36.5); a
+/// coefficient error δ moves the root by δ(1 + ρ + ρ²)/|q₃ + 2q₄ρ|, capped
+/// near a double root by the square-root shift 2√(δ(1 + ρ + ρ²)/q₄).
+fn root_tolerance(p: &VesselParams, w: &Vector3<f64>, expected: f64) -> f64 {
+    if !(expected.is_finite() && expected > 0.0) {
+        return 0.0;
+    }
+    let (_, q3, q4) = independent_form_coefficients(p, w[0], w[1], w[2]);
+    let shift = 64.0 * f64::EPSILON * 36.5 * (1.0 + expected + expected * expected);
+    (shift / (q3 + 2.0 * q4 * expected).abs()).min(2.0 * (shift / q4.abs()).sqrt())
+}
+
 /// (q₂, q₃, q₄) of νᵀD(ν)ν = ρ²q₂ + ρ³q₃ + ρ⁴q₄ along the unit direction
 /// (u, v, r), from the coefficients of (12).
 fn independent_form_coefficients(p: &VesselParams, u: f64, v: f64, r: f64) -> (f64, f64, f64) {
@@ -443,20 +458,7 @@ proptest! {
         prop_assume!(w[0].abs() > 1e-2);
         let expected = independent_failing_speed(w[0], w[1], w[2]);
         let got = failing_speed_along(&Vessel::cybership2(), &w).unwrap_or(f64::INFINITY);
-        // The scan reads its coefficients off three evaluations of the
-        // form, each rounded to about 64 ulps of the largest damping term
-        // (|Y_|v|v|| = 36.5); a coefficient error δ moves the root by
-        // δ(1 + ρ + ρ²)/|q₃ + 2q₄ρ|, which is large near a double root.
-        let (_, q3, q4) = independent_form_coefficients(&VesselParams::cybership2(), w[0], w[1], w[2]);
-        let delta = 64.0 * f64::EPSILON * 36.5;
-        // Near a double root the first-order shift is capped by the
-        // square-root one, 2√(δ(1 + ρ + ρ²)/q₄).
-        let tolerance = if expected.is_finite() && expected > 0.0 {
-            let shift = delta * (1.0 + expected + expected * expected);
-            (shift / (q3 + 2.0 * q4 * expected).abs()).min(2.0 * (shift / q4.abs()).sqrt())
-        } else {
-            0.0
-        };
+        let tolerance = root_tolerance(&VesselParams::cybership2(), &w, expected);
         prop_assert!(tolerance.is_finite(), "tolerance {tolerance} along {w}");
         prop_assert!(
             got == expected || (got - expected).abs() <= tolerance + 1e-12,
@@ -481,18 +483,10 @@ proptest! {
         if cubic_pushes {
             p.x_uuu = -p.x_uuu;
         }
-        let (_, q3, q4) = independent_form_coefficients(&p, w[0], w[1], w[2]);
+        let (_, q3, _) = independent_form_coefficients(&p, w[0], w[1], w[2]);
         let expected = independent_failing_speed_of(&p, w[0], w[1], w[2]);
+        let tolerance = root_tolerance(&p, &w, expected);
         let got = failing_speed_along(&Vessel::new(p).unwrap(), &w).unwrap_or(f64::INFINITY);
-        let delta = 64.0 * f64::EPSILON * 36.5;
-        // Near a double root the first-order shift is capped by the
-        // square-root one, 2√(δ(1 + ρ + ρ²)/q₄).
-        let tolerance = if expected.is_finite() && expected > 0.0 {
-            let shift = delta * (1.0 + expected + expected * expected);
-            (shift / (q3 + 2.0 * q4 * expected).abs()).min(2.0 * (shift / q4.abs()).sqrt())
-        } else {
-            0.0
-        };
         prop_assert!(tolerance.is_finite(), "tolerance {tolerance} along {w}");
         prop_assert!(
             got == expected || (got - expected).abs() <= tolerance + 1e-12,
