@@ -131,8 +131,10 @@ fn validate(sweep: &ObserverErrorSweep) -> Result<(), SimulationError> {
 }
 
 /// The time after which |χ₁| stays below `sweep.threshold` for
-/// [`OBSERVER_SETTLING_WINDOW`] s, from (χ₀(0), χ₁(0)) = `start`, under
-/// ḋ = κ cos(ωt + φ) (`sweep.decades` is not read). Two integrators,
+/// [`OBSERVER_SETTLING_WINDOW`] s on the error system (30)/(38) (or the
+/// uniform observer's), from (χ₀(0), χ₁(0)) = `start`, under the rate
+/// ḋ = κ cos(ωt + φ) of a sinusoid of (42) (`sweep.decades` is not read).
+/// Two integrators,
 /// because the error spans decades: where |χ₁| ≥ 4× the threshold,
 /// Dormand–Prince 5(4) (rtol 1e-10) until it falls below that (outside the
 /// sliding phase sign(χ₀) switches rarely — the paper's law from 1e4

@@ -70,7 +70,8 @@ pub fn passivity_boundary_speed(vessel: &Vessel, polar: usize) -> (Option<f64>, 
 }
 
 /// Along the ray ν = ρw (w a unit direction), the largest ρ ≥ 0 with
-/// A(w) + B(w)ρ + C(w)ρ² ≤ 0, where νᵀD(ν)ν = ρ²(A + Bρ + Cρ²) (0 if there
+/// A(w) + B(w)ρ + C(w)ρ² ≤ 0, where νᵀD(ν)ν = ρ²(A + Bρ + Cρ²) with D(ν) of
+/// eq. (12) (errata R5; 0 if there
 /// is none); `None` if the quadratic is ≤ 0 for all large ρ (dissipation
 /// fails at unbounded speed).
 pub fn failing_speed_along(vessel: &Vessel, w: &Vector3<f64>) -> Option<f64> {
