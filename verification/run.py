@@ -35,7 +35,10 @@ def dumps(obj):
     return json.dumps(obj, indent=1, sort_keys=True) + "\n"
 
 
-SOURCES = ["run.py", "derivations.py", "model.py", "vectors.py", "lemma1_settling.py"]
+SOURCES = ["run.py", "derivations.py", "derivations_common.py", "derivations_model.py", "derivations_laws.py",
+           "derivations_lyapunov.py", "derivations_lemma1.py", "derivations_conditions.py",
+           "derivations_uniform.py", "derivations_uniform_lyapunov.py", "model.py", "vectors.py",
+           "lemma1_settling.py"]
 OUTPUTS = ["derivations.json", "vectors.json", "lemma1_settling.json"]
 
 
