@@ -1,6 +1,9 @@
 //! Shared strategies and comparison helpers.
 
+use asv_fixed_time::control::{FixedTimeGains, FixedTimeLaw, ReachingGains, ReachingLaw};
 use asv_fixed_time::report::csv::TraceRow;
+use asv_fixed_time::scenario::Scenario;
+use asv_fixed_time::sim::SimConfig;
 use nalgebra::{SMatrix, Vector3};
 use proptest::prelude::*;
 
@@ -221,4 +224,33 @@ pub fn late_eta_error(trace: &asv_fixed_time::sim::Trace, from: f64) -> f64 {
         .filter(|p| p.t >= from)
         .map(|p| p.eta_e.amax())
         .fold(0.0, f64::max)
+}
+
+/// A fixed-time law (3) with ϱ = `rho` and every other gain 5.
+pub fn fixed_time(rho: f64) -> FixedTimeLaw {
+    FixedTimeLaw::new(FixedTimeGains::uniform(rho, 5.0)).unwrap()
+}
+
+/// A reaching law (27) with ξ₁ = 3, ξ₂ = 4 (unequal, so a swap shows), β = 2.
+pub fn reaching(alpha: f64) -> ReachingLaw {
+    ReachingLaw::new(ReachingGains {
+        xi_1: 3.0,
+        xi_2: 4.0,
+        alpha,
+        beta: 2.0,
+    })
+    .unwrap()
+}
+
+/// A preset scenario by name.
+pub fn preset(name: &str) -> Scenario {
+    Scenario::preset(name).unwrap()
+}
+
+/// The scenario with a shorter horizon (same step and recording).
+pub fn with_horizon(sc: Scenario, horizon: f64) -> Scenario {
+    Scenario {
+        sim: SimConfig { horizon, ..sc.sim },
+        ..sc
+    }
 }
