@@ -338,8 +338,36 @@ proptest! {
         let g = ReachingGains { xi_1, xi_2, alpha, beta };
         let sharp = reaching_time_least_upper_bound(&g);
         let quadrature = reaching_time_supremum(&g);
-        prop_assert!((sharp - quadrature).abs() <= 1e-6 * quadrature, "closed form {sharp} vs quadrature {quadrature}");
+        // Measured: at most 1.9e-14 relative over 2000 random gains.
+        prop_assert!((sharp - quadrature).abs() <= 1e-12 * quadrature, "closed form {sharp} vs quadrature {quadrature}");
         prop_assert!(sharp < reaching_time_bound(&g));
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// For α = 1/2, β = 3/2 the reaching time of (25) has an elementary
+    /// closed form (u = √s): T(s₀) = ∫₀^s₀ ds/(√s(ξ₁ + ξ₂s)) =
+    /// 2/√(ξ₁ξ₂)·arctan(√(ξ₂s₀/ξ₁)), and its supremum is π/√(ξ₁ξ₂). From
+    /// s₀ = 1e-14 to 1e14 this crosses both ends of the quadrature (the power
+    /// series near 0, the log grid, the tail series beyond 1e12). Measured:
+    /// at most 1.1e-14 relative over 2000 random gains and s₀. Catches a
+    /// switch point or a series that no longer meets its neighbour (the
+    /// quadrature limits' mutants).
+    #[test]
+    fn the_exact_reaching_time_matches_the_arctan_closed_form(
+        xi_1 in 0.2_f64..10.0, xi_2 in 0.2_f64..10.0, exponent in -14.0_f64..14.0,
+    ) {
+        let g = ReachingGains { xi_1, xi_2, alpha: 0.5, beta: 1.5 };
+        let s0 = 10f64.powf(exponent);
+        let scale = 2.0 / (xi_1 * xi_2).sqrt();
+        let closed = scale * (xi_2 * s0 / xi_1).sqrt().atan();
+        let exact = exact_reaching_time(&g, s0);
+        prop_assert!((exact - closed).abs() <= 1e-12 * closed, "s0 = {s0:e}: {exact} vs {closed}");
+        let sup = 0.5 * scale * std::f64::consts::PI;
+        let quadrature = reaching_time_supremum(&g);
+        prop_assert!((quadrature - sup).abs() <= 1e-12 * sup, "sup {quadrature} vs {sup}");
     }
 }
 
