@@ -10,6 +10,7 @@ mod common;
 mod control;
 mod geometry;
 mod golden;
+mod golden_sensitivity;
 mod growth;
 mod independent_observers;
 mod law_domain;
