@@ -27,6 +27,7 @@ mod sim;
 mod sim_guards;
 mod sim_inputs;
 mod sweep;
+mod sweep_rows;
 mod tmax;
 mod vectors;
 mod verification;
