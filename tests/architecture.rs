@@ -8,7 +8,7 @@
 //! files of one module or a std path in the core fails here with the file
 //! and the line.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::import_scan::{cycles, reexports_of, scan_file, scan_workspace, Scan};
 
@@ -211,4 +211,55 @@ fn every_module_of_the_crate_roots_is_in_a_layer() {
     for m in core_modules.iter().chain(&root_modules) {
         assert!(layer(m).is_some(), "module {m} is in no layer");
     }
+}
+
+/// The code files of the repository, with their line counts: Rust, Python,
+/// C and shell sources and `.ci/run`, outside build output and caches.
+/// Prose (Markdown) and data (CSV, JSON, snapshots, TOML) are not code.
+fn code_files(dir: &Path, out: &mut Vec<(PathBuf, usize)>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        if path.is_dir() {
+            let skipped = ["target", "out", "__pycache__"].contains(&name.as_str())
+                || name.starts_with("mutants.out")
+                || (name.starts_with('.') && name != ".ci");
+            if !skipped {
+                code_files(&path, out);
+            }
+        } else if ["rs", "py", "c", "h", "sh"]
+            .iter()
+            .any(|e| path.extension().is_some_and(|x| x == *e))
+            || path.ends_with(".ci/run")
+        {
+            let text = std::fs::read_to_string(&path).unwrap();
+            out.push((path, text.lines().count()));
+        }
+    }
+}
+
+/// No code file over 500 lines (one job per file). Also checks that the walk
+/// sees the files it must: the longest test files and the SymPy entry.
+#[test]
+fn no_code_file_is_over_500_lines() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    code_files(root, &mut files);
+    for must in [
+        "tests/architecture.rs",
+        "verification/derivations.py",
+        "bindings/c/include/asv_fixed_time.h",
+        ".ci/run",
+    ] {
+        assert!(
+            files.iter().any(|(p, _)| p.ends_with(must)),
+            "the walk missed {must}"
+        );
+    }
+    let long: Vec<String> = files
+        .iter()
+        .filter(|(_, n)| *n > 500)
+        .map(|(p, n)| format!("{} ({n} lines)", p.strip_prefix(root).unwrap().display()))
+        .collect();
+    assert!(long.is_empty(), "over 500 lines: {long:?}");
 }
