@@ -188,6 +188,61 @@ fn observer_bound_is_undefined_for_the_papers_gamma_and_defined_above_one() {
     ));
 }
 
+/// Why the bound after (30) is undefined, in words that carry the numbers
+/// (the report prints them beside each axis): γ ≤ 1 (also at γ = 1), β ≤ κ
+/// (also at β = κ), and the last factor 1/M − h(λ₁)/λ₁ ≤ 0, whose value is
+/// computed here from the formula (λ₁ = 0.5, β = 9, κ = 1: M = 8, m = 10).
+/// Catches a message that drops its numbers or names the wrong one, and a
+/// boundary read as `<`.
+#[test]
+fn an_undefined_observer_bound_says_why_with_its_numbers() {
+    use ObserverBoundUndefined::*;
+    let gamma = observer_time_bound(6.0, 6.0, 0.9, 9.0, 1.0).unwrap_err();
+    assert_eq!(gamma, GammaNotAboveOne(0.9));
+    assert_eq!(
+        gamma.to_string(),
+        "gamma = 0.9 <= 1 (the bound needs gamma > 1)"
+    );
+    assert_eq!(
+        observer_time_bound(6.0, 6.0, 1.0, 9.0, 1.0),
+        Err(GammaNotAboveOne(1.0))
+    );
+    let rate = observer_time_bound(6.0, 6.0, 1.5, 4.0, 4.35).unwrap_err();
+    assert_eq!(
+        rate,
+        GainNotAboveRateBound {
+            beta: 4.0,
+            kappa: 4.35
+        }
+    );
+    assert_eq!(rate.to_string(), "beta = 4 <= kappa = 4.35");
+    assert_eq!(
+        observer_time_bound(6.0, 6.0, 1.5, 4.0, 4.0),
+        Err(GainNotAboveRateBound {
+            beta: 4.0,
+            kappa: 4.0
+        })
+    );
+    let expected = 1.0 / 8.0 - (2.0 + (2.0 * std::f64::consts::E / 5.0).cbrt()) / 0.5;
+    match observer_time_bound(0.5, 6.0, 1.5, 9.0, 1.0) {
+        Err(NonPositiveFactor(v)) => {
+            assert!((v - expected).abs() < 1e-14, "{v} vs {expected}");
+            assert_eq!(
+                NonPositiveFactor(v).to_string(),
+                format!("1/M - h(lambda_1)/lambda_1 = {v} <= 0")
+            );
+            assert!(NonPositiveFactor(v)
+                .to_string()
+                .starts_with("1/M - h(lambda_1)/lambda_1 = -5.9"));
+        }
+        other => panic!("expected a non-positive factor, got {other:?}"),
+    }
+    assert_eq!(
+        NotAvailable("no bound for this law").to_string(),
+        "no bound for this law"
+    );
+}
+
 // The Section 5 runs against T₀, T_f1 and the observer chain: tests/tmax.rs
 // (from the golden traces); their Lyapunov inequalities: tests/lyapunov.rs.
 
