@@ -14,11 +14,20 @@ fn run(args: &[&str]) -> (i32, String) {
     )
 }
 
-/// A fresh directory `asv-fixed-time-cli-{tag}-PID` holding `file.toml`,
-/// the committed preset `preset` with `from` replaced by `to`.
-fn edited_preset(tag: &str, preset: &str, from: &str, to: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("asv-fixed-time-cli-{tag}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+/// A fresh directory `asv-fixed-time-cli-{tag}-…`, removed when the guard
+/// drops (also when the test fails).
+fn fresh_dir(tag: &str) -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix(&format!("asv-fixed-time-cli-{tag}-"))
+        .tempdir()
+        .unwrap()
+}
+
+/// A fresh directory holding `file.toml`, the committed preset `preset`
+/// with `from` replaced by `to`.
+fn edited_preset(tag: &str, preset: &str, from: &str, to: &str) -> tempfile::TempDir {
+    let guard = fresh_dir(tag);
+    let dir = guard.path();
     let text = std::fs::read_to_string(
         std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("scenarios")
@@ -27,12 +36,13 @@ fn edited_preset(tag: &str, preset: &str, from: &str, to: &str) -> std::path::Pa
     .unwrap();
     assert!(text.contains(from), "{preset}: no `{from}` to edit");
     std::fs::write(dir.join("file.toml"), text.replace(from, to)).unwrap();
-    dir
+    guard
 }
 
 #[test]
 fn bad_scenarios_and_arguments_give_errors_not_panics() {
-    let dir = edited_preset("bad", "ismc-case1", "alpha = 0.5", "alpha = 1.5");
+    let guard = edited_preset("bad", "ismc-case1", "alpha = 0.5", "alpha = 1.5");
+    let dir = guard.path();
     let bad = dir.join("file.toml");
     let out = dir.join("out");
     let (code, err) = run(&[
@@ -53,7 +63,6 @@ fn bad_scenarios_and_arguments_give_errors_not_panics() {
         out.to_str().unwrap(),
     ]);
     assert!(code == 1 && err.contains("no-such-file.toml"), "{err}");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -61,7 +70,8 @@ fn step_levels_reach_the_summary() {
     // `--step-levels 3` is accepted and sets the observer run's study: three
     // steps in summary.json, not the default five (a flag parsed and then
     // dropped shows here).
-    let dir = edited_preset("levels", "ftdo-ismc", "horizon = 50.0", "horizon = 2.0");
+    let guard = edited_preset("levels", "ftdo-ismc", "horizon = 50.0", "horizon = 2.0");
+    let dir = guard.path();
     let short = dir.join("file.toml");
     let out = dir.join("out");
     let (code, err) = run(&[
@@ -81,7 +91,6 @@ fn step_levels_reach_the_summary() {
         .unwrap_or_else(|| panic!("{json:#}"))
         .len();
     assert_eq!(steps, 3);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -136,8 +145,8 @@ fn bad_arguments_are_refused_with_usage_and_exit_code_2() {
 /// study file with a value out of range names the field and its line (1).
 #[test]
 fn sweep_refuses_bad_presets_and_study_files() {
-    let dir = std::env::temp_dir().join(format!("asv-fixed-time-cli-sweep-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let guard = fresh_dir("sweep");
+    let dir = guard.path();
     let out = dir.join("out");
     let (code, err) = run(&[
         "sweep",
@@ -170,5 +179,4 @@ fn sweep_refuses_bad_presets_and_study_files() {
         err.contains("spread") && err.contains("line 5") && !err.contains("panicked"),
         "{err}"
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -5,16 +5,19 @@ use asv_fixed_time::report;
 use asv_fixed_time::scenario::Scenario;
 use asv_fixed_time::verdict::Verdict;
 
-fn temp_dir(name: &str) -> std::path::PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("asv-fixed-time-test-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+/// A fresh directory named after the test, removed when the guard drops,
+/// also when the test fails (a panic unwinds through the guard).
+fn temp_dir(name: &str) -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix(&format!("asv-fixed-time-test-{name}-"))
+        .tempdir()
+        .unwrap()
 }
 
 #[test]
 fn reproduce_writes_every_file() {
-    let out = temp_dir("reproduce");
+    let guard = temp_dir("reproduce");
+    let out = guard.path();
     let mut messages = Vec::new();
     let summary = report::reproduce(&out, &Default::default(), &mut |m| {
         messages.push(m.to_string())
@@ -296,7 +299,6 @@ fn reproduce_writes_every_file() {
             c.verdict
         );
     }
-    let _ = std::fs::remove_dir_all(&out);
 }
 
 /// The README's claims table ("What `reproduce` found"): per row, its
@@ -366,7 +368,8 @@ fn readme_verdicts() -> Vec<(String, Vec<&'static str>, String)> {
 
 #[test]
 fn simulate_writes_trace_figures_and_summary_for_a_user_scenario() {
-    let out = temp_dir("simulate");
+    let guard = temp_dir("simulate");
+    let out = guard.path();
     let mut sc = Scenario::preset("ftdo-ismc").unwrap();
     sc.name = "short".into();
     sc.sim.horizon = 5.0;
@@ -397,5 +400,4 @@ fn simulate_writes_trace_figures_and_summary_for_a_user_scenario() {
         );
     }
     assert!(out.join("summary.json").exists() && out.join("report.md").exists());
-    let _ = std::fs::remove_dir_all(&out);
 }
