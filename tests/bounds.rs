@@ -243,6 +243,45 @@ fn an_undefined_observer_bound_says_why_with_its_numbers() {
     );
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(128))]
+
+    /// The bound after (30) is the minimum over ε > 0 of
+    /// (1/(λ₂(γ−1)ε^(γ−1)) + 2ε^(1/2)/λ₁)·factor: found here by a scan of
+    /// ln ε and a golden-section refinement, with random gains. (The Section
+    /// 5-like case above puts the library's ε* at exactly 1, where a wrong
+    /// exponent of ε* or of ε goes unseen: cargo-mutants found eight such.)
+    /// Also: the factor is the printed one, with M = β − κ, m = β + κ.
+    #[test]
+    fn the_observer_bound_is_the_minimum_over_epsilon_for_any_gains(
+        lambda_1 in 2.0_f64..20.0, lambda_2 in 0.5_f64..20.0, gamma in 1.05_f64..3.0,
+        kappa in 0.1_f64..3.0, margin in 1.0_f64..10.0,
+    ) {
+        let beta = kappa + margin;
+        let Ok(bound) = observer_time_bound(lambda_1, lambda_2, gamma, beta, kappa) else {
+            return Ok(());
+        };
+        let (big_m, m) = (beta - kappa, beta + kappa);
+        let h = 1.0 / lambda_1 + (2.0 * std::f64::consts::E / (m * lambda_1)).cbrt();
+        let factor = 1.0 + 1.0 / (m * (1.0 / big_m - h / lambda_1));
+        let g = |u: f64| {
+            let e = u.exp();
+            (1.0 / (lambda_2 * (gamma - 1.0) * e.powf(gamma - 1.0)) + 2.0 * e.sqrt() / lambda_1) * factor
+        };
+        let (lo, hi, n) = (-30.0_f64, 30.0_f64, 6000);
+        let best = (0..=n).map(|i| lo + (hi - lo) * i as f64 / n as f64)
+            .min_by(|a, b| g(*a).total_cmp(&g(*b))).unwrap();
+        let (mut a, mut b) = (best - 0.01, best + 0.01);
+        let ratio = (5f64.sqrt() - 1.0) / 2.0;
+        for _ in 0..100 {
+            let (c, d) = (b - ratio * (b - a), a + ratio * (b - a));
+            if g(c) < g(d) { b = d } else { a = c }
+        }
+        let minimum = g(0.5 * (a + b));
+        prop_assert!((bound - minimum).abs() <= 1e-12 * minimum, "{bound} vs minimum {minimum}");
+    }
+}
+
 // The Section 5 runs against T₀, T_f1 and the observer chain: tests/tmax.rs
 // (from the golden traces); their Lyapunov inequalities: tests/lyapunov.rs.
 
