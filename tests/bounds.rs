@@ -465,6 +465,35 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// The closed form and the quadrature over the whole valid domain, not
+    /// only near Section 5: gains over four decades each (ξ₂/ξ₁ from 1e-4 to
+    /// 1e4), α from 0.01 to 0.99 and β − 1 from 0.01 to 4, so β − α down to
+    /// about 0.02. There the quadrature's switch points decide: the series
+    /// near 0 converges only where (ξ₂/ξ₁)s^(β−α) is small, the tail series
+    /// only where (ξ₁/ξ₂)s^(α−β) is. Measured: at most 2.3e-14 relative over
+    /// 20000 random draws of this domain. Catches a switch point computed
+    /// with β + α or a ratio of the gains inverted (errors up to 16× the
+    /// value: cargo-mutants' survivors of the narrower test above).
+    #[test]
+    fn the_least_upper_bound_is_the_supremum_over_the_whole_domain(
+        log_xi_1 in -2.0_f64..2.0, log_xi_2 in -2.0_f64..2.0,
+        alpha in 0.01_f64..0.99, log_beta_above_one in -2.0_f64..0.6,
+    ) {
+        let g = ReachingGains {
+            xi_1: 10f64.powf(log_xi_1),
+            xi_2: 10f64.powf(log_xi_2),
+            alpha,
+            beta: 1.0 + 10f64.powf(log_beta_above_one),
+        };
+        let sharp = reaching_time_least_upper_bound(&g);
+        let quadrature = reaching_time_supremum(&g);
+        prop_assert!((sharp - quadrature).abs() <= 1e-12 * sharp, "{g:?}: closed form {sharp} vs quadrature {quadrature}");
+    }
+}
+
 #[test]
 fn the_reaching_sweep_plateaus_at_the_least_upper_bound() {
     // The measured supremum: the exact reaching time from s(0) = 10^k rises to

@@ -3,6 +3,8 @@
 
 use std::process::Command;
 
+use crate::common::fresh_dir;
+
 fn run(args: &[&str]) -> (i32, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_asv-fixed-time"))
         .args(args)
@@ -12,15 +14,6 @@ fn run(args: &[&str]) -> (i32, String) {
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
-}
-
-/// A fresh directory `asv-fixed-time-cli-{tag}-…`, removed when the guard
-/// drops (also when the test fails).
-fn fresh_dir(tag: &str) -> tempfile::TempDir {
-    tempfile::Builder::new()
-        .prefix(&format!("asv-fixed-time-cli-{tag}-"))
-        .tempdir()
-        .unwrap()
 }
 
 /// A fresh directory holding `file.toml`, the committed preset `preset`

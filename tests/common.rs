@@ -254,3 +254,13 @@ pub fn with_horizon(sc: Scenario, horizon: f64) -> Scenario {
         ..sc
     }
 }
+
+/// A fresh directory `asv-fixed-time-test-{tag}-…` under the system's
+/// temporary directory, removed when the guard drops, also when the test
+/// fails (a panic unwinds through the guard).
+pub fn fresh_dir(tag: &str) -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix(&format!("asv-fixed-time-test-{tag}-"))
+        .tempdir()
+        .unwrap()
+}

@@ -5,18 +5,11 @@ use asv_fixed_time::report;
 use asv_fixed_time::scenario::Scenario;
 use asv_fixed_time::verdict::Verdict;
 
-/// A fresh directory named after the test, removed when the guard drops,
-/// also when the test fails (a panic unwinds through the guard).
-fn temp_dir(name: &str) -> tempfile::TempDir {
-    tempfile::Builder::new()
-        .prefix(&format!("asv-fixed-time-test-{name}-"))
-        .tempdir()
-        .unwrap()
-}
+use crate::common::fresh_dir;
 
 #[test]
 fn reproduce_writes_every_file() {
-    let guard = temp_dir("reproduce");
+    let guard = fresh_dir("reproduce");
     let out = guard.path();
     let mut messages = Vec::new();
     let summary = report::reproduce(&out, &Default::default(), &mut |m| {
@@ -368,7 +361,7 @@ fn readme_verdicts() -> Vec<(String, Vec<&'static str>, String)> {
 
 #[test]
 fn simulate_writes_trace_figures_and_summary_for_a_user_scenario() {
-    let guard = temp_dir("simulate");
+    let guard = fresh_dir("simulate");
     let out = guard.path();
     let mut sc = Scenario::preset("ftdo-ismc").unwrap();
     sc.name = "short".into();
