@@ -466,7 +466,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(ProptestConfig::with_cases(2048))]
 
     /// The closed form and the quadrature over the whole valid domain, not
     /// only near Section 5: gains over four decades each (ξ₂/ξ₁ from 1e-4 to
