@@ -298,3 +298,35 @@ fn every_field_is_listed_once_under_its_serde_name() {
         );
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn the_mass_matrix_check_is_sylvester_on_the_matrix_of_10(
+        coupling in -3.0_f64..3.0, x_g in -0.5_f64..0.5, log_gap in -6.0_f64..0.0, above in any::<bool>(),
+    ) {
+        // n_r_dot put 10^log_gap above or below the value that makes M of
+        // (10) singular, with Y_ṙ = N_v̇ ≠ 0 and x_g ≠ 0.046: validate
+        // accepts exactly where a Cholesky factorisation of M, written out
+        // here from the fields, exists. Catches m x_g − Y_ṙ or I_z − N_ṙ
+        // with a flipped sign and the minor's product read as a sum.
+        let mut p = VesselParams::cybership2();
+        p.x_g = x_g;
+        p.y_r_dot = coupling;
+        p.n_v_dot = coupling;
+        let m22 = p.m - p.y_v_dot;
+        let m23 = p.m * x_g - coupling;
+        let singular = p.i_z - m23 * m23 / m22;
+        let gap = 10f64.powf(log_gap);
+        p.n_r_dot = if above { singular + gap } else { singular - gap };
+        let m = nalgebra::Matrix3::new(
+            p.m - p.x_u_dot, 0.0, 0.0,
+            0.0, p.m - p.y_v_dot, p.m * p.x_g - p.y_r_dot,
+            0.0, p.m * p.x_g - p.n_v_dot, p.i_z - p.n_r_dot,
+        );
+        let positive_definite = m.cholesky().is_some();
+        prop_assert_eq!(positive_definite, !above);
+        prop_assert_eq!(p.validate().is_ok(), positive_definite, "{:?}", p.validate());
+    }
+}
