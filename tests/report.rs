@@ -12,7 +12,7 @@ fn reproduce_writes_every_file() {
     let guard = fresh_dir("reproduce");
     let out = guard.path();
     let mut messages = Vec::new();
-    let summary = report::reproduce(&out, &Default::default(), &mut |m| {
+    let summary = report::reproduce(out, &Default::default(), &mut |m| {
         messages.push(m.to_string())
     })
     .unwrap();
@@ -369,7 +369,7 @@ fn simulate_writes_trace_figures_and_summary_for_a_user_scenario() {
     // Three step levels, not the default five: the step study and the
     // report's table follow the option.
     let options = report::ReportOptions::with_step_levels(3).unwrap();
-    let summary = report::simulate(&sc, &out, &options, &mut |_| {}).unwrap();
+    let summary = report::simulate(&sc, out, &options, &mut |_| {}).unwrap();
     assert!(summary.runs.contains_key("short"));
     let steps = &summary.runs["short"]
         .step_convergence
