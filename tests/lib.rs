@@ -17,6 +17,7 @@ mod independent_observers;
 mod law_domain;
 mod lyapunov;
 mod notation;
+mod observer_bound;
 mod observer_supremum;
 mod passivity;
 mod precision;
