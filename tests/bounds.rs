@@ -319,15 +319,17 @@ proptest! {
     /// For α = 1/2, β = 3/2 the reaching time of (25) has an elementary
     /// closed form (u = √s): T(s₀) = ∫₀^s₀ ds/(√s(ξ₁ + ξ₂s)) =
     /// 2/√(ξ₁ξ₂)·arctan(√(ξ₂s₀/ξ₁)), and its supremum is π/√(ξ₁ξ₂). From
-    /// s₀ = 1e-14 to 1e14 this crosses both ends of the quadrature (the power
-    /// series near 0, the log grid, the tail series beyond 1e12). Measured:
-    /// at most 1.1e-14 relative over 2000 random gains and s₀. Catches a
+    /// s₀ = 1e-20 to 1e20 and gains over twelve decades this crosses both
+    /// ends of the quadrature (the power series near 0, the log grid, the
+    /// tail series beyond 1e12). Measured: at most 3.2e-14 relative over
+    /// 20000 random gains and s₀. Catches a
     /// switch point or a series that no longer meets its neighbour (the
     /// quadrature limits' mutants).
     #[test]
     fn the_exact_reaching_time_matches_the_arctan_closed_form(
-        xi_1 in 0.2_f64..10.0, xi_2 in 0.2_f64..10.0, exponent in -14.0_f64..14.0,
+        log_xi_1 in -6.0_f64..6.0, log_xi_2 in -6.0_f64..6.0, exponent in -20.0_f64..20.0,
     ) {
+        let (xi_1, xi_2) = (10f64.powf(log_xi_1), 10f64.powf(log_xi_2));
         let g = ReachingGains { xi_1, xi_2, alpha: 0.5, beta: 1.5 };
         let s0 = 10f64.powf(exponent);
         let scale = 2.0 / (xi_1 * xi_2).sqrt();
@@ -343,19 +345,22 @@ proptest! {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(2048))]
 
-    /// The closed form and the quadrature over the whole valid domain, not
-    /// only near Section 5: gains over four decades each (ξ₂/ξ₁ from 1e-4 to
-    /// 1e4), α from 0.01 to 0.99 and β − 1 from 0.01 to 4, so β − α down to
-    /// about 0.02. There the quadrature's switch points decide: the series
-    /// near 0 converges only where (ξ₂/ξ₁)s^(β−α) is small, the tail series
-    /// only where (ξ₁/ξ₂)s^(α−β) is. Measured: at most 2.3e-14 relative over
-    /// 20000 random draws of this domain. Catches a switch point computed
-    /// with β + α or a ratio of the gains inverted (errors up to 16× the
-    /// value: cargo-mutants' survivors of the narrower test above).
+    /// The closed form and the quadrature far from Section 5: each gain over
+    /// twelve decades (ξ₂/ξ₁ from 1e-12 to 1e12), α from 0.01 to 0.99 and
+    /// β − 1 from 0.01 to 19, so β − α down to about 0.02. There the
+    /// quadrature's switch points decide: the series near 0 converges only
+    /// where (ξ₂/ξ₁)s^(β−α) is small, the tail series only where
+    /// (ξ₁/ξ₂)s^(α−β) is, and the points lie beyond f64's range of s (the
+    /// quadrature works in ln s). Measured: at most 4.3e-14 relative over
+    /// 20000 random draws of this domain; before the switch to ln s, whose
+    /// clamp at s = 1e±300 stopped the tail series short, 5.7e-3. Catches a
+    /// switch point computed with β + α or a ratio of the gains inverted
+    /// (errors up to 16× the value: cargo-mutants' survivors of the
+    /// narrower test above).
     #[test]
-    fn the_least_upper_bound_is_the_supremum_over_the_whole_domain(
-        log_xi_1 in -2.0_f64..2.0, log_xi_2 in -2.0_f64..2.0,
-        alpha in 0.01_f64..0.99, log_beta_above_one in -2.0_f64..0.6,
+    fn the_least_upper_bound_is_the_supremum_far_from_section_5(
+        log_xi_1 in -6.0_f64..6.0, log_xi_2 in -6.0_f64..6.0,
+        alpha in 0.01_f64..0.99, log_beta_above_one in -2.0_f64..1.27,
     ) {
         let g = ReachingGains {
             xi_1: 10f64.powf(log_xi_1),

@@ -17,27 +17,29 @@ pub fn reaching_time_bound(g: &ReachingGains) -> f64 {
         + 1.0 / (2f64.powf((g.beta - 1.0) / 2.0) * g.xi_2 * (g.beta - 1.0))
 }
 
-/// Where the log-grid quadrature of the reaching-time integral starts and,
-/// for the supremum, ends: below `low` the ξ₂ term is below 1e-12 of the ξ₁
-/// term, above `high` the ξ₁ term is below 1e-3 of the ξ₂ term (the series
-/// of [`power_series_integral`] converges fast beyond both).
+/// Where, in u = ln s, the log-grid quadrature of the reaching-time integral
+/// starts and, for the supremum, ends: below `low` the ξ₂ term is below
+/// 1e-12 of the ξ₁ term, above `high` the ξ₁ term is below 1e-3 of the ξ₂
+/// term (the series of [`power_series_integral`] converges fast beyond
+/// both). In ln s, so that no clamp is needed where β − α is small and the
+/// gains far apart (s would leave f64's range, and a clamped point would
+/// leave the series too slow to converge).
 fn quadrature_limits(g: &ReachingGains) -> (f64, f64) {
     let gap = g.beta - g.alpha;
-    let low = (1e-12 * g.xi_1 / g.xi_2)
-        .powf(1.0 / gap)
-        .clamp(1e-300, 1e-12);
-    let high = (1e3 * g.xi_1 / g.xi_2).powf(1.0 / gap).clamp(1e12, 1e300);
+    let ratio = (g.xi_1 / g.xi_2).ln();
+    let low = ((1e-12f64.ln() + ratio) / gap).min(1e-12f64.ln());
+    let high = ((1e3f64.ln() + ratio) / gap).max(1e12f64.ln());
     (low, high)
 }
 
 /// ∫ ds/(c s^p (1 + r s^δ)) over [0, a] (`from_zero`, needs r a^δ < 1, δ > 0)
-/// or over [a, ∞) (needs r a^δ < 1, δ < 0), by the geometric series
-/// Σ_k (−r)^k ∫ s^(kδ − p) ds, eight terms.
-fn power_series_integral(c: f64, p: f64, r: f64, delta: f64, a: f64, from_zero: bool) -> f64 {
+/// or over [a, ∞) (needs r a^δ < 1, δ < 0), a = e^`ln_a`, by the geometric
+/// series Σ_k (−r)^k ∫ s^(kδ − p) ds, eight terms.
+fn power_series_integral(c: f64, p: f64, r: f64, delta: f64, ln_a: f64, from_zero: bool) -> f64 {
     (0..8)
         .map(|k| {
             let e = 1.0 - p + k as f64 * delta;
-            let term = (-r).powi(k) * a.powf(e) / (c * e);
+            let term = (-r).powi(k) * (e * ln_a).exp() / (c * e);
             if from_zero {
                 term
             } else {
@@ -47,27 +49,41 @@ fn power_series_integral(c: f64, p: f64, r: f64, delta: f64, a: f64, from_zero: 
         .sum()
 }
 
-/// Composite 4-point Gauss–Legendre quadrature of ∫ f(s) ds over [a, b] on a
-/// logarithmic grid (ds = s du), `panels` panels.
-fn log_grid_quadrature(f: impl Fn(f64) -> f64, a: f64, b: f64, panels: usize) -> f64 {
+/// Composite 4-point Gauss–Legendre quadrature of ∫ h(u) du over [a, b],
+/// `panels` panels (the reaching-time integrand in u = ln s, ds = s du).
+fn log_grid_quadrature(h: impl Fn(f64) -> f64, a: f64, b: f64, panels: usize) -> f64 {
     const NODES: [(f64, f64); 4] = [
         (-0.861_136_311_594_052_6, 0.347_854_845_137_453_9),
         (-0.339_981_043_584_856_3, 0.652_145_154_862_546_1),
         (0.339_981_043_584_856_3, 0.652_145_154_862_546_1),
         (0.861_136_311_594_052_6, 0.347_854_845_137_453_9),
     ];
-    let (la, lb) = (a.ln(), b.ln());
     let mut total = 0.0;
     for k in 0..panels {
-        let u0 = la + (lb - la) * k as f64 / panels as f64;
-        let u1 = la + (lb - la) * (k + 1) as f64 / panels as f64;
+        let u0 = a + (b - a) * k as f64 / panels as f64;
+        let u1 = a + (b - a) * (k + 1) as f64 / panels as f64;
         let (mid, half) = (0.5 * (u0 + u1), 0.5 * (u1 - u0));
         for (x, w) in NODES {
-            let s = (mid + half * x).exp();
-            total += w * half * f(s) * s;
+            total += w * half * h(mid + half * x);
         }
     }
     total
+}
+
+/// The reaching-time integral from 0 to e^`ln_s0`: the power series up to
+/// the quadrature's low point, the log grid beyond it.
+fn reaching_time_to(g: &ReachingGains, ln_s0: f64) -> f64 {
+    // s/(ξ₁s^α + ξ₂s^β) at s = e^u, written so that no power of s is formed.
+    let h =
+        |u: f64| 1.0 / (g.xi_1 * ((g.alpha - 1.0) * u).exp() + g.xi_2 * ((g.beta - 1.0) * u).exp());
+    let (low, _) = quadrature_limits(g);
+    let a = ln_s0.min(low);
+    let head = power_series_integral(g.xi_1, g.alpha, g.xi_2 / g.xi_1, g.beta - g.alpha, a, true);
+    if ln_s0 <= a {
+        return head;
+    }
+    let panels = (((ln_s0 - a) / 0.02).ceil() as usize).clamp(400, 40_000);
+    head + log_grid_quadrature(h, a, ln_s0, panels)
 }
 
 /// The exact reaching time of ṡ = −ξ₁⌈s⌋^α − ξ₂⌈s⌋^β (25) from s₀:
@@ -81,15 +97,7 @@ pub fn exact_reaching_time(g: &ReachingGains, s0: f64) -> f64 {
     if s0 == 0.0 {
         return 0.0;
     }
-    let f = |s: f64| 1.0 / (g.xi_1 * s.powf(g.alpha) + g.xi_2 * s.powf(g.beta));
-    let (low, _) = quadrature_limits(g);
-    let a = s0.min(low);
-    let head = power_series_integral(g.xi_1, g.alpha, g.xi_2 / g.xi_1, g.beta - g.alpha, a, true);
-    if s0 <= a {
-        return head;
-    }
-    let panels = (((s0 / a).ln() / 0.02).ceil() as usize).clamp(400, 40_000);
-    head + log_grid_quadrature(f, a, s0, panels)
+    reaching_time_to(g, s0.ln())
 }
 
 /// The least upper bound of the reaching time of ṡ = −ξ₁⌈s⌋^α − ξ₂⌈s⌋^β
@@ -124,7 +132,7 @@ pub fn reaching_time_least_upper_bound(g: &ReachingGains) -> f64 {
 /// [`reaching_time_least_upper_bound`] gives in closed form.
 pub fn reaching_time_supremum(g: &ReachingGains) -> f64 {
     let (_, high) = quadrature_limits(g);
-    exact_reaching_time(g, high)
+    reaching_time_to(g, high)
         + power_series_integral(
             g.xi_2,
             g.beta,
