@@ -6,7 +6,8 @@
 //! (crates/asv-fixed-time-core) names neither std nor the root crate. A new
 //! upward import, a `super::` that climbs a layer, a cycle between two
 //! files of one module or a std path in the core fails here with the file
-//! and the line.
+//! and the line. Also: no code file over 500 lines. The scanner itself:
+//! tests/import_scan.rs.
 
 use std::path::{Path, PathBuf};
 

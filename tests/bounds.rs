@@ -1,5 +1,7 @@
 //! The paper's time bounds as certificates (issue: bounds), on their own and
-//! on the Section 5 runs. The decade sweeps that measure them: tests/growth.rs.
+//! on the Section 5 runs, with the Lemma 1 decade sweep of the printed and the
+//! corrected (2). The observer and closed-loop decade sweeps: tests/growth.rs;
+//! the observer bound after (30): tests/observer_bound.rs.
 
 use asv_fixed_time::bounds::*;
 use asv_fixed_time::control::*;

@@ -1,7 +1,8 @@
 //! The observer and closed-loop decade sweeps (`growth`): the observer error
 //! time against the bound after (30), the uniform observer's plateau, the
 //! sweep settings' validation, and the closed-loop sweep against plain
-//! fixed-step loops. The formulas themselves: tests/bounds.rs.
+//! fixed-step loops. The formulas themselves: tests/bounds.rs (reaching
+//! times) and tests/observer_bound.rs (the bound after (30)).
 
 use asv_fixed_time::bounds::*;
 use asv_fixed_time::control::*;

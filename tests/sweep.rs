@@ -1,6 +1,8 @@
 //! The sweep engine: determinism whatever the thread count, the fixed-time
-//! study's three laws against a closed form, and study files refused with
-//! their line.
+//! study's three laws against a closed form, study files refused with their
+//! line, the observed order from successive differences, the adaptive and
+//! fixed-step runs alike, and the model-error points and step-size twins.
+//! What a study hands on (figure, point runs, joined rows): tests/sweep_rows.rs.
 
 use asv_fixed_time::sweep::{mean_observed_order, rows_csv, run_study, Row, Study, StudyError};
 

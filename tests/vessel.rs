@@ -1,6 +1,7 @@
 //! Vessel model of Section 3: Jacobians against automatic differentiation and
-//! finite differences, structural identities, validation. Where damping
-//! dissipates (the passivity boundary): tests/passivity.rs.
+//! finite differences, structural identities, validation, and that damping
+//! dissipates above the boundary speed. The boundary itself and the failing
+//! speed along a direction: tests/passivity.rs.
 
 use approx::assert_relative_eq;
 use asv_fixed_time::vessel::{dissipated_power, is_dissipative, Vessel, VesselParams};

@@ -83,7 +83,7 @@ impl Ismc {
     /// τ of (24) through `limit` (the actuator, or the identity) and ż = u_n
     /// of (22)–(23), from one evaluation of the shared terms: the simulator's
     /// fast path, equal to [`Controller::output`] then
-    /// [`Controller::derivative`] (test `control::fused_evaluation_*`).
+    /// [`Controller::derivative`] (test `law_domain::fused_evaluation_*`).
     pub fn evaluate<T: RealField + Copy>(
         &self,
         z: &Vector3<T>,
