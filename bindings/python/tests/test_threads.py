@@ -53,7 +53,14 @@ def test_a_long_sampled_step_releases_the_gil():
                    asv.ReachingGains(xi_1=4.0, xi_2=4.0, alpha=0.5, beta=2.0))
     c = asv.SampledController(law, max_substep=1e-6)
     yd = asv.Desired.of_model(v, [1.0, 2.0, 0.7], [0.0] * 3, [5.0, 0.0, 0.0])
-    # 0.3 s in 3e5 RK4 sub-steps.
-    duration, pause = longest_pause_while(lambda: c.step(0.3, [1.1, 2.0, 0.8], [0.0] * 3, yd))
-    assert duration > 0.1
+    # A sample of dt seconds is dt/1e-6 RK4 sub-steps. The call must outlast
+    # a few switch intervals for the pause to mean anything; how long 3e5
+    # sub-steps take depends on the machine (0.098 s in one CI run), so the
+    # sample grows until the call lasts over 0.1 s.
+    for dt in (0.3, 1.0, 3.0, 10.0):
+        duration, pause = longest_pause_while(
+            lambda: c.step(dt, [1.1, 2.0, 0.8], [0.0] * 3, yd))
+        if duration > 0.1:
+            break
+    assert duration > 0.1, f"even 1e7 sub-steps took only {duration} s"
     assert pause < duration / 2
