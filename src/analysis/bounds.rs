@@ -70,8 +70,9 @@ fn log_grid_quadrature(h: impl Fn(f64) -> f64, a: f64, b: f64, panels: usize) ->
     total
 }
 
-/// The reaching-time integral from 0 to e^`ln_s0`: the power series up to
-/// the quadrature's low point, the log grid beyond it.
+/// The reaching time of (25) from s₀ = e^`ln_s0`, ∫₀^s₀ ds/(ξ₁s^α + ξ₂s^β)
+/// (Lemma 2's integral): the power series up to the quadrature's low point,
+/// the log grid in u = ln s beyond it.
 fn reaching_time_to(g: &ReachingGains, ln_s0: f64) -> f64 {
     // s/(ξ₁s^α + ξ₂s^β) at s = e^u, written so that no power of s is formed.
     let h =
