@@ -240,7 +240,9 @@ fn code_files(dir: &Path, out: &mut Vec<(PathBuf, usize)>) {
 }
 
 /// No code file over 500 lines (one job per file). Also checks that the walk
-/// sees the files it must: the longest test files and the SymPy entry.
+/// reaches each kind of file it must see: a test file, the SymPy entry, the
+/// C header and `.ci/run` (a walk that skipped a folder or a kind would
+/// otherwise pass by seeing less).
 #[test]
 fn no_code_file_is_over_500_lines() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
