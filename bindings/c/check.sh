@@ -2,7 +2,9 @@
 # The C ABI, checked from C: the header is cbindgen's current output, the
 # example compiles with -Wall -Werror and runs, its tau equals the Rust
 # sampled loop's fed the same measurements, and it runs clean under
-# AddressSanitizer and UndefinedBehaviorSanitizer.
+# AddressSanitizer and UndefinedBehaviorSanitizer; and the conformance
+# corpus (golden/conformance) replayed by tests/conformance.c, equal bit for
+# bit, plain and under the sanitizers.
 #   bash bindings/c/check.sh        (needs cbindgen: cargo install cbindgen)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -35,3 +37,17 @@ if grep -E "ERROR: (Address|Leak)Sanitizer|runtime error:" "$out/embed-san.stder
 fi
 cmp "$out/embed-tau.txt" "$out/embed-san-tau.txt"
 echo "no sanitizer report; the instrumented run wrote the same tau"
+
+echo "-- the conformance corpus replayed from C, bit for bit, plain and under the sanitizers"
+cc -std=c11 -Wall -Wextra -Werror -I bindings/c/include bindings/c/tests/conformance.c "$lib" \
+  -lm -lpthread -ldl -o "$out/conformance"
+"$out/conformance" golden/conformance/*.txt
+cc -std=c11 -Wall -Wextra -Werror -g -fsanitize=address,undefined -fno-sanitize-recover=all \
+  -I bindings/c/include bindings/c/tests/conformance.c "$lib" -lm -lpthread -ldl -o "$out/conformance-san"
+ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+  "$out/conformance-san" golden/conformance/*.txt >"$out/conformance-san.out" 2>"$out/conformance-san.stderr" || {
+  cat "$out/conformance-san.stderr"; echo "the sanitized conformance replay failed (above)"; exit 1; }
+if grep -E "ERROR: (Address|Leak)Sanitizer|runtime error:" "$out/conformance-san.stderr"; then
+  echo "a sanitizer reported in the conformance replay (above)"; exit 1
+fi
+echo "the sanitized replay: $(grep -c 'equal bit for bit' "$out/conformance-san.out") cases equal, no sanitizer report"
