@@ -251,6 +251,19 @@ pub fn all() -> Vec<Case> {
             ..distinct(base())
         },
         Case {
+            name: "ismc-other-vessel",
+            what: "ISMC on a law model that is not CyberShip II (its M, C and D all enter (24))",
+            law: Law::Ismc,
+            model: other_vessel(0.8, 1.3),
+            ..distinct(base())
+        },
+        Case {
+            name: "ftuo-other-inertia",
+            what: "FTUO-ISMC knowing the inertia M of a vessel that is not CyberShip II",
+            model: other_vessel(1.2, 1.0),
+            ..distinct(base())
+        },
+        Case {
             name: "ismc-thrust-reset",
             what: "ISMC on a non-default tau_d, reset mid-sequence to t0 = 10 s before sample 30",
             law: Law::Ismc,
