@@ -66,8 +66,9 @@ static int check(AsvStatus status, const char *what) {
 static int same(const double *got, const double *want, int n, const char *what) {
     if (memcmp(got, want, (size_t)n * sizeof(double)) == 0) return 0;
     for (int i = 0; i < n; i++)
-        fprintf(stderr, "%s:%d: %s[%d] = %.17g, the corpus has %.17g\n", file, line_number, what,
-                i, got[i], want[i]);
+        if (memcmp(&got[i], &want[i], sizeof(double)) != 0)
+            fprintf(stderr, "%s:%d: %s[%d] = %.17g, the corpus has %.17g\n", file, line_number,
+                    what, i, got[i], want[i]);
     return 1;
 }
 

@@ -1,0 +1,230 @@
+"""The bindings' listed bugs, applied one at a time: each must fail a test.
+
+Issue 28 lists plausible one-line bugs in the bindings that their tests
+once let pass. Each entry below is one of them, written as an exact
+replacement in a source file; this script applies it, rebuilds what it
+touches, runs the tests that should catch it, restores the file, and prints
+whether a test failed (caught) or not (missed). It is the bindings'
+hand-made mutation run, too slow for CI (a Python rebuild is about a
+minute); docs/testing.md gives its last result.
+
+    python3 bindings/hand_bugs.py [--only NAME-PREFIX]
+
+Needs what .ci/run installs (the Python package's build deps, pytest, FMPy,
+cbindgen's header already current) and a built corpus. The Python package
+is swapped in place in site-packages and restored after each bug.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import pathlib
+import shutil
+import subprocess
+import sys
+
+REPO = pathlib.Path(__file__).resolve().parents[1]
+C_SRC, PY_SRC, FMU_SRC = "bindings/c/src", "bindings/python/src", "bindings/fmu/src"
+
+
+@dataclasses.dataclass
+class Bug:
+    name: str
+    binding: str  # "c", "python", "fmu", "firmware"
+    file: str
+    old: str
+    new: str
+    occurrence: int = 1
+    tests: str = ""  # pytest paths for python/fmu
+
+
+PY_CONF = "bindings/python/tests/test_conformance.py"
+PY_OUT = "bindings/python/tests/test_outputs.py"
+PY_GIL = "bindings/python/tests/test_threads.py"
+
+BUGS = [
+    # -- C (bindings/c/tests/conformance.c replays the corpus)
+    Bug("c/surface-eta-nu-swapped", "c", f"{C_SRC}/controller.rs",
+        "eta: Vector3::from(eta),\n            nu: Vector3::from(nu),",
+        "eta: Vector3::from(nu),\n            nu: Vector3::from(eta),", 2),
+    Bug("c/ismc-state-wrong-slice", "c", f"{C_SRC}/controller.rs",
+        "a[..3].copy_from_slice", "a[3..6].copy_from_slice"),
+    Bug("c/desired-of-model-nu-thrust-swapped", "c", f"{C_SRC}/reference.rs",
+        "            Vector3::from(nu),\n            Vector3::from(thrust),",
+        "            Vector3::from(thrust),\n            Vector3::from(nu),"),
+    Bug("c/ismc-arm-xi-swapped", "c", f"{C_SRC}/controller.rs",
+        "AsvController::Ismc(SampledController::new(Ismc::new(vessel, fixed, reaching), h)?)",
+        "AsvController::Ismc(SampledController::new(Ismc::new(vessel, fixed, ReachingLaw::new("
+        "ReachingGains { xi_1: config.reaching.xi_2, xi_2: config.reaching.xi_1, ..config.reaching })?), h)?)"),
+    Bug("c/ftdo-arm-builds-ftuo", "c", f"{C_SRC}/controller.rs",
+        "            let observer = Ftdo::with_law(observer_law(config)?)?;\n"
+        "            let law = FtdoIsmc::new(Ismc::new(vessel, fixed, reaching), observer);\n"
+        "            AsvController::Ftdo(SampledController::new(law, h)?)",
+        "            let observer = Ftuo::with_law(InertiaModel::of(&vessel), observer_law(config)?)?;\n"
+        "            AsvController::Ftuo(SampledController::new(FtuoIsmc::new(fixed, reaching, observer), h)?)"),
+    Bug("c/uniform-observer-ignored", "c", f"{C_SRC}/controller.rs",
+        "ASV_OBSERVER_UNIFORM => Ok(ObserverLaw::Uniform(config.uniform_observer))",
+        "ASV_OBSERVER_UNIFORM => Ok(ObserverLaw::Paper(config.paper_observer))"),
+    Bug("c/anti-windup-inverted", "c", f"{C_SRC}/controller.rs",
+        "            0 => false,\n            1 => true,", "            0 => true,\n            1 => false,"),
+    Bug("c/rate-limit-infinite", "c", f"{C_SRC}/controller.rs",
+        "rate: limits.rate,", "rate: [f64::INFINITY; 3],"),
+    Bug("c/reference-t0-ignored", "c", f"{C_SRC}/reference.rs", "            t0,\n", "            t0: 0.0,\n"),
+    Bug("c/reference-max-step-ignored", "c", f"{C_SRC}/reference.rs",
+        "            max_step,\n", "            max_step: 1e-3,\n"),
+    Bug("c/law-vessel-always-cybership2", "c", f"{C_SRC}/controller.rs",
+        "let vessel = Vessel::new(*model)?;",
+        "let _ = Vessel::new(*model)?; let vessel = Vessel::cybership2();"),
+    Bug("c/reference-vessel-always-cybership2", "c", f"{C_SRC}/reference.rs",
+        "model: Vessel::new(model)?,", "model: { let _ = model; Vessel::cybership2() },"),
+    Bug("c/invalid-kind-never-for-law", "c", f"{C_SRC}/controller.rs",
+        "code: ASV_INVALID_KIND,", "code: crate::status::ASV_INVALID_PARAMETER,", 2),
+    Bug("c/invalid-kind-never-for-observer", "c", f"{C_SRC}/controller.rs",
+        "code: ASV_INVALID_KIND,", "code: crate::status::ASV_INVALID_PARAMETER,", 1),
+    Bug("c/last-error-nul-one-past", "c", f"{C_SRC}/status.rs",
+        "let n = bytes.len().min(capacity - 1);", "let n = bytes.len().min(capacity);"),
+    Bug("c/reset-ignores-t0", "c", f"{C_SRC}/controller.rs",
+        "each_law!(c, s => s.reset(t0))?;", "each_law!(c, s => s.reset(0.0 * t0))?;"),
+    # -- Python: the GIL (test_threads.py)
+    Bug("python/gil-reference-advance", "python", f"{PY_SRC}/reference.rs",
+        "py.detach(|| inner.advance(dt))", "(|| inner.advance(dt))()", tests=PY_GIL),
+    Bug("python/gil-sampled-step", "python", f"{PY_SRC}/sampled.rs",
+        "        let tau = py\n            .detach(|| each_law!(inner, c => c.step(dt, &y, &yd)))",
+        "        let tau = (|| each_law!(inner, c => c.step(dt, &y, &yd)))()", tests=PY_GIL),
+    Bug("python/gil-run-sampled", "python", f"{PY_SRC}/scenario.rs",
+        "            .detach(|| scenario.run_sampled(limits, &config))",
+        "            .version_info().major.checked_sub(0).map(|_| scenario.run_sampled(limits, &config)).unwrap()",
+        tests=PY_GIL),
+    Bug("python/gil-run-point", "python", f"{PY_SRC}/study.rs",
+        "py.detach(|| run_study_point(study, index))", "(|| run_study_point(study, index))()", tests=PY_GIL),
+    Bug("python/gil-run-sweep", "python", f"{PY_SRC}/study.rs",
+        "py.detach(|| run_study(inner, &|| {}))", "(|| run_study(inner, &|| {}))()", tests=PY_GIL),
+    Bug("python/gil-lemma1-certificate", "python", f"{PY_SRC}/study.rs",
+        "        .detach(|| certificate(&law))",
+        "        .version_info().major.checked_sub(0).map(|_| certificate(&law)).unwrap()", tests=PY_GIL),
+    # -- Python: outputs (test_outputs.py) and the corpus (test_conformance.py)
+    Bug("python/trace-s-dot-from-s", "python", f"{PY_SRC}/scenario.rs",
+        's_dot => s_dot, "ṡ.";', 's_dot => s, "ṡ.";', tests=PY_OUT),
+    Bug("python/trace-disturbances-swapped", "python", f"{PY_SRC}/scenario.rs",
+        '    disturbance => disturbance, "d(t) of (7).";\n'
+        '    lumped_disturbance => lumped_disturbance, "Φ of (36).";',
+        '    disturbance => lumped_disturbance, "d(t) of (7).";\n'
+        '    lumped_disturbance => disturbance, "Φ of (36).";', tests=PY_OUT),
+    Bug("python/trace-z-from-estimate", "python", f"{PY_SRC}/scenario.rs",
+        "rows3(py, self.trace.samples.iter().map(|s| s.controller.z.into()))",
+        "rows3(py, self.trace.samples.iter().map(|s| s.controller.estimate.into()))", tests=PY_OUT),
+    Bug("python/run-sampled-limits-ignored", "python", f"{PY_SRC}/scenario.rs",
+        "let limits = limits.map(|l| l.inner);", "let limits = limits.map(|l| l.inner).filter(|_| false);",
+        tests=PY_OUT),
+    Bug("python/mass-matrix-inverse-is-mass", "python", f"{PY_SRC}/vessel.rs",
+        "array2(py, &self.inner.mass_matrix_inverse())", "array2(py, &self.inner.mass_matrix())", tests=PY_OUT),
+    Bug("python/force-jacobian-transposed", "python", f"{PY_SRC}/vessel.rs",
+        '&self.inner.hydrodynamic_force_jacobian(&vector3("nu", nu)?),',
+        '&self.inner.hydrodynamic_force_jacobian(&vector3("nu", nu)?).transpose(),', tests=PY_OUT),
+    Bug("python/kinetic-energy-doubled", "python", f"{PY_SRC}/vessel.rs",
+        'Ok(self.inner.kinetic_energy(&vector3("nu", nu)?))',
+        'Ok(2.0 * self.inner.kinetic_energy(&vector3("nu", nu)?))', tests=PY_OUT),
+    Bug("python/certificate-bound-is-supremum", "python", f"{PY_SRC}/study.rs",
+        'd.set_item("bound", c.bound)?;', 'd.set_item("bound", c.grid_supremum)?;', tests=PY_OUT),
+    Bug("python/desired-theta-thrust-swapped", "python", f"{PY_SRC}/reference.rs",
+        '                vector3("thrust", thrust)?,\n                vector3("theta", theta)?,',
+        '                vector3("theta", theta)?,\n                vector3("thrust", thrust)?,', tests=PY_CONF),
+    Bug("python/periodic-thrust-overrides-ignored", "python", f"{PY_SRC}/reference.rs",
+        "            merged.update(t.as_mapping())?;", "            let _ = t;", tests=PY_CONF),
+    Bug("python/reference-thrust-ignored", "python", f"{PY_SRC}/reference.rs",
+        "thrust: thrust.map_or_else(PeriodicThrust::paper, |t| t.inner),",
+        "thrust: thrust.map_or_else(PeriodicThrust::paper, |_| PeriodicThrust::paper()),", tests=PY_CONF),
+    Bug("python/reference-t0-ignored", "python", f"{PY_SRC}/reference.rs",
+        "            t0,\n            eta_d", "            t0: 0.0 * t0,\n            eta_d", tests=PY_CONF),
+    Bug("python/reset-t0-ignored", "python", f"{PY_SRC}/sampled.rs",
+        "each_law!(&mut self.inner, c => c.reset(t0))", "each_law!(&mut self.inner, c => c.reset(0.0 * t0))",
+        tests=PY_CONF),
+    Bug("python/ismc-model-ignored", "python", f"{PY_SRC}/laws.rs",
+        "inner: Ismc::new(model.inner, f, r),",
+        "inner: Ismc::new(asv_fixed_time::vessel::Vessel::cybership2(), f, r),", tests=PY_CONF),
+    Bug("python/uniform-gains-mu-swapped", "python", f"{PY_SRC}/gains.rs",
+        "return Ok(ObserverLaw::Uniform(g.get().inner));",
+        "return Ok(ObserverLaw::Uniform(asv_fixed_time::control::UniformObserverGains "
+        "{ mu_1: g.get().inner.mu_2, mu_2: g.get().inner.mu_1, ..g.get().inner }));", tests=PY_CONF),
+]
+
+
+def run(*args, **kw) -> subprocess.CompletedProcess:
+    return subprocess.run(args, cwd=REPO, capture_output=True, text=True, **kw)
+
+
+def apply(bug: Bug) -> str:
+    """Writes the bug into its file; returns the original text."""
+    path = REPO / bug.file
+    text = path.read_text()
+    at = -1
+    for _ in range(bug.occurrence):
+        at = text.find(bug.old, at + 1)
+        if at < 0:
+            raise SystemExit(f"{bug.name}: the text to replace is not in {bug.file} (stale entry)")
+    path.write_text(text[:at] + bug.new + text[at + len(bug.old):])
+    return text
+
+
+def c_caught() -> tuple[bool, str]:
+    """The corpus replay, plain and under the sanitizers: caught if either fails."""
+    if run("cargo", "build", "-q", "-p", "asv-fixed-time-c").returncode:
+        return True, "does not build"
+    lib, out = "target/debug/libasv_fixed_time_c.a", REPO / "target" / "c"
+    out.mkdir(parents=True, exist_ok=True)
+    cases = sorted(str(p) for p in (REPO / "golden" / "conformance").glob("*.txt"))
+    verdicts = []
+    for flags, exe in (([], "bug-conformance"), (["-g", "-fsanitize=address,undefined"], "bug-conformance-san")):
+        run("cc", "-std=c11", *flags, "-I", "bindings/c/include", "bindings/c/tests/conformance.c", lib,
+            "-lm", "-lpthread", "-ldl", "-o", str(out / exe), check=True)
+        done = run(str(out / exe), *cases, env={"ASAN_OPTIONS": "detect_leaks=1:halt_on_error=1"})
+        first = next((l for l in done.stderr.splitlines() if l.strip()), "")
+        verdicts.append((done.returncode != 0, first))
+    caught = any(c for c, _ in verdicts)
+    return caught, next((w for c, w in verdicts if c), "")[:160]
+
+
+def python_caught(bug: Bug, site: pathlib.Path, original: pathlib.Path) -> tuple[bool, str]:
+    build = run("cargo", "build", "-q", "-p", "asv-fixed-time-python", "--features", "pyo3/extension-module")
+    if build.returncode:
+        return True, "does not build"
+    shutil.copy(REPO / "target" / "debug" / "libasv_fixed_time.so", site)
+    try:
+        done = run(sys.executable, "-m", "pytest", "-q", "-x", bug.tests)
+    finally:
+        shutil.copy(original, site)
+    failed = [l for l in done.stdout.splitlines() if l.startswith(("FAILED", "ERROR"))]
+    return done.returncode != 0, (failed[0] if failed else done.stdout.strip().splitlines()[-1])[:160]
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--only", default="", help="run the bugs whose name starts with this")
+    args = parser.parse_args()
+    bugs = [b for b in BUGS if b.name.startswith(args.only)]
+    site = original = None
+    if any(b.binding == "python" for b in bugs):
+        import asv_fixed_time.asv_fixed_time as ext
+
+        site = pathlib.Path(ext.__file__)
+        original = REPO / "target" / "hand-bugs-original.so"
+        shutil.copy(site, original)
+    missed = 0
+    for bug in bugs:
+        text = apply(bug)
+        try:
+            if bug.binding == "c":
+                caught, why = c_caught()
+            else:
+                caught, why = python_caught(bug, site, original)
+        finally:
+            (REPO / bug.file).write_text(text)
+        missed += not caught
+        print(f"{'caught' if caught else 'MISSED'}  {bug.name}: {why}", flush=True)
+    print(f"{len(bugs) - missed} of {len(bugs)} caught")
+    return 1 if missed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
