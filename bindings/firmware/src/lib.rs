@@ -26,12 +26,32 @@ use asv_fixed_time_core::vessel::Vessel;
 use nalgebra::ComplexField;
 use nalgebra::{SVector, Vector3};
 
+pub mod replay;
+
 /// The sampling period (s): 50 Hz.
 pub const PERIOD: f32 = 0.02;
 /// RK4 sub-steps of the plant and the reference per period (1 ms).
 pub const SUBSTEPS: usize = 20;
 /// Every how many samples τ is printed (0.1 s).
 pub const PRINT_EVERY: usize = 5;
+
+/// FTUO-ISMC of Section 5.3: ϱ = 0.3, k = 5, ξ₁ = ξ₂ = 4, α = 0.1, β = 2
+/// and the observer gains of 5.3, knowing CyberShip II's inertia.
+pub fn section_5_3_law() -> Result<FtuoIsmc, ParameterError> {
+    Ok(FtuoIsmc::new(
+        FixedTimeLaw::new(FixedTimeGains::uniform(0.3, 5.0))?,
+        ReachingLaw::new(ReachingGains {
+            xi_1: 4.0,
+            xi_2: 4.0,
+            alpha: 0.1,
+            beta: 2.0,
+        })?,
+        Ftuo::new(
+            InertiaModel::of(&Vessel::cybership2()),
+            ObserverGains::section_5_3(),
+        )?,
+    ))
+}
 
 /// The loop's state: the law with its sampled controller, the plant, the
 /// reference model, all f32.
@@ -84,16 +104,7 @@ impl Loop {
     /// observer gains of 5.3; RK4 sub-steps of 1 ms in the law's state.
     pub fn section_5_3() -> Result<Self, ParameterError> {
         let vessel = Vessel::cybership2();
-        let law = FtuoIsmc::new(
-            FixedTimeLaw::new(FixedTimeGains::uniform(0.3, 5.0))?,
-            ReachingLaw::new(ReachingGains {
-                xi_1: 4.0,
-                xi_2: 4.0,
-                alpha: 0.1,
-                beta: 2.0,
-            })?,
-            Ftuo::new(InertiaModel::of(&vessel), ObserverGains::section_5_3())?,
-        );
+        let law = section_5_3_law()?;
         let pi = core::f32::consts::PI;
         Ok(Self {
             vessel,
@@ -196,4 +207,14 @@ pub fn line<W: core::fmt::Write>(
     error: f32,
 ) -> core::fmt::Result {
     writeln!(w, "{k} {:?} {:?} {:?} {:?}", tau[0], tau[1], tau[2], error)
+}
+
+/// The line printed for one replayed corpus sample, the same on both
+/// targets: `r`, the index and τ in f32's shortest round-trip form.
+pub fn replay_line<W: core::fmt::Write>(
+    w: &mut W,
+    k: usize,
+    tau: &Vector3<f32>,
+) -> core::fmt::Result {
+    writeln!(w, "r {k} {:?} {:?} {:?}", tau[0], tau[1], tau[2])
 }

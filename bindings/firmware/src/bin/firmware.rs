@@ -2,7 +2,9 @@
 //! mps2-an386, semihosting output), and the same loop on the host.
 //!
 //! Both print one line per `PRINT_EVERY` (5) samples (index, τ, ‖η_e‖∞) for
-//! [`SAMPLES`] samples; CI compares the two outputs. The firmware then prints
+//! [`SAMPLES`] samples of the closed loop, then one line (`r`, index, τ) per
+//! sample of the corpus case the law replays open loop; CI compares the two
+//! outputs with each other and with the Rust f64 results (`check_f64.py`). The firmware then prints
 //! what it measured of itself, each line starting with `#`:
 //! - the stack one law step uses (the stack painted, one step run, the
 //!   deepest word touched found, measured from the stack pointer at the
@@ -15,7 +17,7 @@
 //! `cargo run --release --target thumbv7em-none-eabihf` (QEMU) or `cargo run --release` (host).
 #![cfg_attr(target_os = "none", no_std, no_main)]
 
-use asv_fixed_time_firmware::{line, run};
+use asv_fixed_time_firmware::{line, replay::replay, replay_line, run};
 
 /// 5 s of Section 5.3 at 50 Hz.
 const SAMPLES: usize = 250;
@@ -26,6 +28,11 @@ fn main() -> std::process::ExitCode {
     let result = run(SAMPLES, |k, tau, e| {
         // Writing to a String cannot fail.
         let _ = line(&mut out, k, tau, e);
+    })
+    .and_then(|()| {
+        replay(|k, tau| {
+            let _ = replay_line(&mut out, k, tau);
+        })
     });
     print!("{out}");
     match result {
@@ -127,6 +134,13 @@ mod target {
         // included.
         let top = core::ptr::addr_of!(_stack_start) as usize;
         let run_depth = top - deepest();
+        let result = result.and_then(|()| {
+            replay(|k, tau| {
+                text.clear();
+                let _ = replay_line(&mut text, k, tau);
+                say(text.as_str());
+            })
+        });
         if let Err(e) = result {
             text.clear();
             let _ = writeln!(text, "# error: {e}");
