@@ -10,8 +10,7 @@ minute); docs/testing.md gives its last result.
 
     python3 bindings/hand_bugs.py [--only NAME-PREFIX]
 
-Needs what .ci/run installs (the Python package's build deps, pytest, FMPy,
-cbindgen's header already current) and a built corpus. The Python package
+Needs what .ci/run installs (the Python package, its build deps, pytest). The Python package
 is swapped in place in site-packages and restored after each bug.
 """
 
@@ -25,13 +24,13 @@ import subprocess
 import sys
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
-C_SRC, PY_SRC, FMU_SRC = "bindings/c/src", "bindings/python/src", "bindings/fmu/src"
+C_SRC, PY_SRC, FW_SRC = "bindings/c/src", "bindings/python/src", "bindings/firmware/src"
 
 
 @dataclasses.dataclass
 class Bug:
     name: str
-    binding: str  # "c", "python", "fmu", "firmware"
+    binding: str  # "c", "python", "firmware"
     file: str
     old: str
     new: str
@@ -147,6 +146,19 @@ BUGS = [
         "return Ok(ObserverLaw::Uniform(g.get().inner));",
         "return Ok(ObserverLaw::Uniform(asv_fixed_time::control::UniformObserverGains "
         "{ mu_1: g.get().inner.mu_2, mu_2: g.get().inner.mu_1, ..g.get().inner }));", tests=PY_CONF),
+    # -- the firmware (check_f64.py on the host run of the same code)
+    Bug("firmware/cos-sin-squared-swapped", "firmware", f"{FW_SRC}/lib.rs",
+        "Vector3::new(p.surge as f32, p.sway as f32 * c * c, p.yaw as f32 * s * s)",
+        "Vector3::new(p.surge as f32, p.sway as f32 * s * s, p.yaw as f32 * c * c)"),
+    Bug("firmware/disturbance-to-the-reference-model", "firmware", f"{FW_SRC}/lib.rs",
+        "|s, x| rates(&vessel, x, &desired_thrust(s), &Vector3::zeros()),",
+        "|s, x| rates(&vessel, x, &desired_thrust(s), &disturbance(s)),"),
+    Bug("firmware/law-stepped-by-half-the-period", "firmware", f"{FW_SRC}/lib.rs",
+        "self.controller.step(PERIOD, &y, &yd)", "self.controller.step(PERIOD / 2.0, &y, &yd)"),
+    Bug("firmware/max-substep-2e-2", "firmware", f"{FW_SRC}/lib.rs",
+        "controller: SampledController::new(law, 1e-3)?,", "controller: SampledController::new(law, 2e-2)?,"),
+    Bug("firmware/replay-max-substep-2e-2", "firmware", f"{FW_SRC}/replay.rs",
+        "SampledController::new(section_5_3_law()?, 1e-3)?", "SampledController::new(section_5_3_law()?, 2e-2)?"),
 ]
 
 
@@ -198,6 +210,19 @@ def python_caught(bug: Bug, site: pathlib.Path, original: pathlib.Path) -> tuple
     return done.returncode != 0, (failed[0] if failed else done.stdout.strip().splitlines()[-1])[:160]
 
 
+def firmware_caught() -> tuple[bool, str]:
+    """The host run of the firmware's code against the Rust f64 results (the
+    QEMU run prints the same lines: check.sh diffs the two)."""
+    fw = REPO / "bindings" / "firmware"
+    done = subprocess.run(["cargo", "run", "--quiet", "--release"], cwd=fw, capture_output=True, text=True)
+    if done.returncode:
+        return True, "does not build or run"
+    out = REPO / "target" / "hand-bugs-firmware.txt"
+    out.write_text(done.stdout)
+    check = run(sys.executable, str(fw / "check_f64.py"), str(out))
+    return check.returncode != 0, check.stdout.strip().splitlines()[-1][:160]
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--only", default="", help="run the bugs whose name starts with this")
@@ -216,6 +241,8 @@ def main() -> int:
         try:
             if bug.binding == "c":
                 caught, why = c_caught()
+            elif bug.binding == "firmware":
+                caught, why = firmware_caught()
             else:
                 caught, why = python_caught(bug, site, original)
         finally:

@@ -39,6 +39,8 @@ fn main() {
     }
     let mut table = String::from(
         "/// The inputs of each sample of the replayed case: dt, η, ν, η_d, ν_d, τ_d, Θ_d.\n\
+         // Data, not constants: π/2 and π/4 here are the corpus's measurements.\n\
+         #[allow(clippy::approx_constant)]\n\
          pub const CASE: &[[f64; 19]] = &[\n",
     );
     let mut n = 0;
