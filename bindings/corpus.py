@@ -94,8 +94,17 @@ class Case:
         return [e[1] for e in self.events if e[0] == "sample"]
 
 
+class CorpusError(ValueError):
+    """A malformed corpus file: the message names the file and line."""
+
+
 def parse(path: pathlib.Path) -> Case:
     name, header, events = None, {}, []
+
+    def need(ok: bool, where: str, what: str) -> None:
+        if not ok:
+            raise CorpusError(f"{where}: {what}")
+
     for number, text in enumerate(path.read_text().splitlines(), start=1):
         words = text.split()
         if not words or words[0].startswith("#"):
@@ -103,35 +112,50 @@ def parse(path: pathlib.Path) -> Case:
         key, rest = words[0], words[1:]
         where = f"{path.name}:{number}"
         if key == "case":
+            need(len(rest) == 1 and name is None, where, "one `case` line with one name")
             name = rest[0]
             continue
-        values = [float(w) for w in rest]
+        try:
+            values = [float(w) for w in rest]
+        except ValueError as e:
+            raise CorpusError(f"{where}: {e}") from None
         if key in HEADER:
-            assert len(values) == HEADER[key], f"{where}: {key} needs {HEADER[key]} numbers"
+            need(not events, where, f"{key} after the first event")
+            need(key not in header, where, f"{key} given twice")
+            need(len(values) == HEADER[key], where, f"{key} needs {HEADER[key]} numbers")
             header[key] = values
         elif key == "reset":
-            assert len(values) == 1, f"{where}: reset needs 1 number"
+            need(len(values) == 1, where, "reset needs 1 number")
             events.append(("reset", values[0]))
         elif key == "sample":
             want = sum(n for _, n in SAMPLE)
-            assert len(values) == want, f"{where}: sample needs {want} numbers, has {len(values)}"
+            need(len(values) == want, where, f"sample needs {want} numbers, has {len(values)}")
             fields, at = {}, 0
             for field, n in SAMPLE:
                 chunk = values[at:at + n]
                 fields[field] = chunk[0] if n == 1 else np.array(chunk)
                 at += n
+            need(fields["limited"] in (0.0, 1.0), where, "limited must be 0 or 1")
             fields["limited"] = bool(fields["limited"])
             events.append(("sample", Sample(**fields)))
         else:
-            raise AssertionError(f"{where}: unknown keyword {key!r}")
-    assert name == path.stem, f"{path.name}: case {name!r} is not its file's name"
-    assert set(header) == set(HEADER), f"{path.name}: missing {set(HEADER) - set(header)}"
+            raise CorpusError(f"{where}: unknown keyword {key!r}")
+    need(name == path.stem, path.name, f"case {name!r} is not its file's name")
+    need(set(header) == set(HEADER), path.name, f"missing {sorted(set(HEADER) - set(header))}")
     case = Case(name, header, events)
-    assert len(case.samples()) == int(case.one("samples")), f"{path.name}: sample count"
+    need(0 < len(case.samples()) == int(case.one("samples")), path.name, "the sample count")
     return case
+
+
+def same_bits(a, b) -> bool:
+    """Equal as IEEE doubles bit for bit (-0.0 and 0.0 differ; np.array_equal
+    would not tell them apart)."""
+    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    return a.shape == b.shape and np.array_equal(a.view(np.uint64), b.view(np.uint64))
 
 
 def cases() -> list[Case]:
     found = sorted(CORPUS.glob("*.txt"))
-    assert found, f"no corpus in {CORPUS}: cargo run --example conformance_corpus"
+    if not found:
+        raise CorpusError(f"no corpus in {CORPUS}: cargo run --example conformance_corpus")
     return [parse(p) for p in found]

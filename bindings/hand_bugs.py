@@ -182,12 +182,13 @@ def apply(bug: Bug) -> str:
 def c_caught() -> tuple[bool, str]:
     """The corpus replay, plain and under the sanitizers: caught if either fails."""
     if run("cargo", "build", "-q", "-p", "asv-fixed-time-c").returncode:
-        return True, "does not build"
+        return False, "STALE: the bug does not build"
     lib, out = "target/debug/libasv_fixed_time_c.a", REPO / "target" / "c"
     out.mkdir(parents=True, exist_ok=True)
     cases = sorted(str(p) for p in (REPO / "golden" / "conformance").glob("*.txt"))
     verdicts = []
-    for flags, exe in (([], "bug-conformance"), (["-g", "-fsanitize=address,undefined"], "bug-conformance-san")):
+    san = ["-g", "-fsanitize=address,undefined", "-fno-sanitize-recover=all"]
+    for flags, exe in (([], "bug-conformance"), (san, "bug-conformance-san")):
         run("cc", "-std=c11", *flags, "-I", "bindings/c/include", "bindings/c/tests/conformance.c", lib,
             "-lm", "-lpthread", "-ldl", "-o", str(out / exe), check=True)
         done = run(str(out / exe), *cases, env={"ASAN_OPTIONS": "detect_leaks=1:halt_on_error=1"})
@@ -200,14 +201,16 @@ def c_caught() -> tuple[bool, str]:
 def python_caught(bug: Bug, site: pathlib.Path, original: pathlib.Path) -> tuple[bool, str]:
     build = run("cargo", "build", "-q", "-p", "asv-fixed-time-python", "--features", "pyo3/extension-module")
     if build.returncode:
-        return True, "does not build"
+        return False, "STALE: the bug does not build"
     shutil.copy(REPO / "target" / "debug" / "libasv_fixed_time.so", site)
     try:
-        done = run(sys.executable, "-m", "pytest", "-q", "-x", bug.tests)
+        done = run(sys.executable, "-m", "pytest", "-q", "-x", *bug.tests.split())
     finally:
         shutil.copy(original, site)
-    failed = [l for l in done.stdout.splitlines() if l.startswith(("FAILED", "ERROR"))]
-    return done.returncode != 0, (failed[0] if failed else done.stdout.strip().splitlines()[-1])[:160]
+    # Caught means a test failed, not that pytest could not collect or run.
+    failed = [l for l in done.stdout.splitlines() if l.startswith("FAILED")]
+    last = (done.stdout.strip().splitlines() or ["no output"])[-1]
+    return bool(failed), (failed[0] if failed else last)[:160]
 
 
 def firmware_caught() -> tuple[bool, str]:
@@ -216,7 +219,7 @@ def firmware_caught() -> tuple[bool, str]:
     fw = REPO / "bindings" / "firmware"
     done = subprocess.run(["cargo", "run", "--quiet", "--release"], cwd=fw, capture_output=True, text=True)
     if done.returncode:
-        return True, "does not build or run"
+        return False, "STALE: the bug does not build or run"
     out = REPO / "target" / "hand-bugs-firmware.txt"
     out.write_text(done.stdout)
     check = run(sys.executable, str(fw / "check_f64.py"), str(out))
@@ -235,6 +238,19 @@ def main() -> int:
         site = pathlib.Path(ext.__file__)
         original = REPO / "target" / "hand-bugs-original.so"
         shutil.copy(site, original)
+    # The clean tree first: a suite that fails already would mark every bug caught.
+    for binding in sorted({b.binding for b in bugs}):
+        tests = " ".join(sorted({b.tests for b in bugs if b.binding == binding}))
+        probe = Bug("baseline", binding, "", "", "", tests=tests)
+        if binding == "c":
+            failed, why = c_caught()
+        elif binding == "firmware":
+            failed, why = firmware_caught()
+        else:
+            failed, why = python_caught(probe, site, original)
+        if failed or why.startswith("STALE"):
+            raise SystemExit(f"the clean tree fails its {binding} tests: {why}")
+        print(f"baseline  {binding}: the clean tree passes", flush=True)
     missed = 0
     for bug in bugs:
         text = apply(bug)
@@ -249,6 +265,11 @@ def main() -> int:
             (REPO / bug.file).write_text(text)
         missed += not caught
         print(f"{'caught' if caught else 'MISSED'}  {bug.name}: {why}", flush=True)
+    # Leave the builds of the clean tree behind, not those of the last bug.
+    if any(b.binding == "c" for b in bugs):
+        c_caught()
+    if any(b.binding == "firmware" for b in bugs):
+        firmware_caught()
     print(f"{len(bugs) - missed} of {len(bugs)} caught")
     return 1 if missed else 0
 

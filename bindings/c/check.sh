@@ -41,7 +41,10 @@ echo "no sanitizer report; the instrumented run wrote the same tau"
 echo "-- the conformance corpus replayed from C, bit for bit, plain and under the sanitizers"
 cc -std=c11 -Wall -Wextra -Werror -I bindings/c/include bindings/c/tests/conformance.c "$lib" \
   -lm -lpthread -ldl -o "$out/conformance"
-"$out/conformance" golden/conformance/*.txt
+"$out/conformance" golden/conformance/*.txt | tee "$out/conformance.out"
+cases=$(ls golden/conformance/*.txt | wc -l)
+equal=$(grep -c 'equal bit for bit' "$out/conformance.out")
+[ "$cases" -ge 15 ] && [ "$equal" = "$cases" ] || { echo "$equal of $cases cases replayed"; exit 1; }
 cc -std=c11 -Wall -Wextra -Werror -g -fsanitize=address,undefined -fno-sanitize-recover=all \
   -I bindings/c/include bindings/c/tests/conformance.c "$lib" -lm -lpthread -ldl -o "$out/conformance-san"
 ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
@@ -50,4 +53,5 @@ ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_
 if grep -E "ERROR: (Address|Leak)Sanitizer|runtime error:" "$out/conformance-san.stderr"; then
   echo "a sanitizer reported in the conformance replay (above)"; exit 1
 fi
-echo "the sanitized replay: $(grep -c 'equal bit for bit' "$out/conformance-san.out") cases equal, no sanitizer report"
+[ "$(grep -c 'equal bit for bit' "$out/conformance-san.out")" = "$cases" ] || { echo "the sanitized replay did not replay every case"; exit 1; }
+echo "the sanitized replay: all $cases cases equal, no sanitizer report"

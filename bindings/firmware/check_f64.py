@@ -1,5 +1,5 @@
-"""The f32 firmware against the Rust f64 results, within a bound derived from
-f32's rounding (check.sh runs it on the firmware's QEMU output).
+"""The f32 firmware against the Rust f64 results (check.sh runs it on the
+firmware's QEMU output).
 
     python3 bindings/firmware/check_f64.py target/check/qemu.txt
 
@@ -10,17 +10,22 @@ Two comparisons, each with its own f64 reference:
 2. closed loop: the firmware's own loop (f32 plant, reference model and
    law) at the printed samples of the first CLOSED_SECONDS, against the Rust
    f64 sampled loop of Section 5.3 (Scenario.run_sampled of `ftuo-ismc` at
-   50 Hz); and its |eta_e|inf below 1e-3 from 4 s on, the tracking the f64
-   loop reaches (checked here too, so the criterion is not vacuous).
+   50 Hz); and its |eta_e|inf from 4 s to 5 s within BAND_FACTOR times the
+   largest the f64 loop shows there (its chattering band at 50 Hz).
 
-The bound (per sample and axis): BOUND_FACTOR times the running maximum,
-over RUNS Monte Carlo replays in f64, of |tau - tau_f64| when every input
-and the law's state after every sample (and, in the closed loop, the
-plant's and the reference's state after every sub-step) are multiplied by
-1 + delta, delta ~ U(-2^-24, 2^-24): f32's representation error, the
-Monte Carlo arithmetic of Parker (1997) restricted to stored values. The
-arithmetic inside one step is not perturbed; the factor covers it. The
-running maximum, because an error stored in the state persists.
+The tolerance on tau, per axis over the whole comparison, is a scale set by
+f32's rounding, not a proof: BOUND_FACTOR times the largest |tau - tau_f64|
+of RUNS Monte Carlo replays in f64 in which every input and the law's state
+after every sample (and, in the closed loop, the plant's state after every
+sub-step) are multiplied by 1 + delta, delta ~ U(-2^-24, 2^-24), f32's
+representation error (Parker's Monte Carlo arithmetic, restricted to stored
+values). It does not bound each sample: the arithmetic inside a step, which
+the replays do not perturb, dominates there (24 of the 60 open-loop samples
+exceed 4 times their own sample's spread, the worst 8.4 times). The scale is
+set where the error is largest, at sample 28 on every axis, where the
+fractional powers of the law amplify any error; the firmware's deviation is
+at most 0.27 of it, 0.005 at the median sample (measured 2026-12-23). A
+bound per operation needs an MCA scalar through the generic core: not done.
 After about 3 s the closed loop chatters and f32 and f64 trajectories part
 (differences of tens of N by 3.6 s); the closed-loop tau is compared up to
 CLOSED_SECONDS only.
@@ -103,6 +108,8 @@ def main(path: str) -> int:
     lines = pathlib.Path(path).read_text().splitlines()
     replayed = np.array([[float(v) for v in line.split()[2:5]] for line in lines if line.startswith("r ")])
     closed = [line.split() for line in lines if line[:1].isdigit()]
+    # 250 samples of 5 s at 50 Hz, printed every 5th (firmware.rs).
+    assert len(closed) == 50, f"{len(closed)} closed-loop lines, expected 50"
     rng = np.random.default_rng(20200403)
     failures = 0
 

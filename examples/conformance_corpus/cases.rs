@@ -1,7 +1,7 @@
 //! The corpus's cases: which paths of the sampled controller each one takes.
 //! Together they cover the three laws, the paper's and the uniform
 //! observer, periods 0.02, 0.05 and 0.013 s, a max_substep that does not
-//! divide the period, t₀ ≠ 0, saturation with and without anti-windup, a
+//! divide the period, t₀ ≠ 0 (and a controller clock apart from it), saturation with and without anti-windup, a
 //! rate limit, gains whose every pair differs, a law model and a reference
 //! model other than CyberShip II, a non-default τ_d, and a reset
 //! mid-sequence.
@@ -51,8 +51,10 @@ pub struct Case {
     /// The reference model's vessel (13)–(14).
     pub reference_model: VesselParams,
     pub thrust: PeriodicThrust,
-    /// The start time of the controller's clock and of the reference model.
+    /// The start time of the reference model (and of the plant's clock).
     pub t0: f64,
+    /// The controller's clock at the first sample (`reset(start)`).
+    pub start: f64,
     pub eta_d0: [f64; 3],
     pub nu_d0: [f64; 3],
     pub reference_max_step: f64,
@@ -98,6 +100,7 @@ fn section_5_3() -> Case {
         reference_model: VesselParams::cybership2(),
         thrust: PeriodicThrust::paper(),
         t0: 0.0,
+        start: 0.0,
         eta_d0: [1.0, 2.0, PI / 4.0],
         nu_d0: [0.0; 3],
         reference_max_step: 1e-3,
@@ -200,6 +203,15 @@ pub fn all() -> Vec<Case> {
             name: "ftuo-start-3-7",
             what: "FTUO-ISMC, distinct gains, the clock and the reference model from t0 = 3.7 s",
             t0: 3.7,
+            start: 3.7,
+            ..distinct(base())
+        },
+        Case {
+            name: "ftdo-clock-apart-from-reference",
+            what: "FTDO-ISMC, the controller's clock from 1.5 s, the reference model from 3.7 s",
+            law: Law::FtdoIsmc,
+            t0: 3.7,
+            start: 1.5,
             ..distinct(base())
         },
         Case {

@@ -225,7 +225,7 @@ fn header(out: &mut String, case: &Case) {
         ]
         .concat(),
     );
-    line(out, "start", [case.t0]);
+    line(out, "start", [case.start]);
     line(out, "period", [case.period]);
     whole(out, "samples", [case.samples as u32]);
 }
@@ -237,9 +237,8 @@ fn generate(case: &Case) -> Result<String, ParameterError> {
     let plant = Vessel::cybership2();
     let disturbance = SinusoidalDisturbance::paper();
     let mut controller = Sampled::of(case)?;
-    if case.t0 != 0.0 {
-        controller.reset(case.t0)?;
-    }
+    // As every replay does: the clock set before the first sample.
+    controller.reset(case.start)?;
     let mut reference = ReferenceModel::new(ReferenceModelSpec {
         model: Vessel::new(case.reference_model)?,
         thrust: case.thrust,

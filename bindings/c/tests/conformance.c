@@ -44,6 +44,7 @@ typedef struct {
     double reference[8]; /* t0, eta_d0[3], nu_d0[3], max_step */
     double start, period;
     int samples;
+    uint32_t seen; /* bit k: header key k was read */
 } Header;
 
 static const char *file;
@@ -97,7 +98,9 @@ static void vessel(AsvVesselParams *p, const double *x) {
     for (int i = 0; i < 23; i++) *f[i] = x[i];
 }
 
-/* One header line into h; 0 if it was one, 1 on a wrong count, -1 if not a header key. */
+#define HEADER_KEYS 18
+
+/* One header line into h; 0 if it was one, 1 on a bad line, -1 if not a header key. */
 static int header_line(Header *h, const char *key, const double *x, int n) {
     static const struct { const char *key; int n; } keys[] = {
         {"law", 1}, {"observer", 1}, {"fixed_time", 7}, {"reaching", 4}, {"paper_observer", 12},
@@ -105,10 +108,16 @@ static int header_line(Header *h, const char *key, const double *x, int n) {
         {"magnitude", 3}, {"rate", 3}, {"anti_windup", 1}, {"reference_model", 23},
         {"reference_thrust", 4}, {"reference", 8}, {"start", 1}, {"period", 1}, {"samples", 1}};
     int k = -1;
-    for (int i = 0; i < (int)(sizeof keys / sizeof keys[0]); i++)
+    for (int i = 0; i < HEADER_KEYS; i++)
         if (strcmp(key, keys[i].key) == 0) k = i;
     if (k < 0) return -1;
     if (n != keys[k].n) return fail("a header line with the wrong count of numbers");
+    if (h->seen & (1u << k)) return fail("a header key given twice");
+    h->seen |= 1u << k;
+    /* The kinds, flags and counts are whole numbers in range. */
+    static const double most[] = {2, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 1e6};
+    if (most[k] > 0 && !(x[0] >= 0 && x[0] <= most[k] && x[0] == (double)(long)x[0]))
+        return fail("a kind, flag or count that is not a whole number in range");
     switch (k) {
     case 0: h->law = (uint32_t)x[0]; break;
     case 1: h->observer = (uint32_t)x[0]; break;
@@ -226,15 +235,24 @@ static int replay(const char *path) {
     static char text[MAX_LINE];
     double x[MAX_NUMBERS];
     Replay r = {0};
-    int started = 0, status = 0;
+    int started = 0, named = 0, status = 0;
     FILE *f = fopen(path, "r");
     file = path, line_number = 0;
     if (!f) return fail("cannot open");
     while (status == 0 && fgets(text, sizeof text, f)) {
         line_number++;
         char *key = strtok(text, " \t\n");
-        if (!key || key[0] == '#' || strcmp(key, "case") == 0) continue;
+        if (!key || key[0] == '#') continue;
         char *rest = key + strlen(key) + 1;
+        if (strcmp(key, "case") == 0) {
+            const char *name = strtok(rest, " \t\n"), *base = strrchr(path, '/');
+            base = base ? base + 1 : path;
+            size_t len = name ? strlen(name) : 0;
+            if (!name || strncmp(base, name, len) != 0 || strcmp(base + len, ".txt") != 0)
+                status = fail("`case` is not the file's name");
+            named = 1;
+            continue;
+        }
         int n = numbers(rest, x);
         if (n < 0) {
             status = fail("a number that does not parse");
@@ -246,8 +264,17 @@ static int replay(const char *path) {
                 status = header;
                 continue;
             }
-            /* The first event: the controller and the reference model. */
+            /* The first event: every header key read, then the controller
+             * and the reference model. */
             started = 1;
+            if (r.h.seen != (1u << HEADER_KEYS) - 1) {
+                status = fail("the header lacks a key (see docs/conformance.md)");
+                continue;
+            }
+            if (r.h.samples < 1) {
+                status = fail("`samples` must be at least 1");
+                continue;
+            }
             status = start(&r) || forgotten(&r, r.h.start);
         }
         if (status != 0) continue;
@@ -262,7 +289,10 @@ static int replay(const char *path) {
     fclose(f);
     asv_controller_free(r.controller);
     asv_reference_free(r.reference);
-    if (status == 0 && r.samples != r.h.samples) status = fail("fewer samples than `samples`");
+    if (status == 0 && !started) status = fail("no event: a header without samples");
+    if (status == 0 && !named) status = fail("no `case` line");
+    if (status == 0 && r.samples != r.h.samples)
+        status = fail("the count of sample lines is not `samples`");
     if (status == 0) printf("%s: %d samples equal bit for bit\n", path, r.samples);
     return status;
 }

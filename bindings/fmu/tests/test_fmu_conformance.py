@@ -111,7 +111,7 @@ def replay(case, description, unzipped, own_reference):
         got = np.array(fmu.getReal(outputs))
         for name, at, want in (("tau", 0, s.tau), ("s", 3, s.s), ("eta_d_used", 6, s.eta_d),
                                ("nu_d_used", 9, s.nu_d)):
-            assert np.array_equal(got[at:at + 3], want), f"sample {k}: {name} {got[at:at + 3]} != {want}"
+            assert corpus.same_bits(got[at:at + 3], want), f"sample {k}: {name} {got[at:at + 3]} != {want}"
         fmu.doStep(currentCommunicationPoint=t, communicationStepSize=s.dt)
         t = s.time
     fmu.terminate()
@@ -126,7 +126,8 @@ def test_the_fmu_replays_the_case_bit_for_bit(case, own_reference, description, 
     if reason:
         pytest.skip(reason)
     if own_reference and not own_reference_fits(case):
-        pytest.skip("the FMU's own reference model runs the paper's tau_d from the start time")
+        pytest.skip("the FMU's own reference model runs the paper's tau_d from the start time, "
+                    "with max_step = max_substep")
     assert replay(case, description, unzipped, own_reference) == int(case.one("samples"))
 
 

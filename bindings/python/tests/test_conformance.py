@@ -94,7 +94,9 @@ def test_the_corpus_covers_what_the_bindings_must_replay():
     assert {c.law for c in CASES} == {0, 1, 2}
     assert {c.observer for c in CASES if c.law != 0} == {0, 1}
     assert {x["period"][0] for x in h} >= {0.02, 0.05, 0.013}
-    assert any(math.remainder(x["period"][0], x["max_substep"][0]) != 0 for x in h)
+    # A max_substep that does not divide T (0.02/3e-3 = 6.67: 7 sub-steps of T/7).
+    ratios = [x["period"][0] / x["max_substep"][0] for x in h]
+    assert any(abs(r - round(r)) > 1e-9 for r in ratios)
     assert any(x["start"][0] != 0 for x in h)
     limited = [c for c in CASES if c.limits]
     assert {c.limits["anti_windup"] for c in limited if c.limits["magnitude"][0] < math.inf} == {True, False}
@@ -131,26 +133,26 @@ def test_the_package_replays_the_case_bit_for_bit(case):
         s = event
         d = reference.desired()
         for got, want in ((d.eta, s.eta_d), (d.nu, s.nu_d), (d.thrust, s.tau_d), (d.theta, s.theta_d)):
-            assert np.array_equal(got, want), f"sample {count}: the reference model's desired state"
+            assert corpus.same_bits(got, want), f"sample {count}: the reference model's desired state"
         of_model = asv.Desired.of_model(ref_vessel, s.eta_d, s.nu_d, s.tau_d)
-        assert np.array_equal(of_model.theta, s.theta_d)
+        assert corpus.same_bits(of_model.theta, s.theta_d)
         desired = asv.Desired(s.eta_d, s.nu_d, s.tau_d, s.theta_d)
         assert np.array_equal(desired.rotation, rotation(s.eta_d[2]))
         before = controller.state
         x0 = law.initial_state(s.eta, s.nu, desired) if before is None else before
         t = controller.time
         tau = controller.step(s.dt, s.eta, s.nu, desired)
-        assert np.array_equal(tau, s.tau), f"sample {count}: tau {tau} against {s.tau}"
-        assert np.array_equal(controller.held_thrust(), s.tau)
+        assert corpus.same_bits(tau, s.tau), f"sample {count}: tau {tau} against {s.tau}"
+        assert corpus.same_bits(controller.held_thrust(), s.tau)
         assert controller.was_limited == s.limited, f"sample {count}"
         state = controller.state
-        assert np.array_equal(state, s.state[: law.state_len]), f"sample {count}: the state"
+        assert corpus.same_bits(state, s.state[: law.state_len]), f"sample {count}: the state"
         assert np.array_equal(s.state[law.state_len:], np.zeros(9 - law.state_len))
         assert controller.time == s.time
         # The law's own maps: tau where no limit acted, the state after one
         # period from the derivative, and s = sigma_e + z of (22).
         if case.limits is None:
-            assert np.array_equal(law.output(t, x0, s.eta, s.nu, desired), s.tau)
+            assert corpus.same_bits(law.output(t, x0, s.eta, s.nu, desired), s.tau)
             n = math.ceil(s.dt / case.one("max_substep"))
             x = np.array(x0)
             for k in range(n):
