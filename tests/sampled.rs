@@ -375,3 +375,82 @@ fn each_sub_step_of_a_sample_sees_its_own_time() {
         );
     }
 }
+
+/// A rollout checkpointed with `progress` and resumed in a new controller
+/// (`resume`) goes on bit for bit: the state, the clock, the held τ and the
+/// rate limiter's base all travel. Leaving the base out (`has_previous`
+/// false) changes the next τ, which the rate limit would have bound; a
+/// progress with a non-finite entry is refused by name.
+#[test]
+fn a_resumed_rollout_continues_bit_for_bit() {
+    let vessel = Vessel::cybership2();
+    let law = || {
+        Ismc::new(
+            vessel,
+            FixedTimeLaw::new(FixedTimeGains::uniform(0.3, 5.0)).unwrap(),
+            ReachingLaw::new(ReachingGains {
+                xi_1: 2.5,
+                xi_2: 3.5,
+                alpha: 0.3,
+                beta: 1.7,
+            })
+            .unwrap(),
+        )
+    };
+    let limits = ActuatorLimits {
+        magnitude: [f64::INFINITY; 3],
+        rate: [500.0, 800.0, 50.0],
+        anti_windup: true,
+    };
+    let fresh = || {
+        SampledController::new(law(), 1e-3)
+            .unwrap()
+            .with_limits(limits)
+            .unwrap()
+    };
+    let (y, yd) = sample_state(&vessel);
+    let y_at = |k: usize| Measurement {
+        eta: y.eta + Vector3::new(0.01, -0.02, 0.005) * k as f64,
+        ..y
+    };
+    let mut a = fresh();
+    for k in 0..10 {
+        a.step(0.02, &y_at(k), &yd).unwrap();
+    }
+    let saved = a.progress();
+    assert!(saved.has_previous && saved.state.is_some());
+    let mut b = fresh();
+    b.resume(saved).unwrap();
+    for k in 10..20 {
+        let (ta, tb) = (a.step(0.02, &y_at(k), &yd).unwrap(), b.step(0.02, &y_at(k), &yd).unwrap());
+        assert_eq!(ta, tb, "step {k}");
+        assert_eq!(a.state(), b.state());
+        assert_eq!(a.time().to_bits(), b.time().to_bits());
+    }
+    // Without the base, the next τ is not rate-limited: another τ.
+    let far = Measurement {
+        eta: Vector3::new(3.0, -1.0, 0.5),
+        ..y
+    };
+    let mut c = fresh();
+    c.resume(SampledProgress {
+        has_previous: false,
+        ..a.progress()
+    })
+    .unwrap();
+    let limited = a.step(0.02, &far, &yd).unwrap();
+    assert!(a.was_limited());
+    assert_ne!(c.step(0.02, &far, &yd).unwrap(), limited);
+    // Non-finite entries are refused and named; the controller is unchanged.
+    let before = b.progress();
+    let mut bad = before;
+    bad.held[1] = f64::NAN;
+    assert!(b.resume(bad).unwrap_err().to_string().contains("held[1]"));
+    bad = before;
+    bad.time = f64::INFINITY;
+    assert!(b.resume(bad).unwrap_err().to_string().contains("time"));
+    bad = before;
+    bad.state = Some(Vector3::new(0.0, f64::NAN, 0.0));
+    assert!(b.resume(bad).is_err());
+    assert_eq!(b.progress(), before);
+}

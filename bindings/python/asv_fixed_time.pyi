@@ -1,21 +1,67 @@
 """Type stubs of asv_fixed_time: Cui & Sun (2020), fixed-time trajectory
 tracking of an autonomous surface vehicle, on NumPy arrays.
 
-Vectors are float64 arrays of shape (3,) (a sequence of three numbers is
-accepted as input); matrices (3, 3); traces (n, 3)."""
+Outputs are float64 arrays: vectors (3,), matrices (3, 3), traces (n, 3).
+Inputs are any array-like of real numbers (a list, a tuple, an int64,
+float32 or float64 array), converted as numpy.asarray does and cast to
+float64; bool, complex, string and object arrays are refused (TypeError).
+The maps of the model and of the laws also take a batch along a leading
+axis, shape (n, 3), and return one row per sample."""
 
 from __future__ import annotations
 
 import os
 from typing import Any, Optional, Sequence, Union
 
-from typing_extensions import final
+from typing_extensions import TypedDict, final
 
 import numpy as np
 import numpy.typing as npt
 
 _Array = npt.NDArray[np.float64]
-_Vec = Union[npt.ArrayLike, Sequence[float]]
+# Any array-like of real numbers (int or float dtype); shape (3,) or (n, 3)
+# where a method takes a batch.
+_Vec = Union[npt.NDArray[np.floating[Any]], npt.NDArray[np.integer[Any]], Sequence[float]]
+_Times = Union[float, npt.NDArray[np.floating[Any]], Sequence[float]]
+_Desireds = Union["Desired", Sequence["Desired"]]
+_Triple = tuple[float, float, float]
+
+# Trace.metrics(), as in summary.json (docs/summary.md): settling times of
+# |eta_e|inf and |sigma_e|inf per level (None if never settled).
+_Levels = TypedDict("_Levels", {"1e-2": Optional[float], "1e-3": Optional[float], "1e-4": Optional[float]})
+
+class _SettlingTimes(TypedDict):
+    eta: _Levels
+    sigma: _Levels
+
+class _FinalError(TypedDict):
+    eta: float
+    s: float
+    sigma: float
+
+class _ObserverMetrics(TypedDict):
+    estimates: str
+    band: _Triple
+    convergence_time: tuple[Optional[float], Optional[float], Optional[float]]
+    peak_truth: _Triple
+
+class _AssumptionCheck(TypedDict):
+    assumption: str
+    sup_rate: _Triple
+    beta: _Triple
+    holds: tuple[bool, bool, bool]
+
+class _Metrics(TypedDict):
+    """What Trace.metrics() returns (the report's measurements of one run)."""
+
+    settling_time: _SettlingTimes
+    surface_time: Optional[float]
+    final_error: _FinalError
+    peak_tau: _Triple
+    total_variation_tau: _Triple
+    chattering_ratio: _Triple
+    observer: Optional[_ObserverMetrics]
+    assumption: Optional[_AssumptionCheck]
 
 __all__ = [
     "__version__",
@@ -69,25 +115,64 @@ class FileError(ValueError):
 class Vessel:
     """The vessel model of Section 3: M (10), C(nu) (11), D(nu) (12), plant (6)-(7)."""
 
-    def __new__(cls, **params: float) -> Vessel: ...
+    def __new__(
+        cls,
+        *,
+        m: float = 23.8,
+        i_z: float = 1.76,
+        x_g: float = 0.046,
+        x_u_dot: float = -2.0,
+        y_v_dot: float = -10.0,
+        y_r_dot: float = 0.0,
+        n_v_dot: float = 0.0,
+        n_r_dot: float = -1.0,
+        x_u: float = -0.72253,
+        x_abs_u_u: float = -1.32742,
+        x_uuu: float = -5.86643,
+        y_v: float = -0.88965,
+        y_abs_v_v: float = -36.47287,
+        y_abs_r_v: float = -0.805,
+        y_r: float = -7.25,
+        y_abs_v_r: float = -0.845,
+        y_abs_r_r: float = -3.45,
+        n_v: float = 0.0313,
+        n_abs_v_v: float = 3.95645,
+        n_abs_r_v: float = 0.13,
+        n_r: float = -1.9,
+        n_abs_v_r: float = 0.08,
+        n_abs_r_r: float = -0.75,
+    ) -> Vessel:
+        """The 23 parameters of eqs. (10)-(12) by name; those not given keep CyberShip II's."""
     @staticmethod
     def cybership2() -> Vessel: ...
     def params(self) -> dict[str, float]: ...
+    def changed(self) -> dict[str, float]:
+        """The parameters that differ from CyberShip II's."""
     def mass_matrix(self) -> _Array: ...
     def mass_matrix_inverse(self) -> _Array: ...
-    def coriolis(self, nu: _Vec) -> _Array: ...
-    def damping(self, nu: _Vec) -> _Array: ...
-    def plant_rhs(self, eta: _Vec, nu: _Vec, tau: _Vec, d: Optional[_Vec] = None) -> tuple[_Array, _Array]: ...
-    def plant_jacobian(self, eta: _Vec, nu: _Vec, d: Optional[_Vec] = None) -> _Array: ...
+    def coriolis(self, nu: _Vec) -> _Array:
+        """C(nu) of (11): (3, 3), or (n, 3, 3) for nu of shape (n, 3)."""
+    def damping(self, nu: _Vec) -> _Array:
+        """D(nu) of (12): (3, 3), or (n, 3, 3)."""
+    def plant_rhs(self, eta: _Vec, nu: _Vec, tau: _Vec, d: Optional[_Vec] = None) -> tuple[_Array, _Array]:
+        """(eta_dot, nu_dot) of (6)-(7), each (3,) or (n, 3)."""
+    def plant_jacobian(self, eta: _Vec, nu: _Vec, d: Optional[_Vec] = None) -> _Array:
+        """d(eta_dot, nu_dot)/d(eta, nu): (6, 6), or (n, 6, 6)."""
     def input_jacobian(self) -> _Array: ...
-    def hydrodynamic_force_jacobian(self, nu: _Vec) -> _Array: ...
-    def kinetic_energy(self, nu: _Vec) -> float: ...
+    def hydrodynamic_force_jacobian(self, nu: _Vec) -> _Array:
+        """d(C(nu)nu + D(nu)nu)/dnu: (3, 3), or (n, 3, 3)."""
+    def kinetic_energy(self, nu: _Vec) -> Union[float, _Array]:
+        """nu'M nu/2: a float, or (n,) for nu of shape (n, 3)."""
+    def __hash__(self) -> int: ...
 
 @final
 class FixedTimeGains:
     """Gains of Lemma 1, eqs. (2)-(3), and u_n of (23)."""
 
-    def __new__(cls, **gains: float) -> FixedTimeGains: ...
+    def __new__(
+        cls, *, rho: float, k1: float, k1_prime: float, k1_double_prime: float,
+        k2: float, k2_prime: float, k2_double_prime: float,
+    ) -> FixedTimeGains: ...
     @staticmethod
     def uniform(rho: float, k: float) -> FixedTimeGains: ...
     def as_dict(self) -> dict[str, float]: ...
@@ -96,14 +181,16 @@ class FixedTimeGains:
 class ReachingGains:
     """Reaching-law gains of eq. (24)."""
 
-    def __new__(cls, **gains: float) -> ReachingGains: ...
+    def __new__(cls, *, xi_1: float, xi_2: float, alpha: float, beta: float) -> ReachingGains: ...
     def as_dict(self) -> dict[str, float]: ...
 
 @final
 class ObserverGains:
     """Gains of the observers (29) and (37), one per axis."""
 
-    def __new__(cls, **gains: Sequence[float]) -> ObserverGains: ...
+    def __new__(
+        cls, *, lambda_1: _Vec, lambda_2: _Vec, beta: _Vec, gamma: _Vec
+    ) -> ObserverGains: ...
     @staticmethod
     def section_5_2() -> ObserverGains: ...
     @staticmethod
@@ -114,7 +201,7 @@ class ObserverGains:
 class UniformObserverGains:
     """Gains of the uniform observer (beyond the paper)."""
 
-    def __new__(cls, **gains: Sequence[float]) -> UniformObserverGains: ...
+    def __new__(cls, *, k_1: _Vec, k_2: _Vec, mu_1: _Vec, mu_2: _Vec) -> UniformObserverGains: ...
     @staticmethod
     def matching(paper: ObserverGains) -> UniformObserverGains: ...
     def as_dict(self) -> dict[str, tuple[float, float, float]]: ...
@@ -123,7 +210,10 @@ class UniformObserverGains:
 class ActuatorLimits:
     """Magnitude and rate limits on tau, with anti-windup of z (22)."""
 
-    def __new__(cls, **limits: Union[Sequence[float], bool]) -> ActuatorLimits: ...
+    def __new__(
+        cls, *, magnitude: _Vec = ..., rate: _Vec = ..., anti_windup: bool = True
+    ) -> ActuatorLimits:
+        """magnitude and rate default to (inf, inf, inf): no limit."""
     def as_dict(self) -> dict[str, Any]: ...
 
 _Observer = Union[ObserverGains, UniformObserverGains]
@@ -135,8 +225,12 @@ class Ismc:
     state_len: int
     def __new__(cls, model: Vessel, fixed_time: FixedTimeGains, reaching: ReachingGains) -> Ismc: ...
     def initial_state(self, eta: _Vec, nu: _Vec, desired: Desired) -> _Array: ...
-    def output(self, t: float, state: _Vec, eta: _Vec, nu: _Vec, desired: Desired) -> _Array: ...
-    def derivative(self, t: float, state: _Vec, eta: _Vec, nu: _Vec, desired: Desired, tau: _Vec) -> _Array: ...
+    def output(self, t: _Times, state: _Vec, eta: _Vec, nu: _Vec, desired: _Desireds) -> _Array:
+        """tau of the output map: (3,), or (n, 3) for a batch along a leading axis."""
+    def derivative(
+        self, t: _Times, state: _Vec, eta: _Vec, nu: _Vec, desired: _Desireds, tau: _Vec
+    ) -> _Array:
+        """The state derivative: (state_len,), or (n, state_len) for a batch."""
 
 @final
 class FtdoIsmc:
@@ -147,8 +241,12 @@ class FtdoIsmc:
         cls, model: Vessel, fixed_time: FixedTimeGains, reaching: ReachingGains, observer: _Observer
     ) -> FtdoIsmc: ...
     def initial_state(self, eta: _Vec, nu: _Vec, desired: Desired) -> _Array: ...
-    def output(self, t: float, state: _Vec, eta: _Vec, nu: _Vec, desired: Desired) -> _Array: ...
-    def derivative(self, t: float, state: _Vec, eta: _Vec, nu: _Vec, desired: Desired, tau: _Vec) -> _Array: ...
+    def output(self, t: _Times, state: _Vec, eta: _Vec, nu: _Vec, desired: _Desireds) -> _Array:
+        """tau of the output map: (3,), or (n, 3) for a batch along a leading axis."""
+    def derivative(
+        self, t: _Times, state: _Vec, eta: _Vec, nu: _Vec, desired: _Desireds, tau: _Vec
+    ) -> _Array:
+        """The state derivative: (state_len,), or (n, state_len) for a batch."""
 
 @final
 class InertiaModel:
@@ -168,8 +266,12 @@ class FtuoIsmc:
         cls, inertia: InertiaModel, fixed_time: FixedTimeGains, reaching: ReachingGains, observer: _Observer
     ) -> FtuoIsmc: ...
     def initial_state(self, eta: _Vec, nu: _Vec, desired: Desired) -> _Array: ...
-    def output(self, t: float, state: _Vec, eta: _Vec, nu: _Vec, desired: Desired) -> _Array: ...
-    def derivative(self, t: float, state: _Vec, eta: _Vec, nu: _Vec, desired: Desired, tau: _Vec) -> _Array: ...
+    def output(self, t: _Times, state: _Vec, eta: _Vec, nu: _Vec, desired: _Desireds) -> _Array:
+        """tau of the output map: (3,), or (n, 3) for a batch along a leading axis."""
+    def derivative(
+        self, t: _Times, state: _Vec, eta: _Vec, nu: _Vec, desired: _Desireds, tau: _Vec
+    ) -> _Array:
+        """The state derivative: (state_len,), or (n, state_len) for a batch."""
 
 _Law = Union[Ismc, FtdoIsmc, FtuoIsmc]
 
@@ -195,7 +297,10 @@ class Desired:
 class PeriodicThrust:
     """tau_d(t) of Section 5."""
 
-    def __new__(cls, **thrust: float) -> PeriodicThrust: ...
+    def __new__(
+        cls, *, surge: float = 5.0, sway: float = 2.0, yaw: float = 1.0,
+        angular_frequency: float = 0.3141592653589793,
+    ) -> PeriodicThrust: ...
     def as_dict(self) -> dict[str, float]: ...
 
 @final
@@ -274,7 +379,11 @@ class Trace:
     @property
     def controller(self) -> str: ...
     def config(self) -> dict[str, float]: ...
-    def metrics(self) -> dict[str, Any]: ...
+    def metrics(self) -> _Metrics: ...
+    def to_dict(self) -> dict[str, _Array]:
+        """Every column: t (n,), the others (n, 3); estimate, estimated_truth only for observer laws."""
+    def to_pandas(self) -> Any:
+        """The columns as a pandas DataFrame (t, then name_1..name_3 per column); needs pandas."""
     def __len__(self) -> int: ...
 
 @final
@@ -304,6 +413,7 @@ class Scenario:
         limits: Optional[ActuatorLimits] = None,
     ) -> dict[str, Any]: ...
     def validate(self) -> None: ...
+    def __hash__(self) -> int: ...
 
 @final
 class StudyRow:

@@ -1,15 +1,18 @@
 //! NumPy arrays and Python values in and out, and the library's errors as
 //! Python exceptions.
 //!
-//! An argument named `eta` that is a NumPy array must be float64 (else
-//! `TypeError`) of shape (3,) (else `ValueError`); a list or tuple of three
-//! numbers is accepted too. Every message names the argument.
+//! An argument named `eta` may be any array-like of real numbers, converted
+//! as `numpy.asarray(eta)` does and then cast to float64: a list or tuple,
+//! an int64, float32 or float64 array. Its dtype must be an integer or a
+//! floating one (else `TypeError`: bool, complex, string and object arrays
+//! are refused rather than guessed at), its shape (3,) (else `ValueError`).
+//! Every message names the argument.
 
 use nalgebra::{Matrix3, SMatrix, Vector3};
 use numpy::ndarray::Array2;
 use numpy::{
-    IntoPyArray, PyArray1, PyArray2, PyArrayDescrMethods, PyArrayMethods, PyUntypedArray,
-    PyUntypedArrayMethods,
+    IntoPyArray, PyArray1, PyArray2, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods,
+    PyUntypedArray, PyUntypedArrayMethods,
 };
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -81,34 +84,62 @@ pub fn read_text(path: &std::path::Path) -> PyResult<String> {
         .map_err(|e| pyo3::exceptions::PyOSError::new_err(format!("{}: {e}", path.display())))
 }
 
-/// `obj` as N floats: a float64 NumPy array of shape (N,) or a sequence of N numbers.
-pub fn floats<const N: usize>(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<[f64; N]> {
-    if let Ok(array) = obj.cast::<PyUntypedArray>() {
-        let dtype = array.dtype();
-        if !dtype.is_equiv_to(&numpy::dtype::<f64>(obj.py())) {
-            return Err(PyTypeError::new_err(format!(
-                "{name}: expected a float64 array, got dtype {dtype}"
-            )));
-        }
-        if array.shape() != [N] {
-            return Err(PyValueError::new_err(format!(
-                "{name}: expected shape ({N},), got {:?}",
-                array.shape()
-            )));
-        }
-        let typed = array.cast::<PyArray1<f64>>()?.readonly();
-        let view = typed.as_array();
-        return Ok(core::array::from_fn(|i| view[i]));
+/// `obj` as a float64 array: `numpy.asarray(obj)`, refused unless its dtype
+/// is an integer or floating one, then cast to float64 (no copy if it is).
+pub fn real_array<'py>(
+    name: &str,
+    obj: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let py = obj.py();
+    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
+        return Ok(a.clone());
     }
-    let values: Vec<f64> = obj.extract().map_err(|_| {
+    let numpy = py.import("numpy")?;
+    let array = numpy.call_method1("asarray", (obj,)).map_err(|e| {
         PyTypeError::new_err(format!(
-            "{name}: expected a float64 array of shape ({N},) or {N} numbers, got {}",
+            "{name}: expected an array-like of real numbers, got {} ({e})",
             type_name(obj)
         ))
     })?;
-    values.try_into().map_err(|v: Vec<f64>| {
-        PyValueError::new_err(format!("{name}: expected {N} numbers, got {}", v.len()))
-    })
+    let untyped = array.cast::<PyUntypedArray>()?;
+    let dtype = untyped.dtype();
+    if !matches!(dtype.kind(), b'i' | b'u' | b'f') {
+        return Err(PyTypeError::new_err(format!(
+            "{name}: expected real numbers (an integer or floating dtype), got {} of dtype {dtype}",
+            type_name(obj)
+        )));
+    }
+    let cast = array.call_method1("astype", (numpy.getattr("float64")?,))?;
+    Ok(cast.cast_into::<PyArrayDyn<f64>>()?)
+}
+
+/// The shape `obj` has as an array, as text (for the messages).
+fn shape_text(shape: &[usize]) -> String {
+    match shape {
+        [n] => format!("({n},)"),
+        _ => format!(
+            "({})",
+            shape
+                .iter()
+                .map(|n| n.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+/// `obj` as N floats: an array-like of real numbers of shape (N,).
+pub fn floats<const N: usize>(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<[f64; N]> {
+    let array = real_array(name, obj)?;
+    let readonly = array.readonly();
+    let view = readonly.as_array();
+    if view.shape() != [N] {
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected shape ({N},), got {}",
+            shape_text(view.shape())
+        )));
+    }
+    Ok(core::array::from_fn(|i| view[[i]]))
 }
 
 /// `obj` as a 3-vector ([`floats`]).
@@ -116,29 +147,63 @@ pub fn vector3(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vector3<f64>> {
     floats::<3>(name, obj).map(Vector3::from)
 }
 
-/// `obj` as a float64 (3, 3) array (row i, column j).
+/// `obj` as a (3, 3) matrix (row i, column j): an array-like of real numbers.
 pub fn matrix3(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Matrix3<f64>> {
-    let array = obj.cast::<PyUntypedArray>().map_err(|_| {
-        PyTypeError::new_err(format!(
-            "{name}: expected a float64 array of shape (3, 3), got {}",
-            type_name(obj)
-        ))
-    })?;
-    if !array.dtype().is_equiv_to(&numpy::dtype::<f64>(obj.py())) {
-        return Err(PyTypeError::new_err(format!(
-            "{name}: expected a float64 array, got dtype {}",
-            array.dtype()
-        )));
-    }
-    if array.shape() != [3, 3] {
+    let array = real_array(name, obj)?;
+    let readonly = array.readonly();
+    let view = readonly.as_array();
+    if view.shape() != [3, 3] {
         return Err(PyValueError::new_err(format!(
-            "{name}: expected shape (3, 3), got {:?}",
-            array.shape()
+            "{name}: expected shape (3, 3), got {}",
+            shape_text(view.shape())
         )));
     }
-    let typed = array.cast::<PyArray2<f64>>()?.readonly();
-    let view = typed.as_array();
-    Ok(Matrix3::from_fn(|i, j| view[(i, j)]))
+    Ok(Matrix3::from_fn(|i, j| view[[i, j]]))
+}
+
+/// One vector or a batch of them: shape (N,), or (n, N) along a leading axis.
+pub enum Rows<const N: usize> {
+    /// Shape (N,).
+    One([f64; N]),
+    /// Shape (n, N).
+    Many(Vec<[f64; N]>),
+}
+
+impl<const N: usize> Rows<N> {
+    /// The batch size (None for one vector).
+    pub fn len(&self) -> Option<usize> {
+        match self {
+            Rows::One(_) => None,
+            Rows::Many(v) => Some(v.len()),
+        }
+    }
+
+    /// Row k (the one vector for every k).
+    pub fn row(&self, k: usize) -> [f64; N] {
+        match self {
+            Rows::One(x) => *x,
+            Rows::Many(v) => v[k],
+        }
+    }
+}
+
+/// `obj` as [`Rows`]: an array-like of real numbers of shape (N,) or (n, N).
+pub fn rows<const N: usize>(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Rows<N>> {
+    let array = real_array(name, obj)?;
+    let readonly = array.readonly();
+    let view = readonly.as_array();
+    match view.shape() {
+        [n] if *n == N => Ok(Rows::One(core::array::from_fn(|i| view[[i]]))),
+        [n, m] if *m == N => Ok(Rows::Many(
+            (0..*n)
+                .map(|k| core::array::from_fn(|i| view[[k, i]]))
+                .collect(),
+        )),
+        shape => Err(PyValueError::new_err(format!(
+            "{name}: expected shape ({N},) or (n, {N}), got {}",
+            shape_text(shape)
+        ))),
+    }
 }
 
 fn type_name(obj: &Bound<'_, PyAny>) -> String {

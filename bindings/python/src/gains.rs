@@ -8,7 +8,7 @@
 
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyTuple};
 
 use asv_fixed_time::control::{
     ActuatorLimits, FixedTimeGains, FixedTimeLaw, ObserverGains, ObserverLaw, ReachingGains,
@@ -17,11 +17,12 @@ use asv_fixed_time::control::{
 use asv_fixed_time::error::ParameterError;
 
 use crate::convert::{from_kwargs, parameter_error, to_python};
+use crate::protocol::{call_repr, dict_hash, new_args};
 
 /// A frozen pyclass around a serde gain struct: `Name(**kwargs)` validated by
 /// `$validate`, `as_dict()`, `repr`, `==`.
 macro_rules! gain_class {
-    ($py_name:ident, $name:literal, $inner:ty, $validate:expr, $doc:literal) => {
+    ($py_name:ident, $name:literal, $inner:ty, $validate:expr, $sig:literal, $doc:literal) => {
         #[doc = $doc]
         #[pyclass(name = $name, module = "asv_fixed_time", frozen)]
         #[derive(Clone)]
@@ -41,7 +42,7 @@ macro_rules! gain_class {
         #[pymethods]
         impl $py_name {
             #[new]
-            #[pyo3(signature = (**gains))]
+            #[pyo3(signature = (**gains), text_signature = $sig)]
             fn new(py: Python<'_>, gains: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
                 Self::checked(py, from_kwargs(py, $name, gains)?)
             }
@@ -51,14 +52,24 @@ macro_rules! gain_class {
                 to_python(py, &self.inner)
             }
 
-            fn __repr__(&self) -> String {
-                format!("{}({:?})", $name, self.inner)
+            /// ``Name(key=value, …)``: the call that makes an equal object.
+            fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+                call_repr($name, &[], &self.as_dict(py)?.cast_into::<PyDict>()?)
             }
 
             fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
                 other
                     .cast::<$py_name>()
                     .is_ok_and(|o| o.get().inner == self.inner)
+            }
+
+            fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {
+                dict_hash(&self.as_dict(py)?.cast_into::<PyDict>()?)
+            }
+
+            /// Pickling and ``copy``: ``Name(**as_dict())``.
+            fn __getnewargs_ex__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+                new_args(py, vec![], self.as_dict(py)?.cast_into::<PyDict>()?)
             }
         }
     };
@@ -69,6 +80,7 @@ gain_class!(
     "FixedTimeGains",
     FixedTimeGains,
     |g| FixedTimeLaw::new(*g).map(|_| ()),
+    "(*, rho, k1, k1_prime, k1_double_prime, k2, k2_prime, k2_double_prime)",
     "Gains of Lemma 1, eqs. (2)–(3) and u_n of (23): ``rho`` ∈ (0, 1), from which (3) \
      computes the exponents, and ``k1``, ``k1_prime``, ``k1_double_prime``, ``k2``, \
      ``k2_prime``, ``k2_double_prime`` > 0. ``FixedTimeGains.uniform(rho, k)`` sets all \
@@ -80,6 +92,7 @@ gain_class!(
     "ReachingGains",
     ReachingGains,
     |g| ReachingLaw::new(*g).map(|_| ()),
+    "(*, xi_1, xi_2, alpha, beta)",
     "Reaching-law gains of eq. (24): ``xi_1``, ``xi_2`` > 0, 0 < ``alpha`` < 1 < ``beta``. \
      T₀ of (27) is ``reaching_time_bound(gains)``."
 );
@@ -89,6 +102,7 @@ gain_class!(
     "ObserverGains",
     ObserverGains,
     |g| g.validate().map(|_| ()),
+    "(*, lambda_1, lambda_2, beta, gamma)",
     "Gains of the paper's observers (29) and (37), one per axis (sequences of three): \
      ``lambda_1``, ``lambda_2``, ``beta``, ``gamma`` > 0. The fixed-time guarantee after \
      (30) needs gamma > 1, which Section 5 does not have (errata E8): such gains are \
@@ -100,6 +114,7 @@ gain_class!(
     "UniformObserverGains",
     UniformObserverGains,
     |g| g.validate(),
+    "(*, k_1, k_2, mu_1, mu_2)",
     "Gains of the uniform observer (beyond the paper; Cruz-Zavala, Moreno and Fridman \
      2011) in the slots of (29)/(37), one per axis: ``k_1``, ``k_2``, ``mu_1``, ``mu_2`` > 0. \
      ``UniformObserverGains.matching(paper)`` keeps the paper's numbers where they have a \
@@ -172,7 +187,7 @@ pub struct PyActuatorLimits {
 #[pymethods]
 impl PyActuatorLimits {
     #[new]
-    #[pyo3(signature = (**limits))]
+    #[pyo3(signature = (**limits), text_signature = "(*, magnitude=(math.inf, math.inf, math.inf), rate=(math.inf, math.inf, math.inf), anti_windup=True)")]
     fn new(py: Python<'_>, limits: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         let inner: ActuatorLimits = from_kwargs(py, "ActuatorLimits", limits)?;
         inner.validate().map_err(|e| parameter_error(py, &e))?;
@@ -184,7 +199,28 @@ impl PyActuatorLimits {
         to_python(py, &self.inner)
     }
 
-    fn __repr__(&self) -> String {
-        format!("ActuatorLimits({:?})", self.inner)
+    /// ``ActuatorLimits(magnitude=[…], rate=[…], anti_windup=…)`` (``inf`` as ``math.inf``).
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let text = call_repr(
+            "ActuatorLimits",
+            &[],
+            &self.as_dict(py)?.cast_into::<PyDict>()?,
+        )?;
+        Ok(text.replace("inf", "math.inf"))
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<PyActuatorLimits>()
+            .is_ok_and(|o| o.get().inner == self.inner)
+    }
+
+    fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {
+        dict_hash(&self.as_dict(py)?.cast_into::<PyDict>()?)
+    }
+
+    /// Pickling and ``copy``: ``ActuatorLimits(**as_dict())``.
+    fn __getnewargs_ex__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        new_args(py, vec![], self.as_dict(py)?.cast_into::<PyDict>()?)
     }
 }

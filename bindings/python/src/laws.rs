@@ -16,10 +16,14 @@ use asv_fixed_time::control::{
 };
 use asv_fixed_time::control::{FixedTimeLaw, ReachingLaw};
 
-use crate::convert::{array1, array2, floats, matrix3, parameter_error, vector3};
+use crate::batch::{common_len, one_or_many, times, v3, vectors_out};
+use crate::convert::{array1, array2, floats, matrix3, parameter_error, rows, vector3};
 use crate::gains::{observer_law, PyFixedTimeGains, PyReachingGains};
+use crate::protocol::call_repr;
 use crate::reference::PyDesired;
 use crate::vessel::PyVessel;
+use asv_fixed_time::reference::Desired;
+use pyo3::types::{PyDict, PyTuple};
 
 /// A law's state as a NumPy array, and back.
 pub trait StateArray: Sized {
@@ -29,6 +33,10 @@ pub trait StateArray: Sized {
     fn to_py<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>>;
     /// From an array or sequence named `name`.
     fn from_py(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Self>;
+    /// From a row of `LEN` numbers.
+    fn from_row(row: &[f64]) -> Self;
+    /// As a row of `LEN` numbers.
+    fn to_row(&self) -> Vec<f64>;
 }
 
 impl StateArray for Vector3<f64> {
@@ -39,6 +47,12 @@ impl StateArray for Vector3<f64> {
     fn from_py(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Self> {
         vector3(name, obj)
     }
+    fn from_row(row: &[f64]) -> Self {
+        Vector3::from_column_slice(row)
+    }
+    fn to_row(&self) -> Vec<f64> {
+        self.as_slice().to_vec()
+    }
 }
 
 impl StateArray for ControllerState<f64> {
@@ -48,6 +62,14 @@ impl StateArray for ControllerState<f64> {
     }
     fn from_py(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Self> {
         Ok(ControllerState::from_array(&floats::<9>(name, obj)?))
+    }
+    fn from_row(row: &[f64]) -> Self {
+        let mut a = [0.0; 9];
+        a.copy_from_slice(row);
+        ControllerState::from_array(&a)
+    }
+    fn to_row(&self) -> Vec<f64> {
+        self.to_array().to_vec()
     }
 }
 
@@ -68,7 +90,17 @@ fn laws(
     Ok((f, r))
 }
 
-/// The methods every law shares, on its Rust law `self.inner`.
+/// The desired state(s) of a batch: one ``Desired`` or a sequence of them.
+fn desired_rows(obj: &Bound<'_, PyAny>) -> PyResult<(Option<usize>, Vec<Desired>)> {
+    one_or_many("desired", "Desired", obj, |o| {
+        o.cast::<PyDesired>().ok().map(|d| d.get().inner)
+    })
+}
+
+/// The methods every law shares, on its Rust law `self.inner`. `output`
+/// and `derivative` take one sample or a batch along a leading axis: t of
+/// shape (n,), the state (n, len), η, ν, τ (n, 3), a sequence of n
+/// ``Desired``; arguments without the axis are used for every row.
 macro_rules! dynamic_system {
     ($py_name:ident, $state:ty) => {
         #[pymethods]
@@ -88,46 +120,118 @@ macro_rules! dynamic_system {
                 Ok(x.to_py(py))
             }
 
-            /// The output map τ = h(t, x_c, y, y_d).
+            /// The output map τ = h(t, x_c, y, y_d): shape (3,), or (n, 3) for a batch.
             fn output<'py>(
                 &self,
                 py: Python<'py>,
-                t: f64,
+                t: &Bound<'py, PyAny>,
                 state: &Bound<'py, PyAny>,
                 eta: &Bound<'py, PyAny>,
                 nu: &Bound<'py, PyAny>,
-                desired: &PyDesired,
-            ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-                let x = <$state>::from_py("state", state)?;
-                let tau = self
-                    .inner
-                    .output(t, &x, &measurement(eta, nu)?, &desired.inner);
-                Ok(array1(py, &tau))
+                desired: &Bound<'py, PyAny>,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                const LEN: usize = <$state as StateArray>::LEN;
+                let t = times("t", t)?;
+                let x = rows::<LEN>("state", state)?;
+                let (eta, nu) = (rows::<3>("eta", eta)?, rows::<3>("nu", nu)?);
+                let (nd, yd) = desired_rows(desired)?;
+                let n = common_len(&[
+                    ("t", t.len()),
+                    ("state", x.len()),
+                    ("eta", eta.len()),
+                    ("nu", nu.len()),
+                    ("desired", nd),
+                ])?;
+                let law = &self.inner;
+                let out: Vec<[f64; 3]> = py.detach(|| {
+                    (0..n.unwrap_or(1))
+                        .map(|k| {
+                            let y = Measurement {
+                                eta: v3(&eta, k),
+                                nu: v3(&nu, k),
+                            };
+                            let xk = <$state>::from_row(&x.row(k));
+                            law.output(t.row(k)[0], &xk, &y, &yd[if nd.is_some() { k } else { 0 }])
+                                .into()
+                        })
+                        .collect()
+                });
+                Ok(vectors_out(py, n, out))
             }
 
-            /// The state derivative ẋ_c = f(t, x_c, y, y_d, τ).
+            /// The state derivative ẋ_c = f(t, x_c, y, y_d, τ): shape (len,), or (n, len).
             #[allow(clippy::too_many_arguments)]
             fn derivative<'py>(
                 &self,
                 py: Python<'py>,
-                t: f64,
+                t: &Bound<'py, PyAny>,
                 state: &Bound<'py, PyAny>,
                 eta: &Bound<'py, PyAny>,
                 nu: &Bound<'py, PyAny>,
-                desired: &PyDesired,
+                desired: &Bound<'py, PyAny>,
                 tau: &Bound<'py, PyAny>,
-            ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-                let x = <$state>::from_py("state", state)?;
-                let tau = vector3("tau", tau)?;
-                let y = measurement(eta, nu)?;
-                let dx: $state = self.inner.derivative(t, &x, &y, &desired.inner, &tau);
-                Ok(dx.to_py(py))
+            ) -> PyResult<Bound<'py, PyAny>> {
+                const LEN: usize = <$state as StateArray>::LEN;
+                let t = times("t", t)?;
+                let x = rows::<LEN>("state", state)?;
+                let (eta, nu, tau) = (
+                    rows::<3>("eta", eta)?,
+                    rows::<3>("nu", nu)?,
+                    rows::<3>("tau", tau)?,
+                );
+                let (nd, yd) = desired_rows(desired)?;
+                let n = common_len(&[
+                    ("t", t.len()),
+                    ("state", x.len()),
+                    ("eta", eta.len()),
+                    ("nu", nu.len()),
+                    ("desired", nd),
+                    ("tau", tau.len()),
+                ])?;
+                let law = &self.inner;
+                let out: Vec<[f64; LEN]> = py.detach(|| {
+                    (0..n.unwrap_or(1))
+                        .map(|k| {
+                            let y = Measurement {
+                                eta: v3(&eta, k),
+                                nu: v3(&nu, k),
+                            };
+                            let xk = <$state>::from_row(&x.row(k));
+                            let dx: $state = law.derivative(
+                                t.row(k)[0],
+                                &xk,
+                                &y,
+                                &yd[if nd.is_some() { k } else { 0 }],
+                                &v3(&tau, k),
+                            );
+                            let mut row = [0.0; LEN];
+                            row.copy_from_slice(&dx.to_row());
+                            row
+                        })
+                        .collect()
+                });
+                Ok(vectors_out(py, n, out))
             }
 
             /// The length of the law's state array.
             #[classattr]
             fn state_len() -> usize {
                 <$state as StateArray>::LEN
+            }
+
+            /// ``Name(…)`` with the arguments it was made from.
+            fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+                let args: Vec<Bound<'_, PyAny>> = self.args.bind(py).iter().collect();
+                call_repr(
+                    stringify!($py_name).trim_start_matches("Py"),
+                    &args,
+                    &PyDict::new(py),
+                )
+            }
+
+            /// Pickling and ``copy``: the constructor's arguments.
+            fn __getnewargs__<'py>(&self, py: Python<'py>) -> Bound<'py, PyTuple> {
+                self.args.bind(py).clone()
             }
         }
     };
@@ -137,9 +241,10 @@ macro_rules! dynamic_system {
 /// Lemma 1 (23) and the reaching law (24)–(25), on the model ``model``.
 /// State: z of (22), shape (3,).
 #[pyclass(name = "Ismc", module = "asv_fixed_time", frozen)]
-#[derive(Clone)]
 pub struct PyIsmc {
     pub inner: Ismc,
+    /// The constructor's arguments (for ``repr`` and pickling).
+    args: Py<PyTuple>,
 }
 
 #[pymethods]
@@ -147,13 +252,15 @@ impl PyIsmc {
     #[new]
     fn new(
         py: Python<'_>,
-        model: &PyVessel,
-        fixed_time: &PyFixedTimeGains,
-        reaching: &PyReachingGains,
+        model: &Bound<'_, PyVessel>,
+        fixed_time: &Bound<'_, PyFixedTimeGains>,
+        reaching: &Bound<'_, PyReachingGains>,
     ) -> PyResult<Self> {
-        let (f, r) = laws(py, fixed_time, reaching)?;
+        let (f, r) = laws(py, fixed_time.get(), reaching.get())?;
         Ok(Self {
-            inner: Ismc::new(model.inner, f, r),
+            inner: Ismc::new(model.get().inner, f, r),
+            args: PyTuple::new(py, [model.as_any(), fixed_time.as_any(), reaching.as_any()])?
+                .unbind(),
         })
     }
 }
@@ -163,9 +270,10 @@ dynamic_system!(PyIsmc, Vector3<f64>);
 /// fixed-time disturbance observer (29) in ``observer`` (``ObserverGains`` or
 /// ``UniformObserverGains``). State: [z, χ, d̂], shape (9,).
 #[pyclass(name = "FtdoIsmc", module = "asv_fixed_time", frozen)]
-#[derive(Clone)]
 pub struct PyFtdoIsmc {
     pub inner: FtdoIsmc,
+    /// The constructor's arguments (for ``repr`` and pickling).
+    args: Py<PyTuple>,
 }
 
 #[pymethods]
@@ -173,16 +281,26 @@ impl PyFtdoIsmc {
     #[new]
     fn new(
         py: Python<'_>,
-        model: &PyVessel,
-        fixed_time: &PyFixedTimeGains,
-        reaching: &PyReachingGains,
+        model: &Bound<'_, PyVessel>,
+        fixed_time: &Bound<'_, PyFixedTimeGains>,
+        reaching: &Bound<'_, PyReachingGains>,
         observer: &Bound<'_, PyAny>,
     ) -> PyResult<Self> {
-        let (f, r) = laws(py, fixed_time, reaching)?;
+        let args = PyTuple::new(
+            py,
+            [
+                model.as_any(),
+                fixed_time.as_any(),
+                reaching.as_any(),
+                observer,
+            ],
+        )?;
+        let (f, r) = laws(py, fixed_time.get(), reaching.get())?;
         let observer =
             Ftdo::with_law(observer_law(observer)?).map_err(|e| parameter_error(py, &e))?;
         Ok(Self {
-            inner: FtdoIsmc::new(Ismc::new(model.inner, f, r), observer),
+            inner: FtdoIsmc::new(Ismc::new(model.get().inner, f, r), observer),
+            args: args.unbind(),
         })
     }
 }
@@ -195,6 +313,9 @@ dynamic_system!(PyFtdoIsmc, ControllerState<f64>);
 #[derive(Clone)]
 pub struct PyInertiaModel {
     pub inner: InertiaModel,
+    /// The vessel it was taken from (``of``), whose M⁻¹ it keeps; None when
+    /// M was given (M⁻¹ then from its Cholesky factor, other bits).
+    vessel: Option<PyVessel>,
 }
 
 #[pymethods]
@@ -202,21 +323,64 @@ impl PyInertiaModel {
     #[new]
     fn new(py: Python<'_>, mass: &Bound<'_, PyAny>) -> PyResult<Self> {
         InertiaModel::new(matrix3("mass", mass)?)
-            .map(|inner| Self { inner })
+            .map(|inner| Self {
+                inner,
+                vessel: None,
+            })
             .map_err(|e| parameter_error(py, &e))
     }
 
-    /// The inertia of ``vessel``.
+    /// The inertia of ``vessel`` (its M and M⁻¹ as the vessel computed them).
     #[staticmethod]
     fn of(vessel: &PyVessel) -> Self {
         Self {
             inner: InertiaModel::of(&vessel.inner),
+            vessel: Some(vessel.clone()),
         }
     }
 
     /// M, shape (3, 3).
     fn mass<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
         array2(py, &self.inner.mass::<f64>())
+    }
+
+    /// ``InertiaModel.of(Vessel(…))`` or ``InertiaModel([[…], […], […]])``:
+    /// the call that made it (the two compute M⁻¹ differently).
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        match &self.vessel {
+            Some(v) => Ok(format!(
+                "InertiaModel.of({})",
+                v.clone().into_pyobject(py)?.repr()?
+            )),
+            None => call_repr(
+                "InertiaModel",
+                &[self.mass(py).into_any()],
+                &PyDict::new(py),
+            ),
+        }
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<PyInertiaModel>()
+            .is_ok_and(|o| o.get().inner == self.inner)
+    }
+
+    fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {
+        let (m, n) = (self.inner.mass::<f64>(), self.inner.mass_inverse::<f64>());
+        let entries: Vec<f64> = m.iter().chain(n.iter()).map(|x| x + 0.0).collect();
+        PyTuple::new(py, entries)?.hash()
+    }
+
+    /// Pickling and ``copy``: the call that made it, ``of`` or ``InertiaModel``.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let cls = py.get_type::<PyInertiaModel>();
+        Ok(match &self.vessel {
+            Some(v) => (cls.getattr("of")?, (v.clone(),))
+                .into_pyobject(py)?
+                .into_any(),
+            None => (cls, (self.mass(py),)).into_pyobject(py)?.into_any(),
+        })
     }
 }
 
@@ -225,9 +389,10 @@ impl PyInertiaModel {
 /// observer (37) in ``observer`` estimates the lumped disturbance Φ of (36).
 /// State: [z, e, Φ̂], shape (9,).
 #[pyclass(name = "FtuoIsmc", module = "asv_fixed_time", frozen)]
-#[derive(Clone)]
 pub struct PyFtuoIsmc {
     pub inner: FtuoIsmc,
+    /// The constructor's arguments (for ``repr`` and pickling).
+    args: Py<PyTuple>,
 }
 
 #[pymethods]
@@ -236,10 +401,15 @@ impl PyFtuoIsmc {
     fn new(
         py: Python<'_>,
         inertia: &Bound<'_, PyAny>,
-        fixed_time: &PyFixedTimeGains,
-        reaching: &PyReachingGains,
+        fixed_time: &Bound<'_, PyFixedTimeGains>,
+        reaching: &Bound<'_, PyReachingGains>,
         observer: &Bound<'_, PyAny>,
     ) -> PyResult<Self> {
+        let args = PyTuple::new(
+            py,
+            [inertia, fixed_time.as_any(), reaching.as_any(), observer],
+        )?;
+        let (fixed_time, reaching) = (fixed_time.get(), reaching.get());
         let inertia = inertia.cast::<PyInertiaModel>().map_err(|_| {
             PyTypeError::new_err(
                 "inertia: FtuoIsmc knows only the inertia M (Theorem 3); pass \
@@ -251,6 +421,7 @@ impl PyFtuoIsmc {
             .map_err(|e| parameter_error(py, &e))?;
         Ok(Self {
             inner: FtuoIsmc::new(f, r, observer),
+            args: args.unbind(),
         })
     }
 }

@@ -24,13 +24,16 @@
 
 use pyo3::prelude::*;
 
+mod batch;
 mod convert;
 mod gains;
 mod laws;
+mod protocol;
 mod reference;
 mod sampled;
 mod scenario;
 mod study;
+mod trace;
 mod vessel;
 
 /// The Python module `asv_fixed_time`.
@@ -59,7 +62,7 @@ fn asv_fixed_time(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<reference::PyReferenceModel>()?;
     m.add_class::<sampled::PySampledController>()?;
     m.add_class::<scenario::PyScenario>()?;
-    m.add_class::<scenario::PyTrace>()?;
+    m.add_class::<trace::PyTrace>()?;
     m.add_class::<study::PyStudy>()?;
     m.add_class::<study::PyStudyRow>()?;
     m.add_function(wrap_pyfunction!(study::run_sweep, m)?)?;

@@ -3,11 +3,12 @@
 //! `ReferenceModel` a user's loop advances sample by sample.
 
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyTuple};
 
 use asv_fixed_time::reference::{Desired, PeriodicThrust, ReferenceModel, ReferenceModelSpec};
 
 use crate::convert::{array1, array2, from_kwargs, parameter_error, to_python, vector3};
+use crate::protocol::{call_repr, dict_hash, new_args};
 use crate::vessel::PyVessel;
 
 /// What the desired trajectory lets a law know at one instant: η_d, ν_d,
@@ -89,12 +90,46 @@ impl PyDesired {
         array2(py, self.inner.rotation())
     }
 
-    fn __repr__(&self) -> String {
-        let (e, n) = (self.inner.eta(), self.inner.nu());
-        format!(
-            "Desired(eta=[{}, {}, {}], nu=[{}, {}, {}], …)",
-            e[0], e[1], e[2], n[0], n[1], n[2]
-        )
+    /// ``Desired(eta=[…], nu=[…], thrust=[…], theta=[…])``, every number in
+    /// full: the call that makes an equal object.
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        call_repr("Desired", &[], &self.parts(py)?)
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other.cast::<PyDesired>().is_ok_and(|o| {
+            let (a, b) = (&o.get().inner, &self.inner);
+            a.eta() == b.eta()
+                && a.nu() == b.nu()
+                && a.thrust() == b.thrust()
+                && a.theta() == b.theta()
+        })
+    }
+
+    fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {
+        dict_hash(&self.parts(py)?)
+    }
+
+    /// Pickling and ``copy``: ``Desired(eta, nu, thrust, theta)``.
+    fn __getnewargs_ex__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        new_args(py, vec![], self.parts(py)?)
+    }
+}
+
+impl PyDesired {
+    /// The four vectors by the constructor's names, as lists.
+    fn parts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let i = &self.inner;
+        for (k, v) in [
+            ("eta", i.eta()),
+            ("nu", i.nu()),
+            ("thrust", i.thrust()),
+            ("theta", i.theta()),
+        ] {
+            d.set_item(k, v.as_slice().to_vec())?;
+        }
+        Ok(d)
     }
 }
 
@@ -110,7 +145,7 @@ pub struct PyPeriodicThrust {
 #[pymethods]
 impl PyPeriodicThrust {
     #[new]
-    #[pyo3(signature = (**thrust))]
+    #[pyo3(signature = (**thrust), text_signature = "(*, surge=5.0, sway=2.0, yaw=1.0, angular_frequency=0.3141592653589793)")]
     fn new(py: Python<'_>, thrust: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         // The paper's values, overridden by the keywords given.
         let merged = to_python(py, &PeriodicThrust::paper())?.cast_into::<PyDict>()?;
@@ -126,15 +161,46 @@ impl PyPeriodicThrust {
     fn as_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         to_python(py, &self.inner)
     }
+
+    /// ``PeriodicThrust(surge=…, sway=…, yaw=…, angular_frequency=…)``.
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        call_repr(
+            "PeriodicThrust",
+            &[],
+            &self.as_dict(py)?.cast_into::<PyDict>()?,
+        )
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<PyPeriodicThrust>()
+            .is_ok_and(|o| o.get().inner == self.inner)
+    }
+
+    fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {
+        dict_hash(&self.as_dict(py)?.cast_into::<PyDict>()?)
+    }
+
+    /// Pickling and ``copy``: ``PeriodicThrust(**as_dict())``.
+    fn __getnewargs_ex__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        new_args(py, vec![], self.as_dict(py)?.cast_into::<PyDict>()?)
+    }
 }
 
 /// The desired trajectory (13)–(14) for a user's loop: the reference model
 /// ``model`` driven by ``thrust`` (default: the paper's) with no
 /// disturbance, from (η_d, ν_d) at ``t0``, by classical RK4 in sub-steps of
 /// at most ``max_step`` (1e-3 s in Section 5).
+///
+/// It pickles and copies at its current time and state: the copy goes on
+/// as the original would, bit for bit.
 #[pyclass(name = "ReferenceModel", module = "asv_fixed_time")]
 pub struct PyReferenceModel {
     inner: ReferenceModel<PeriodicThrust>,
+    /// What it was made with (the current time and state are `inner`'s).
+    model: PyVessel,
+    thrust: PeriodicThrust,
+    max_step: f64,
 }
 
 #[pymethods]
@@ -158,8 +224,14 @@ impl PyReferenceModel {
             nu_d: vector3("nu_d", nu_d)?,
             max_step,
         };
+        let thrust = spec.thrust;
         ReferenceModel::new(spec)
-            .map(|inner| Self { inner })
+            .map(|inner| Self {
+                inner,
+                model: model.clone(),
+                thrust,
+                max_step,
+            })
             .map_err(|e| parameter_error(py, &e))
     }
 
@@ -176,6 +248,19 @@ impl PyReferenceModel {
         }
     }
 
+    /// ``ReferenceModel(model, eta_d, nu_d, thrust=…, t0=…, max_step=…)`` at
+    /// its current time and state.
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let (args, kwargs) = self.now(py)?;
+        call_repr("ReferenceModel", &args, &kwargs)
+    }
+
+    /// Pickling and ``copy``: a reference model starting where this one is.
+    fn __getnewargs_ex__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let (args, kwargs) = self.now(py)?;
+        new_args(py, args, kwargs)
+    }
+
     /// Advances by ``dt`` > 0 and returns the desired state at the new time
     /// (GIL released).
     fn advance(&mut self, py: Python<'_>, dt: f64) -> PyResult<PyDesired> {
@@ -183,5 +268,26 @@ impl PyReferenceModel {
         py.detach(|| inner.advance(dt))
             .map(|inner| PyDesired { inner })
             .map_err(|e| parameter_error(py, &e))
+    }
+}
+
+impl PyReferenceModel {
+    /// The constructor's arguments that start a model where this one is now.
+    #[allow(clippy::type_complexity)]
+    fn now<'py>(&self, py: Python<'py>) -> PyResult<(Vec<Bound<'py, PyAny>>, Bound<'py, PyDict>)> {
+        let d = self.inner.desired();
+        let args = vec![
+            self.model.clone().into_pyobject(py)?.into_any(),
+            d.eta().as_slice().to_vec().into_pyobject(py)?.into_any(),
+            d.nu().as_slice().to_vec().into_pyobject(py)?.into_any(),
+        ];
+        let kwargs = PyDict::new(py);
+        kwargs.set_item(
+            "thrust",
+            PyPeriodicThrust { inner: self.thrust }.into_pyobject(py)?,
+        )?;
+        kwargs.set_item("t0", self.inner.time())?;
+        kwargs.set_item("max_step", self.max_step)?;
+        Ok((args, kwargs))
     }
 }

@@ -8,13 +8,15 @@ use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 
 use asv_fixed_time::control::{
-    Controller, FtdoIsmc, FtuoIsmc, Ismc, Measurement, SampledController,
+    Controller, FtdoIsmc, FtuoIsmc, Ismc, Measurement, SampledController, SampledProgress,
 };
 use asv_fixed_time::error::ParameterError;
+use pyo3::types::{PyDict, PyTuple};
 
 use crate::convert::{array1, parameter_error, vector3};
 use crate::gains::PyActuatorLimits;
 use crate::laws::{PyFtdoIsmc, PyFtuoIsmc, PyIsmc, StateArray};
+use crate::protocol::{call_repr, new_args};
 use crate::reference::PyDesired;
 
 /// The sampled controller of one law.
@@ -59,9 +61,15 @@ where
 /// starts at the first step from that step's measurement, as (22), (29),
 /// (37) set it. Errors name the field: ``dt`` not > 0, a non-finite input,
 /// a law whose τ or state came out non-finite (the state is then kept).
+///
+/// It pickles and copies with its law, limits, state, clock and last τ, so a
+/// rollout can be checkpointed or branched and resumed bit for bit.
 #[pyclass(name = "SampledController", module = "asv_fixed_time")]
 pub struct PySampledController {
     inner: Sampled,
+    /// The law and limits it was made with (for ``repr`` and pickling).
+    law: Py<PyAny>,
+    limits: Option<PyActuatorLimits>,
 }
 
 #[pymethods]
@@ -86,7 +94,11 @@ impl PySampledController {
                 "law: expected Ismc, FtdoIsmc or FtuoIsmc",
             ));
         };
-        Ok(Self { inner })
+        Ok(Self {
+            inner,
+            law: law.clone().unbind(),
+            limits: limits.cloned(),
+        })
     }
 
     /// One sample: τ now, then the state advanced over ``dt``.
@@ -163,5 +175,82 @@ impl PySampledController {
     #[getter]
     fn was_limited(&self) -> bool {
         each_law!(&self.inner, c => c.was_limited())
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let kwargs = PyDict::new(py);
+        kwargs.set_item("max_substep", self.max_substep())?;
+        if let Some(l) = &self.limits {
+            kwargs.set_item("limits", l.clone().into_pyobject(py)?)?;
+        }
+        let text = call_repr("SampledController", &[self.law.bind(py).clone()], &kwargs)?;
+        Ok(format!("{text}  # at t = {}", self.time()))
+    }
+
+    /// Pickling and ``copy``: the law, ``max_substep`` and the limits ...
+    fn __getnewargs_ex__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let limits = match &self.limits {
+            Some(l) => l.clone().into_pyobject(py)?.into_any(),
+            None => py.None().into_bound(py),
+        };
+        let args = vec![
+            self.law.bind(py).clone(),
+            self.max_substep().into_pyobject(py)?.into_any(),
+            limits,
+        ];
+        new_args(py, args, PyDict::new(py))
+    }
+
+    /// ... and the progress: state, clock, last τ and the limiter's flags.
+    fn __getstate__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let (state, time, held, limited, has_previous) = each_law!(&self.inner, c => {
+            let p = c.progress();
+            (p.state.map(|s| s.to_row()), p.time, <[f64; 3]>::from(p.held), p.limited, p.has_previous)
+        });
+        let d = PyDict::new(py);
+        d.set_item("state", state)?;
+        d.set_item("time", time)?;
+        d.set_item("held", held.to_vec())?;
+        d.set_item("limited", limited)?;
+        d.set_item("has_previous", has_previous)?;
+        Ok(d)
+    }
+
+    fn __setstate__(&mut self, py: Python<'_>, state: &Bound<'_, PyDict>) -> PyResult<()> {
+        let item = |k: &str| {
+            state
+                .get_item(k)?
+                .ok_or_else(|| PyTypeError::new_err(format!("SampledController state: no `{k}`")))
+        };
+        let x = item("state")?;
+        let held = vector3("held", &item("held")?)?;
+        let (time, limited, has_previous): (f64, bool, bool) = (
+            item("time")?.extract()?,
+            item("limited")?.extract()?,
+            item("has_previous")?.extract()?,
+        );
+        let err = |e: ParameterError| parameter_error(py, &e);
+        macro_rules! resume {
+            ($c:expr) => {{
+                let s = if x.is_none() {
+                    None
+                } else {
+                    Some(StateArray::from_py("state", &x)?)
+                };
+                $c.resume(SampledProgress {
+                    state: s,
+                    time,
+                    held,
+                    limited,
+                    has_previous,
+                })
+                .map_err(err)
+            }};
+        }
+        match &mut self.inner {
+            Sampled::Ismc(c) => resume!(c),
+            Sampled::Ftdo(c) => resume!(c),
+            Sampled::Ftuo(c) => resume!(c),
+        }
     }
 }

@@ -8,11 +8,11 @@ use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use asv_fixed_time::report::measurement::measure;
 use asv_fixed_time::scenario::{Preset, Scenario, ScenarioError};
-use asv_fixed_time::sim::{SimConfig, Trace};
+use asv_fixed_time::sim::SimConfig;
 
 use crate::convert::{file_error, parameter_error, read_text, rows3, simulation_error, to_python};
+use crate::trace::PyTrace;
 
 /// One closed-loop run, as configured by a scenario file.
 ///
@@ -73,6 +73,36 @@ impl PyScenario {
     /// The scenario as TOML text (``Scenario.from_toml`` reads it back).
     fn to_toml(&self) -> String {
         self.inner.to_toml()
+    }
+
+    /// Its name and law, and how to rebuild it (the TOML text is long).
+    fn __repr__(&self) -> String {
+        format!(
+            "<Scenario {:?}, law {:?}: Scenario.from_toml(s.to_toml()) rebuilds it>",
+            self.inner.name,
+            self.inner.law.name()
+        )
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<PyScenario>()
+            .is_ok_and(|o| o.get().inner.to_toml() == self.inner.to_toml())
+    }
+
+    fn __hash__(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        self.inner.to_toml().hash(&mut h);
+        h.finish()
+    }
+
+    /// Pickling and ``copy``: ``Scenario.from_toml(to_toml())``.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let from_toml = py.get_type::<PyScenario>().getattr("from_toml")?;
+        Ok((from_toml, (self.inner.to_toml(),))
+            .into_pyobject(py)?
+            .into_any())
     }
 
     /// The run's name.
@@ -161,116 +191,4 @@ impl PyScenario {
 
 fn preset_names() -> Vec<&'static str> {
     Preset::ALL.iter().map(|p| p.name()).collect()
-}
-
-/// A recorded run: samples every ``record_interval`` (10 ms in Section 5),
-/// each a row of the arrays below, shape (n,) for ``t`` and (n, 3) for the rest.
-#[pyclass(name = "Trace", module = "asv_fixed_time", frozen)]
-pub struct PyTrace {
-    trace: Trace,
-    beta: Option<[f64; 3]>,
-}
-
-/// A getter for one (n, 3) column group of the samples.
-macro_rules! columns {
-    ($($name:ident => $field:ident, $doc:literal;)*) => {
-        #[pymethods]
-        impl PyTrace {
-            $(
-                #[doc = $doc]
-                #[getter]
-                fn $name<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
-                    rows3(py, self.trace.samples.iter().map(|s| s.$field.into()))
-                }
-            )*
-        }
-    };
-}
-
-columns! {
-    eta => eta, "η = [x, y, φ] (6).";
-    nu => nu, "ν = [u, v, r] (7).";
-    eta_d => eta_d, "η_d of (13).";
-    nu_d => nu_d, "ν_d of (14).";
-    eta_e => eta_e, "η_e = η − η_d (20).";
-    sigma_e => sigma_e, "σ_e = σ − σ_d (15), (20).";
-    s => s, "The sliding surface s of (22).";
-    s_dot => s_dot, "ṡ.";
-    tau => tau, "τ at the sample instant.";
-    disturbance => disturbance, "d(t) of (7).";
-    lumped_disturbance => lumped_disturbance, "Φ of (36).";
-}
-
-#[pymethods]
-impl PyTrace {
-    /// Sample times (s), shape (n,).
-    #[getter]
-    fn t<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let t: Vec<f64> = self.trace.samples.iter().map(|s| s.t).collect();
-        PyArray1::from_vec(py, t)
-    }
-
-    /// z of (22), shape (n, 3).
-    #[getter]
-    fn z<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
-        rows3(py, self.trace.samples.iter().map(|s| s.controller.z.into()))
-    }
-
-    /// The observer's estimate (d̂ for FTDO-ISMC, Φ̂ for FTUO-ISMC), shape
-    /// (n, 3), or None for the ISMC.
-    #[getter]
-    fn estimate<'py>(&self, py: Python<'py>) -> Option<Bound<'py, numpy::PyArray2<f64>>> {
-        self.trace.estimate_kind.map(|_| {
-            rows3(
-                py,
-                self.trace
-                    .samples
-                    .iter()
-                    .map(|s| s.controller.estimate.into()),
-            )
-        })
-    }
-
-    /// What the estimate estimates (d or Φ), shape (n, 3), or None for the ISMC.
-    #[getter]
-    fn estimated_truth<'py>(&self, py: Python<'py>) -> Option<Bound<'py, numpy::PyArray2<f64>>> {
-        let kind = self.trace.estimate_kind?;
-        Some(rows3(
-            py,
-            self.trace.samples.iter().map(|s| {
-                // Cannot be None: kind is Some.
-                s.estimated_truth(Some(kind)).unwrap_or_default().into()
-            }),
-        ))
-    }
-
-    /// τ at every RK4 step (not only the samples), shape (steps, 3).
-    #[getter]
-    fn step_tau<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
-        rows3(py, self.trace.step_tau.iter().copied())
-    }
-
-    /// The law that ran.
-    #[getter]
-    fn controller(&self) -> &'static str {
-        self.trace.controller
-    }
-
-    /// The run's settings as a dict.
-    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_python(py, &self.trace.config)
-    }
-
-    /// The report's measurements of this run (as in ``summary.json``):
-    /// settling times of ‖η_e‖∞ and ‖σ_e‖∞ per level, the surface time
-    /// (‖s‖∞ < 1e-3 for good), final errors, peak and total variation of τ,
-    /// the chattering ratio, and for observer laws the estimation metrics
-    /// and the check of Assumption 1 or 2.
-    fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_python(py, &measure(&self.trace, self.beta))
-    }
-
-    fn __len__(&self) -> usize {
-        self.trace.samples.len()
-    }
 }

@@ -1,18 +1,24 @@
 //! `Vessel`: the CyberShip II model of Section 3, M (10), C(ν) (11), D(ν)
-//! (12), the plant (6)–(7) and its Jacobians, on NumPy arrays.
+//! (12), the plant (6)–(7) and its Jacobians, on NumPy arrays. The maps of ν
+//! (and of η, τ, d) take one vector, shape (3,), or a batch, shape (n, 3),
+//! evaluated in one call with the GIL released ([`crate::batch`]).
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use asv_fixed_time::vessel::{Vessel, VesselParams};
 
-use crate::convert::{array1, array2, from_kwargs, parameter_error, to_python, vector3};
+use crate::batch::{common_len, matrices_out, scalars_out, v3, vectors_out};
+use crate::convert::{array2, from_kwargs, parameter_error, rows, to_python, Rows};
+use crate::protocol::{call_repr, dict_hash, new_args};
 
-/// (η̇, ν̇) as two arrays of shape (3,).
-type Rates<'py> = (
-    Bound<'py, numpy::PyArray1<f64>>,
-    Bound<'py, numpy::PyArray1<f64>>,
-);
+/// A vector argument that may be omitted (zero then).
+fn rows_or_zero(name: &str, obj: Option<&Bound<'_, PyAny>>) -> PyResult<Rows<3>> {
+    match obj {
+        Some(o) => rows(name, o),
+        None => Ok(Rows::One([0.0; 3])),
+    }
+}
 
 /// The vessel model of Section 3 (CyberShip II by default).
 ///
@@ -32,7 +38,7 @@ pub struct PyVessel {
 #[pymethods]
 impl PyVessel {
     #[new]
-    #[pyo3(signature = (**params))]
+    #[pyo3(signature = (**params), text_signature = "(*, m=23.8, i_z=1.76, x_g=0.046, x_u_dot=-2.0, y_v_dot=-10.0, y_r_dot=0.0, n_v_dot=0.0, n_r_dot=-1.0, x_u=-0.72253, x_abs_u_u=-1.32742, x_uuu=-5.86643, y_v=-0.88965, y_abs_v_v=-36.47287, y_abs_r_v=-0.805, y_r=-7.25, y_abs_v_r=-0.845, y_abs_r_r=-3.45, n_v=0.0313, n_abs_v_v=3.95645, n_abs_r_v=0.13, n_r=-1.9, n_abs_v_r=0.08, n_abs_r_r=-0.75)")]
     fn new(py: Python<'_>, params: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         let p: VesselParams = from_kwargs(py, "Vessel", params)?;
         Vessel::new(p)
@@ -63,26 +69,40 @@ impl PyVessel {
         array2(py, &self.inner.mass_matrix_inverse())
     }
 
-    /// The Coriolis–centripetal matrix C(ν) of eq. (11), shape (3, 3).
+    /// The Coriolis–centripetal matrix C(ν) of eq. (11): shape (3, 3), or
+    /// (n, 3, 3) for ν of shape (n, 3).
     fn coriolis<'py>(
         &self,
         py: Python<'py>,
         nu: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
-        Ok(array2(py, &self.inner.coriolis(&vector3("nu", nu)?)))
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let nu = rows::<3>("nu", nu)?;
+        let vessel = self.inner;
+        let n = nu.len();
+        let out = py.detach(|| {
+            (0..n.unwrap_or(1))
+                .map(|k| vessel.coriolis(&v3(&nu, k)))
+                .collect()
+        });
+        Ok(matrices_out(py, n, out))
     }
 
-    /// The damping matrix D(ν) of eq. (12), shape (3, 3).
-    fn damping<'py>(
-        &self,
-        py: Python<'py>,
-        nu: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
-        Ok(array2(py, &self.inner.damping(&vector3("nu", nu)?)))
+    /// The damping matrix D(ν) of eq. (12): shape (3, 3), or (n, 3, 3).
+    fn damping<'py>(&self, py: Python<'py>, nu: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let nu = rows::<3>("nu", nu)?;
+        let vessel = self.inner;
+        let n = nu.len();
+        let out = py.detach(|| {
+            (0..n.unwrap_or(1))
+                .map(|k| vessel.damping(&v3(&nu, k)))
+                .collect()
+        });
+        Ok(matrices_out(py, n, out))
     }
 
     /// The plant (6)–(7) with g(η) = 0: returns (η̇, ν̇), η̇ = R(φ)ν and
-    /// ν̇ = M⁻¹(τ − C(ν)ν − D(ν)ν) + R(φ)ᵀd; ``d`` defaults to zero.
+    /// ν̇ = M⁻¹(τ − C(ν)ν − D(ν)ν) + R(φ)ᵀd; ``d`` defaults to zero. Each
+    /// argument shape (3,) or (n, 3); the results (3,) or (n, 3).
     #[pyo3(signature = (eta, nu, tau, d = None))]
     fn plant_rhs<'py>(
         &self,
@@ -91,22 +111,34 @@ impl PyVessel {
         nu: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
         d: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Rates<'py>> {
-        let d = match d {
-            Some(d) => vector3("d", d)?,
-            None => nalgebra::Vector3::zeros(),
-        };
-        let (eta_dot, nu_dot) = self.inner.plant_rhs(
-            &vector3("eta", eta)?,
-            &vector3("nu", nu)?,
-            &vector3("tau", tau)?,
-            &d,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let (eta, nu, tau) = (
+            rows::<3>("eta", eta)?,
+            rows::<3>("nu", nu)?,
+            rows::<3>("tau", tau)?,
         );
-        Ok((array1(py, &eta_dot), array1(py, &nu_dot)))
+        let d = rows_or_zero("d", d)?;
+        let n = common_len(&[
+            ("eta", eta.len()),
+            ("nu", nu.len()),
+            ("tau", tau.len()),
+            ("d", d.len()),
+        ])?;
+        let vessel = self.inner;
+        let (a, b): (Vec<[f64; 3]>, Vec<[f64; 3]>) = py.detach(|| {
+            (0..n.unwrap_or(1))
+                .map(|k| {
+                    let (e, v) =
+                        vessel.plant_rhs(&v3(&eta, k), &v3(&nu, k), &v3(&tau, k), &v3(&d, k));
+                    (<[f64; 3]>::from(e), <[f64; 3]>::from(v))
+                })
+                .unzip()
+        });
+        Ok((vectors_out(py, n, a), vectors_out(py, n, b)))
     }
 
-    /// ∂(η̇, ν̇)/∂(η, ν) of the plant (6)–(7), shape (6, 6), rows (η̇, ν̇),
-    /// columns (x, y, φ, u, v, r); ``d`` defaults to zero.
+    /// ∂(η̇, ν̇)/∂(η, ν) of the plant (6)–(7), shape (6, 6) (or (n, 6, 6)),
+    /// rows (η̇, ν̇), columns (x, y, φ, u, v, r); ``d`` defaults to zero.
     #[pyo3(signature = (eta, nu, d = None))]
     fn plant_jacobian<'py>(
         &self,
@@ -114,15 +146,20 @@ impl PyVessel {
         eta: &Bound<'py, PyAny>,
         nu: &Bound<'py, PyAny>,
         d: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
-        let d = match d {
-            Some(d) => vector3("d", d)?,
-            None => nalgebra::Vector3::zeros(),
-        };
-        let j = self
-            .inner
-            .plant_jacobian(&vector3("eta", eta)?, &vector3("nu", nu)?, &d);
-        Ok(array2(py, &j))
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (eta, nu, d) = (
+            rows::<3>("eta", eta)?,
+            rows::<3>("nu", nu)?,
+            rows_or_zero("d", d)?,
+        );
+        let n = common_len(&[("eta", eta.len()), ("nu", nu.len()), ("d", d.len())])?;
+        let vessel = self.inner;
+        let out = py.detach(|| {
+            (0..n.unwrap_or(1))
+                .map(|k| vessel.plant_jacobian(&v3(&eta, k), &v3(&nu, k), &v3(&d, k)))
+                .collect()
+        });
+        Ok(matrices_out(py, n, out))
     }
 
     /// ∂ν̇/∂τ = M⁻¹, the input Jacobian of eq. (7), shape (3, 3).
@@ -130,35 +167,77 @@ impl PyVessel {
         array2(py, &self.inner.acceleration_input_jacobian())
     }
 
-    /// ∂(C(ν)ν + D(ν)ν)/∂ν, shape (3, 3).
+    /// ∂(C(ν)ν + D(ν)ν)/∂ν, shape (3, 3) (or (n, 3, 3)).
     fn hydrodynamic_force_jacobian<'py>(
         &self,
         py: Python<'py>,
         nu: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
-        Ok(array2(
-            py,
-            &self.inner.hydrodynamic_force_jacobian(&vector3("nu", nu)?),
-        ))
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let nu = rows::<3>("nu", nu)?;
+        let vessel = self.inner;
+        let n = nu.len();
+        let out = py.detach(|| {
+            (0..n.unwrap_or(1))
+                .map(|k| vessel.hydrodynamic_force_jacobian(&v3(&nu, k)))
+                .collect()
+        });
+        Ok(matrices_out(py, n, out))
     }
 
-    /// The kinetic energy ½ νᵀMν.
-    fn kinetic_energy(&self, nu: &Bound<'_, PyAny>) -> PyResult<f64> {
-        Ok(self.inner.kinetic_energy(&vector3("nu", nu)?))
+    /// The kinetic energy ½ νᵀMν: a float, or shape (n,) for ν of shape (n, 3).
+    fn kinetic_energy<'py>(
+        &self,
+        py: Python<'py>,
+        nu: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let nu = rows::<3>("nu", nu)?;
+        let vessel = self.inner;
+        let n = nu.len();
+        let out = py.detach(|| {
+            (0..n.unwrap_or(1))
+                .map(|k| vessel.kinetic_energy(&v3(&nu, k)))
+                .collect()
+        });
+        scalars_out(py, n, out)
     }
 
-    fn __repr__(&self) -> String {
-        let p = self.inner.params();
-        if *p == VesselParams::cybership2() {
-            "Vessel.cybership2()".into()
-        } else {
-            format!("Vessel(m={}, i_z={}, …)", p.m, p.i_z)
+    /// The parameters that differ from CyberShip II's, as a dict.
+    fn changed<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let cs2 = VesselParams::cybership2().fields();
+        for ((name, value), (_, base)) in self.inner.params().fields().iter().zip(cs2.iter()) {
+            if value.to_bits() != base.to_bits() {
+                d.set_item(name, value)?;
+            }
         }
+        Ok(d)
+    }
+
+    /// ``Vessel(...)`` with the parameters that differ from CyberShip II's
+    /// (those not named keep its values), or ``Vessel.cybership2()``.
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let changed = self.changed(py)?;
+        if changed.is_empty() {
+            return Ok("Vessel.cybership2()".into());
+        }
+        call_repr("Vessel", &[], &changed)
     }
 
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
         other
             .cast::<PyVessel>()
             .is_ok_and(|o| o.get().inner.params() == self.inner.params())
+    }
+
+    fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {
+        dict_hash(&self.params(py)?.cast_into::<PyDict>()?)
+    }
+
+    /// Pickling and ``copy``: ``Vessel(**params)``.
+    fn __getnewargs_ex__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
+        new_args(py, vec![], self.params(py)?.cast_into::<PyDict>()?)
     }
 }

@@ -70,19 +70,23 @@ def test_a_nan_measurement_names_its_axis():
 
 def test_a_wrong_shape_or_dtype_names_the_argument():
     v = asv.Vessel.cybership2()
-    with pytest.raises(ValueError, match=r"nu: expected shape \(3,\), got \[4\]"):
+    with pytest.raises(ValueError, match=r"nu: expected shape \(3,\) or \(n, 3\), got \(4,\)"):
         v.coriolis(np.zeros(4))
-    with pytest.raises(ValueError, match=r"nu: expected shape \(3,\), got \[3, 1\]"):
+    with pytest.raises(ValueError, match=r"nu: expected shape \(3,\) or \(n, 3\), got \(3, 1\)"):
         v.coriolis(np.zeros((3, 1)))
-    with pytest.raises(TypeError, match=r"tau: expected a float64 array, got dtype int64"):
-        v.plant_rhs(np.zeros(3), np.zeros(3), np.zeros(3, dtype=np.int64))
-    with pytest.raises(ValueError, match=r"eta: expected 3 numbers, got 2"):
+    # Real numbers of any integer or floating dtype are taken (as NumPy
+    # would cast them); bool, complex, strings and objects are refused.
+    for bad, dtype in ((np.zeros(3, dtype=bool), "bool"), (np.zeros(3, dtype=complex), "complex128"),
+                       ("abc", "<U3"), ([1.0, None, 2.0], "object")):
+        with pytest.raises(TypeError, match=rf"tau: expected real numbers \(an integer or floating dtype\), got .* of dtype {dtype}"):
+            v.plant_rhs(np.zeros(3), np.zeros(3), bad)
+    with pytest.raises(ValueError, match=r"eta: expected shape \(3,\) or \(n, 3\), got \(2,\)"):
         v.plant_rhs([0.0, 0.0], [0.0] * 3, [0.0] * 3)
-    with pytest.raises(TypeError, match=r"eta: expected a float64 array of shape \(3,\)"):
-        v.plant_rhs("abc", [0.0] * 3, [0.0] * 3)
+    with pytest.raises(ValueError, match=r"nu: a batch of 2 rows, but eta has 3"):
+        v.plant_rhs(np.zeros((3, 3)), np.zeros((2, 3)), [0.0] * 3)
     with pytest.raises(ValueError, match=r"mass: expected shape \(3, 3\)"):
         asv.InertiaModel(np.eye(2))
-    with pytest.raises(ValueError, match=r"state: expected 9 numbers, got 3"):
+    with pytest.raises(ValueError, match=r"state: expected shape \(9,\), got \(3,\)"):
         asv.SampledController(paper_law()).state = [0.0, 0.0, 0.0]
 
 

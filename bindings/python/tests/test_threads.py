@@ -11,6 +11,7 @@ from __future__ import annotations
 import threading
 import time
 
+import numpy as np
 import pytest
 
 import asv_fixed_time as asv
@@ -83,6 +84,11 @@ def small_study(horizon: float) -> asv.Study:
     )
 
 
+def batch_law() -> asv.FtuoIsmc:
+    return asv.FtuoIsmc(asv.InertiaModel.of(asv.Vessel.cybership2()), asv.FixedTimeGains.uniform(0.3, 5.0),
+                        asv.ReachingGains(xi_1=4.0, xi_2=4.0, alpha=0.1, beta=2.0), asv.ObserverGains.section_5_3())
+
+
 def reference_advance(size: float):
     r = asv.ReferenceModel(asv.Vessel.cybership2(), [1.0, 2.0, 0.7], [0.0] * 3, max_step=1e-6)
     return lambda: r.advance(size)
@@ -99,6 +105,16 @@ CALLS = {
     "Study.run_point": (lambda size: lambda: small_study(size).run_point(0),
                         (50.0, 200.0, 800.0, 3200.0)),
     "run_sweep": (lambda size: lambda: asv.run_sweep(small_study(size)), (50.0, 200.0, 800.0)),
+    "Vessel.plant_rhs over a batch": (
+        lambda n: lambda: asv.Vessel.cybership2().plant_rhs(
+            np.ones((int(n), 3)), np.ones((int(n), 3)), np.ones((int(n), 3))),
+        (1e5, 4e5, 1.6e6)),
+    "FtuoIsmc.derivative over a batch": (
+        lambda n: lambda: batch_law().derivative(
+            0.0, np.zeros((int(n), 9)), np.ones((int(n), 3)), np.ones((int(n), 3)),
+            asv.Desired.of_model(asv.Vessel.cybership2(), [1.0, 2.0, 0.7], [0.0] * 3, [5.0, 2.0, 0.0]),
+            np.ones((int(n), 3))),
+        (3e4, 1.2e5, 4.8e5)),
     # One call has no knob: 0.1 s here, over the premise's 0.05 s.
     "lemma1_certificate": (
         lambda size: lambda: asv.lemma1_certificate(asv.FixedTimeGains.uniform(0.3, 5.0)),

@@ -42,6 +42,24 @@ pub struct SampledController<C: Controller<T>, T: RealField + Copy = f64> {
     has_previous: bool,
 }
 
+/// What a [`SampledController`] carries from one sample to the next besides
+/// its law and settings: enough to checkpoint a rollout and resume it (or
+/// branch it) bit for bit, in this process or, serialised, in another.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SampledProgress<S, T> {
+    /// The law's state x_c (`None` before the first step or after a reset).
+    pub state: Option<S>,
+    /// The time of the next sample.
+    pub time: T,
+    /// The τ the last step returned (zero before the first).
+    pub held: Vector3<T>,
+    /// Whether the last step's τ was limited.
+    pub limited: bool,
+    /// Whether `held` is a τ the controller returned, the base of the rate
+    /// limit (false before the first step and after a reset).
+    pub has_previous: bool,
+}
+
 /// `x` as f64, for the error messages (f32 and f64 convert exactly).
 fn as_f64<T: RealField + Copy>(x: T) -> f64 {
     x.to_subset().unwrap_or(f64::NAN)
@@ -143,6 +161,35 @@ where
         self.held = Vector3::zeros();
         self.limited = false;
         self.has_previous = false;
+        Ok(())
+    }
+
+    /// Everything the next step depends on besides the law and the settings.
+    pub fn progress(&self) -> SampledProgress<C::State, T> {
+        SampledProgress {
+            state: self.state,
+            time: self.time,
+            held: self.held,
+            limited: self.limited,
+            has_previous: self.has_previous,
+        }
+    }
+
+    /// Resumes from a [`SampledProgress`] (of this controller or another of
+    /// the same law and settings): the next step is the one that would have
+    /// followed. Every number must be finite (the error names the first
+    /// that is not: an entry of the state, `time` or `held[i]`).
+    pub fn resume(&mut self, progress: SampledProgress<C::State, T>) -> Result<(), ParameterError> {
+        if let Some(s) = &progress.state {
+            check_state(s)?;
+        }
+        require_finite("time", as_f64(progress.time))?;
+        check_vector("held", &progress.held)?;
+        self.state = progress.state;
+        self.time = progress.time;
+        self.held = progress.held;
+        self.limited = progress.limited;
+        self.has_previous = progress.has_previous;
         Ok(())
     }
 
