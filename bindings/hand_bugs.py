@@ -41,6 +41,7 @@ class Bug:
 PY_CONF = "bindings/python/tests/test_conformance.py"
 PY_OUT = "bindings/python/tests/test_outputs.py"
 PY_GIL = "bindings/python/tests/test_threads.py"
+PY_CONV = "bindings/python/tests/test_conventions.py"
 
 BUGS = [
     # -- C (bindings/c/tests/conformance.c replays the corpus)
@@ -119,11 +120,11 @@ BUGS = [
     Bug("python/mass-matrix-inverse-is-mass", "python", f"{PY_SRC}/vessel.rs",
         "array2(py, &self.inner.mass_matrix_inverse())", "array2(py, &self.inner.mass_matrix())", tests=PY_OUT),
     Bug("python/force-jacobian-transposed", "python", f"{PY_SRC}/vessel.rs",
-        '&self.inner.hydrodynamic_force_jacobian(&vector3("nu", nu)?),',
-        '&self.inner.hydrodynamic_force_jacobian(&vector3("nu", nu)?).transpose(),', tests=PY_OUT),
+        ".map(|k| vessel.hydrodynamic_force_jacobian(&v3(&nu, k)))",
+        ".map(|k| vessel.hydrodynamic_force_jacobian(&v3(&nu, k)).transpose())", tests=PY_OUT),
     Bug("python/kinetic-energy-doubled", "python", f"{PY_SRC}/vessel.rs",
-        'Ok(self.inner.kinetic_energy(&vector3("nu", nu)?))',
-        'Ok(2.0 * self.inner.kinetic_energy(&vector3("nu", nu)?))', tests=PY_OUT),
+        ".map(|k| vessel.kinetic_energy(&v3(&nu, k)))", ".map(|k| 2.0 * vessel.kinetic_energy(&v3(&nu, k)))",
+        tests=PY_OUT),
     Bug("python/certificate-bound-is-supremum", "python", f"{PY_SRC}/study.rs",
         'd.set_item("bound", c.bound)?;', 'd.set_item("bound", c.grid_supremum)?;', tests=PY_OUT),
     Bug("python/desired-theta-thrust-swapped", "python", f"{PY_SRC}/reference.rs",
@@ -146,6 +147,20 @@ BUGS = [
         "return Ok(ObserverLaw::Uniform(g.get().inner));",
         "return Ok(ObserverLaw::Uniform(asv_fixed_time::control::UniformObserverGains "
         "{ mu_1: g.get().inner.mu_2, mu_2: g.get().inner.mu_1, ..g.get().inner }));", tests=PY_CONF),
+    # -- Python: the conventions of issue 28's item 4 (test_conventions.py, test_threads.py)
+    Bug("python/bool-arrays-accepted", "python", f"{PY_SRC}/convert.rs",
+        "if !matches!(dtype.kind(), b'i' | b'u' | b'f') {", "if !matches!(dtype.kind(), b'b' | b'i' | b'u' | b'f') {",
+        tests="bindings/python/tests/test_errors.py"),
+    Bug("python/batch-state-first-row-only", "python", f"{PY_SRC}/laws.rs",
+        "let xk = <$state>::from_row(&x.row(k));", "let xk = <$state>::from_row(&x.row(0));", tests=PY_CONV),
+    Bug("python/gil-plant-rhs-batch", "python", f"{PY_SRC}/vessel.rs",
+        '= py.detach(|| {\n            (0..n.unwrap_or(1))\n                .map(|k| {\n                    let (e, v) =\n                        vessel.plant_rhs(&v3(&eta, k), &v3(&nu, k), &v3(&tau, k), &v3(&d, k));\n                    (<[f64; 3]>::from(e), <[f64; 3]>::from(v))\n                })\n                .unzip()\n        });',
+        '= (|| {\n            (0..n.unwrap_or(1))\n                .map(|k| {\n                    let (e, v) =\n                        vessel.plant_rhs(&v3(&eta, k), &v3(&nu, k), &v3(&tau, k), &v3(&d, k));\n                    (<[f64; 3]>::from(e), <[f64; 3]>::from(v))\n                })\n                .unzip()\n        })();', tests=PY_GIL),
+    Bug("python/pickle-drops-the-held-tau", "python", f"{PY_SRC}/sampled.rs",
+        'd.set_item("held", held.to_vec())?;', 'd.set_item("held", vec![0.0; 3])?;', tests=PY_CONV),
+    Bug("python/inertia-of-pickles-as-mass", "python", f"{PY_SRC}/laws.rs",
+        "            Some(v) => (cls.getattr(\"of\")?, (v.clone(),))",
+        "            Some(_) => (cls.clone(), (self.mass(py),))", tests=PY_CONV),
     # -- the firmware (check_f64.py on the host run of the same code)
     Bug("firmware/cos-sin-squared-swapped", "firmware", f"{FW_SRC}/lib.rs",
         "Vector3::new(p.surge as f32, p.sway as f32 * c * c, p.yaw as f32 * s * s)",
