@@ -1,7 +1,8 @@
 """The type stubs match the module: mypy's stubtest compares every class,
-function, parameter name and default of asv_fixed_time.pyi with the
+function, parameter name and default of python/asv_fixed_time/*.pyi with the
 installed extension (a method added in Rust without its stub, or a
-parameter renamed, fails here), and help() shows the paper's equations."""
+parameter renamed, fails here); every stub docstring is help()'s own
+(sync_stub_docs.py --check); and help() shows the paper's equations."""
 
 from __future__ import annotations
 
@@ -23,9 +24,41 @@ def test_stubtest_finds_no_difference():
     assert done.returncode == 0, done.stdout + done.stderr
 
 
+STUBS = HERE / "python" / "asv_fixed_time"
+
+
 def test_the_installed_stubs_are_the_committed_ones():
-    installed = pathlib.Path(asv.__file__).with_name("__init__.pyi")
-    assert installed.read_text() == (HERE / "asv_fixed_time.pyi").read_text()
+    installed = pathlib.Path(asv.__file__).parent
+    committed = sorted(p.name for p in STUBS.glob("*.pyi"))
+    assert committed == sorted(p.name for p in installed.glob("*.pyi"))
+    assert len(committed) == 5
+    for name in committed:
+        assert (installed / name).read_text() == (STUBS / name).read_text(), name
+
+
+def test_the_stub_docstrings_are_help(tmp_path):
+    sync = [sys.executable, str(HERE / "sync_stub_docs.py"), "--check"]
+    done = subprocess.run(sync, capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
+    # The check can fail: a docstring edited in a copy of the stubs.
+    for p in STUBS.glob("*.pyi"):
+        (tmp_path / p.name).write_text(p.read_text())
+    laws = tmp_path / "_laws.pyi"
+    text = laws.read_text()
+    assert "The output map τ = h(t, x_c, y, y_d)" in text
+    laws.write_text(text.replace("The output map τ = h(t, x_c, y, y_d)", "The output map", 1))
+    done = subprocess.run(sync + ["--stubs", str(tmp_path)], capture_output=True, text=True)
+    assert done.returncode == 1 and "_laws.pyi: 1 docstrings differ" in done.stdout
+    # Every public class and its documented methods carry a docstring.
+    import ast
+
+    documented = 0
+    for p in STUBS.glob("*.pyi"):
+        for node in ast.walk(ast.parse(p.read_text())):
+            if isinstance(node, ast.ClassDef) and not node.name.startswith("_"):
+                assert ast.get_docstring(node), f"{p.name}: {node.name} has no docstring"
+                documented += sum(1 for f in node.body if isinstance(f, ast.FunctionDef) and ast.get_docstring(f))
+    assert documented > 80
 
 
 def test_help_names_the_papers_equations():

@@ -1,0 +1,12 @@
+"""The part of the extension whose stubs are _laws.pyi (a real module, so
+that mypy.stubtest checks those stubs against it)."""
+
+from .asv_fixed_time import (  # noqa: F401
+    Ismc,
+    FtdoIsmc,
+    FtuoIsmc,
+    Desired,
+    PeriodicThrust,
+    ReferenceModel,
+    SampledController,
+)

@@ -1,0 +1,12 @@
+"""The part of the extension whose stubs are _model.pyi (a real module, so
+that mypy.stubtest checks those stubs against it)."""
+
+from .asv_fixed_time import (  # noqa: F401
+    Vessel,
+    FixedTimeGains,
+    ReachingGains,
+    ObserverGains,
+    UniformObserverGains,
+    ActuatorLimits,
+    InertiaModel,
+)
