@@ -86,6 +86,12 @@ BUGS = [
         "let n = bytes.len().min(capacity - 1);", "let n = bytes.len().min(capacity);"),
     Bug("c/reset-ignores-t0", "c", f"{C_SRC}/controller.rs",
         "each_law!(c, s => s.reset(t0))?;", "each_law!(c, s => s.reset(0.0 * t0))?;"),
+    Bug("c/cybership2-params-off", "c", f"{C_SRC}/reference.rs",
+        '*unsafe { write(out, "out")? } = VesselParams::cybership2();',
+        '*unsafe { write(out, "out")? } = VesselParams { x_g: 0.0, ..VesselParams::cybership2() };'),
+    Bug("c/paper-thrust-off", "c", f"{C_SRC}/reference.rs",
+        '*unsafe { write(out, "out")? } = PeriodicThrust::paper();',
+        '*unsafe { write(out, "out")? } = PeriodicThrust { yaw: 2.0, ..PeriodicThrust::paper() };'),
     # -- Python: the GIL (test_threads.py)
     Bug("python/gil-reference-advance", "python", f"{PY_SRC}/reference.rs",
         "py.detach(|| inner.advance(dt))", "(|| inner.advance(dt))()", tests=PY_GIL),
@@ -104,14 +110,14 @@ BUGS = [
         "        .detach(|| certificate(&law))",
         "        .version_info().major.checked_sub(0).map(|_| certificate(&law)).unwrap()", tests=PY_GIL),
     # -- Python: outputs (test_outputs.py) and the corpus (test_conformance.py)
-    Bug("python/trace-s-dot-from-s", "python", f"{PY_SRC}/scenario.rs",
+    Bug("python/trace-s-dot-from-s", "python", f"{PY_SRC}/trace.rs",
         's_dot => s_dot, "ṡ.";', 's_dot => s, "ṡ.";', tests=PY_OUT),
-    Bug("python/trace-disturbances-swapped", "python", f"{PY_SRC}/scenario.rs",
+    Bug("python/trace-disturbances-swapped", "python", f"{PY_SRC}/trace.rs",
         '    disturbance => disturbance, "d(t) of (7).";\n'
         '    lumped_disturbance => lumped_disturbance, "Φ of (36).";',
         '    disturbance => lumped_disturbance, "d(t) of (7).";\n'
         '    lumped_disturbance => disturbance, "Φ of (36).";', tests=PY_OUT),
-    Bug("python/trace-z-from-estimate", "python", f"{PY_SRC}/scenario.rs",
+    Bug("python/trace-z-from-estimate", "python", f"{PY_SRC}/trace.rs",
         "rows3(py, self.trace.samples.iter().map(|s| s.controller.z.into()))",
         "rows3(py, self.trace.samples.iter().map(|s| s.controller.estimate.into()))", tests=PY_OUT),
     Bug("python/run-sampled-limits-ignored", "python", f"{PY_SRC}/scenario.rs",
@@ -120,10 +126,10 @@ BUGS = [
     Bug("python/mass-matrix-inverse-is-mass", "python", f"{PY_SRC}/vessel.rs",
         "array2(py, &self.inner.mass_matrix_inverse())", "array2(py, &self.inner.mass_matrix())", tests=PY_OUT),
     Bug("python/force-jacobian-transposed", "python", f"{PY_SRC}/vessel.rs",
-        ".map(|k| vessel.hydrodynamic_force_jacobian(&v3(&nu, k)))",
-        ".map(|k| vessel.hydrodynamic_force_jacobian(&v3(&nu, k)).transpose())", tests=PY_OUT),
+        "map_nu(py, nu, |v| vessel.hydrodynamic_force_jacobian(v))",
+        "map_nu(py, nu, |v| vessel.hydrodynamic_force_jacobian(v).transpose())", tests=PY_OUT),
     Bug("python/kinetic-energy-doubled", "python", f"{PY_SRC}/vessel.rs",
-        ".map(|k| vessel.kinetic_energy(&v3(&nu, k)))", ".map(|k| 2.0 * vessel.kinetic_energy(&v3(&nu, k)))",
+        "map_nu(py, nu, |v| vessel.kinetic_energy(v))", "map_nu(py, nu, |v| 2.0 * vessel.kinetic_energy(v))",
         tests=PY_OUT),
     Bug("python/certificate-bound-is-supremum", "python", f"{PY_SRC}/study.rs",
         'd.set_item("bound", c.bound)?;', 'd.set_item("bound", c.grid_supremum)?;', tests=PY_OUT),
@@ -141,7 +147,7 @@ BUGS = [
         "each_law!(&mut self.inner, c => c.reset(t0))", "each_law!(&mut self.inner, c => c.reset(0.0 * t0))",
         tests=PY_CONF),
     Bug("python/ismc-model-ignored", "python", f"{PY_SRC}/laws.rs",
-        "inner: Ismc::new(model.inner, f, r),",
+        "inner: Ismc::new(model.get().inner, f, r),",
         "inner: Ismc::new(asv_fixed_time::vessel::Vessel::cybership2(), f, r),", tests=PY_CONF),
     Bug("python/uniform-gains-mu-swapped", "python", f"{PY_SRC}/gains.rs",
         "return Ok(ObserverLaw::Uniform(g.get().inner));",
@@ -153,6 +159,9 @@ BUGS = [
         tests="bindings/python/tests/test_errors.py"),
     Bug("python/batch-state-first-row-only", "python", f"{PY_SRC}/laws.rs",
         "let xk = <$state>::from_row(&x.row(k));", "let xk = <$state>::from_row(&x.row(0));", tests=PY_CONV),
+    Bug("python/gil-nu-maps-batch", "python", f"{PY_SRC}/vessel.rs",
+        "let out = py.detach(|| (0..n.unwrap_or(1)).map(|k| f(&v3(&nu, k))).collect());",
+        "let out = (0..n.unwrap_or(1)).map(|k| f(&v3(&nu, k))).collect();", tests=PY_GIL),
     Bug("python/gil-plant-rhs-batch", "python", f"{PY_SRC}/vessel.rs",
         '= py.detach(|| {\n            (0..n.unwrap_or(1))\n                .map(|k| {\n                    let (e, v) =\n                        vessel.plant_rhs(&v3(&eta, k), &v3(&nu, k), &v3(&tau, k), &v3(&d, k));\n                    (<[f64; 3]>::from(e), <[f64; 3]>::from(v))\n                })\n                .unzip()\n        });',
         '= (|| {\n            (0..n.unwrap_or(1))\n                .map(|k| {\n                    let (e, v) =\n                        vessel.plant_rhs(&v3(&eta, k), &v3(&nu, k), &v3(&tau, k), &v3(&d, k));\n                    (<[f64; 3]>::from(e), <[f64; 3]>::from(v))\n                })\n                .unzip()\n        })();', tests=PY_GIL),
@@ -181,15 +190,16 @@ def run(*args, **kw) -> subprocess.CompletedProcess:
     return subprocess.run(args, cwd=REPO, capture_output=True, text=True, **kw)
 
 
-def apply(bug: Bug) -> str:
-    """Writes the bug into its file; returns the original text."""
+def apply(bug: Bug) -> str | None:
+    """Writes the bug into its file; returns the original text, or None if
+    the text to replace is not there (a stale entry)."""
     path = REPO / bug.file
     text = path.read_text()
     at = -1
     for _ in range(bug.occurrence):
         at = text.find(bug.old, at + 1)
         if at < 0:
-            raise SystemExit(f"{bug.name}: the text to replace is not in {bug.file} (stale entry)")
+            return None
     path.write_text(text[:at] + bug.new + text[at + len(bug.old):])
     return text
 
@@ -248,9 +258,13 @@ def main() -> int:
     bugs = [b for b in BUGS if b.name.startswith(args.only)]
     site = original = None
     if any(b.binding == "python" for b in bugs):
-        import asv_fixed_time.asv_fixed_time as ext
+        # Found without importing it: this process must not map the file
+        # it overwrites.
+        import importlib.util
 
-        site = pathlib.Path(ext.__file__)
+        spec = importlib.util.find_spec("asv_fixed_time")
+        (package,) = spec.submodule_search_locations
+        (site,) = pathlib.Path(package).glob("asv_fixed_time*.so")
         original = REPO / "target" / "hand-bugs-original.so"
         shutil.copy(site, original)
     # The clean tree first: a suite that fails already would mark every bug caught.
@@ -269,6 +283,10 @@ def main() -> int:
     missed = 0
     for bug in bugs:
         text = apply(bug)
+        if text is None:
+            missed += 1
+            print(f"MISSED  {bug.name}: STALE: the text to replace is not in {bug.file}", flush=True)
+            continue
         try:
             if bug.binding == "c":
                 caught, why = c_caught()

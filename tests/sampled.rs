@@ -422,7 +422,10 @@ fn a_resumed_rollout_continues_bit_for_bit() {
     let mut b = fresh();
     b.resume(saved).unwrap();
     for k in 10..20 {
-        let (ta, tb) = (a.step(0.02, &y_at(k), &yd).unwrap(), b.step(0.02, &y_at(k), &yd).unwrap());
+        let (ta, tb) = (
+            a.step(0.02, &y_at(k), &yd).unwrap(),
+            b.step(0.02, &y_at(k), &yd).unwrap(),
+        );
         assert_eq!(ta, tb, "step {k}");
         assert_eq!(a.state(), b.state());
         assert_eq!(a.time().to_bits(), b.time().to_bits());

@@ -335,12 +335,49 @@ static int failure_paths(void) {
     return 0;
 }
 
+/* The paper's vessel and thrust the ABI hands out, against the numbers the
+ * corpus's Section 5.3 case was written with (by the Rust crate). */
+static int paper_values(const char *dir) {
+    char path[4096];
+    snprintf(path, sizeof path, "%s/ftuo-paper-section-5-3.txt", dir);
+    Replay r = {0};
+    static char text[MAX_LINE];
+    double x[MAX_NUMBERS];
+    FILE *f = fopen(path, "r");
+    file = path, line_number = 0;
+    if (!f) return fail("cannot open the Section 5.3 case");
+    while (fgets(text, sizeof text, f)) {
+        line_number++;
+        char *key = strtok(text, " \t\n");
+        if (!key || key[0] == '#' || strcmp(key, "case") == 0) continue;
+        int n = numbers(key + strlen(key) + 1, x);
+        if (n < 0 || header_line(&r.h, key, x, n) == -1) break;
+    }
+    fclose(f);
+    AsvVesselParams cs2;
+    AsvPeriodicThrust thrust;
+    if (check(asv_vessel_cybership2(&cs2), "asv_vessel_cybership2") ||
+        check(asv_periodic_thrust_paper(&thrust), "asv_periodic_thrust_paper"))
+        return 1;
+    if (same((const double *)&cs2, (const double *)&r.h.model, 23, "asv_vessel_cybership2") ||
+        same((const double *)&thrust, (const double *)&r.h.thrust, 4, "asv_periodic_thrust_paper"))
+        return 1;
+    printf("asv_vessel_cybership2 and asv_periodic_thrust_paper: the corpus's Section 5.3 values\n");
+    return 0;
+}
+
 int main(int argc, char **argv) {
     if (argc < 2) {
         fprintf(stderr, "usage: conformance CASE.txt...\n");
         return 2;
     }
     if (failure_paths()) return 1;
+    /* The folder of the first case holds the Section 5.3 case too. */
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s", argv[1]);
+    char *slash = strrchr(dir, '/');
+    if (slash) *slash = '\0'; else snprintf(dir, sizeof dir, ".");
+    if (paper_values(dir)) return 1;
     for (int i = 1; i < argc; i++)
         if (replay(argv[i])) return 1;
     return 0;

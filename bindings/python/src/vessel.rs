@@ -12,6 +12,19 @@ use crate::batch::{common_len, matrices_out, scalars_out, v3, vectors_out};
 use crate::convert::{array2, from_kwargs, parameter_error, rows, to_python, Rows};
 use crate::protocol::{call_repr, dict_hash, new_args};
 
+/// `f` over one ν or a batch of them, the GIL released: the batch size and
+/// the values, one per row.
+fn map_nu<R: Send>(
+    py: Python<'_>,
+    nu: &Bound<'_, PyAny>,
+    f: impl Fn(&nalgebra::Vector3<f64>) -> R + Sync,
+) -> PyResult<(Option<usize>, Vec<R>)> {
+    let nu = rows::<3>("nu", nu)?;
+    let n = nu.len();
+    let out = py.detach(|| (0..n.unwrap_or(1)).map(|k| f(&v3(&nu, k))).collect());
+    Ok((n, out))
+}
+
 /// A vector argument that may be omitted (zero then).
 fn rows_or_zero(name: &str, obj: Option<&Bound<'_, PyAny>>) -> PyResult<Rows<3>> {
     match obj {
@@ -76,27 +89,15 @@ impl PyVessel {
         py: Python<'py>,
         nu: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let nu = rows::<3>("nu", nu)?;
         let vessel = self.inner;
-        let n = nu.len();
-        let out = py.detach(|| {
-            (0..n.unwrap_or(1))
-                .map(|k| vessel.coriolis(&v3(&nu, k)))
-                .collect()
-        });
+        let (n, out) = map_nu(py, nu, |v| vessel.coriolis(v))?;
         Ok(matrices_out(py, n, out))
     }
 
     /// The damping matrix D(ν) of eq. (12): shape (3, 3), or (n, 3, 3).
     fn damping<'py>(&self, py: Python<'py>, nu: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        let nu = rows::<3>("nu", nu)?;
         let vessel = self.inner;
-        let n = nu.len();
-        let out = py.detach(|| {
-            (0..n.unwrap_or(1))
-                .map(|k| vessel.damping(&v3(&nu, k)))
-                .collect()
-        });
+        let (n, out) = map_nu(py, nu, |v| vessel.damping(v))?;
         Ok(matrices_out(py, n, out))
     }
 
@@ -173,14 +174,8 @@ impl PyVessel {
         py: Python<'py>,
         nu: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let nu = rows::<3>("nu", nu)?;
         let vessel = self.inner;
-        let n = nu.len();
-        let out = py.detach(|| {
-            (0..n.unwrap_or(1))
-                .map(|k| vessel.hydrodynamic_force_jacobian(&v3(&nu, k)))
-                .collect()
-        });
+        let (n, out) = map_nu(py, nu, |v| vessel.hydrodynamic_force_jacobian(v))?;
         Ok(matrices_out(py, n, out))
     }
 
@@ -190,14 +185,8 @@ impl PyVessel {
         py: Python<'py>,
         nu: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let nu = rows::<3>("nu", nu)?;
         let vessel = self.inner;
-        let n = nu.len();
-        let out = py.detach(|| {
-            (0..n.unwrap_or(1))
-                .map(|k| vessel.kinetic_energy(&v3(&nu, k)))
-                .collect()
-        });
+        let (n, out) = map_nu(py, nu, |v| vessel.kinetic_energy(v))?;
         scalars_out(py, n, out)
     }
 

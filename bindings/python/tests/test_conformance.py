@@ -28,6 +28,7 @@ import asv_fixed_time as asv
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2]))
 import corpus  # noqa: E402
+from embed_ftuo_ismc import rk4  # noqa: E402  (the example's own RK4, not the crate's)
 
 CASES = corpus.cases()
 
@@ -78,14 +79,6 @@ def reference_of(case: corpus.Case):
 def rotation(phi):
     c, s = math.cos(phi), math.sin(phi)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def rk4(f, t, x, h):
-    k1 = f(t, x)
-    k2 = f(t + h / 2, x + h / 2 * k1)
-    k3 = f(t + h / 2, x + h / 2 * k2)
-    k4 = f(t + h, x + h * k3)
-    return x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
 
 
 def test_the_corpus_covers_what_the_bindings_must_replay():

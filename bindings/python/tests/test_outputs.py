@@ -90,6 +90,11 @@ def test_the_disturbance_columns_are_d_of_42_and_phi_of_36():
     ])
     np.testing.assert_allclose(trace.lumped_disturbance, phi, rtol=0, atol=1e-10)
     assert np.abs(trace.lumped_disturbance - trace.disturbance).max() > 0.1
+    # tau at each 10 ms record is the tau of the RK4 step that starts there
+    # (h = 1 ms: every tenth of step_tau), bit for bit.
+    assert trace.config()["step"] == 1e-3 and trace.config()["record_interval"] == 0.01
+    assert trace.step_tau.shape == (2000, 3)
+    assert np.array_equal(trace.step_tau[::10], trace.tau[:-1])
     # z is z of (22), not the estimate.
     np.testing.assert_allclose(trace.z, trace.s - trace.sigma_e, rtol=0, atol=1e-12)
 

@@ -109,6 +109,9 @@ CALLS = {
         lambda n: lambda: asv.Vessel.cybership2().plant_rhs(
             np.ones((int(n), 3)), np.ones((int(n), 3)), np.ones((int(n), 3))),
         (1e5, 4e5, 1.6e6)),
+    "Vessel.coriolis over a batch": (
+        lambda n: lambda: asv.Vessel.cybership2().coriolis(np.ones((int(n), 3))),
+        (1e5, 4e5, 1.6e6)),
     "FtuoIsmc.derivative over a batch": (
         lambda n: lambda: batch_law().derivative(
             0.0, np.zeros((int(n), 9)), np.ones((int(n), 3)), np.ones((int(n), 3)),
