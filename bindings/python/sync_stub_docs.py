@@ -47,7 +47,13 @@ def wanted(path: list[str]) -> str | None:
     obj = runtime(path)
     if obj is None:
         return None
-    doc = inspect.getdoc(obj.fget if isinstance(obj, property) else obj)
+    # The function inside a property, staticmethod or classmethod: the
+    # wrappers' own docstrings are Python's generic ones.
+    if isinstance(obj, property):
+        obj = obj.fget
+    elif isinstance(obj, (staticmethod, classmethod)):
+        obj = obj.__func__
+    doc = inspect.getdoc(obj)
     if not doc or (inspect.isclass(obj) and not path[0][:1].isupper()):
         return None
     # A class without its own docstring inherits object's; PyO3 methods

@@ -5,7 +5,7 @@
 //! has the batch axis exactly when an argument had one.
 
 use nalgebra::{SMatrix, Vector3};
-use numpy::ndarray::{Array1, Array2, Array3};
+use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{IntoPyArray, PyArrayDyn, PyArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -53,46 +53,39 @@ pub fn v3(rows: &Rows<3>, k: usize) -> Vector3<f64> {
     Vector3::from(rows.row(k))
 }
 
-/// Vectors as shape (N,) (no batch) or (n, N).
-pub fn vectors_out<'py, const N: usize>(
-    py: Python<'py>,
-    n: Option<usize>,
-    rows: Vec<[f64; N]>,
-) -> Bound<'py, PyAny> {
-    match n {
-        None => Array1::from_iter(rows[0]).into_pyarray(py).into_any(),
-        Some(n) => Array2::from_shape_fn((n, N), |(k, i)| rows[k][i])
-            .into_pyarray(py)
-            .into_any(),
-    }
+/// Vectors as an array of shape (N,) (no batch) or (n, N), built in Rust
+/// alone (so inside the GIL-free part of a call).
+pub fn vectors_array<const N: usize>(n: Option<usize>, rows: &[[f64; N]]) -> ArrayD<f64> {
+    let flat: Vec<f64> = rows.iter().flatten().copied().collect();
+    let shape = match n {
+        None => vec![N],
+        Some(n) => vec![n, N],
+    };
+    // Cannot fail: `flat` has exactly n·N entries.
+    ArrayD::from_shape_vec(IxDyn(&shape), flat).expect("n rows of N")
 }
 
-/// Matrices as shape (R, C) (no batch) or (n, R, C).
-pub fn matrices_out<'py, const R: usize, const C: usize>(
-    py: Python<'py>,
+/// Matrices as an array of shape (R, C) (no batch) or (n, R, C), row-major
+/// as printed, built in Rust alone.
+pub fn matrices_array<const R: usize, const C: usize>(
     n: Option<usize>,
-    m: Vec<SMatrix<f64, R, C>>,
-) -> Bound<'py, PyAny> {
-    match n {
-        None => Array2::from_shape_fn((R, C), |(i, j)| m[0][(i, j)])
-            .into_pyarray(py)
-            .into_any(),
-        Some(n) => Array3::from_shape_fn((n, R, C), |(k, i, j)| m[k][(i, j)])
-            .into_pyarray(py)
-            .into_any(),
-    }
+    m: &[SMatrix<f64, R, C>],
+) -> ArrayD<f64> {
+    let flat: Vec<f64> = m
+        .iter()
+        .flat_map(|a| (0..R).flat_map(move |i| (0..C).map(move |j| a[(i, j)])))
+        .collect();
+    let shape = match n {
+        None => vec![R, C],
+        Some(n) => vec![n, R, C],
+    };
+    // Cannot fail: `flat` has exactly n·R·C entries.
+    ArrayD::from_shape_vec(IxDyn(&shape), flat).expect("n matrices of R x C")
 }
 
-/// Numbers as a float (no batch) or shape (n,).
-pub fn scalars_out<'py>(
-    py: Python<'py>,
-    n: Option<usize>,
-    v: Vec<f64>,
-) -> PyResult<Bound<'py, PyAny>> {
-    Ok(match n {
-        None => v[0].into_pyobject(py)?.into_any(),
-        Some(_) => Array1::from_vec(v).into_pyarray(py).into_any(),
-    })
+/// An array built in Rust as a NumPy array (no copy).
+pub fn to_py<'py>(py: Python<'py>, a: ArrayD<f64>) -> Bound<'py, PyAny> {
+    a.into_pyarray(py).into_any()
 }
 
 /// `obj` as one item of `T` or a sequence of them (a list or tuple), by `get`.

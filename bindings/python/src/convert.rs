@@ -242,6 +242,9 @@ pub fn rows3<'py>(
         .into_pyarray(py)
 }
 
+/// The keyword arguments that are flags (bools), not numbers.
+const FLAGS: [&str; 1] = ["anti_windup"];
+
 /// The keyword arguments as `T`, by serde (pythonize), with `T`'s own
 /// rules for unknown, missing and defaulted fields: a missing or unknown key,
 /// or a value of the wrong kind, is a `TypeError` naming `what` and the key.
@@ -251,13 +254,25 @@ pub fn from_kwargs<T: serde::de::DeserializeOwned>(
     what: &str,
     kwargs: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<T> {
-    // NumPy arrays become lists first (serde sees sequences of floats); each
-    // key is converted alone so that an error names it.
+    // Numbers as the vectors are (real_array: no bool, no complex): an array
+    // or a sequence becomes a list of floats, a bool is refused where a
+    // number is meant (the flags, named in FLAGS, take bools only). Each key
+    // is converted alone so that an error names it.
     let dict = PyDict::new(py);
     if let Some(kwargs) = kwargs {
         for (key, value) in kwargs.iter() {
-            let value = if value.cast::<PyUntypedArray>().is_ok() {
-                value.call_method0("tolist")?
+            let name: String = key.extract()?;
+            let value = if FLAGS.contains(&name.as_str()) {
+                value
+            } else if value.is_instance_of::<pyo3::types::PyBool>() {
+                return Err(PyTypeError::new_err(format!(
+                    "{what}: `{name}`: expected a number, got bool"
+                )));
+            } else if value.cast::<PyUntypedArray>().is_ok()
+                || value.is_instance_of::<pyo3::types::PyList>()
+                || value.is_instance_of::<pyo3::types::PyTuple>()
+            {
+                real_array(&format!("{what}: `{name}`"), &value)?.call_method0("tolist")?
             } else {
                 value
             };

@@ -16,7 +16,7 @@ use asv_fixed_time::control::{
 };
 use asv_fixed_time::control::{FixedTimeLaw, ReachingLaw};
 
-use crate::batch::{common_len, one_or_many, times, v3, vectors_out};
+use crate::batch::{common_len, one_or_many, times, to_py, v3, vectors_array};
 use crate::convert::{array1, array2, floats, matrix3, parameter_error, rows, vector3};
 use crate::gains::{observer_law, PyFixedTimeGains, PyReachingGains};
 use crate::protocol::call_repr;
@@ -143,8 +143,8 @@ macro_rules! dynamic_system {
                     ("desired", nd),
                 ])?;
                 let law = &self.inner;
-                let out: Vec<[f64; 3]> = py.detach(|| {
-                    (0..n.unwrap_or(1))
+                let out = py.detach(|| {
+                    let rows: Vec<[f64; 3]> = (0..n.unwrap_or(1))
                         .map(|k| {
                             let y = Measurement {
                                 eta: v3(&eta, k),
@@ -154,9 +154,10 @@ macro_rules! dynamic_system {
                             law.output(t.row(k)[0], &xk, &y, &yd[if nd.is_some() { k } else { 0 }])
                                 .into()
                         })
-                        .collect()
+                        .collect();
+                    vectors_array(n, &rows)
                 });
-                Ok(vectors_out(py, n, out))
+                Ok(to_py(py, out))
             }
 
             /// The state derivative ẋ_c = f(t, x_c, y, y_d, τ): shape (len,), or (n, len).
@@ -189,8 +190,8 @@ macro_rules! dynamic_system {
                     ("tau", tau.len()),
                 ])?;
                 let law = &self.inner;
-                let out: Vec<[f64; LEN]> = py.detach(|| {
-                    (0..n.unwrap_or(1))
+                let out = py.detach(|| {
+                    let rows: Vec<[f64; LEN]> = (0..n.unwrap_or(1))
                         .map(|k| {
                             let y = Measurement {
                                 eta: v3(&eta, k),
@@ -208,9 +209,10 @@ macro_rules! dynamic_system {
                             row.copy_from_slice(&dx.to_row());
                             row
                         })
-                        .collect()
+                        .collect();
+                    vectors_array(n, &rows)
                 });
-                Ok(vectors_out(py, n, out))
+                Ok(to_py(py, out))
             }
 
             /// The length of the law's state array.

@@ -32,15 +32,28 @@ fn plain<'py>(v: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     }
 }
 
-/// A hash of a dict's items, lists turned into tuples: equal dicts (as `==`
-/// on the classes compares them) hash alike, -0.0 and 0.0 included.
-pub fn dict_hash(dict: &Bound<'_, PyDict>) -> PyResult<isize> {
+/// A hash of a dict's items, lists and tuples of numbers hashed as tuples:
+/// equal dicts (as `==` on the classes compares them) hash alike, -0.0 and
+/// 0.0 included; a NaN hashes as None, so an object holding one hashes the
+/// same twice (Python hashes a NaN float by identity).
+pub fn dict_hash<'py>(dict: &Bound<'py, PyDict>) -> PyResult<isize> {
     let py = dict.py();
-    let mut items: Vec<Bound<'_, PyAny>> = Vec::new();
+    let plain = |v: Bound<'py, PyAny>| -> Bound<'py, PyAny> {
+        match v.extract::<f64>() {
+            Ok(x) if x.is_nan() => py.None().into_bound(py),
+            _ => v,
+        }
+    };
+    let mut items: Vec<Bound<'py, PyAny>> = Vec::new();
     for (k, v) in dict.iter() {
-        let v = match v.cast::<PyList>() {
-            Ok(l) => PyTuple::new(py, l.iter())?.into_any(),
-            Err(_) => v,
+        let v = if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
+            let entries: Vec<Bound<'py, PyAny>> = v
+                .try_iter()?
+                .map(|e| e.map(plain))
+                .collect::<PyResult<_>>()?;
+            PyTuple::new(py, entries)?.into_any()
+        } else {
+            plain(v)
         };
         items.push(PyTuple::new(py, [k, v])?.into_any());
     }

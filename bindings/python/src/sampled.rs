@@ -183,8 +183,15 @@ impl PySampledController {
         if let Some(l) = &self.limits {
             kwargs.set_item("limits", l.clone().into_pyobject(py)?)?;
         }
+        // Not the call that makes it: a controller carries state that a call
+        // does not (pickle and copy keep it).
         let text = call_repr("SampledController", &[self.law.bind(py).clone()], &kwargs)?;
-        Ok(format!("{text}  # at t = {}", self.time()))
+        let state = if self.get_state(py).is_some() {
+            "a state"
+        } else {
+            "no state yet"
+        };
+        Ok(format!("<{text} at t = {}, {state}>", self.time()))
     }
 
     /// Pickling and ``copy``: the law, ``max_substep`` and the limits ...

@@ -333,6 +333,11 @@ fn from_state(state: &Bound<'_, PyDict>) -> PyResult<PyTrace> {
         .collect();
     let step = item("step_tau")?;
     let step = step.cast::<PyArray2<f64>>()?.readonly();
+    if step.as_array().ncols() != 3 {
+        return Err(PyValueError::new_err(
+            "Trace state: step_tau of the wrong width",
+        ));
+    }
     let step_tau = step
         .as_array()
         .rows()

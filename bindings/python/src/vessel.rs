@@ -8,20 +8,25 @@ use pyo3::types::PyDict;
 
 use asv_fixed_time::vessel::{Vessel, VesselParams};
 
-use crate::batch::{common_len, matrices_out, scalars_out, v3, vectors_out};
+use crate::batch::{common_len, matrices_array, to_py, v3, vectors_array};
 use crate::convert::{array2, from_kwargs, parameter_error, rows, to_python, Rows};
 use crate::protocol::{call_repr, dict_hash, new_args};
+use numpy::ndarray::{ArrayD, IxDyn};
 
-/// `f` over one ν or a batch of them, the GIL released: the batch size and
-/// the values, one per row.
-fn map_nu<R: Send>(
+/// `f` over one ν or a batch of them, the GIL released, its values packed
+/// into an array by `pack` there too: the batch size and the array.
+fn map_nu<R>(
     py: Python<'_>,
     nu: &Bound<'_, PyAny>,
     f: impl Fn(&nalgebra::Vector3<f64>) -> R + Sync,
-) -> PyResult<(Option<usize>, Vec<R>)> {
+    pack: impl Fn(Option<usize>, &[R]) -> ArrayD<f64> + Sync,
+) -> PyResult<(Option<usize>, ArrayD<f64>)> {
     let nu = rows::<3>("nu", nu)?;
     let n = nu.len();
-    let out = py.detach(|| (0..n.unwrap_or(1)).map(|k| f(&v3(&nu, k))).collect());
+    let out = py.detach(|| {
+        let values: Vec<R> = (0..n.unwrap_or(1)).map(|k| f(&v3(&nu, k))).collect();
+        pack(n, &values)
+    });
     Ok((n, out))
 }
 
@@ -90,15 +95,15 @@ impl PyVessel {
         nu: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let vessel = self.inner;
-        let (n, out) = map_nu(py, nu, |v| vessel.coriolis(v))?;
-        Ok(matrices_out(py, n, out))
+        let (_, out) = map_nu(py, nu, |v| vessel.coriolis(v), matrices_array)?;
+        Ok(to_py(py, out))
     }
 
     /// The damping matrix D(ν) of eq. (12): shape (3, 3), or (n, 3, 3).
     fn damping<'py>(&self, py: Python<'py>, nu: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let vessel = self.inner;
-        let (n, out) = map_nu(py, nu, |v| vessel.damping(v))?;
-        Ok(matrices_out(py, n, out))
+        let (_, out) = map_nu(py, nu, |v| vessel.damping(v), matrices_array)?;
+        Ok(to_py(py, out))
     }
 
     /// The plant (6)–(7) with g(η) = 0: returns (η̇, ν̇), η̇ = R(φ)ν and
@@ -126,16 +131,17 @@ impl PyVessel {
             ("d", d.len()),
         ])?;
         let vessel = self.inner;
-        let (a, b): (Vec<[f64; 3]>, Vec<[f64; 3]>) = py.detach(|| {
-            (0..n.unwrap_or(1))
+        let (a, b) = py.detach(|| {
+            let (a, b): (Vec<[f64; 3]>, Vec<[f64; 3]>) = (0..n.unwrap_or(1))
                 .map(|k| {
                     let (e, v) =
                         vessel.plant_rhs(&v3(&eta, k), &v3(&nu, k), &v3(&tau, k), &v3(&d, k));
                     (<[f64; 3]>::from(e), <[f64; 3]>::from(v))
                 })
-                .unzip()
+                .unzip();
+            (vectors_array(n, &a), vectors_array(n, &b))
         });
-        Ok((vectors_out(py, n, a), vectors_out(py, n, b)))
+        Ok((to_py(py, a), to_py(py, b)))
     }
 
     /// ∂(η̇, ν̇)/∂(η, ν) of the plant (6)–(7), shape (6, 6) (or (n, 6, 6)),
@@ -156,11 +162,12 @@ impl PyVessel {
         let n = common_len(&[("eta", eta.len()), ("nu", nu.len()), ("d", d.len())])?;
         let vessel = self.inner;
         let out = py.detach(|| {
-            (0..n.unwrap_or(1))
+            let m: Vec<_> = (0..n.unwrap_or(1))
                 .map(|k| vessel.plant_jacobian(&v3(&eta, k), &v3(&nu, k), &v3(&d, k)))
-                .collect()
+                .collect();
+            matrices_array(n, &m)
         });
-        Ok(matrices_out(py, n, out))
+        Ok(to_py(py, out))
     }
 
     /// ∂ν̇/∂τ = M⁻¹, the input Jacobian of eq. (7), shape (3, 3).
@@ -175,8 +182,13 @@ impl PyVessel {
         nu: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let vessel = self.inner;
-        let (n, out) = map_nu(py, nu, |v| vessel.hydrodynamic_force_jacobian(v))?;
-        Ok(matrices_out(py, n, out))
+        let (_, out) = map_nu(
+            py,
+            nu,
+            |v| vessel.hydrodynamic_force_jacobian(v),
+            matrices_array,
+        )?;
+        Ok(to_py(py, out))
     }
 
     /// The kinetic energy ½ νᵀMν: a float, or shape (n,) for ν of shape (n, 3).
@@ -186,8 +198,14 @@ impl PyVessel {
         nu: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let vessel = self.inner;
-        let (n, out) = map_nu(py, nu, |v| vessel.kinetic_energy(v))?;
-        scalars_out(py, n, out)
+        let pack = |_: Option<usize>, v: &[f64]| {
+            ArrayD::from_shape_vec(IxDyn(&[v.len()]), v.to_vec()).expect("n values")
+        };
+        let (n, out) = map_nu(py, nu, |v| vessel.kinetic_energy(v), pack)?;
+        match n {
+            None => Ok(out[[0]].into_pyobject(py)?.into_any()),
+            Some(_) => Ok(to_py(py, out)),
+        }
     }
 
     /// The parameters that differ from CyberShip II's, as a dict.

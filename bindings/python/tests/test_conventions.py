@@ -153,6 +153,26 @@ def test_a_value_pickles_copies_and_reprs_to_an_equal_object(value):
     assert len({value, copy.deepcopy(value)}) == 1
 
 
+def test_equal_values_built_apart_hash_alike():
+    a = asv.Desired([1.0, 0.0, 0.5], [0.0, -0.0, 0.0], [5.0, 2.0, 0.0], [0.0, 0.0, 0.0])
+    b = asv.Desired([1.0, -0.0, 0.5], [0.0, 0.0, 0.0], [5.0, 2.0, -0.0], [0.0, 0.0, 0.0])
+    assert a == b and hash(a) == hash(b)
+    assert asv.FixedTimeGains(rho=0.3, k1=5, k1_prime=5, k1_double_prime=5, k2=5, k2_prime=5,
+                              k2_double_prime=5) == asv.FixedTimeGains.uniform(0.3, 5.0)
+    assert hash(asv.Vessel(m=23.8)) == hash(V)
+    # A value holding a NaN hashes the same each time (Python hashes a NaN by identity).
+    nan = asv.Desired([math.nan, 0.0, 0.0], [0.0] * 3, [0.0] * 3, [0.0] * 3)
+    assert hash(nan) == hash(nan) and nan != nan
+
+
+def test_a_bool_is_not_a_number():
+    with pytest.raises(TypeError, match="Vessel: `m`: expected a number, got bool"):
+        asv.Vessel(m=True)
+    with pytest.raises(TypeError, match="`lambda_1`: expected real numbers"):
+        asv.ObserverGains(lambda_1=np.array([True] * 3), lambda_2=[6.0] * 3, beta=[9.0] * 3, gamma=[0.3] * 3)
+    assert asv.ActuatorLimits(anti_windup=False).as_dict()["anti_windup"] is False
+
+
 def test_unequal_values_are_unequal():
     assert asv.Vessel(m=30.0) != V and hash(asv.Vessel(m=30.0)) != hash(V)
     assert FIXED != asv.FixedTimeGains.uniform(0.4, 5.0)
@@ -170,6 +190,7 @@ def test_a_law_pickles_to_the_same_maps(which):
     assert same(twin.output(0.3, x, [1.1, 2.1, 0.6], [0.1, 0.2, 0.0], DESIRED),
                 law.output(0.3, x, [1.1, 2.1, 0.6], [0.1, 0.2, 0.0], DESIRED))
     assert repr(twin) == repr(law)
+    assert repr(asv.SampledController(law)).startswith("<SampledController(")
     again = eval(repr(law), vars(asv))
     assert same(again.output(0.3, x, [1.1, 2.1, 0.6], [0.1, 0.2, 0.0], DESIRED),
                 law.output(0.3, x, [1.1, 2.1, 0.6], [0.1, 0.2, 0.0], DESIRED))
@@ -194,6 +215,7 @@ def test_a_sampled_rollout_branches_bit_for_bit(how):
     fork = (lambda x: pickle.loads(pickle.dumps(x))) if how == "pickle" else copy.deepcopy
     c2, r2 = fork(c), fork(r)
     assert c2.time == c.time and same(c2.state, c.state) and same(c2.held_thrust(), c.held_thrust())
+    assert c.was_limited and c2.was_limited
     assert r2.time == r.time
     # What the fork carries matters: a controller with the same state and
     # clock but no held tau is not rate-limited on its next step.
@@ -207,17 +229,27 @@ def test_a_sampled_rollout_branches_bit_for_bit(how):
     assert same(a, b)
 
 
-def test_a_scenario_and_its_trace_pickle():
-    sc = asv.Scenario.preset("ftdo-ismc")
+@pytest.mark.parametrize("name", asv.Scenario.presets())
+def test_a_scenario_and_its_trace_pickle(name):
+    sc = asv.Scenario.preset(name)
     twin = pickle.loads(pickle.dumps(sc))
     assert twin == sc and twin.to_toml() == sc.to_toml() and hash(twin) == hash(sc)
-    trace = sc.run(horizon=1.0)
+    trace = sc.run(horizon=0.3)
     back = pickle.loads(pickle.dumps(trace))
     assert len(back) == len(trace) and back.controller == trace.controller
     for name, column in trace.to_dict().items():
         assert same(getattr(back, name), column), name
     assert same(back.step_tau, trace.step_tau)
     assert back.metrics() == trace.metrics() and back.config() == trace.config()
+
+
+def test_a_malformed_trace_state_is_an_error_not_a_panic():
+    state = asv.Scenario.preset("ismc-case1").run(horizon=0.1).__reduce__()[1][0]
+    bad = dict(state, step_tau=np.zeros((2, 2)))
+    with pytest.raises(ValueError, match="step_tau of the wrong width"):
+        asv.Trace._from_state(bad)
+    with pytest.raises(ValueError, match="unknown law"):
+        asv.Trace._from_state(dict(state, controller="pid"))
 
 
 def square_tau(args):
@@ -247,6 +279,12 @@ def test_a_multiprocessing_pool_runs_a_law():
 def test_constructors_name_their_parameters(cls, names):
     params = inspect.signature(cls).parameters
     assert list(params) == names
+    # The names the value classes read back are the constructor's.
+    made = {asv.FixedTimeGains: FIXED, asv.ReachingGains: REACH, asv.ObserverGains: OBS,
+            asv.UniformObserverGains: VALUES[5], asv.ActuatorLimits: VALUES[6],
+            asv.PeriodicThrust: VALUES[8]}.get(cls)
+    if made is not None:
+        assert list(made.as_dict()) == names
     assert all(p.kind is not inspect.Parameter.VAR_KEYWORD for p in params.values())
     if cls is asv.Vessel:
         assert params["m"].default == 23.8 and params["n_abs_r_r"].default == -0.75

@@ -59,6 +59,17 @@ def test_the_stub_docstrings_are_help(tmp_path):
                 assert ast.get_docstring(node), f"{p.name}: {node.name} has no docstring"
                 documented += sum(1 for f in node.body if isinstance(f, ast.FunctionDef) and ast.get_docstring(f))
     assert documented > 80
+    # Static methods too: their docstrings, not staticmethod's own.
+    model = (STUBS / "_model.pyi").read_text()
+    assert "CyberShip II, the parameters of the paper's Table" in model
+    assert "staticmethod(function)" not in "".join(p.read_text() for p in STUBS.glob("*.pyi"))
+
+
+def test_every_name_of_the_extension_is_exported():
+    """__all__ is the extension's own, so a class added in Rust without a
+    stub is a stubtest error, not a silent gap."""
+    assert asv.__all__ == list(asv.asv_fixed_time.__all__)
+    assert len(asv.__all__) >= 26
 
 
 def test_help_names_the_papers_equations():

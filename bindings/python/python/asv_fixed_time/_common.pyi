@@ -12,6 +12,8 @@ _Array = npt.NDArray[np.float64]
 # Any array-like of real numbers (int or float dtype); shape (3,) or (n, 3)
 # where a method takes a batch.
 _Vec = Union[npt.NDArray[np.floating[Any]], npt.NDArray[np.integer[Any]], Sequence[float]]
+# Where a batch along a leading axis is taken: also rows of numbers.
+_Rows = Union[_Vec, Sequence[Sequence[float]]]
 _Times = Union[float, npt.NDArray[np.floating[Any]], Sequence[float]]
 _Triple = tuple[float, float, float]
 

@@ -8,7 +8,7 @@ from typing_extensions import TypedDict, final
 import numpy as np
 import numpy.typing as npt
 
-from ._common import _Array, _Times, _Vec
+from ._common import _Array, _Rows, _Times, _Vec
 from ._model import (
     ActuatorLimits, FixedTimeGains, InertiaModel, ObserverGains, ReachingGains,
     UniformObserverGains, Vessel,
@@ -30,10 +30,10 @@ class Ismc:
         """x_c(0) from the first measurement and desired state: z(0) = 0 (22),
         χ(0) or e(0) = σ_e(0) and d̂(0) or Φ̂(0) = 0 ((29), (37)).
         """
-    def output(self, t: _Times, state: _Vec, eta: _Vec, nu: _Vec, desired: _Desireds) -> _Array:
+    def output(self, t: _Times, state: _Rows, eta: _Rows, nu: _Rows, desired: _Desireds) -> _Array:
         """The output map τ = h(t, x_c, y, y_d): shape (3,), or (n, 3) for a batch."""
     def derivative(
-        self, t: _Times, state: _Vec, eta: _Vec, nu: _Vec, desired: _Desireds, tau: _Vec
+        self, t: _Times, state: _Rows, eta: _Rows, nu: _Rows, desired: _Desireds, tau: _Rows
     ) -> _Array:
         """The state derivative ẋ_c = f(t, x_c, y, y_d, τ): shape (len,), or (n, len)."""
 
@@ -52,10 +52,10 @@ class FtdoIsmc:
         """x_c(0) from the first measurement and desired state: z(0) = 0 (22),
         χ(0) or e(0) = σ_e(0) and d̂(0) or Φ̂(0) = 0 ((29), (37)).
         """
-    def output(self, t: _Times, state: _Vec, eta: _Vec, nu: _Vec, desired: _Desireds) -> _Array:
+    def output(self, t: _Times, state: _Rows, eta: _Rows, nu: _Rows, desired: _Desireds) -> _Array:
         """The output map τ = h(t, x_c, y, y_d): shape (3,), or (n, 3) for a batch."""
     def derivative(
-        self, t: _Times, state: _Vec, eta: _Vec, nu: _Vec, desired: _Desireds, tau: _Vec
+        self, t: _Times, state: _Rows, eta: _Rows, nu: _Rows, desired: _Desireds, tau: _Rows
     ) -> _Array:
         """The state derivative ẋ_c = f(t, x_c, y, y_d, τ): shape (len,), or (n, len)."""
 
@@ -75,10 +75,10 @@ class FtuoIsmc:
         """x_c(0) from the first measurement and desired state: z(0) = 0 (22),
         χ(0) or e(0) = σ_e(0) and d̂(0) or Φ̂(0) = 0 ((29), (37)).
         """
-    def output(self, t: _Times, state: _Vec, eta: _Vec, nu: _Vec, desired: _Desireds) -> _Array:
+    def output(self, t: _Times, state: _Rows, eta: _Rows, nu: _Rows, desired: _Desireds) -> _Array:
         """The output map τ = h(t, x_c, y, y_d): shape (3,), or (n, 3) for a batch."""
     def derivative(
-        self, t: _Times, state: _Vec, eta: _Vec, nu: _Vec, desired: _Desireds, tau: _Vec
+        self, t: _Times, state: _Rows, eta: _Rows, nu: _Rows, desired: _Desireds, tau: _Rows
     ) -> _Array:
         """The state derivative ẋ_c = f(t, x_c, y, y_d, τ): shape (len,), or (n, len)."""
 
@@ -97,25 +97,7 @@ class Desired:
     def __new__(cls, eta: _Vec, nu: _Vec, thrust: _Vec, theta: _Vec) -> Desired: ...
     @staticmethod
     def of_model(model: Vessel, eta: _Vec, nu: _Vec, thrust: _Vec) -> Desired:
-        """staticmethod(function) -> method
-
-        Convert a function to be a static method.
-
-        A static method does not receive an implicit first argument.
-        To declare a static method, use this idiom:
-
-             class C:
-                 @staticmethod
-                 def f(arg1, arg2, argN):
-                     ...
-
-        It can be called either on the class (e.g. C.f()) or on an instance
-        (e.g. C().f()). Both the class and the instance are ignored, and
-        neither is passed implicitly as the first argument to the method.
-
-        Static methods in Python are similar to those found in Java or C++.
-        For a more advanced concept, see the classmethod builtin.
-        """
+        """The desired state of the reference model ``model`` at (η_d, ν_d) under τ_d."""
     @property
     def eta(self) -> _Array:
         """η_d = [x_d, y_d, φ_d]."""

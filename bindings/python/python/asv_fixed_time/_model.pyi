@@ -1,14 +1,14 @@
 from __future__ import annotations
 
 import os
-from typing import Any, Optional, Sequence, Union
+from typing import Any, Optional, Sequence, Union, overload
 
 from typing_extensions import TypedDict, final
 
 import numpy as np
 import numpy.typing as npt
 
-from ._common import _Array, _Vec
+from ._common import _Array, _Rows, _Vec
 
 @final
 class Vessel:
@@ -53,25 +53,7 @@ class Vessel:
         """The 23 parameters of eqs. (10)-(12) by name; those not given keep CyberShip II's."""
     @staticmethod
     def cybership2() -> Vessel:
-        """staticmethod(function) -> method
-
-        Convert a function to be a static method.
-
-        A static method does not receive an implicit first argument.
-        To declare a static method, use this idiom:
-
-             class C:
-                 @staticmethod
-                 def f(arg1, arg2, argN):
-                     ...
-
-        It can be called either on the class (e.g. C.f()) or on an instance
-        (e.g. C().f()). Both the class and the instance are ignored, and
-        neither is passed implicitly as the first argument to the method.
-
-        Static methods in Python are similar to those found in Java or C++.
-        For a more advanced concept, see the classmethod builtin.
-        """
+        """CyberShip II, the parameters of the paper's Table (Skjetne et al.)."""
     def params(self) -> dict[str, float]:
         """The 23 parameters as a dict (name → value)."""
     def changed(self) -> dict[str, float]:
@@ -80,26 +62,33 @@ class Vessel:
         """The inertia matrix M of eq. (10), shape (3, 3)."""
     def mass_matrix_inverse(self) -> _Array:
         """M⁻¹, shape (3, 3)."""
-    def coriolis(self, nu: _Vec) -> _Array:
+    def coriolis(self, nu: _Rows) -> _Array:
         """The Coriolis–centripetal matrix C(ν) of eq. (11): shape (3, 3), or
         (n, 3, 3) for ν of shape (n, 3).
         """
-    def damping(self, nu: _Vec) -> _Array:
+    def damping(self, nu: _Rows) -> _Array:
         """The damping matrix D(ν) of eq. (12): shape (3, 3), or (n, 3, 3)."""
-    def plant_rhs(self, eta: _Vec, nu: _Vec, tau: _Vec, d: Optional[_Vec] = None) -> tuple[_Array, _Array]:
+    def plant_rhs(self, eta: _Rows, nu: _Rows, tau: _Rows, d: Optional[_Rows] = None) -> tuple[_Array, _Array]:
         """The plant (6)–(7) with g(η) = 0: returns (η̇, ν̇), η̇ = R(φ)ν and
         ν̇ = M⁻¹(τ − C(ν)ν − D(ν)ν) + R(φ)ᵀd; ``d`` defaults to zero. Each
         argument shape (3,) or (n, 3); the results (3,) or (n, 3).
         """
-    def plant_jacobian(self, eta: _Vec, nu: _Vec, d: Optional[_Vec] = None) -> _Array:
+    def plant_jacobian(self, eta: _Rows, nu: _Rows, d: Optional[_Rows] = None) -> _Array:
         """∂(η̇, ν̇)/∂(η, ν) of the plant (6)–(7), shape (6, 6) (or (n, 6, 6)),
         rows (η̇, ν̇), columns (x, y, φ, u, v, r); ``d`` defaults to zero.
         """
     def input_jacobian(self) -> _Array:
         """∂ν̇/∂τ = M⁻¹, the input Jacobian of eq. (7), shape (3, 3)."""
-    def hydrodynamic_force_jacobian(self, nu: _Vec) -> _Array:
+    def hydrodynamic_force_jacobian(self, nu: _Rows) -> _Array:
         """∂(C(ν)ν + D(ν)ν)/∂ν, shape (3, 3) (or (n, 3, 3))."""
-    def kinetic_energy(self, nu: _Vec) -> Union[float, _Array]:
+    @overload
+    def kinetic_energy(self, nu: Sequence[float]) -> float:
+        """The kinetic energy ½ νᵀMν: a float, or shape (n,) for ν of shape (n, 3)."""
+    @overload
+    def kinetic_energy(self, nu: Sequence[Sequence[float]]) -> _Array:
+        """The kinetic energy ½ νᵀMν: a float, or shape (n,) for ν of shape (n, 3)."""
+    @overload
+    def kinetic_energy(self, nu: npt.NDArray[Any]) -> Union[float, _Array]:
         """The kinetic energy ½ νᵀMν: a float, or shape (n,) for ν of shape (n, 3)."""
     def __hash__(self) -> int: ...
 
@@ -113,25 +102,7 @@ class FixedTimeGains:
     ) -> FixedTimeGains: ...
     @staticmethod
     def uniform(rho: float, k: float) -> FixedTimeGains:
-        """staticmethod(function) -> method
-
-        Convert a function to be a static method.
-
-        A static method does not receive an implicit first argument.
-        To declare a static method, use this idiom:
-
-             class C:
-                 @staticmethod
-                 def f(arg1, arg2, argN):
-                     ...
-
-        It can be called either on the class (e.g. C.f()) or on an instance
-        (e.g. C().f()). Both the class and the instance are ignored, and
-        neither is passed implicitly as the first argument to the method.
-
-        Static methods in Python are similar to those found in Java or C++.
-        For a more advanced concept, see the classmethod builtin.
-        """
+        """All six gains equal to ``k``."""
     def as_dict(self) -> dict[str, float]:
         """The gains as a dict, named as the constructor's arguments."""
 
@@ -152,46 +123,10 @@ class ObserverGains:
     ) -> ObserverGains: ...
     @staticmethod
     def section_5_2() -> ObserverGains:
-        """staticmethod(function) -> method
-
-        Convert a function to be a static method.
-
-        A static method does not receive an implicit first argument.
-        To declare a static method, use this idiom:
-
-             class C:
-                 @staticmethod
-                 def f(arg1, arg2, argN):
-                     ...
-
-        It can be called either on the class (e.g. C.f()) or on an instance
-        (e.g. C().f()). Both the class and the instance are ignored, and
-        neither is passed implicitly as the first argument to the method.
-
-        Static methods in Python are similar to those found in Java or C++.
-        For a more advanced concept, see the classmethod builtin.
-        """
+        """Section 5.2: λ₁ = λ₂ = 6, β = [9, 6, 3], γ = [0.3, 0.3, 0.8]."""
     @staticmethod
     def section_5_3() -> ObserverGains:
-        """staticmethod(function) -> method
-
-        Convert a function to be a static method.
-
-        A static method does not receive an implicit first argument.
-        To declare a static method, use this idiom:
-
-             class C:
-                 @staticmethod
-                 def f(arg1, arg2, argN):
-                     ...
-
-        It can be called either on the class (e.g. C.f()) or on an instance
-        (e.g. C().f()). Both the class and the instance are ignored, and
-        neither is passed implicitly as the first argument to the method.
-
-        Static methods in Python are similar to those found in Java or C++.
-        For a more advanced concept, see the classmethod builtin.
-        """
+        """Section 5.3: λ₁ = λ₂ = 6, β = [9, 7, 4], γ = [0.3, 0.3, 0.6]."""
     def as_dict(self) -> dict[str, tuple[float, float, float]]:
         """The gains as a dict, named as the constructor's arguments."""
 
@@ -202,25 +137,7 @@ class UniformObserverGains:
     def __new__(cls, *, k_1: _Vec, k_2: _Vec, mu_1: _Vec, mu_2: _Vec) -> UniformObserverGains: ...
     @staticmethod
     def matching(paper: ObserverGains) -> UniformObserverGains:
-        """staticmethod(function) -> method
-
-        Convert a function to be a static method.
-
-        A static method does not receive an implicit first argument.
-        To declare a static method, use this idiom:
-
-             class C:
-                 @staticmethod
-                 def f(arg1, arg2, argN):
-                     ...
-
-        It can be called either on the class (e.g. C.f()) or on an instance
-        (e.g. C().f()). Both the class and the instance are ignored, and
-        neither is passed implicitly as the first argument to the method.
-
-        Static methods in Python are similar to those found in Java or C++.
-        For a more advanced concept, see the classmethod builtin.
-        """
+        """k₁ = λ₁, k₂ = 2β, μ₁ = μ₂ = 1 (needs λ₁ = λ₂ on every axis)."""
     def as_dict(self) -> dict[str, tuple[float, float, float]]:
         """The gains as a dict, named as the constructor's arguments."""
 
@@ -250,24 +167,6 @@ class InertiaModel:
     def __new__(cls, mass: _Array) -> InertiaModel: ...
     @staticmethod
     def of(vessel: Vessel) -> InertiaModel:
-        """staticmethod(function) -> method
-
-        Convert a function to be a static method.
-
-        A static method does not receive an implicit first argument.
-        To declare a static method, use this idiom:
-
-             class C:
-                 @staticmethod
-                 def f(arg1, arg2, argN):
-                     ...
-
-        It can be called either on the class (e.g. C.f()) or on an instance
-        (e.g. C().f()). Both the class and the instance are ignored, and
-        neither is passed implicitly as the first argument to the method.
-
-        Static methods in Python are similar to those found in Java or C++.
-        For a more advanced concept, see the classmethod builtin.
-        """
+        """The inertia of ``vessel`` (its M and M⁻¹ as the vessel computed them)."""
     def mass(self) -> _Array:
         """M, shape (3, 3)."""
