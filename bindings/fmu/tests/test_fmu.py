@@ -19,44 +19,15 @@ import sys
 
 import numpy as np
 import pytest
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
 
 REPO = pathlib.Path(__file__).resolve().parents[3]
 FMU = REPO / "target" / "fmu" / "AsvFixedTimeController.fmu"
 sys.path.insert(0, str(REPO / "bindings" / "python" / "examples"))
 import embed_ftuo_ismc as plant_example  # noqa: E402
+from fmu_support import description, slave, unzipped, vec, vrs  # noqa: E402,F401  (fixtures too)
 
 PAPER = [0.3] + [5.0] * 6 + [4.0, 4.0, 0.1, 2.0] + [6.0] * 6 + [9.0, 7.0, 4.0, 0.3, 0.3, 0.6]
-
-
-@pytest.fixture(scope="module")
-def description():
-    assert FMU.exists(), "run python3 bindings/fmu/build_fmu.py first"
-    return read_model_description(str(FMU))
-
-
-@pytest.fixture(scope="module")
-def unzipped():
-    return extract(str(FMU))
-
-
-def vrs(description, *names):
-    by_name = {v.name: v.valueReference for v in description.modelVariables}
-    return [by_name[n] for n in names]
-
-
-def vec(name):
-    return [f"{name}[{i}]" for i in (1, 2, 3)]
-
-
-def slave(description, unzipped, name="controller"):
-    fmu = FMU2Slave(guid=description.guid, unzipDirectory=unzipped,
-                    modelIdentifier=description.coSimulation.modelIdentifier, instanceName=name)
-    fmu.instantiate()
-    fmu.setupExperiment(startTime=0.0)
-    return fmu
 
 
 def replay(measurements, numbers=PAPER):

@@ -24,23 +24,18 @@ import sys
 
 import numpy as np
 import pytest
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
 
 REPO = pathlib.Path(__file__).resolve().parents[3]
 FMU = REPO / "target" / "fmu" / "AsvFixedTimeController.fmu"
 sys.path.insert(0, str(REPO / "bindings"))
 import corpus  # noqa: E402
+from fmu_support import description, slave, unzipped, vec  # noqa: E402,F401  (fixtures too)
 
 CASES = corpus.cases()
 CYBERSHIP2 = [23.8, 1.76, 0.046, -2.0, -10.0, 0.0, 0.0, -1.0, -0.72253, -1.32742, -5.86643,
               -0.88965, -36.47287, -0.805, -7.25, -0.845, -3.45, 0.0313, 3.95645, 0.13, -1.9,
               0.08, -0.75]
 PAPER_THRUST = [5.0, 2.0, 1.0, 0.1 * np.pi]
-
-
-def vec(name):
-    return [f"{name}[{i}]" for i in (1, 2, 3)]
 
 
 GAINS = (["rho", "k1", "k1_prime", "k1_double_prime", "k2", "k2_prime", "k2_double_prime"]
@@ -73,26 +68,11 @@ def own_reference_fits(case: corpus.Case) -> bool:
             and ref[7] == case.one("max_substep"))
 
 
-@pytest.fixture(scope="module")
-def description():
-    assert FMU.exists(), "run python3 bindings/fmu/build_fmu.py first"
-    return read_model_description(str(FMU))
-
-
-@pytest.fixture(scope="module")
-def unzipped():
-    return extract(str(FMU))
-
-
 def replay(case, description, unzipped, own_reference):
     by_name = {v.name: v.valueReference for v in description.modelVariables}
     vr = lambda names: [by_name[n] for n in names]  # noqa: E731
     h = case.header
-    fmu = FMU2Slave(guid=description.guid, unzipDirectory=unzipped,
-                    modelIdentifier=description.coSimulation.modelIdentifier,
-                    instanceName=case.name)
-    fmu.instantiate()
-    fmu.setupExperiment(startTime=case.one("start"))
+    fmu = slave(description, unzipped, name=case.name, start=case.one("start"))
     fmu.enterInitializationMode()
     fmu.setReal(vr(["period", "max_substep"]), [case.one("period"), case.one("max_substep")])
     fmu.setReal(vr(GAINS), h["fixed_time"] + h["reaching"] + h["paper_observer"])
