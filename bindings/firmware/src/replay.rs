@@ -1,4 +1,4 @@
-//! The f32 law replaying one case of the conformance corpus: the
+//! The f32 law, FTUO-ISMC (36)–(39), replaying one case of the conformance corpus: the
 //! measurements and desired states the Rust f64 sampled controller was fed
 //! (`ftuo-paper-section-5-3`, the gains of Section 5.3), open loop, so that
 //! its τ can be held against the corpus's f64 τ (`check_f64.py`) without a

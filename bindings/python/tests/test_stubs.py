@@ -65,11 +65,19 @@ def test_the_stub_docstrings_are_help(tmp_path):
     assert "staticmethod(function)" not in "".join(p.read_text() for p in STUBS.glob("*.pyi"))
 
 
-def test_every_name_of_the_extension_is_exported():
+def test_every_name_of_the_extension_is_exported_and_stubbed():
     """__all__ is the extension's own, so a class added in Rust without a
-    stub is a stubtest error, not a silent gap."""
+    stub is a stubtest error, not a silent gap; and the stubs' __all__ names
+    exactly those, each re-exported by __init__.pyi."""
+    import ast
+
     assert asv.__all__ == list(asv.asv_fixed_time.__all__)
-    assert len(asv.__all__) >= 26
+    tree = ast.parse((STUBS / "__init__.pyi").read_text())
+    (listed,) = [ast.literal_eval(n.value) for n in tree.body
+                 if isinstance(n, ast.Assign) and getattr(n.targets[0], "id", "") == "__all__"]
+    assert sorted(listed) == sorted(asv.__all__)
+    imported = {a.asname for n in tree.body if isinstance(n, ast.ImportFrom) for a in n.names}
+    assert set(listed) - {"__version__"} <= imported
 
 
 def test_help_names_the_papers_equations():

@@ -47,7 +47,8 @@ pub struct SampledController<C: Controller<T>, T: RealField + Copy = f64> {
 /// branch it) bit for bit, in this process or, serialised, in another.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SampledProgress<S, T> {
-    /// The law's state x_c (`None` before the first step or after a reset).
+    /// The law's state x_c: z of (22), and χ of (29) or e of (37) with the
+    /// estimate (`None` before the first step or after a reset).
     pub state: Option<S>,
     /// The time of the next sample.
     pub time: T,
