@@ -31,7 +31,7 @@ HEADER = {
     "law": 1, "observer": 1, "fixed_time": 7, "reaching": 4, "paper_observer": 12,
     "uniform_observer": 12, "max_substep": 1, "model": 23, "limits": 1, "magnitude": 3,
     "rate": 3, "anti_windup": 1, "reference_model": 23, "reference_thrust": 4,
-    "reference": 8, "start": 1, "period": 1, "samples": 1,
+    "reference": 8, "start": 1, "period": 1, "timing": 1, "samples": 1,
 }
 
 # A sample line's numbers, in order, with their lengths.

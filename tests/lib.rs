@@ -23,6 +23,7 @@ mod passivity;
 mod precision;
 mod report;
 mod sampled;
+mod sampled_delay;
 mod sampled_sections;
 mod scalar;
 mod scenario;

@@ -36,6 +36,7 @@ fn the_library_sampled_loop_equals_the_hand_written_one() {
                     plant_step: 1e-3,
                     horizon: 5.0,
                     divergence_bound: 1e6,
+                    timing: asv_fixed_time::control::Timing::Immediate,
                 },
             )
             .unwrap();

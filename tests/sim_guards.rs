@@ -212,6 +212,7 @@ fn a_sampled_run_needs_one_to_1e8_periods() {
                 plant_step: 1e-3,
                 horizon,
                 divergence_bound: 1e6,
+                timing: asv_fixed_time::control::Timing::Immediate,
             },
         )
     };
@@ -243,6 +244,7 @@ fn a_sampled_run_records_errors_limits_peaks_and_divergence() {
                 plant_step: 1e-3,
                 horizon: 2.0,
                 divergence_bound: bound,
+                timing: asv_fixed_time::control::Timing::Immediate,
             },
         )
     };

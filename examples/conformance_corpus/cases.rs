@@ -3,11 +3,12 @@
 //! observer, periods 0.02, 0.05 and 0.013 s, a max_substep that does not
 //! divide the period, t₀ ≠ 0 (and a controller clock apart from it), saturation with and without anti-windup, a
 //! rate limit, gains whose every pair differs, a law model and a reference
-//! model other than CyberShip II, a non-default τ_d, and a reset
-//! mid-sequence.
+//! model other than CyberShip II, a non-default τ_d, a reset
+//! mid-sequence, and one period of computational delay (with limits and a
+//! reset too).
 
 use asv_fixed_time::control::{
-    ActuatorLimits, FixedTimeGains, ObserverGains, ReachingGains, UniformObserverGains,
+    ActuatorLimits, FixedTimeGains, ObserverGains, ReachingGains, Timing, UniformObserverGains,
 };
 use asv_fixed_time::reference::PeriodicThrust;
 use asv_fixed_time::vessel::VesselParams;
@@ -65,6 +66,8 @@ pub struct Case {
     pub samples: usize,
     /// `reset(t)` before sample k.
     pub reset: Option<(usize, f64)>,
+    /// When the τ computed at a sample is applied.
+    pub timing: Timing,
 }
 
 const PI: f64 = core::f64::consts::PI;
@@ -109,6 +112,7 @@ fn section_5_3() -> Case {
         period: 0.02,
         samples: 60,
         reset: None,
+        timing: Timing::Immediate,
     }
 }
 
@@ -292,6 +296,36 @@ pub fn all() -> Vec<Case> {
             name: "ftuo-reset",
             what: "FTUO-ISMC, distinct gains, reset mid-sequence to t0 = 0.25 s before sample 25",
             reset: Some((25, 0.25)),
+            ..distinct(base())
+        },
+        Case {
+            name: "ftuo-delay-section-5-3",
+            what: "FTUO-ISMC of 5.3 with one period of computational delay (a Jacobi master's loop)",
+            timing: Timing::OnePeriodDelay,
+            ..base()
+        },
+        Case {
+            name: "ftdo-delay-limits-t005",
+            what: "FTDO-ISMC, distinct gains, one period of delay, T = 0.05 s, magnitude and rate limits with anti-windup",
+            law: Law::FtdoIsmc,
+            period: 0.05,
+            limits: Some(ActuatorLimits {
+                magnitude: [150.0, 200.0, 15.0],
+                rate: [4000.0, 3000.0, 200.0],
+                anti_windup: true,
+            }),
+            timing: Timing::OnePeriodDelay,
+            ..distinct(base())
+        },
+        Case {
+            name: "ismc-delay-reset-t0013",
+            what: "ISMC, distinct gains, one period of delay, T = 0.013 s, from t0 = 3.7 s, reset to 5 s before sample 30",
+            law: Law::Ismc,
+            period: 0.013,
+            t0: 3.7,
+            start: 3.7,
+            reset: Some((30, 5.0)),
+            timing: Timing::OnePeriodDelay,
             ..distinct(base())
         },
     ]

@@ -21,7 +21,7 @@ use std::process::ExitCode;
 
 use asv_fixed_time::control::{
     sliding_surface, ActuatorLimits, FixedTimeLaw, Ftdo, FtdoIsmc, Ftuo, FtuoIsmc, InertiaModel,
-    Ismc, Measurement, ObserverLaw, ReachingLaw, SampledController, TrackingErrors,
+    Ismc, Measurement, ObserverLaw, ReachingLaw, SampledController, Timing, TrackingErrors,
 };
 use asv_fixed_time::disturbance::{Disturbance, SinusoidalDisturbance};
 use asv_fixed_time::error::ParameterError;
@@ -40,14 +40,16 @@ enum Sampled {
     Ftuo(SampledController<FtuoIsmc>),
 }
 
-fn limited<C>(
+fn configured<C>(
     c: SampledController<C>,
     limits: Option<ActuatorLimits>,
+    timing: Timing,
 ) -> Result<SampledController<C>, ParameterError>
 where
     C: asv_fixed_time::control::Controller,
     C::State: asv_fixed_time::control::IntegrableState<f64>,
 {
+    let c = c.with_timing(timing);
     match limits {
         Some(l) => c.with_limits(l),
         None => Ok(c),
@@ -63,21 +65,22 @@ impl Sampled {
             Observer::Paper => ObserverLaw::Paper(case.paper_observer),
             Observer::Uniform => ObserverLaw::Uniform(case.uniform_observer),
         };
-        let h = case.max_substep;
+        let (h, limits, timing) = (case.max_substep, case.limits, case.timing);
         Ok(match case.law {
-            Law::Ismc => Sampled::Ismc(limited(
+            Law::Ismc => Sampled::Ismc(configured(
                 SampledController::new(Ismc::new(model, fixed, reaching), h)?,
-                case.limits,
+                limits,
+                timing,
             )?),
             Law::FtdoIsmc => {
                 let law =
                     FtdoIsmc::new(Ismc::new(model, fixed, reaching), Ftdo::with_law(observer)?);
-                Sampled::Ftdo(limited(SampledController::new(law, h)?, case.limits)?)
+                Sampled::Ftdo(configured(SampledController::new(law, h)?, limits, timing)?)
             }
             Law::FtuoIsmc => {
                 let observer = Ftuo::with_law(InertiaModel::of(&model), observer)?;
                 let law = FtuoIsmc::new(fixed, reaching, observer);
-                Sampled::Ftuo(limited(SampledController::new(law, h)?, case.limits)?)
+                Sampled::Ftuo(configured(SampledController::new(law, h)?, limits, timing)?)
             }
         })
     }
@@ -227,6 +230,11 @@ fn header(out: &mut String, case: &Case) {
     );
     line(out, "start", [case.start]);
     line(out, "period", [case.period]);
+    let timing = match case.timing {
+        Timing::OnePeriodDelay => 1,
+        _ => 0,
+    };
+    whole(out, "timing", [timing]);
     whole(out, "samples", [case.samples as u32]);
 }
 

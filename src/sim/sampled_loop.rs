@@ -6,11 +6,16 @@
 //! plant's (η, ν) and the reference model's desired state, returns τ and
 //! advances its own state over T; τ is held (zero-order hold) while the plant
 //! (6)–(7) is integrated by RK4 in ⌈T/plant_step⌉ equal sub-steps, and the
-//! reference (13)–(14) is advanced over T by its [`ReferenceModel`].
+//! reference (13)–(14) is advanced over T by its [`ReferenceModel`]. With
+//! [`Timing::OnePeriodDelay`] the τ held over [kT, (k+1)T) is the one
+//! computed at (k−1)T (zero over the first period), as under a Jacobi
+//! co-simulation master.
 
 use nalgebra::SVector;
 
-use crate::control::{ActuatorLimits, Controller, IntegrableState, Measurement, SampledController};
+use crate::control::{
+    ActuatorLimits, Controller, IntegrableState, Measurement, SampledController, Timing,
+};
 use crate::disturbance::Disturbance;
 use crate::error::{require_positive, ParameterError};
 use crate::geometry::rotation;
@@ -44,6 +49,9 @@ pub struct SampledConfig {
     pub horizon: f64,
     /// A plant state past this magnitude ends the run as diverged.
     pub divergence_bound: f64,
+    /// When the τ computed at a sample is applied (at once, or one period
+    /// later).
+    pub timing: Timing,
 }
 
 /// Runs `controller` sampled at `config.rate` around `plant`, from `ic`.
@@ -82,7 +90,7 @@ where
     }
     let substeps = (period / config.plant_step).ceil().max(1.0) as usize;
     let h = period / substeps as f64;
-    let mut law = SampledController::new(controller, config.plant_step)?;
+    let mut law = SampledController::new(controller, config.plant_step)?.with_timing(config.timing);
     if let Some(l) = limits {
         law = law.with_limits(l)?;
     }

@@ -64,6 +64,7 @@ pub(super) fn run_point(
             plant_step: p.scenario.sim.step,
             horizon: p.horizon,
             divergence_bound: 1e6,
+            timing: crate::control::Timing::Immediate,
         };
         let mut row = empty_row(index, p, 1.0 / rate, bound, extras);
         let trace = match p.scenario.run_sampled(limits, &config) {

@@ -27,6 +27,16 @@
 // `observer`: the uniform observer (beyond the paper), gains in `uniform_observer`.
 #define ASV_OBSERVER_UNIFORM 1
 
+// For [`asv_controller_set_timing`]: the τ computed from a sample is
+// returned by the step that reads it and applied over that period (the
+// default).
+#define ASV_TIMING_IMMEDIATE 0
+
+// For [`asv_controller_set_timing`]: one period of computational delay;
+// each step returns (and the law's state integrates) the τ computed at the
+// previous step, zero at the first.
+#define ASV_TIMING_ONE_PERIOD_DELAY 1
+
 // Number of scalars in the state.
 #define AsvControllerState_DIM 9
 
@@ -284,6 +294,16 @@ AsvStatus asv_controller_reset(AsvController *controller, double t0);
 // # Safety
 // `controller` from [`asv_controller_new`]; `limits` valid.
 AsvStatus asv_controller_set_limits(AsvController *controller, const AsvActuatorLimits *limits);
+
+// Sets when a computed τ is applied: [`ASV_TIMING_IMMEDIATE`] (the
+// default) or [`ASV_TIMING_ONE_PERIOD_DELAY`] (each step returns the τ
+// computed at the previous one, zero at the first: the loop of a Jacobi
+// co-simulation master). Call it before the first step; any other value is
+// `ASV_INVALID_KIND` and leaves the controller as it was.
+//
+// # Safety
+// `controller` from [`asv_controller_new`].
+AsvStatus asv_controller_set_timing(AsvController *controller, uint32_t timing);
 
 // Copies the law's state into `state_out` (9 doubles: z, then χ or e and
 // d̂ or Φ̂, zero for the ISMC) and sets `*has_state` to 0 before the first

@@ -5,7 +5,7 @@
 use asv_fixed_time_core::control::{
     ActuatorLimits, FixedTimeGains, FixedTimeLaw, Ftdo, FtdoIsmc, Ftuo, FtuoIsmc, InertiaModel,
     Ismc, Measurement, ObserverGains, ObserverLaw, ReachingGains, ReachingLaw, SampledController,
-    UniformObserverGains,
+    Timing, UniformObserverGains,
 };
 use asv_fixed_time_core::vessel::{Vessel, VesselParams};
 use nalgebra::Vector3;
@@ -25,6 +25,15 @@ pub const ASV_LAW_FTUO_ISMC: u32 = 2;
 pub const ASV_OBSERVER_PAPER: u32 = 0;
 /// `observer`: the uniform observer (beyond the paper), gains in `uniform_observer`.
 pub const ASV_OBSERVER_UNIFORM: u32 = 1;
+
+/// For [`asv_controller_set_timing`]: the τ computed from a sample is
+/// returned by the step that reads it and applied over that period (the
+/// default).
+pub const ASV_TIMING_IMMEDIATE: u32 = 0;
+/// For [`asv_controller_set_timing`]: one period of computational delay;
+/// each step returns (and the law's state integrates) the τ computed at the
+/// previous step, zero at the first.
+pub const ASV_TIMING_ONE_PERIOD_DELAY: u32 = 1;
 
 /// Which law, its gains, and the sampled controller's largest RK4 sub-step.
 /// The observer fields are read only for the observer laws.
@@ -97,6 +106,15 @@ impl AsvController {
         yd: &asv_fixed_time_core::reference::Desired,
     ) -> Result<Vector3<f64>, asv_fixed_time_core::error::ParameterError> {
         each_law!(self, s => s.step(dt, y, yd))
+    }
+
+    /// The same controller applying τ with `timing` ([`Timing`]).
+    pub fn with_timing(self, timing: Timing) -> Self {
+        match self {
+            AsvController::Ismc(s) => AsvController::Ismc(s.with_timing(timing)),
+            AsvController::Ftdo(s) => AsvController::Ftdo(s.with_timing(timing)),
+            AsvController::Ftuo(s) => AsvController::Ftuo(s.with_timing(timing)),
+        }
     }
 
     /// The sliding surface s = σ_e + z of (22) at (y, y_d) with the current
@@ -349,6 +367,37 @@ pub unsafe extern "C" fn asv_controller_set_limits(
             AsvController::Ftdo(s) => AsvController::Ftdo(s.clone().with_limits(limits)?),
             AsvController::Ftuo(s) => AsvController::Ftuo(s.clone().with_limits(limits)?),
         };
+        Ok(())
+    })
+}
+
+/// Sets when a computed τ is applied: [`ASV_TIMING_IMMEDIATE`] (the
+/// default) or [`ASV_TIMING_ONE_PERIOD_DELAY`] (each step returns the τ
+/// computed at the previous one, zero at the first: the loop of a Jacobi
+/// co-simulation master). Call it before the first step; any other value is
+/// `ASV_INVALID_KIND` and leaves the controller as it was.
+///
+/// # Safety
+/// `controller` from [`asv_controller_new`].
+#[no_mangle]
+pub unsafe extern "C" fn asv_controller_set_timing(
+    controller: *mut AsvController,
+    timing: u32,
+) -> AsvStatus {
+    guard(|| {
+        // SAFETY: the caller's contract.
+        let c = unsafe { write(controller, "controller")? };
+        let timing = match timing {
+            ASV_TIMING_IMMEDIATE => Timing::Immediate,
+            ASV_TIMING_ONE_PERIOD_DELAY => Timing::OnePeriodDelay,
+            other => {
+                return Err(Failure {
+                    code: ASV_INVALID_KIND,
+                    message: format!("`timing` = {other}: must be ASV_TIMING_IMMEDIATE (0) or ASV_TIMING_ONE_PERIOD_DELAY (1)"),
+                })
+            }
+        };
+        *c = c.clone().with_timing(timing);
         Ok(())
     })
 }

@@ -43,6 +43,7 @@ typedef struct {
     AsvPeriodicThrust thrust;
     double reference[8]; /* t0, eta_d0[3], nu_d0[3], max_step */
     double start, period;
+    uint32_t timing; /* ASV_TIMING_* */
     int samples;
     uint32_t seen; /* bit k: header key k was read */
 } Header;
@@ -98,7 +99,7 @@ static void vessel(AsvVesselParams *p, const double *x) {
     for (int i = 0; i < 23; i++) *f[i] = x[i];
 }
 
-#define HEADER_KEYS 18
+#define HEADER_KEYS 19
 
 /* One header line into h; 0 if it was one, 1 on a bad line, -1 if not a header key. */
 static int header_line(Header *h, const char *key, const double *x, int n) {
@@ -106,7 +107,8 @@ static int header_line(Header *h, const char *key, const double *x, int n) {
         {"law", 1}, {"observer", 1}, {"fixed_time", 7}, {"reaching", 4}, {"paper_observer", 12},
         {"uniform_observer", 12}, {"max_substep", 1}, {"model", 23}, {"limits", 1},
         {"magnitude", 3}, {"rate", 3}, {"anti_windup", 1}, {"reference_model", 23},
-        {"reference_thrust", 4}, {"reference", 8}, {"start", 1}, {"period", 1}, {"samples", 1}};
+        {"reference_thrust", 4}, {"reference", 8}, {"start", 1}, {"period", 1}, {"timing", 1},
+        {"samples", 1}};
     int k = -1;
     for (int i = 0; i < HEADER_KEYS; i++)
         if (strcmp(key, keys[i].key) == 0) k = i;
@@ -115,7 +117,7 @@ static int header_line(Header *h, const char *key, const double *x, int n) {
     if (h->seen & (1u << k)) return fail("a header key given twice");
     h->seen |= 1u << k;
     /* The kinds, flags and counts are whole numbers in range. */
-    static const double most[] = {2, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 1e6};
+    static const double most[] = {2, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 1, 1e6};
     if (most[k] > 0 && !(x[0] >= 0 && x[0] <= most[k] && x[0] == (double)(long)x[0]))
         return fail("a kind, flag or count that is not a whole number in range");
     switch (k) {
@@ -144,6 +146,7 @@ static int header_line(Header *h, const char *key, const double *x, int n) {
     case 14: copy(h->reference, x, 8); break;
     case 15: h->start = x[0]; break;
     case 16: h->period = x[0]; break;
+    case 17: h->timing = (uint32_t)x[0]; break;
     default: h->samples = (int)x[0]; break;
     }
     return 0;
@@ -164,6 +167,8 @@ static int start(Replay *r) {
     if (check(asv_controller_new(&h->model, &config, &r->controller), "asv_controller_new"))
         return 1;
     if (h->limits && check(asv_controller_set_limits(r->controller, &h->limit), "set_limits"))
+        return 1;
+    if (check(asv_controller_set_timing(r->controller, h->timing), "asv_controller_set_timing"))
         return 1;
     if (check(asv_controller_reset(r->controller, h->start), "asv_controller_reset")) return 1;
     if (check(asv_reference_new(&h->reference_model, &h->thrust, h->reference[0],
@@ -331,7 +336,16 @@ static int failure_paths(void) {
     config.law = ASV_LAW_FTDO_ISMC, config.observer = 5;
     if (asv_controller_new(&model, &config, &c) != ASV_INVALID_KIND || c != NULL)
         return fail("observer = 5 is not ASV_INVALID_KIND");
-    printf("ASV_INVALID_KIND for law 7 and observer 5; the message truncated at capacity 8\n");
+    config.observer = ASV_OBSERVER_PAPER;
+    if (check(asv_controller_new(&model, &config, &c), "asv_controller_new")) return 1;
+    int refused = asv_controller_set_timing(c, 2) == ASV_INVALID_KIND;
+    size_t n = asv_last_error_message(NULL, 0);
+    char *why = malloc(n);
+    int named = why && asv_last_error_message(why, n) == n && strstr(why, "`timing` = 2");
+    free(why);
+    asv_controller_free(c);
+    if (!refused || !named) return fail("timing = 2 is not ASV_INVALID_KIND naming `timing`");
+    printf("ASV_INVALID_KIND for law 7, observer 5 and timing 2; the message truncated at capacity 8\n");
     return 0;
 }
 

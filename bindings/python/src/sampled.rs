@@ -2,13 +2,13 @@
 //! own rate. At each sample τ = h(t, x_c, y, y_d) of (24), (31) or (39),
 //! then x_c advanced over the period with τ, y and y_d held (RK4 in
 //! sub-steps of at most `max_substep`), optionally under actuator limits
-//! with anti-windup of z (22).
+//! with anti-windup of z (22), and applied at once or one period later.
 
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 
 use asv_fixed_time::control::{
-    Controller, FtdoIsmc, FtuoIsmc, Ismc, Measurement, SampledController, SampledProgress,
+    Controller, FtdoIsmc, FtuoIsmc, Ismc, Measurement, SampledController, SampledProgress, Timing,
 };
 use asv_fixed_time::error::ParameterError;
 use pyo3::types::{PyDict, PyTuple};
@@ -41,23 +41,53 @@ fn sampled<C: Controller>(
     law: C,
     max_substep: f64,
     limits: Option<&PyActuatorLimits>,
+    timing: Timing,
 ) -> Result<SampledController<C>, ParameterError>
 where
     C::State: asv_fixed_time::control::IntegrableState<f64>,
 {
-    let c = SampledController::new(law, max_substep)?;
+    let c = SampledController::new(law, max_substep)?.with_timing(timing);
     match limits {
         Some(l) => c.with_limits(l.inner),
         None => Ok(c),
     }
 }
 
+/// The names of the timings, as Python passes them.
+const TIMINGS: [(&str, Timing); 2] = [
+    ("immediate", Timing::Immediate),
+    ("one_period_delay", Timing::OnePeriodDelay),
+];
+
+fn timing_of(name: &str) -> PyResult<Timing> {
+    TIMINGS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, t)| *t)
+        .ok_or_else(|| {
+            pyo3::exceptions::PyValueError::new_err(format!(
+                "timing = {name:?}: must be \"immediate\" or \"one_period_delay\""
+            ))
+        })
+}
+
+fn timing_name(timing: Timing) -> &'static str {
+    TIMINGS
+        .iter()
+        .find(|(_, t)| *t == timing)
+        .map_or("immediate", |(n, _)| n)
+}
+
 /// A law run by the caller's loop: ``SampledController(law,
-/// max_substep=1e-3, limits=None)`` with ``law`` an ``Ismc``, ``FtdoIsmc`` or
-/// ``FtuoIsmc`` and ``limits`` an ``ActuatorLimits``.
+/// max_substep=1e-3, limits=None, timing="immediate")`` with ``law`` an
+/// ``Ismc``, ``FtdoIsmc`` or ``FtuoIsmc`` and ``limits`` an
+/// ``ActuatorLimits``.
 ///
-/// ``step(dt, eta, nu, desired)`` returns τ for the measurement (η, ν) and
-/// the desired state, then advances the law's state over ``dt``. The state
+/// ``step(dt, eta, nu, desired)`` returns the τ to apply over ``dt`` and
+/// advances the law's state over ``dt`` with it: with ``timing =
+/// "immediate"`` the τ of this measurement (η, ν) and desired state, with
+/// ``"one_period_delay"`` the τ computed at the previous step (zero at the
+/// first), as under a Jacobi co-simulation master. The state
 /// starts at the first step from that step's measurement, as (22), (29),
 /// (37) set it. Errors name the field: ``dt`` not > 0, a non-finite input,
 /// a law whose τ or state came out non-finite (the state is then kept).
@@ -75,20 +105,22 @@ pub struct PySampledController {
 #[pymethods]
 impl PySampledController {
     #[new]
-    #[pyo3(signature = (law, max_substep = 1e-3, limits = None))]
+    #[pyo3(signature = (law, max_substep = 1e-3, limits = None, timing = "immediate"))]
     fn new(
         py: Python<'_>,
         law: &Bound<'_, PyAny>,
         max_substep: f64,
         limits: Option<&PyActuatorLimits>,
+        timing: &str,
     ) -> PyResult<Self> {
         let err = |e: ParameterError| parameter_error(py, &e);
+        let timing = timing_of(timing)?;
         let inner = if let Ok(l) = law.cast::<PyIsmc>() {
-            Sampled::Ismc(sampled(l.get().inner.clone(), max_substep, limits).map_err(err)?)
+            Sampled::Ismc(sampled(l.get().inner.clone(), max_substep, limits, timing).map_err(err)?)
         } else if let Ok(l) = law.cast::<PyFtdoIsmc>() {
-            Sampled::Ftdo(sampled(l.get().inner.clone(), max_substep, limits).map_err(err)?)
+            Sampled::Ftdo(sampled(l.get().inner.clone(), max_substep, limits, timing).map_err(err)?)
         } else if let Ok(l) = law.cast::<PyFtuoIsmc>() {
-            Sampled::Ftuo(sampled(l.get().inner.clone(), max_substep, limits).map_err(err)?)
+            Sampled::Ftuo(sampled(l.get().inner.clone(), max_substep, limits, timing).map_err(err)?)
         } else {
             return Err(PyTypeError::new_err(
                 "law: expected Ismc, FtdoIsmc or FtuoIsmc",
@@ -166,6 +198,12 @@ impl PySampledController {
         each_law!(&self.inner, c => c.max_substep())
     }
 
+    /// When a computed τ is applied: ``"immediate"`` or ``"one_period_delay"``.
+    #[getter]
+    fn timing(&self) -> &'static str {
+        timing_name(each_law!(&self.inner, c => c.timing()))
+    }
+
     /// The τ the last step returned (zero before the first).
     fn held_thrust<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
         array1(py, &each_law!(&self.inner, c => c.held_thrust()))
@@ -182,6 +220,9 @@ impl PySampledController {
         kwargs.set_item("max_substep", self.max_substep())?;
         if let Some(l) = &self.limits {
             kwargs.set_item("limits", l.clone().into_pyobject(py)?)?;
+        }
+        if self.timing() != "immediate" {
+            kwargs.set_item("timing", self.timing())?;
         }
         // Not the call that makes it: a controller carries state that a call
         // does not (pickle and copy keep it).
@@ -205,14 +246,18 @@ impl PySampledController {
             self.max_substep().into_pyobject(py)?.into_any(),
             limits,
         ];
-        new_args(py, args, PyDict::new(py))
+        let kwargs = PyDict::new(py);
+        kwargs.set_item("timing", self.timing())?;
+        new_args(py, args, kwargs)
     }
 
-    /// ... and the progress: state, clock, last τ and the limiter's flags.
+    /// ... and the progress: state, clock, last τ, the τ waiting for the
+    /// next period and the limiter's flags.
     fn __getstate__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let (state, time, held, limited, has_previous) = each_law!(&self.inner, c => {
+        let (state, time, held, limited, has_previous, pending, pending_limited) = each_law!(&self.inner, c => {
             let p = c.progress();
-            (p.state.map(|s| s.to_row()), p.time, <[f64; 3]>::from(p.held), p.limited, p.has_previous)
+            (p.state.map(|s| s.to_row()), p.time, <[f64; 3]>::from(p.held), p.limited,
+             p.has_previous, <[f64; 3]>::from(p.pending), p.pending_limited)
         });
         let d = PyDict::new(py);
         d.set_item("state", state)?;
@@ -220,6 +265,8 @@ impl PySampledController {
         d.set_item("held", held.to_vec())?;
         d.set_item("limited", limited)?;
         d.set_item("has_previous", has_previous)?;
+        d.set_item("pending", pending.to_vec())?;
+        d.set_item("pending_limited", pending_limited)?;
         Ok(d)
     }
 
@@ -231,10 +278,12 @@ impl PySampledController {
         };
         let x = item("state")?;
         let held = vector3("held", &item("held")?)?;
-        let (time, limited, has_previous): (f64, bool, bool) = (
+        let pending = vector3("pending", &item("pending")?)?;
+        let (time, limited, has_previous, pending_limited): (f64, bool, bool, bool) = (
             item("time")?.extract()?,
             item("limited")?.extract()?,
             item("has_previous")?.extract()?,
+            item("pending_limited")?.extract()?,
         );
         let err = |e: ParameterError| parameter_error(py, &e);
         macro_rules! resume {
@@ -250,6 +299,8 @@ impl PySampledController {
                     held,
                     limited,
                     has_previous,
+                    pending,
+                    pending_limited,
                 })
                 .map_err(err)
             }};

@@ -169,6 +169,7 @@ impl PyScenario {
             plant_step,
             horizon: horizon.unwrap_or(self.inner.sim.horizon),
             divergence_bound: self.inner.sim.divergence_bound,
+            timing: asv_fixed_time::control::Timing::Immediate,
         };
         let limits = limits.map(|l| l.inner);
         let scenario = &self.inner;

@@ -60,7 +60,11 @@ def sampled_of(case: corpus.Case, law):
         law,
         max_substep=case.one("max_substep"),
         limits=None if limits is None else asv.ActuatorLimits(**limits),
+        timing=TIMINGS[int(case.one("timing"))],
     )
+
+
+TIMINGS = ("immediate", "one_period_delay")
 
 
 def reference_of(case: corpus.Case):
@@ -100,6 +104,12 @@ def test_the_corpus_covers_what_the_bindings_must_replay():
     assert any(c.vessel_params("reference_model") != cs2 for c in CASES)
     assert any(x["reference_thrust"] != list(asv.PeriodicThrust().as_dict().values()) for x in h)
     assert any(e[0] == "reset" for c in CASES for e in c.events)
+    # One period of delay: alone, under limits (the rate limit's base is the
+    # delayed tau), across a reset (which forgets the pending tau).
+    delayed = [c for c in CASES if c.one("timing") == 1]
+    assert {c.law for c in delayed} == {0, 1, 2}
+    assert any(c.limits and c.limits["rate"][0] < math.inf for c in delayed)
+    assert any(e[0] == "reset" for c in delayed for e in c.events)
     # Gains whose every pair differs (a swap of two shows).
     for x in h:
         if x["fixed_time"][1] != 5.0:
@@ -116,12 +126,18 @@ def test_the_package_replays_the_case_bit_for_bit(case):
     controller.reset(case.one("start"))
     assert controller.time == case.one("start") and controller.state is None
     assert controller.max_substep == case.one("max_substep")
+    delayed = controller.timing == "one_period_delay"
+    assert delayed == (case.one("timing") == 1)
     count = 0
+    # With one period of delay, tau is the law's output at the previous sample
+    # (zero at the first and after a reset).
+    computed = np.zeros(3)
     for kind, event in case.events:
         if kind == "reset":
             controller.reset(event)
             assert controller.state is None and controller.time == event
             assert np.array_equal(controller.held_thrust(), np.zeros(3))
+            computed = np.zeros(3)
             continue
         s = event
         d = reference.desired()
@@ -145,7 +161,9 @@ def test_the_package_replays_the_case_bit_for_bit(case):
         # The law's own maps: tau where no limit acted, the state after one
         # period from the derivative, and s = sigma_e + z of (22).
         if case.limits is None:
-            assert corpus.same_bits(law.output(t, x0, s.eta, s.nu, desired), s.tau)
+            output = law.output(t, x0, s.eta, s.nu, desired)
+            assert corpus.same_bits(computed if delayed else output, s.tau), f"sample {count}"
+            computed = output
             n = math.ceil(s.dt / case.one("max_substep"))
             x = np.array(x0)
             for k in range(n):

@@ -229,6 +229,24 @@ def test_a_sampled_rollout_branches_bit_for_bit(how):
     assert same(a, b)
 
 
+@pytest.mark.parametrize("how", ["pickle", "deepcopy"])
+def test_a_delayed_rollout_branches_with_its_pending_tau(how):
+    """With one period of delay the next step returns the tau computed at the
+    last one: the fork must carry it (and the timing), or its next tau is zero
+    or another."""
+    c = asv.SampledController(LAWS["ftuo"], timing="one_period_delay")
+    r = asv.ReferenceModel(V, [1.0, 2.0, 0.78], [0.0] * 3)
+    first = rollout(c, r, 5, 0)
+    assert same(first[0], np.zeros(3)) and not same(first[1], np.zeros(3))
+    fork = (lambda x: pickle.loads(pickle.dumps(x))) if how == "pickle" else copy.deepcopy
+    c2, r2 = fork(c), fork(r)
+    assert c2.timing == "one_period_delay" and "one_period_delay" in repr(c2)
+    a, b = rollout(c, r, 10, 5), rollout(c2, r2, 10, 5)
+    assert same(a, b)
+    with pytest.raises(ValueError, match="timing"):
+        asv.SampledController(LAWS["ftuo"], timing="delayed")
+
+
 @pytest.mark.parametrize("name", asv.Scenario.presets())
 def test_a_scenario_and_its_trace_pickle(name):
     sc = asv.Scenario.preset(name)
@@ -273,7 +291,7 @@ def test_a_multiprocessing_pool_runs_a_law():
     (asv.ActuatorLimits, ["magnitude", "rate", "anti_windup"]),
     (asv.PeriodicThrust, ["surge", "sway", "yaw", "angular_frequency"]),
     (asv.Vessel, list(V.params())),
-    (asv.SampledController, ["law", "max_substep", "limits"]),
+    (asv.SampledController, ["law", "max_substep", "limits", "timing"]),
     (asv.ReferenceModel, ["model", "eta_d", "nu_d", "thrust", "t0", "max_step"]),
 ])
 def test_constructors_name_their_parameters(cls, names):

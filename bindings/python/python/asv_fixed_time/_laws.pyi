@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 import os
-from typing import Any, Optional, Sequence, Union
+from typing import Any, Literal, Optional, Sequence, Union
 
 from typing_extensions import TypedDict, final
 
@@ -161,11 +161,15 @@ class ReferenceModel:
 @final
 class SampledController:
     """A law run by the caller's loop: ``SampledController(law,
-    max_substep=1e-3, limits=None)`` with ``law`` an ``Ismc``, ``FtdoIsmc`` or
-    ``FtuoIsmc`` and ``limits`` an ``ActuatorLimits``.
+    max_substep=1e-3, limits=None, timing="immediate")`` with ``law`` an
+    ``Ismc``, ``FtdoIsmc`` or ``FtuoIsmc`` and ``limits`` an
+    ``ActuatorLimits``.
 
-    ``step(dt, eta, nu, desired)`` returns τ for the measurement (η, ν) and
-    the desired state, then advances the law's state over ``dt``. The state
+    ``step(dt, eta, nu, desired)`` returns the τ to apply over ``dt`` and
+    advances the law's state over ``dt`` with it: with ``timing =
+    "immediate"`` the τ of this measurement (η, ν) and desired state, with
+    ``"one_period_delay"`` the τ computed at the previous step (zero at the
+    first), as under a Jacobi co-simulation master. The state
     starts at the first step from that step's measurement, as (22), (29),
     (37) set it. Errors name the field: ``dt`` not > 0, a non-finite input,
     a law whose τ or state came out non-finite (the state is then kept).
@@ -174,7 +178,8 @@ class SampledController:
     rollout can be checkpointed or branched and resumed bit for bit.
     """
 
-    def __new__(cls, law: _Law, max_substep: float = 1e-3, limits: Optional[ActuatorLimits] = None) -> SampledController: ...
+    def __new__(cls, law: _Law, max_substep: float = 1e-3, limits: Optional[ActuatorLimits] = None,
+                timing: Literal["immediate", "one_period_delay"] = "immediate") -> SampledController: ...
     def step(self, dt: float, eta: _Vec, nu: _Vec, desired: Desired) -> _Array:
         """One sample: τ now, then the state advanced over ``dt``."""
     def reset(self, t0: float = 0.0) -> None:
@@ -195,6 +200,9 @@ class SampledController:
     @property
     def max_substep(self) -> float:
         """The bound on the RK4 sub-step (s)."""
+    @property
+    def timing(self) -> str:
+        """When a computed τ is applied: ``"immediate"`` or ``"one_period_delay"``."""
     def held_thrust(self) -> _Array:
         """The τ the last step returned (zero before the first)."""
     @property

@@ -35,7 +35,7 @@ pub use observer::{
     AxisGains, ObserverGains, ObserverLaw, ObserverWarning, SlidingObserver, UniformCondition,
     UniformObserverGains,
 };
-pub use sampled::{SampledController, SampledProgress};
+pub use sampled::{SampledController, SampledProgress, Timing};
 pub use state::{ControllerState, IntegrableState, PackedState, Stateless};
 pub use surface::{lyapunov_function, sliding_surface, ReachingGains, ReachingLaw};
 

@@ -12,6 +12,13 @@
 //! at a sample depends only on what was known at that sample, and a slower
 //! loop only lengthens the hold. No allocation; no_std.
 //!
+//! When the computed τ reaches the plant is the [`Timing`]: at once
+//! ([`Timing::Immediate`], the default), or one period later
+//! ([`Timing::OnePeriodDelay`], a loop that computes during the period and
+//! applies at the next sample, as a Jacobi co-simulation master does). In
+//! both, x_c integrates the τ the step returns, the one the plant receives
+//! over the interval.
+//!
 //! Any [`Controller<T>`] whose state is an [`IntegrableState<T>`] can be
 //! sampled: the ISMC (24), FTDO-ISMC (31), FTUO-ISMC (39), a user's own law
 //! (a static law has the state [`super::Stateless`]), or a law chosen at run
@@ -28,6 +35,24 @@ use crate::ode::rk4_step;
 
 use super::{ActuatorLimits, Controller, Desired, IntegrableState, Measurement};
 
+/// When the τ computed at the sample t_k is applied.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum Timing {
+    /// Over [t_k, t_k + dt): τ_k = h(t_k, x_c(t_k), y_k, y_d(t_k)) is
+    /// returned by the step that reads y_k (a direct feedthrough; a
+    /// co-simulation master that reads τ between setting y_k and stepping,
+    /// Gauss–Seidel).
+    #[default]
+    Immediate,
+    /// One period of computational delay: the step that reads y_k returns
+    /// (and x_c integrates) the τ computed at the previous sample, zero at
+    /// the first step after `new` or `reset`; the τ computed from y_k is
+    /// returned by the next step. No feedthrough (a Jacobi master, which
+    /// reads the outputs after every slave has stepped).
+    OnePeriodDelay,
+}
+
 /// A controller run by a caller's loop at whatever rate it runs.
 #[derive(Debug, Clone)]
 pub struct SampledController<C: Controller<T>, T: RealField + Copy = f64> {
@@ -38,8 +63,14 @@ pub struct SampledController<C: Controller<T>, T: RealField + Copy = f64> {
     held: Vector3<T>,
     limits: Option<ActuatorLimits>,
     limited: bool,
-    /// Whether `held` is a τ this controller returned (the rate limit's base).
+    /// Whether a τ has been computed since `new` or `reset` (the rate
+    /// limit's base: `held` with no delay, `pending` with one).
     has_previous: bool,
+    timing: Timing,
+    /// With [`Timing::OnePeriodDelay`]: the τ computed at the last sample,
+    /// which the next step applies, and whether it was limited.
+    pending: Vector3<T>,
+    pending_limited: bool,
 }
 
 /// What a [`SampledController`] carries from one sample to the next besides
@@ -56,9 +87,15 @@ pub struct SampledProgress<S, T> {
     pub held: Vector3<T>,
     /// Whether the last step's τ was limited.
     pub limited: bool,
-    /// Whether `held` is a τ the controller returned, the base of the rate
-    /// limit (false before the first step and after a reset).
+    /// Whether a τ has been computed, the base of the rate limit (false
+    /// before the first step and after a reset).
     pub has_previous: bool,
+    /// With [`Timing::OnePeriodDelay`], the τ computed at the last sample,
+    /// which the next step returns (zero before the first step and with
+    /// [`Timing::Immediate`]).
+    pub pending: Vector3<T>,
+    /// Whether `pending` was limited.
+    pub pending_limited: bool,
 }
 
 /// `x` as f64, for the error messages (f32 and f64 convert exactly).
@@ -104,7 +141,21 @@ where
             limits: None,
             limited: false,
             has_previous: false,
+            timing: Timing::Immediate,
+            pending: Vector3::zeros(),
+            pending_limited: false,
         })
+    }
+
+    /// The same controller with `timing` ([`Timing::Immediate`] unless set).
+    pub fn with_timing(mut self, timing: Timing) -> Self {
+        self.timing = timing;
+        self
+    }
+
+    /// When a computed τ is applied.
+    pub fn timing(&self) -> Timing {
+        self.timing
     }
 
     /// The same controller with actuator limits applied after the law: the
@@ -162,6 +213,8 @@ where
         self.held = Vector3::zeros();
         self.limited = false;
         self.has_previous = false;
+        self.pending = Vector3::zeros();
+        self.pending_limited = false;
         Ok(())
     }
 
@@ -173,24 +226,29 @@ where
             held: self.held,
             limited: self.limited,
             has_previous: self.has_previous,
+            pending: self.pending,
+            pending_limited: self.pending_limited,
         }
     }
 
     /// Resumes from a [`SampledProgress`] (of this controller or another of
     /// the same law and settings): the next step is the one that would have
     /// followed. Every number must be finite (the error names the first
-    /// that is not: an entry of the state, `time` or `held[i]`).
+    /// that is not: an entry of the state, `time`, `held[i]` or `pending[i]`).
     pub fn resume(&mut self, progress: SampledProgress<C::State, T>) -> Result<(), ParameterError> {
         if let Some(s) = &progress.state {
             check_state(s)?;
         }
         require_finite("time", as_f64(progress.time))?;
         check_vector("held", &progress.held)?;
+        check_vector("pending", &progress.pending)?;
         self.state = progress.state;
         self.time = progress.time;
         self.held = progress.held;
         self.limited = progress.limited;
         self.has_previous = progress.has_previous;
+        self.pending = progress.pending;
+        self.pending_limited = progress.pending_limited;
         Ok(())
     }
 
@@ -200,7 +258,9 @@ where
     }
 
     /// One sample: τ from (y, y_d) and the current state, then x_c advanced
-    /// over `dt` with τ, y and y_d held. Errors name the field: `dt` not
+    /// over `dt` with the applied τ, y and y_d held; the applied τ (returned)
+    /// is that τ with [`Timing::Immediate`], the previous sample's with
+    /// [`Timing::OnePeriodDelay`]. Errors name the field: `dt` not
     /// finite and > 0, a non-finite `eta[i]`, `nu[i]`, `eta_d[i]`, `nu_d[i]`,
     /// `tau_d[i]`, `theta_d[i]` or `rotation_d[i]`, or a law whose `tau[i]` or
     /// state came out non-finite (the state is then left as it was).
@@ -228,9 +288,18 @@ where
         let t = self.time;
         let command = c.output(t, &xc, y, yd);
         check_vector("tau", &command)?;
-        let (tau, limited) = match &self.limits {
+        let base = match self.timing {
+            Timing::Immediate => &self.held,
+            Timing::OnePeriodDelay => &self.pending,
+        };
+        let (computed, computed_limited) = match &self.limits {
             None => (command, false),
-            Some(l) => l.apply_in(&command, self.has_previous.then_some((&self.held, dt))),
+            Some(l) => l.apply_in(&command, self.has_previous.then_some((base, dt))),
+        };
+        // What the plant receives over [t, t + dt), which x_c integrates.
+        let (tau, limited) = match self.timing {
+            Timing::Immediate => (computed, computed_limited),
+            Timing::OnePeriodDelay => (self.pending, self.pending_limited),
         };
         let freeze_z = limited && self.limits.is_some_and(|l| l.anti_windup);
         let f = |t: T, x: &C::State| {
@@ -269,6 +338,10 @@ where
         self.held = tau;
         self.limited = limited;
         self.has_previous = true;
+        if self.timing == Timing::OnePeriodDelay {
+            self.pending = computed;
+            self.pending_limited = computed_limited;
+        }
         Ok(tau)
     }
 }
