@@ -216,7 +216,7 @@ fn reset_forgets_the_pending_tau_and_progress_carries_it() {
 #[test]
 fn the_sampled_loop_applies_the_timing_it_is_given() {
     use asv_fixed_time::scenario::Scenario;
-    use asv_fixed_time::sim::SampledConfig;
+    use asv_fixed_time::sim::{SampleClock, SampledConfig};
     let sc = Scenario::preset("ftuo-ismc").unwrap();
     let run = |timing| {
         sc.run_sampled(
@@ -227,6 +227,7 @@ fn the_sampled_loop_applies_the_timing_it_is_given() {
                 horizon: 1.0,
                 divergence_bound: 1e6,
                 timing,
+                clock: SampleClock::Multiples,
             },
         )
         .unwrap()
@@ -238,4 +239,44 @@ fn the_sampled_loop_applies_the_timing_it_is_given() {
     // Sample 0 sees the same plant in both runs and the same initial state.
     assert_eq!(late.tau[1], now.tau[0]);
     assert_eq!(late.tau.len(), now.tau.len());
+}
+
+/// The nanosecond clock gives libcosim's sample times, (k·2·10⁷)/10⁹ for
+/// 50 Hz, computed here as C++'s `std::chrono` conversion does; they differ
+/// from k·0.02 in the last bit at some samples (so a clock ignored shows), and
+/// the plant sees them through the disturbance (42). A period that is not a
+/// whole number of nanoseconds is refused, naming the rate.
+#[test]
+fn the_nanosecond_clock_gives_a_masters_integer_nanosecond_times() {
+    use asv_fixed_time::scenario::Scenario;
+    use asv_fixed_time::sim::{SampleClock, SampledConfig};
+    let sc = Scenario::preset("ftuo-ismc").unwrap();
+    let config = |rate, clock| SampledConfig {
+        rate,
+        plant_step: 1e-3,
+        horizon: 2.0,
+        divergence_bound: 1e6,
+        timing: Timing::OnePeriodDelay,
+        clock,
+    };
+    let ns = sc
+        .run_sampled(None, &config(50.0, SampleClock::Nanoseconds))
+        .unwrap();
+    let k_t = sc
+        .run_sampled(None, &config(50.0, SampleClock::Multiples))
+        .unwrap();
+    let mut apart = 0;
+    for (k, t) in ns.t.iter().enumerate() {
+        assert_eq!(*t, (k as f64 * 2e7) / 1e9, "sample {k}");
+        apart += usize::from(*t != k as f64 * 0.02);
+    }
+    assert!(apart > 0, "the two clocks agree at every sample");
+    assert_ne!(ns.plant, k_t.plant);
+    assert_eq!(ns.plant[0], k_t.plant[0]);
+    assert_eq!(ns.plant.len(), ns.t.len());
+    let err = sc
+        .run_sampled(None, &config(3e4, SampleClock::Nanoseconds))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("rate") && err.contains("nanoseconds"), "{err}");
 }

@@ -37,6 +37,7 @@ fn the_library_sampled_loop_equals_the_hand_written_one() {
                     horizon: 5.0,
                     divergence_bound: 1e6,
                     timing: asv_fixed_time::control::Timing::Immediate,
+                    clock: asv_fixed_time::sim::SampleClock::Multiples,
                 },
             )
             .unwrap();

@@ -213,6 +213,7 @@ fn a_sampled_run_needs_one_to_1e8_periods() {
                 horizon,
                 divergence_bound: 1e6,
                 timing: asv_fixed_time::control::Timing::Immediate,
+                clock: asv_fixed_time::sim::SampleClock::Multiples,
             },
         )
     };
@@ -245,6 +246,7 @@ fn a_sampled_run_records_errors_limits_peaks_and_divergence() {
                 horizon: 2.0,
                 divergence_bound: bound,
                 timing: asv_fixed_time::control::Timing::Immediate,
+                clock: asv_fixed_time::sim::SampleClock::Multiples,
             },
         )
     };

@@ -20,5 +20,7 @@ pub use closed_loop::{ClosedLoop, ClosedLoopState};
 pub use monitor::{lyapunov_monitor, LyapunovPoint};
 pub use noise::{MeasurementNoise, NoiseStream};
 pub use records::{InitialConditions, Sample, SimConfig, SimulationError, Trace, STATE_DIM};
-pub use sampled_loop::{peak_thrust, run_sampled, tau_columns, SampledConfig, SampledTrace};
+pub use sampled_loop::{
+    peak_thrust, run_sampled, tau_columns, SampleClock, SampledConfig, SampledTrace,
+};
 pub use signals::{settling_time, total_variation, StepSeries, STEP_LEVELS};

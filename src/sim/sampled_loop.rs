@@ -28,14 +28,31 @@ use super::{InitialConditions, SimulationError, STATE_DIM};
 /// What a sampled run recorded, one entry per sample.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SampledTrace {
-    /// Sample times kT.
+    /// Sample times ([`SampleClock`]).
     pub t: Vec<f64>,
+    /// The plant's η, ν at each sample (what the controller measured).
+    pub plant: Vec<[f64; 6]>,
     /// max(‖η_e‖∞, ‖σ_e‖∞) at each sample, before τ is computed.
     pub error: Vec<f64>,
     /// The τ applied over each period (after the actuator limits).
     pub tau: Vec<[f64; 3]>,
     /// Samples at which a limit was active.
     pub limited_samples: usize,
+}
+
+/// How the sample times t_k are computed (they matter where the plant's
+/// disturbance reads t).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum SampleClock {
+    /// t_k = k·T in f64.
+    #[default]
+    Multiples,
+    /// t_k = (k·n)/10⁹ with n = T in whole nanoseconds: the clock of a
+    /// master counting integer nanoseconds (OSP's libcosim), so that a run
+    /// under it can be reproduced to the bit. The plant is still integrated
+    /// over T from each t_k, as such a master's fixed step asks.
+    Nanoseconds,
 }
 
 /// The settings of a sampled run.
@@ -52,6 +69,8 @@ pub struct SampledConfig {
     /// When the τ computed at a sample is applied (at once, or one period
     /// later).
     pub timing: Timing,
+    /// How the sample times are computed.
+    pub clock: SampleClock,
 }
 
 /// Runs `controller` sampled at `config.rate` around `plant`, from `ic`.
@@ -88,6 +107,21 @@ where
         )
         .into());
     }
+    let nanoseconds = (period * 1e9).round();
+    if config.clock == SampleClock::Nanoseconds
+        && (nanoseconds < 1.0 || nanoseconds / 1e9 != period)
+    {
+        return Err(ParameterError::rule(
+            "rate",
+            config.rate,
+            "with the nanosecond clock, 1/rate must be a whole number of nanoseconds",
+        )
+        .into());
+    }
+    let sample_time = |k: usize| match config.clock {
+        SampleClock::Nanoseconds => (k as f64 * nanoseconds) / 1e9,
+        _ => k as f64 * period,
+    };
     let substeps = (period / config.plant_step).ceil().max(1.0) as usize;
     let h = period / substeps as f64;
     let mut law = SampledController::new(controller, config.plant_step)?.with_timing(config.timing);
@@ -106,6 +140,7 @@ where
     let mut desired = reference.desired();
     let mut out = SampledTrace {
         t: Vec::with_capacity(samples + 1),
+        plant: Vec::with_capacity(samples + 1),
         error: Vec::with_capacity(samples + 1),
         tau: Vec::with_capacity(samples),
         limited_samples: 0,
@@ -124,13 +159,20 @@ where
         }
     };
     for k in 0..=samples {
-        let t = k as f64 * period;
+        let t = sample_time(k);
         let y = Measurement {
             eta: x.fixed_rows::<3>(0).into_owned(),
             nu: x.fixed_rows::<3>(3).into_owned(),
         };
         let sigma_e = rotation(y.eta[2]) * y.nu - rotation(desired.eta()[2]) * desired.nu();
         out.t.push(t);
+        out.plant.push(core::array::from_fn(|i| {
+            if i < 3 {
+                y.eta[i]
+            } else {
+                y.nu[i - 3]
+            }
+        }));
         out.error
             .push((y.eta - desired.eta()).amax().max(sigma_e.amax()));
         if k == samples {

@@ -65,6 +65,7 @@ pub(super) fn run_point(
             horizon: p.horizon,
             divergence_bound: 1e6,
             timing: crate::control::Timing::Immediate,
+            clock: crate::sim::SampleClock::Multiples,
         };
         let mut row = empty_row(index, p, 1.0 / rate, bound, extras);
         let trace = match p.scenario.run_sampled(limits, &config) {

@@ -59,7 +59,8 @@ const TIMINGS: [(&str, Timing); 2] = [
     ("one_period_delay", Timing::OnePeriodDelay),
 ];
 
-fn timing_of(name: &str) -> PyResult<Timing> {
+/// The timing named `name` (a ValueError naming `timing` otherwise).
+pub(crate) fn timing_of(name: &str) -> PyResult<Timing> {
     TIMINGS
         .iter()
         .find(|(n, _)| *n == name)

@@ -153,9 +153,16 @@ impl PyScenario {
     /// scenario's), under ``limits`` (an ``ActuatorLimits``; the scenario's
     /// own are not applied). GIL released. Returns a dict: ``t`` (n+1,),
     /// ``error`` = max(‖η_e‖∞, ‖σ_e‖∞) at each sample before τ (n+1,),
-    /// ``tau`` (n, 3), ``limited_samples``. A ``DivergenceError`` here carries
-    /// η, ν, η_d, ν_d; the law's state entries are zero.
-    #[pyo3(signature = (rate, plant_step = 1e-3, horizon = None, limits = None))]
+    /// ``tau`` (n, 3), ``plant`` = η, ν at each sample (n+1, 6),
+    /// ``limited_samples``. ``timing`` = ``"immediate"`` applies each τ over
+    /// its own period, ``"one_period_delay"`` over the next (zero over the
+    /// first), as a Jacobi master does; ``clock`` = ``"multiples"`` samples
+    /// at k/rate, ``"nanoseconds"`` at a master's integer-nanosecond times
+    /// (libcosim's). A ``DivergenceError`` here carries η, ν, η_d, ν_d; the
+    /// law's state entries are zero.
+    #[pyo3(signature = (rate, plant_step = 1e-3, horizon = None, limits = None,
+                        timing = "immediate", clock = "multiples"))]
+    #[allow(clippy::too_many_arguments)]
     fn run_sampled<'py>(
         &self,
         py: Python<'py>,
@@ -163,13 +170,26 @@ impl PyScenario {
         plant_step: f64,
         horizon: Option<f64>,
         limits: Option<&crate::gains::PyActuatorLimits>,
+        timing: &str,
+        clock: &str,
     ) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+        use asv_fixed_time::sim::SampleClock;
+        let clock = match clock {
+            "multiples" => SampleClock::Multiples,
+            "nanoseconds" => SampleClock::Nanoseconds,
+            other => {
+                return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                    "clock = {other:?}: must be \"multiples\" or \"nanoseconds\""
+                )))
+            }
+        };
         let config = asv_fixed_time::sim::SampledConfig {
             rate,
             plant_step,
             horizon: horizon.unwrap_or(self.inner.sim.horizon),
             divergence_bound: self.inner.sim.divergence_bound,
-            timing: asv_fixed_time::control::Timing::Immediate,
+            timing: crate::sampled::timing_of(timing)?,
+            clock,
         };
         let limits = limits.map(|l| l.inner);
         let scenario = &self.inner;
@@ -180,6 +200,8 @@ impl PyScenario {
         d.set_item("t", PyArray1::from_vec(py, run.t))?;
         d.set_item("error", PyArray1::from_vec(py, run.error))?;
         d.set_item("tau", rows3(py, run.tau.into_iter()))?;
+        let plant: Vec<Vec<f64>> = run.plant.iter().map(|x| x.to_vec()).collect();
+        d.set_item("plant", numpy::PyArray2::from_vec2(py, &plant)?)?;
         d.set_item("limited_samples", run.limited_samples)?;
         Ok(d)
     }

@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 import os
-from typing import Any, Optional, Sequence, Union
+from typing import Any, Literal, Optional, Sequence, Union
 
 from typing_extensions import TypedDict, final
 
@@ -138,6 +138,8 @@ class Scenario:
         plant_step: float = 1e-3,
         horizon: Optional[float] = None,
         limits: Optional[ActuatorLimits] = None,
+        timing: Literal["immediate", "one_period_delay"] = "immediate",
+        clock: Literal["multiples", "nanoseconds"] = "multiples",
     ) -> dict[str, Any]:
         """Runs the scenario's law sampled at ``rate`` (Hz) around its plant:
         τ held over each period, the plant (6)–(7) and the law's state by RK4
