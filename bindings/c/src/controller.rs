@@ -117,6 +117,12 @@ impl AsvController {
         }
     }
 
+    /// With one period of delay, the τ the next step returns (computed at
+    /// the last one; zero before the first and with no delay).
+    pub fn pending_thrust(&self) -> Vector3<f64> {
+        each_law!(self, s => s.progress().pending)
+    }
+
     /// The sliding surface s = σ_e + z of (22) at (y, y_d) with the current
     /// z (zero before the first step).
     pub fn surface(
@@ -199,6 +205,7 @@ pub unsafe fn write<'a, T>(p: *mut T, name: &str) -> Result<&'a mut T, Failure> 
 ///
 /// # Safety
 /// Each pointer is NULL or valid.
+#[cfg(feature = "export")]
 #[no_mangle]
 pub unsafe extern "C" fn asv_controller_new(
     model: *const VesselParams,
@@ -223,6 +230,7 @@ pub unsafe extern "C" fn asv_controller_new(
 ///
 /// # Safety
 /// `controller` is NULL or from [`asv_controller_new`], not freed before.
+#[cfg(feature = "export")]
 #[no_mangle]
 pub unsafe extern "C" fn asv_controller_free(controller: *mut AsvController) {
     if !controller.is_null() {
@@ -239,6 +247,7 @@ pub unsafe extern "C" fn asv_controller_free(controller: *mut AsvController) {
 /// # Safety
 /// `controller` from [`asv_controller_new`]; `eta`, `nu`, `tau_out` point to
 /// 3 doubles; `desired` is valid. NULL is refused.
+#[cfg(feature = "export")]
 #[no_mangle]
 pub unsafe extern "C" fn asv_controller_step(
     controller: *mut AsvController,
@@ -275,6 +284,7 @@ pub unsafe extern "C" fn asv_controller_step(
 ///
 /// # Safety
 /// As [`asv_controller_step`].
+#[cfg(feature = "export")]
 #[no_mangle]
 pub unsafe extern "C" fn asv_controller_surface(
     controller: *const AsvController,
@@ -308,6 +318,7 @@ pub unsafe extern "C" fn asv_controller_surface(
 ///
 /// # Safety
 /// `controller` from [`asv_controller_new`].
+#[cfg(feature = "export")]
 #[no_mangle]
 pub unsafe extern "C" fn asv_controller_reset(
     controller: *mut AsvController,
@@ -339,6 +350,7 @@ pub struct AsvActuatorLimits {
 ///
 /// # Safety
 /// `controller` from [`asv_controller_new`]; `limits` valid.
+#[cfg(feature = "export")]
 #[no_mangle]
 pub unsafe extern "C" fn asv_controller_set_limits(
     controller: *mut AsvController,
@@ -379,6 +391,7 @@ pub unsafe extern "C" fn asv_controller_set_limits(
 ///
 /// # Safety
 /// `controller` from [`asv_controller_new`].
+#[cfg(feature = "export")]
 #[no_mangle]
 pub unsafe extern "C" fn asv_controller_set_timing(
     controller: *mut AsvController,
@@ -408,6 +421,7 @@ pub unsafe extern "C" fn asv_controller_set_timing(
 ///
 /// # Safety
 /// `controller` from [`asv_controller_new`]; `state_out` points to 9 doubles.
+#[cfg(feature = "export")]
 #[no_mangle]
 pub unsafe extern "C" fn asv_controller_state(
     controller: *const AsvController,
@@ -442,6 +456,7 @@ pub unsafe extern "C" fn asv_controller_state(
 ///
 /// # Safety
 /// `controller` from [`asv_controller_new`]; `time_out` valid.
+#[cfg(feature = "export")]
 #[no_mangle]
 pub unsafe extern "C" fn asv_controller_time(
     controller: *const AsvController,

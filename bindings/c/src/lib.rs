@@ -4,7 +4,9 @@
 //! (2020) with their sampled controller, and the reference model, behind
 //! opaque handles. The header `include/asv_fixed_time.h` is generated from
 //! this crate by cbindgen (`cbindgen.toml`) and committed; CI checks it is
-//! current.
+//! current. The `asv_*` functions carry `#[no_mangle]` only with the
+//! feature `export` (on by default), so a crate that builds on this one's
+//! types (the FMU) does not export them.
 //!
 //! | module | paper |
 //! |---|---|
@@ -17,6 +19,7 @@
 //! message, naming the field, its value and the allowed range as the Rust
 //! error does. Every body runs inside `catch_unwind`: a panic becomes
 //! `ASV_PANIC`, never an unwind into C.
+#![cfg_attr(not(feature = "export"), allow(dead_code, unused_imports))]
 #![warn(missing_docs)]
 
 pub mod controller;

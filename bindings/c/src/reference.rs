@@ -50,6 +50,7 @@ pub struct AsvReferenceModel(ReferenceModel<PeriodicThrust>);
 ///
 /// # Safety
 /// `out` is valid.
+#[cfg(feature = "export")]
 #[no_mangle]
 pub unsafe extern "C" fn asv_vessel_cybership2(out: *mut VesselParams) -> AsvStatus {
     guard(|| {
@@ -63,6 +64,7 @@ pub unsafe extern "C" fn asv_vessel_cybership2(out: *mut VesselParams) -> AsvSta
 ///
 /// # Safety
 /// `out` is valid.
+#[cfg(feature = "export")]
 #[no_mangle]
 pub unsafe extern "C" fn asv_periodic_thrust_paper(out: *mut PeriodicThrust) -> AsvStatus {
     guard(|| {
@@ -77,6 +79,7 @@ pub unsafe extern "C" fn asv_periodic_thrust_paper(out: *mut PeriodicThrust) -> 
 ///
 /// # Safety
 /// `model`, `out` valid; `eta`, `nu`, `thrust` point to 3 doubles.
+#[cfg(feature = "export")]
 #[no_mangle]
 pub unsafe extern "C" fn asv_desired_of_model(
     model: *const VesselParams,
@@ -112,6 +115,7 @@ pub unsafe extern "C" fn asv_desired_of_model(
 ///
 /// # Safety
 /// Each pointer valid; `eta_d`, `nu_d` point to 3 doubles.
+#[cfg(feature = "export")]
 #[no_mangle]
 pub unsafe extern "C" fn asv_reference_new(
     model: *const VesselParams,
@@ -151,6 +155,7 @@ pub unsafe extern "C" fn asv_reference_new(
 ///
 /// # Safety
 /// `reference` from [`asv_reference_new`]; `out` valid.
+#[cfg(feature = "export")]
 #[no_mangle]
 pub unsafe extern "C" fn asv_reference_desired(
     reference: *const AsvReferenceModel,
@@ -168,6 +173,7 @@ pub unsafe extern "C" fn asv_reference_desired(
 ///
 /// # Safety
 /// `reference` from [`asv_reference_new`]; `out` valid.
+#[cfg(feature = "export")]
 #[no_mangle]
 pub unsafe extern "C" fn asv_reference_advance(
     reference: *mut AsvReferenceModel,
@@ -186,6 +192,7 @@ pub unsafe extern "C" fn asv_reference_advance(
 ///
 /// # Safety
 /// `reference` is NULL or from [`asv_reference_new`], not freed before.
+#[cfg(feature = "export")]
 #[no_mangle]
 pub unsafe extern "C" fn asv_reference_free(reference: *mut AsvReferenceModel) {
     if !reference.is_null() {

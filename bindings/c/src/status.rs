@@ -84,6 +84,7 @@ pub fn guard(body: impl FnOnce() -> Result<(), Failure>) -> AsvStatus {
 ///
 /// # Safety
 /// `buffer` is NULL or points to `capacity` writable bytes.
+#[cfg(feature = "export")]
 #[no_mangle]
 pub unsafe extern "C" fn asv_last_error_message(
     buffer: *mut core::ffi::c_char,
@@ -106,6 +107,7 @@ pub unsafe extern "C" fn asv_last_error_message(
 
 /// Panics inside the guard on purpose and returns [`ASV_PANIC`]: the test
 /// that no panic crosses the boundary (the C example and the CI call it).
+#[cfg(feature = "export")]
 #[no_mangle]
 pub extern "C" fn asv_debug_provoke_panic() -> AsvStatus {
     guard(|| panic!("provoked by asv_debug_provoke_panic"))

@@ -1,17 +1,19 @@
-//! The FMI 2.0 co-simulation C API over [`Instance`]: every function the
+//! The FMI 2.0 co-simulation C API over a [`Model`]: every function the
 //! standard requires of a co-simulation FMU, each body under
 //! `catch_unwind` so that no panic crosses into the master.
 //!
-//! Supported: co-simulation, fixed communication step (one sampling period),
-//! `fmi2GetFMUstate`/`fmi2SetFMUstate`/`fmi2FreeFMUstate`. Not supported
+//! Supported: co-simulation (the controller: a fixed communication step of
+//! one sampling period; the vessel: any step),
+//! `fmi2GetFMUstate`/`fmi2SetFMUstate`/`fmi2FreeFMUstate`, logging in the
+//! categories [`LOG_CATEGORIES`] (errors are always logged; `logEvents`,
+//! what initialization built, only while logging is on). Not supported
 //! (`fmi2Error`): serialized FMU states, directional derivatives, input
 //! derivatives, asynchronous steps, strings.
 
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use crate::instance::Instance;
-use crate::GUID;
+use crate::slave::{Kind, Model, Slave};
 
 pub(crate) type Status = i32;
 const OK: Status = 0;
@@ -30,18 +32,27 @@ pub struct Callbacks {
     component_environment: *mut c_void,
 }
 
+/// The log categories `modelDescription.xml` declares: errors, and the
+/// events of initialization (what was built from the parameters).
+pub const LOG_CATEGORIES: [(&str, &str); 2] = [
+    ("logStatusError", "every call that returns fmi2Error, with the reason"),
+    ("logEvents", "what fmi2ExitInitializationMode built from the parameters"),
+];
+
 /// An instance with what the master gave at instantiation.
 pub struct Component {
-    instance: Instance,
+    model: Model,
     name: CString,
     logger: Option<Logger>,
     environment: *mut c_void,
+    /// Whether `logEvents` messages are sent (loggingOn and the categories
+    /// of fmi2SetDebugLogging).
+    log_events: bool,
 }
 
 impl Component {
-    fn log(&self, status: Status, message: &str) {
+    fn log(&self, status: Status, category: &CStr, message: &str) {
         if let Some(logger) = self.logger {
-            let category = c"logStatusError";
             let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
             // SAFETY: the master's logger, called as FMI 2.0 specifies, with
             // the message passed through "%s" (never as a format).
@@ -59,21 +70,29 @@ impl Component {
     }
 }
 
-/// Runs `f` on the component, logging a failure or a panic as fmi2Error.
+/// Runs `f` on the component's model, logging a failure or a panic as fmi2Error.
 pub(crate) unsafe fn with(
     c: *mut c_void,
-    f: impl FnOnce(&mut Instance) -> Result<(), String>,
+    f: impl FnOnce(&mut dyn Slave) -> Result<(), String>,
+) -> Status {
+    unsafe { with_component(c, |component| f(component.model.slave())) }
+}
+
+/// Runs `f` on the component, logging a failure or a panic as fmi2Error.
+unsafe fn with_component(
+    c: *mut c_void,
+    f: impl FnOnce(&mut Component) -> Result<(), String>,
 ) -> Status {
     // SAFETY: the master passes back the pointer fmi2Instantiate returned.
     let Some(component) = (unsafe { (c as *mut Component).as_mut() }) else {
         return ERROR;
     };
-    let outcome = catch_unwind(AssertUnwindSafe(|| f(&mut component.instance)))
+    let outcome = catch_unwind(AssertUnwindSafe(|| f(component)))
         .unwrap_or_else(|_| Err("panic inside the FMU (a bug)".into()));
     match outcome {
         Ok(()) => OK,
         Err(message) => {
-            component.log(ERROR, &message);
+            component.log(ERROR, c"logStatusError", &message);
             ERROR
         }
     }
@@ -119,7 +138,8 @@ pub extern "C" fn fmi2GetVersion() -> *const c_char {
     c"2.0".as_ptr()
 }
 
-/// Creates an instance (co-simulation only; the GUID must match).
+/// Creates an instance (co-simulation only) of the model whose GUID the
+/// master passes: the controller's or the vessel's.
 ///
 /// # Safety
 /// The strings are NUL-terminated or NULL; `functions` is valid or NULL.
@@ -131,7 +151,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
     _resource_location: *const c_char,
     functions: *const Callbacks,
     _visible: i32,
-    _logging_on: i32,
+    logging_on: i32,
 ) -> *mut c_void {
     catch_unwind(|| {
         // SAFETY: the caller's contract.
@@ -142,16 +162,19 @@ pub unsafe extern "C" fn fmi2Instantiate(
             // SAFETY: NUL-terminated.
             unsafe { CStr::from_ptr(name) }.to_owned()
         };
+        // SAFETY: NUL-terminated or NULL.
+        let kind = (!guid.is_null())
+            .then(|| Kind::of_guid(unsafe { CStr::from_ptr(guid) }.to_bytes()))
+            .flatten();
         let component = Component {
-            instance: Instance::default(),
+            model: Model::new(kind.unwrap_or(Kind::Controller)),
             name,
             logger: callbacks.and_then(|c| c.logger),
             environment: callbacks.map_or(std::ptr::null_mut(), |c| c.component_environment),
+            log_events: logging_on != 0,
         };
-        // SAFETY: NUL-terminated or NULL.
-        let guid_ok = !guid.is_null() && unsafe { CStr::from_ptr(guid) }.to_bytes() == GUID.as_bytes();
-        if fmu_type != 1 || !guid_ok {
-            component.log(ERROR, "fmi2Instantiate: this FMU is co-simulation only, and the GUID must be the model description's");
+        if fmu_type != 1 || kind.is_none() {
+            component.log(ERROR, c"logStatusError", "fmi2Instantiate: this FMU is co-simulation only, and the GUID must be its model description's (the model description and the binary are of different versions)");
             return std::ptr::null_mut();
         }
         Box::into_raw(Box::new(component)) as *mut c_void
@@ -171,21 +194,42 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: *mut c_void) {
     }
 }
 
-/// Logging categories are not filtered: every error is logged.
+/// Turns `logEvents` on or off: with `on` and no categories, or with
+/// `logEvents` among them, it is sent; an unknown category is an error.
+/// Errors are logged whatever is set.
 ///
 /// # Safety
-/// `c` from fmi2Instantiate.
+/// `c` from fmi2Instantiate; `categories` holds `n` NUL-terminated strings.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetDebugLogging(
     c: *mut c_void,
-    _on: i32,
-    _n: usize,
-    _categories: *const *const c_char,
+    on: i32,
+    n: usize,
+    categories: *const *const c_char,
 ) -> Status {
-    unsafe { with(c, |_| Ok(())) }
+    unsafe {
+        with_component(c, |component| {
+            let names = slice(categories, n, "categories")?;
+            let mut events = n == 0;
+            for p in names {
+                if p.is_null() {
+                    return Err("fmi2SetDebugLogging: a category is NULL".into());
+                }
+                // SAFETY: NUL-terminated (the caller's contract).
+                let name = CStr::from_ptr(*p).to_string_lossy();
+                if !LOG_CATEGORIES.iter().any(|(c, _)| *c == name) {
+                    return Err(format!("fmi2SetDebugLogging: no log category {name:?} (the model description lists logStatusError, logEvents)"));
+                }
+                events |= name == "logEvents";
+            }
+            component.log_events = on != 0 && events;
+            Ok(())
+        })
+    }
 }
 
-/// Sets the start time (the tolerance and stop time are not used).
+/// Sets the start time (the tolerance and stop time are not used); only
+/// after fmi2Instantiate or fmi2Reset, and finite.
 ///
 /// # Safety
 /// `c` from fmi2Instantiate.
@@ -198,12 +242,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     _stop_defined: i32,
     _stop: f64,
 ) -> Status {
-    unsafe {
-        with(c, |i| {
-            i.time = start;
-            Ok(())
-        })
-    }
+    unsafe { with(c, |i| i.setup(start)) }
 }
 
 /// Nothing to do: parameters stay settable until initialization ends.
@@ -222,7 +261,15 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> Status {
 /// `c` from fmi2Instantiate.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: *mut c_void) -> Status {
-    unsafe { with(c, |i| i.initialize()) }
+    unsafe {
+        with_component(c, |component| {
+            let built = component.model.slave().initialize()?;
+            if component.log_events {
+                component.log(OK, c"logEvents", &built);
+            }
+            Ok(())
+        })
+    }
 }
 
 /// Ends the simulation.
@@ -234,15 +281,16 @@ pub unsafe extern "C" fn fmi2Terminate(c: *mut c_void) -> Status {
     unsafe { with(c, |i| i.terminate()) }
 }
 
-/// Back to the state after instantiation.
+/// Back to the state after instantiation (every parameter at its start
+/// value; the logging settings stay).
 ///
 /// # Safety
 /// `c` from fmi2Instantiate.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Reset(c: *mut c_void) -> Status {
     unsafe {
-        with(c, |i| {
-            *i = Instance::default();
+        with_component(c, |component| {
+            component.model = Model::new(component.model.kind());
             Ok(())
         })
     }
@@ -255,13 +303,14 @@ pub unsafe extern "C" fn fmi2Reset(c: *mut c_void) -> Status {
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: *mut c_void, state: *mut *mut c_void) -> Status {
     unsafe {
-        with(c, |i| {
+        with_component(c, |component| {
             let out = state.as_mut().ok_or("fmi2GetFMUstate: FMUstate is NULL")?;
+            let now = component.model.clone();
             if out.is_null() {
-                *out = Box::into_raw(Box::new(i.clone())) as *mut c_void;
+                *out = Box::into_raw(Box::new(now)) as *mut c_void;
             } else {
                 // A state the master passes back is overwritten in place (FMI 2.0).
-                *(*out as *mut Instance) = i.clone();
+                *(*out as *mut Model) = now;
             }
             Ok(())
         })
@@ -275,11 +324,14 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: *mut c_void, state: *mut *mut c_void
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: *mut c_void, state: *mut c_void) -> Status {
     unsafe {
-        with(c, |i| {
-            let saved = (state as *const Instance)
+        with_component(c, |component| {
+            let saved = (state as *const Model)
                 .as_ref()
                 .ok_or("fmi2SetFMUstate: FMUstate is NULL")?;
-            *i = saved.clone();
+            if saved.kind() != component.model.kind() {
+                return Err("fmi2SetFMUstate: the state is of the other model".into());
+            }
+            component.model = saved.clone();
             Ok(())
         })
     }
@@ -295,7 +347,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: *mut c_void, state: *mut *mut c_voi
         with(c, |_| {
             if let Some(s) = state.as_mut() {
                 if !s.is_null() {
-                    drop(Box::from_raw(*s as *mut Instance));
+                    drop(Box::from_raw(*s as *mut Model));
                     *s = std::ptr::null_mut();
                 }
             }

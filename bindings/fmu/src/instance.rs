@@ -1,12 +1,28 @@
-//! One FMU instance: its variables, the sampled controller built from the
-//! parameters at the end of initialization, and the co-simulation step.
+//! One controller FMU instance: its variables, the sampled controller built
+//! from the parameters at the end of initialization, and the co-simulation
+//! step.
 //!
 //! At a communication point t_k the master sets η, ν (and η_d, ν_d, τ_d
-//! unless the FMU runs its own reference model) and reads τ: τ_k of (24),
-//! (31) or (39) at t_k, a direct feedthrough of the inputs, as the sampled
-//! controller computes it. `doStep(t_k, T)` then advances the law's state
-//! over the period with τ_k and the inputs held, exactly as
-//! `SampledController::step`, and the reference model by T.
+//! unless the FMU runs its own reference model); `doStep(t_k, T)` computes
+//! the law (24), (31) or (39) from them and advances the law's state over
+//! the period, exactly as `SampledController::step` with the `timing`
+//! parameter's [`Timing`], and the reference model by T. When τ is output:
+//!
+//! - `timing = 0` (default), one period of delay: after `doStep(t_k)` the
+//!   output τ is the one computed from the inputs of t_k, which the plant
+//!   applies over [t_{k+1}, t_{k+2}); over [t_k, t_{k+1}) the law's state
+//!   integrated the τ output before that step (zero before the first). τ
+//!   does not depend on the inputs, so the order in which a master sets,
+//!   steps and gets does not matter: right under libcosim's Jacobi master
+//!   and under a Gauss–Seidel one alike. `s`, `eta_d_used`, `nu_d_used`
+//!   are those of the last sample (before the first step, of the current
+//!   inputs).
+//! - `timing = 1`, direct feedthrough: τ_k of the inputs set at t_k is
+//!   output before `doStep(t_k)`, and the step integrates it. Only a master
+//!   that reads τ between setting the inputs and stepping (Gauss–Seidel)
+//!   passes the plant that τ; an output read after a step and before new
+//!   inputs, which is what a Jacobi master reads, is an error naming the
+//!   timing instead of a τ from stale inputs.
 
 use std::collections::BTreeMap;
 
@@ -14,12 +30,14 @@ use asv_fixed_time_c::controller::{
     AsvController, AsvControllerConfig, ASV_OBSERVER_PAPER, ASV_OBSERVER_UNIFORM,
 };
 use asv_fixed_time_core::control::{
-    FixedTimeGains, Measurement, ObserverGains, ReachingGains, UniformObserverGains,
+    FixedTimeGains, Measurement, ObserverGains, ReachingGains, Timing, UniformObserverGains,
 };
 use asv_fixed_time_core::reference::{Desired, PeriodicThrust, ReferenceModel, ReferenceModelSpec};
 use asv_fixed_time_core::vessel::{Vessel, VesselParams};
 use nalgebra::Vector3;
 
+use crate::slave::{Phase, Slave};
+use crate::variable::Type;
 use crate::variables::*;
 
 /// What the controller computed for the current inputs: τ, s, the desired
@@ -32,17 +50,11 @@ struct Pending {
     next: AsvController,
 }
 
-/// Where an instance is in the FMI 2.0 co-simulation state machine.
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
-pub enum Phase {
-    /// After fmi2Instantiate or fmi2Reset: parameters and inputs settable.
-    Instantiated,
-    /// Between fmi2EnterInitializationMode and fmi2ExitInitializationMode.
-    Initialization,
-    /// Stepping: parameters fixed.
-    StepMode,
-    /// After fmi2Terminate.
-    Terminated,
+/// What the last `doStep` sampled, the outputs with one period of delay.
+#[derive(Clone)]
+struct Sampled {
+    s: Vector3<f64>,
+    desired: Desired,
 }
 
 /// One instance's whole state (cloned for `fmi2GetFMUstate`).
@@ -52,10 +64,16 @@ pub struct Instance {
     reals: BTreeMap<u32, f64>,
     law: i32,
     observer: i32,
+    timing: i32,
     own_reference: bool,
     controller: Option<AsvController>,
     reference: Option<ReferenceModel<PeriodicThrust>>,
     pending: Option<Pending>,
+    /// With one period of delay: the last step's sample.
+    last: Option<Sampled>,
+    /// Whether an input was set since the last step (with feedthrough, an
+    /// output read otherwise comes from the last point's inputs).
+    inputs_fresh: bool,
     /// The current communication point.
     pub time: f64,
 }
@@ -63,7 +81,7 @@ pub struct Instance {
 impl Default for Instance {
     fn default() -> Self {
         let mut reals = BTreeMap::new();
-        let (mut law, mut observer, mut own) = (2, 0, true);
+        let (mut law, mut observer, mut timing, mut own) = (2, 0, 0, true);
         for v in variables() {
             let start = v.start.unwrap_or(0.0);
             match (v.kind, v.vr) {
@@ -71,6 +89,7 @@ impl Default for Instance {
                     reals.insert(vr, start);
                 }
                 (Type::Integer, LAW) => law = start as i32,
+                (Type::Integer, TIMING) => timing = start as i32,
                 (Type::Integer, _) => observer = start as i32,
                 (Type::Boolean, _) => own = start != 0.0,
             }
@@ -80,10 +99,13 @@ impl Default for Instance {
             reals,
             law,
             observer,
+            timing,
             own_reference: own,
             controller: None,
             reference: None,
             pending: None,
+            last: None,
+            inputs_fresh: true,
             time: 0.0,
         }
     }
@@ -98,104 +120,15 @@ impl Instance {
         self.reals.get(&vr).copied().unwrap_or(f64::NAN)
     }
 
-    /// Whether `vr` is a Real of this model.
-    pub fn has_real(&self, vr: u32) -> bool {
-        self.reals.contains_key(&vr)
-    }
-
-    /// Sets a Real; inputs invalidate what was computed from them.
-    pub fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
-        if !self.reals.contains_key(&vr) {
-            return Err(format!("no Real with value reference {vr}"));
-        }
-        if (TAU..PERIOD).contains(&vr) {
-            return Err(format!("value reference {vr} is an output"));
-        }
-        if vr >= PERIOD {
-            self.parameters_settable(vr)?;
-        } else if self.phase == Phase::Terminated {
-            return Err("the instance is terminated".into());
-        }
-        self.reals.insert(vr, value);
-        self.pending = None;
-        Ok(())
-    }
-
-    /// Sets an Integer parameter.
-    pub fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), String> {
-        self.parameters_settable(vr)?;
-        match vr {
-            LAW => self.law = value,
-            OBSERVER_KIND => self.observer = value,
-            _ => return Err(format!("no Integer with value reference {vr}")),
-        }
-        Ok(())
-    }
-
-    fn parameters_settable(&self, vr: u32) -> Result<(), String> {
-        match self.phase {
-            Phase::Instantiated | Phase::Initialization => Ok(()),
-            _ => Err(format!(
-                "value reference {vr} is a fixed parameter: set it before fmi2ExitInitializationMode"
+    /// The `timing` parameter as the core's [`Timing`].
+    fn timing(&self) -> Result<Timing, String> {
+        match self.timing {
+            0 => Ok(Timing::OnePeriodDelay),
+            1 => Ok(Timing::Immediate),
+            other => Err(format!(
+                "timing = {other}: must be 0 (one period of delay) or 1 (direct feedthrough)"
             )),
         }
-    }
-
-    /// fmi2SetupExperiment: the start time, before initialization.
-    pub fn setup(&mut self, start: f64) -> Result<(), String> {
-        if self.phase != Phase::Instantiated {
-            return Err("fmi2SetupExperiment is allowed only after fmi2Instantiate".into());
-        }
-        if !start.is_finite() {
-            return Err(format!("startTime = {start}: must be finite"));
-        }
-        self.time = start;
-        Ok(())
-    }
-
-    /// fmi2EnterInitializationMode.
-    pub fn enter_initialization(&mut self) -> Result<(), String> {
-        if self.phase != Phase::Instantiated {
-            return Err("fmi2EnterInitializationMode is allowed only after fmi2Instantiate".into());
-        }
-        self.phase = Phase::Initialization;
-        Ok(())
-    }
-
-    /// fmi2Terminate.
-    pub fn terminate(&mut self) -> Result<(), String> {
-        if self.phase != Phase::StepMode {
-            return Err("fmi2Terminate is allowed only in step mode".into());
-        }
-        self.phase = Phase::Terminated;
-        Ok(())
-    }
-
-    /// Gets an Integer parameter.
-    pub fn integer(&self, vr: u32) -> Result<i32, String> {
-        match vr {
-            LAW => Ok(self.law),
-            OBSERVER_KIND => Ok(self.observer),
-            _ => Err(format!("no Integer with value reference {vr}")),
-        }
-    }
-
-    /// Sets the Boolean parameter.
-    pub fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), String> {
-        self.parameters_settable(vr)?;
-        if vr != OWN_REFERENCE {
-            return Err(format!("no Boolean with value reference {vr}"));
-        }
-        self.own_reference = value;
-        Ok(())
-    }
-
-    /// Gets the Boolean parameter.
-    pub fn boolean(&self, vr: u32) -> Result<bool, String> {
-        if vr != OWN_REFERENCE {
-            return Err(format!("no Boolean with value reference {vr}"));
-        }
-        Ok(self.own_reference)
     }
 
     fn config(&self) -> Result<AsvControllerConfig, String> {
@@ -253,20 +186,6 @@ impl Instance {
         })
     }
 
-    /// fmi2ExitInitializationMode: builds the controller and the reference
-    /// model from the parameters; an error names the parameter.
-    pub fn initialize(&mut self) -> Result<(), String> {
-        if self.phase != Phase::Initialization {
-            return Err("fmi2ExitInitializationMode is allowed only in initialization mode".into());
-        }
-        let (controller, reference) = self.build()?;
-        self.controller = Some(controller);
-        self.reference = reference;
-        self.pending = None;
-        self.phase = Phase::StepMode;
-        Ok(())
-    }
-
     /// The controller and the own reference model of the current parameters.
     #[allow(clippy::type_complexity)]
     fn build(&self) -> Result<(AsvController, Option<ReferenceModel<PeriodicThrust>>), String> {
@@ -277,7 +196,9 @@ impl Instance {
             ));
         }
         let model = VesselParams::cybership2();
-        let c = AsvController::new(&model, &self.config()?).map_err(|f| f.message)?;
+        let c = AsvController::new(&model, &self.config()?)
+            .map_err(|f| f.message)?
+            .with_timing(self.timing()?);
         let reference = if self.own_reference {
             let start = three(&self.reals, REFERENCE_START);
             let nu = three(&self.reals, REFERENCE_START + 3);
@@ -317,7 +238,7 @@ impl Instance {
         if self.pending.is_none() {
             let built;
             let (c, reference) = match self.phase {
-                Phase::StepMode => match self.controller.as_ref() {
+                Phase::StepMode | Phase::Terminated => match self.controller.as_ref() {
                     Some(c) => (c, self.reference.as_ref()),
                     None => return Err("the controller is not initialized".into()),
                 },
@@ -325,9 +246,9 @@ impl Instance {
                     built = self.build()?;
                     (&built.0, built.1.as_ref())
                 }
-                Phase::Instantiated | Phase::Terminated => {
+                Phase::Instantiated => {
                     return Err(
-                        "outputs are computed from initialization mode to termination".into(),
+                        "outputs are computed from initialization mode on (fmi2EnterInitializationMode)".into(),
                     )
                 }
             };
@@ -353,29 +274,158 @@ impl Instance {
             .ok_or_else(|| "no pending sample".into())
     }
 
-    /// A Real's value; outputs are computed from the current inputs.
-    pub fn get_real(&mut self, vr: u32) -> Result<f64, String> {
-        if !(TAU..PERIOD).contains(&vr) {
-            return self
-                .reals
-                .get(&vr)
-                .copied()
-                .ok_or_else(|| format!("no Real with value reference {vr}"));
+    /// An output: τ, s, the desired state used (see the module's doc for
+    /// when each is taken).
+    fn output(&mut self, vr: u32) -> Result<f64, String> {
+        let delayed = self.timing()? == Timing::OnePeriodDelay;
+        if !delayed && !self.inputs_fresh && matches!(self.phase, Phase::StepMode) {
+            return Err(format!(
+                "output value reference {vr} read at t = {} after fmi2DoStep and before this point's inputs were set: with timing = 1 (direct feedthrough) a master must set eta, nu, then read tau, then step (Gauss-Seidel); a Jacobi master such as libcosim reads after stepping and needs timing = 0",
+                self.time
+            ));
         }
-        let p = self.pending()?;
         let i = (vr - TAU) as usize;
+        if delayed && vr < S {
+            // The τ the next period applies: computed at the last sample.
+            return Ok(match &self.controller {
+                Some(c) if self.phase != Phase::Initialization => c.pending_thrust()[i],
+                _ => 0.0,
+            });
+        }
+        let (s, desired) = match (&self.last, delayed) {
+            (Some(last), true) => (last.s, last.desired),
+            _ => {
+                let p = self.pending()?;
+                if vr < S {
+                    return Ok(p.tau[i]);
+                }
+                (p.s, p.desired)
+            }
+        };
         Ok(match vr {
-            _ if vr < S => p.tau[i],
-            _ if vr < ETA_D_USED => p.s[i - 3],
-            _ if vr < NU_D_USED => p.desired.eta()[i - 6],
-            _ if vr < NU_D_USED + 3 => p.desired.nu()[i - 9],
+            _ if vr < ETA_D_USED => s[i - 3],
+            _ if vr < NU_D_USED => desired.eta()[i - 6],
+            _ if vr < NU_D_USED + 3 => desired.nu()[i - 9],
             _ => return Err(format!("no Real with value reference {vr}")),
         })
     }
+}
+
+impl Slave for Instance {
+    /// Sets a Real; inputs invalidate what was computed from them.
+    fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
+        if !self.reals.contains_key(&vr) {
+            return Err(format!("no Real with value reference {vr}"));
+        }
+        if (TAU..PERIOD).contains(&vr) {
+            return Err(format!("value reference {vr} is an output"));
+        }
+        if vr >= PERIOD {
+            self.phase.parameters_settable(vr)?;
+        } else if self.phase == Phase::Terminated {
+            return Err("the instance is terminated".into());
+        } else {
+            self.inputs_fresh = true;
+        }
+        self.reals.insert(vr, value);
+        self.pending = None;
+        Ok(())
+    }
+
+    /// A Real's value; outputs are computed from the current inputs.
+    fn get_real(&mut self, vr: u32) -> Result<f64, String> {
+        if (TAU..PERIOD).contains(&vr) {
+            self.output(vr)
+        } else {
+            self.reals
+                .get(&vr)
+                .copied()
+                .ok_or_else(|| format!("no Real with value reference {vr}"))
+        }
+    }
+
+    /// Sets an Integer parameter (what was computed from the old value is dropped).
+    fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), String> {
+        self.phase.parameters_settable(vr)?;
+        match vr {
+            LAW => self.law = value,
+            OBSERVER_KIND => self.observer = value,
+            TIMING => self.timing = value,
+            _ => return Err(format!("no Integer with value reference {vr}")),
+        }
+        self.pending = None;
+        Ok(())
+    }
+
+    fn integer(&self, vr: u32) -> Result<i32, String> {
+        match vr {
+            LAW => Ok(self.law),
+            OBSERVER_KIND => Ok(self.observer),
+            TIMING => Ok(self.timing),
+            _ => Err(format!("no Integer with value reference {vr}")),
+        }
+    }
+
+    /// Sets the Boolean parameter (what was computed from the old value is dropped).
+    fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), String> {
+        self.phase.parameters_settable(vr)?;
+        if vr != OWN_REFERENCE {
+            return Err(format!("no Boolean with value reference {vr}"));
+        }
+        self.own_reference = value;
+        self.pending = None;
+        Ok(())
+    }
+
+    fn boolean(&self, vr: u32) -> Result<bool, String> {
+        if vr != OWN_REFERENCE {
+            return Err(format!("no Boolean with value reference {vr}"));
+        }
+        Ok(self.own_reference)
+    }
+
+    fn setup(&mut self, start: f64) -> Result<(), String> {
+        self.phase.check_setup(start)?;
+        self.time = start;
+        Ok(())
+    }
+
+    fn enter_initialization(&mut self) -> Result<(), String> {
+        self.phase.enter_initialization()
+    }
+
+    /// Builds the controller and the reference model from the parameters;
+    /// an error names the parameter.
+    fn initialize(&mut self) -> Result<String, String> {
+        if self.phase != Phase::Initialization {
+            return Err("fmi2ExitInitializationMode is allowed only in initialization mode".into());
+        }
+        let (controller, reference) = self.build()?;
+        self.controller = Some(controller);
+        self.reference = reference;
+        self.pending = None;
+        self.last = None;
+        self.phase = Phase::StepMode;
+        Ok(format!(
+            "law {} (0 ISMC, 1 FTDO-ISMC, 2 FTUO-ISMC), observer {}, timing {} ({}), period {} s, max_substep {} s, own reference model {}, from t = {} s",
+            self.law,
+            self.observer,
+            self.timing,
+            if self.timing == 0 { "one period of delay" } else { "direct feedthrough" },
+            self.real(PERIOD),
+            self.real(MAX_SUBSTEP),
+            self.own_reference,
+            self.time
+        ))
+    }
+
+    fn terminate(&mut self) -> Result<(), String> {
+        self.phase.terminate()
+    }
 
     /// doStep(t, h): h must be one period; the law's state advances with
-    /// the τ of the current inputs, the reference model by h.
-    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+    /// the τ the plant receives over it, the reference model by h.
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
         if self.phase != Phase::StepMode {
             return Err(
                 "fmi2DoStep is allowed only in step mode (after fmi2ExitInitializationMode)".into(),
@@ -383,7 +433,17 @@ impl Instance {
         }
         let period = self.real(PERIOD);
         if (h - period).abs() > 1e-9 * period {
-            return Err(format!("communicationStepSize = {h}: must equal the parameter period = {period} (a sampled controller)"));
+            let whole = (h / period).round();
+            let why = if whole >= 2.0 && (h - whole * period).abs() <= 1e-9 * h {
+                format!(
+                    " ({whole} periods: the FMU would sample {whole} times while the master passes the plant one tau, so the law's state would integrate tau the plant never received; canHandleVariableCommunicationStepSize is false)"
+                )
+            } else {
+                String::new()
+            };
+            return Err(format!(
+                "communicationStepSize = {h}: must equal the parameter period = {period} (a sampled controller){why}"
+            ));
         }
         if (t - self.time).abs() > 1e-9 * (1.0 + t.abs()) {
             return Err(format!(
@@ -391,7 +451,14 @@ impl Instance {
                 self.time
             ));
         }
-        let next = self.pending()?.next.clone();
+        let p = self.pending()?;
+        let (next, sampled) = (
+            p.next.clone(),
+            Sampled {
+                s: p.s,
+                desired: p.desired,
+            },
+        );
         let mut reference = self.reference.clone();
         if let Some(r) = reference.as_mut() {
             r.advance(h).map_err(|e| e.to_string())?;
@@ -400,6 +467,8 @@ impl Instance {
         self.controller = Some(next);
         self.reference = reference;
         self.pending = None;
+        self.last = Some(sampled);
+        self.inputs_fresh = false;
         self.time = t + h;
         Ok(())
     }

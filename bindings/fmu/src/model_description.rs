@@ -1,11 +1,16 @@
-//! `modelDescription.xml` of the FMU, from the variable table: units,
-//! causality, variability and start values; the outputs depend on every
-//! input (direct feedthrough at the sample).
+//! `modelDescription.xml` of either FMU, from its variable table: units,
+//! causality, variability, start values, Integer ranges, the log
+//! categories and the outputs' dependencies. The controller's outputs
+//! depend on no input (one period of delay, the default `timing`; FMI 2.0
+//! cannot make the dependencies follow a parameter, and with `timing = 1`
+//! the FMU refuses the reads a master relying on this would make); the
+//! vessel's η, ν on none (its state).
 
 use std::fmt::Write;
 
-use crate::variables::{variables, Type};
-use crate::{GUID, MODEL_IDENTIFIER};
+use crate::fmi2::LOG_CATEGORIES;
+use crate::slave::Kind;
+use crate::variable::Type;
 
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -14,19 +19,24 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// The XML text.
-pub fn model_description() -> String {
-    let vars = variables();
+/// The XML text of `kind`'s model.
+pub fn model_description(kind: Kind) -> String {
+    let vars = kind.variables();
+    let (id, guid) = (kind.identifier(), kind.guid());
+    let (what, variable_step) = match kind {
+        Kind::Controller => ("Fixed-time trajectory tracking of CyberShip II (Cui and Sun 2020): a sampled ISMC, FTDO-ISMC or FTUO-ISMC controller", false),
+        Kind::Vessel => ("CyberShip II (Cui and Sun 2020, eqs. (6)-(7), (10)-(12)) under the disturbance (42): the plant, RK4", true),
+    };
     let mut x = String::new();
     let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         x,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_IDENTIFIER}" guid="{GUID}" description="Fixed-time trajectory tracking of CyberShip II (Cui and Sun 2020): a sampled ISMC, FTDO-ISMC or FTUO-ISMC controller" generationTool="asv-fixed-time-fmu {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{guid}" description="{what}" generationTool="asv-fixed-time-fmu {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
         env!("CARGO_PKG_VERSION")
     );
     let _ = writeln!(
         x,
-        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="false" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>"#
+        r#"  <CoSimulation modelIdentifier="{id}" canHandleVariableCommunicationStepSize="{variable_step}" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>"#
     );
     let mut units: Vec<&str> = vars.iter().filter_map(|v| v.unit).collect();
     units.sort();
@@ -46,6 +56,11 @@ pub fn model_description() -> String {
         let _ = writeln!(x, r#"    <Unit name="{u}">{base}</Unit>"#);
     }
     let _ = writeln!(x, "  </UnitDefinitions>");
+    let _ = writeln!(x, "  <LogCategories>");
+    for (name, what) in LOG_CATEGORIES {
+        let _ = writeln!(x, r#"    <Category name="{name}" description="{what}"/>"#);
+    }
+    let _ = writeln!(x, "  </LogCategories>");
     let _ = writeln!(
         x,
         "  <DefaultExperiment startTime=\"0.0\" stopTime=\"50.0\" stepSize=\"0.02\"/>"
@@ -62,7 +77,13 @@ pub fn model_description() -> String {
                 let unit = v.unit.map(|u| format!(" unit=\"{u}\"")).unwrap_or_default();
                 format!("<Real{unit}{}/>", v.start.map(start).unwrap_or_default())
             }
-            Type::Integer => format!("<Integer{}/>", v.start.map(start).unwrap_or_default()),
+            Type::Integer => {
+                let range = v
+                    .range
+                    .map(|(lo, hi)| format!(" min=\"{lo}\" max=\"{hi}\""))
+                    .unwrap_or_default();
+                format!("<Integer{range}{}/>", v.start.map(start).unwrap_or_default())
+            }
             Type::Boolean => format!("<Boolean{}/>", v.start.map(start).unwrap_or_default()),
         };
         let initial = match v.causality {
@@ -88,36 +109,11 @@ pub fn model_description() -> String {
             .map(|(i, _)| i + 1)
             .collect()
     };
-    let inputs = index(&|c| c == "input");
     let outputs = index(&|c| c == "output");
-    // τ and s depend on every input; the desired state used, on the
-    // desired-state inputs of the same quantity only (none with the own
-    // reference model, which FMI 2.0 cannot express per parameter value).
-    let list = |pred: &dyn Fn(&str) -> bool| -> String {
-        vars.iter()
-            .enumerate()
-            .filter(|(_, v)| v.causality == "input" && pred(&v.name))
-            .map(|(i, _)| (i + 1).to_string())
-            .collect::<Vec<_>>()
-            .join(" ")
-    };
-    let all = inputs
-        .iter()
-        .map(|i| i.to_string())
-        .collect::<Vec<_>>()
-        .join(" ");
     let _ = writeln!(x, "  <ModelStructure>");
     let _ = writeln!(x, "    <Outputs>");
     for o in &outputs {
-        let name = &vars[o - 1].name;
-        let deps = if name.starts_with("eta_d_used") {
-            list(&|n| n.starts_with("eta_d["))
-        } else if name.starts_with("nu_d_used") {
-            list(&|n| n.starts_with("nu_d["))
-        } else {
-            all.clone()
-        };
-        let _ = writeln!(x, r#"      <Unknown index="{o}" dependencies="{deps}"/>"#);
+        let _ = writeln!(x, r#"      <Unknown index="{o}" dependencies=""/>"#);
     }
     let _ = writeln!(x, "    </Outputs>");
     // No dependencies attribute: at initialization the outputs depend on

@@ -1,6 +1,8 @@
-//! The FMU's variables: value references, names, causality, variability,
-//! units and start values, one table that both the instance and
-//! `modelDescription.xml` read. Defaults are Section 5.3's FTUO-ISMC.
+//! The controller FMU's variables: value references, names, causality,
+//! variability, units and start values, one table that both the instance
+//! and `modelDescription.xml` read. Defaults are Section 5.3's FTUO-ISMC.
+
+use crate::variable::{integer, real, vector, Type, Variable};
 
 /// η (inputs, continuous): value references 0–2.
 pub const ETA: u32 = 0;
@@ -36,78 +38,13 @@ pub const REFERENCE_START: u32 = 225;
 pub const LAW: u32 = 300;
 /// The observer, Integer parameter: 301 (0 the paper's, 1 uniform with matching gains).
 pub const OBSERVER_KIND: u32 = 301;
+/// When τ reaches the output, Integer parameter: 302 (0 one period of
+/// delay, 1 direct feedthrough).
+pub const TIMING: u32 = 302;
 /// Whether the FMU runs its own reference model (13)–(14) from
 /// `eta_d0`, `nu_d0` under the paper's τ_d (true), or reads η_d, ν_d, τ_d
 /// as inputs (false); Boolean parameter 400.
 pub const OWN_REFERENCE: u32 = 400;
-
-/// The type of a variable.
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
-pub enum Type {
-    /// fmi2Real.
-    Real,
-    /// fmi2Integer.
-    Integer,
-    /// fmi2Boolean.
-    Boolean,
-}
-
-/// One scalar variable of the model description.
-#[derive(Clone, Debug)]
-pub struct Variable {
-    /// The name, e.g. `eta[1]` (1-based, as FMI structured names are).
-    pub name: String,
-    /// The value reference.
-    pub vr: u32,
-    /// Its type.
-    pub kind: Type,
-    /// `input`, `output` or `parameter`.
-    pub causality: &'static str,
-    /// `continuous`, `discrete` or `fixed`.
-    pub variability: &'static str,
-    /// The unit's name, for Reals.
-    pub unit: Option<&'static str>,
-    /// The start value (every input and parameter has one).
-    pub start: Option<f64>,
-    /// What it is.
-    pub description: String,
-}
-
-fn vector(
-    out: &mut Vec<Variable>,
-    base: &str,
-    vr: u32,
-    io: (&'static str, &'static str),
-    units: [&'static str; 3],
-    start: Option<[f64; 3]>,
-    what: &str,
-) {
-    for i in 0..3 {
-        out.push(Variable {
-            name: format!("{base}[{}]", i + 1),
-            vr: vr + i as u32,
-            kind: Type::Real,
-            causality: io.0,
-            variability: io.1,
-            unit: Some(units[i]),
-            start: start.map(|s| s[i]),
-            description: format!("{what}, component {}", i + 1),
-        });
-    }
-}
-
-fn real(name: &str, vr: u32, unit: &'static str, start: f64, what: &str) -> Variable {
-    Variable {
-        name: name.into(),
-        vr,
-        kind: Type::Real,
-        causality: "parameter",
-        variability: "fixed",
-        unit: Some(unit),
-        start: Some(start),
-        description: what.into(),
-    }
-}
 
 /// Every variable, in value-reference order.
 pub fn variables() -> Vec<Variable> {
@@ -281,27 +218,26 @@ pub fn variables() -> Vec<Variable> {
         Some([0.0; 3]),
         "nu_d(0) of the own reference model",
     );
-    let integer = |name: &str, vr, start, what: &str| Variable {
-        name: name.into(),
-        vr,
-        kind: Type::Integer,
-        causality: "parameter",
-        variability: "fixed",
-        unit: None,
-        start: Some(start),
-        description: what.into(),
-    };
     v.push(integer(
         "law",
         LAW,
         2.0,
+        (0, 2),
         "0 ISMC (24), 1 FTDO-ISMC (29)-(31), 2 FTUO-ISMC (36)-(39)",
     ));
     v.push(integer(
         "observer",
         OBSERVER_KIND,
         0.0,
+        (0, 1),
         "0 the paper's observer, 1 the uniform observer with matching gains",
+    ));
+    v.push(integer(
+        "timing",
+        TIMING,
+        0.0,
+        (0, 1),
+        "0: tau computed at a communication point is output after that step and applied over the next period (one period of delay, right under any master, libcosim's Jacobi among them); 1: tau of the inputs set at a point is output before its step (direct feedthrough, for a Gauss-Seidel master that sets, gets, then steps)",
     ));
     v.push(Variable {
         name: "own_reference".into(),
@@ -311,6 +247,7 @@ pub fn variables() -> Vec<Variable> {
         variability: "fixed",
         unit: None,
         start: Some(1.0),
+        range: None,
         description: "run the FMU's own reference model (13)-(14) under the paper's tau_d".into(),
     });
     v

@@ -13,6 +13,9 @@ from fmpy.fmi2 import FMU2Slave
 
 REPO = pathlib.Path(__file__).resolve().parents[3]
 FMU = REPO / "target" / "fmu" / "AsvFixedTimeController.fmu"
+VESSEL_FMU = REPO / "target" / "fmu" / "AsvCyberShip2.fmu"
+# The controller's `timing`: 0 one period of delay (the default), 1 direct feedthrough.
+DELAYED, FEEDTHROUGH = 0, 1
 
 
 @pytest.fixture(scope="module")
@@ -35,10 +38,13 @@ def vec(name):
     return [f"{name}[{i}]" for i in (1, 2, 3)]
 
 
-def slave(description, unzipped, name="controller", start=0.0):
-    """An instance after fmi2Instantiate and fmi2SetupExperiment(start)."""
+def slave(description, unzipped, name="controller", start=0.0, timing=None):
+    """An instance after fmi2Instantiate and fmi2SetupExperiment(start),
+    with the controller's `timing` set if given."""
     fmu = FMU2Slave(guid=description.guid, unzipDirectory=unzipped,
                     modelIdentifier=description.coSimulation.modelIdentifier, instanceName=name)
     fmu.instantiate()
     fmu.setupExperiment(startTime=start)
+    if timing is not None:
+        fmu.setInteger(vrs(description, "timing"), [timing])
     return fmu

@@ -1,4 +1,6 @@
-"""The FMU, validated and co-simulated with FMPy.
+"""The FMU with direct feedthrough (timing = 1), validated and co-simulated
+with FMPy as a Gauss-Seidel master drives it (set, get, step); the default
+timing is in test_fmu_timing.py.
 
 A Python master couples the controller FMU with a NumPy plant (the one of
 bindings/python/examples/embed_ftuo_ismc.py: eqs. (6)-(7), (10)-(12), (42)
@@ -25,7 +27,7 @@ REPO = pathlib.Path(__file__).resolve().parents[3]
 FMU = REPO / "target" / "fmu" / "AsvFixedTimeController.fmu"
 sys.path.insert(0, str(REPO / "bindings" / "python" / "examples"))
 import embed_ftuo_ismc as plant_example  # noqa: E402
-from fmu_support import description, slave, unzipped, vec, vrs  # noqa: E402,F401  (fixtures too)
+from fmu_support import FEEDTHROUGH, description, slave, unzipped, vec, vrs  # noqa: E402,F401  (fixtures too)
 
 PAPER = [0.3] + [5.0] * 6 + [4.0, 4.0, 0.1, 2.0] + [6.0] * 6 + [9.0, 7.0, 4.0, 0.3, 0.3, 0.6]
 
@@ -79,7 +81,7 @@ def test_the_model_description_has_units_causality_and_variability(description):
 
 
 def test_the_cosimulation_reproduces_the_rust_sampled_loop(description, unzipped):
-    fmu = slave(description, unzipped)
+    fmu = slave(description, unzipped, timing=FEEDTHROUGH)
     fmu.enterInitializationMode()
     fmu.exitInitializationMode()
     ys, taus, surfaces, errors = cosimulate(fmu, description, 10.0)
@@ -127,7 +129,7 @@ def test_desired_inputs_instead_of_the_own_reference_give_the_same_tau(descripti
         d = current["d"]
         fmu.setReal(desired_vrs, [*d.eta, *d.nu, *d.thrust])
 
-    fmu = slave(description, unzipped)
+    fmu = slave(description, unzipped, timing=FEEDTHROUGH)
     fmu.enterInitializationMode()
     fmu.setBoolean(vrs(description, "own_reference"), [False])
     fmu.exitInitializationMode()
@@ -142,7 +144,7 @@ def test_distinct_gains_set_as_parameters_reach_the_law(description, unzipped):
     names = (["rho", "k1", "k1_prime", "k1_double_prime", "k2", "k2_prime", "k2_double_prime",
               "xi_1", "xi_2", "alpha", "beta"] + vec("lambda_1") + vec("lambda_2")
              + vec("observer_beta") + vec("gamma"))
-    fmu = slave(description, unzipped)
+    fmu = slave(description, unzipped, timing=FEEDTHROUGH)
     fmu.enterInitializationMode()
     fmu.setReal(vrs(description, *names), numbers)
     fmu.exitInitializationMode()
@@ -153,7 +155,7 @@ def test_distinct_gains_set_as_parameters_reach_the_law(description, unzipped):
 
 
 def test_a_saved_fmu_state_restores_the_same_future(description, unzipped):
-    fmu = slave(description, unzipped)
+    fmu = slave(description, unzipped, timing=FEEDTHROUGH)
     fmu.enterInitializationMode()
     fmu.exitInitializationMode()
     cosimulate(fmu, description, 1.0)
@@ -175,7 +177,7 @@ def test_a_saved_fmu_state_restores_the_same_future(description, unzipped):
 def test_a_gain_out_of_its_domain_is_an_error_naming_it(description, unzipped, capfd):
     """The FMU logs the library's message through the master's logger
     (FMPy's prints it) and returns fmi2Error."""
-    fmu = slave(description, unzipped)
+    fmu = slave(description, unzipped, timing=FEEDTHROUGH)
     fmu.enterInitializationMode()
     fmu.setReal(vrs(description, "alpha"), [1.5])
     with pytest.raises(Exception, match=r"fmi2ExitInitializationMode failed with status 3"):
@@ -186,7 +188,7 @@ def test_a_gain_out_of_its_domain_is_an_error_naming_it(description, unzipped, c
 
 
 def test_a_step_that_is_not_one_period_is_refused(description, unzipped, capfd):
-    fmu = slave(description, unzipped)
+    fmu = slave(description, unzipped, timing=FEEDTHROUGH)
     fmu.enterInitializationMode()
     fmu.exitInitializationMode()
     with pytest.raises(Exception, match=r"fmi2DoStep failed with status 3"):
@@ -199,7 +201,7 @@ def test_the_state_machine_keeps_parameters_settable_until_initialization_ends(d
     """Outputs are refused before initialization mode; read during it they
     do not fix the parameters; a step before initialization ends, or a
     parameter set after it, is refused."""
-    fmu = slave(description, unzipped)
+    fmu = slave(description, unzipped, timing=FEEDTHROUGH)
     tau = vrs(description, *vec("tau"))
     with pytest.raises(Exception, match=r"fmi2GetReal failed with status 3"):
         fmu.getReal(tau)
@@ -222,7 +224,7 @@ def test_the_state_machine_keeps_parameters_settable_until_initialization_ends(d
 def test_a_null_buffer_is_an_error_not_a_silent_ok(description, unzipped):
     import ctypes
 
-    fmu = slave(description, unzipped)
+    fmu = slave(description, unzipped, timing=FEEDTHROUGH)
     fmu.enterInitializationMode()
     fmu.exitInitializationMode()
     lib = fmu.dll

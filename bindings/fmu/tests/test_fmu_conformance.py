@@ -11,7 +11,9 @@ periods, a max_substep that does not divide the period and a start time
 other than 0.
 
 Each case is replayed as a Gauss-Seidel master drives it (set the inputs,
-get the outputs, doStep), once with own_reference = true where the FMU's own
+get the outputs, doStep) and, with one period of delay (the corpus's
+`timing 1`, the FMU's `timing = 0`), also as a Jacobi master such as
+libcosim drives it (set, doStep, get), once with own_reference = true where the FMU's own
 reference model can produce the case's desired state, and once with
 own_reference = false, eta_d, nu_d, tau_d set as inputs. At every sample
 tau, s, eta_d_used and nu_d_used are compared with the corpus.
@@ -29,7 +31,7 @@ REPO = pathlib.Path(__file__).resolve().parents[3]
 FMU = REPO / "target" / "fmu" / "AsvFixedTimeController.fmu"
 sys.path.insert(0, str(REPO / "bindings"))
 import corpus  # noqa: E402
-from fmu_support import description, slave, unzipped, vec  # noqa: E402,F401  (fixtures too)
+from fmu_support import DELAYED, FEEDTHROUGH, description, slave, unzipped, vec  # noqa: E402,F401  (fixtures too)
 
 CASES = corpus.cases()
 CYBERSHIP2 = [23.8, 1.76, 0.046, -2.0, -10.0, 0.0, 0.0, -1.0, -0.72253, -1.32742, -5.86643,
@@ -68,11 +70,13 @@ def own_reference_fits(case: corpus.Case) -> bool:
             and ref[7] == case.one("max_substep"))
 
 
-def replay(case, description, unzipped, own_reference):
+def replay(case, description, unzipped, own_reference, order):
     by_name = {v.name: v.valueReference for v in description.modelVariables}
     vr = lambda names: [by_name[n] for n in names]  # noqa: E731
     h = case.header
-    fmu = slave(description, unzipped, name=case.name, start=case.one("start"))
+    # The corpus's timing 0 (immediate) is the FMU's feedthrough, 1 its delay.
+    timing = {0: FEEDTHROUGH, 1: DELAYED}[int(case.one("timing"))]
+    fmu = slave(description, unzipped, name=case.name, start=case.one("start"), timing=timing)
     fmu.enterInitializationMode()
     fmu.setReal(vr(["period", "max_substep"]), [case.one("period"), case.one("max_substep")])
     fmu.setReal(vr(GAINS), h["fixed_time"] + h["reaching"] + h["paper_observer"])
@@ -84,15 +88,34 @@ def replay(case, description, unzipped, own_reference):
     desired = vr(vec("eta_d") + vec("nu_d") + vec("tau_d"))
     outputs = vr(vec("tau") + vec("s") + vec("eta_d_used") + vec("nu_d_used"))
     t = case.one("start")
-    for k, s in enumerate(case.samples()):
+    samples = case.samples()
+
+    def check(k, tau_of, sampled):
+        """tau of sample `tau_of`; s and the desired state of sample `sampled`."""
+        got = np.array(fmu.getReal(outputs))
+        want_tau = samples[tau_of].tau if tau_of < len(samples) else None
+        sample = samples[sampled]
+        for name, at, want in (("tau", 0, want_tau), ("s", 3, sample.s), ("eta_d_used", 6, sample.eta_d),
+                               ("nu_d_used", 9, sample.nu_d)):
+            if want is not None:
+                assert corpus.same_bits(got[at:at + 3], want), f"{order}, sample {k}: {name} {got[at:at + 3]} != {want}"
+
+    for k, s in enumerate(samples):
         fmu.setReal(inputs, [*s.eta, *s.nu])
         if not own_reference:
             fmu.setReal(desired, [*s.eta_d, *s.nu_d, *s.tau_d])
-        got = np.array(fmu.getReal(outputs))
-        for name, at, want in (("tau", 0, s.tau), ("s", 3, s.s), ("eta_d_used", 6, s.eta_d),
-                               ("nu_d_used", 9, s.nu_d)):
-            assert corpus.same_bits(got[at:at + 3], want), f"sample {k}: {name} {got[at:at + 3]} != {want}"
-        fmu.doStep(currentCommunicationPoint=t, communicationStepSize=s.dt)
+        if order == "jacobi":
+            # Set, step, get: after doStep(t_k) the tau for the next period
+            # (sample k+1's, computed from sample k), s of sample k.
+            if k == 0:
+                check(k, 0, 0)
+            fmu.doStep(currentCommunicationPoint=t, communicationStepSize=s.dt)
+            check(k, k + 1, k)
+        else:
+            # Set, get, step: tau applied from t_k; with one period of delay
+            # s and the desired state are the last sample's.
+            check(k, k, k - 1 if timing == DELAYED and k > 0 else k)
+            fmu.doStep(currentCommunicationPoint=t, communicationStepSize=s.dt)
         t = s.time
     fmu.terminate()
     fmu.freeInstance()
@@ -101,14 +124,17 @@ def replay(case, description, unzipped, own_reference):
 
 @pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
 @pytest.mark.parametrize("own_reference", [True, False], ids=["own-reference", "desired-inputs"])
-def test_the_fmu_replays_the_case_bit_for_bit(case, own_reference, description, unzipped):
+@pytest.mark.parametrize("order", ["gauss-seidel", "jacobi"])
+def test_the_fmu_replays_the_case_bit_for_bit(case, own_reference, order, description, unzipped):
     reason = why_not(case)
     if reason:
         pytest.skip(reason)
+    if order == "jacobi" and case.one("timing") == 0:
+        pytest.skip("direct feedthrough is for a Gauss-Seidel master (a Jacobi read is refused: test_fmu_timing.py)")
     if own_reference and not own_reference_fits(case):
         pytest.skip("the FMU's own reference model runs the paper's tau_d from the start time, "
                     "with max_step = max_substep")
-    assert replay(case, description, unzipped, own_reference) == int(case.one("samples"))
+    assert replay(case, description, unzipped, own_reference, order) == int(case.one("samples"))
 
 
 def test_the_cases_the_fmu_expresses_cover_its_parameters():
@@ -119,3 +145,4 @@ def test_the_cases_the_fmu_expresses_cover_its_parameters():
     assert {c.one("max_substep") for c in fit} >= {1e-3, 3e-3}
     assert any(c.one("start") != 0 and own_reference_fits(c) for c in fit)
     assert any(c.header["fixed_time"][1] != c.header["fixed_time"][2] for c in fit)
+    assert {c.one("timing") for c in fit} == {0, 1}
