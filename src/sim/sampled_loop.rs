@@ -50,8 +50,10 @@ pub enum SampleClock {
     Multiples,
     /// t_k = (k·n)/10⁹ with n = T in whole nanoseconds: the clock of a
     /// master counting integer nanoseconds (OSP's libcosim), so that a run
-    /// under it can be reproduced to the bit. The plant is still integrated
-    /// over T from each t_k, as such a master's fixed step asks.
+    /// under it can be reproduced to the bit. Period k lasts t_{k+1} − t_k
+    /// in f64 (what such a master passes as the step size: within an ulp
+    /// or so of T), for the controller, the plant (⌈(t_{k+1} − t_k)/plant_step⌉
+    /// sub-steps) and the reference model alike.
     Nanoseconds,
 }
 
@@ -122,8 +124,13 @@ where
         SampleClock::Nanoseconds => (k as f64 * nanoseconds) / 1e9,
         _ => k as f64 * period,
     };
-    let substeps = (period / config.plant_step).ceil().max(1.0) as usize;
-    let h = period / substeps as f64;
+    // The length of period k: T, or on the nanosecond clock the difference
+    // of its ends in f64, as a master that converts its integer times
+    // passes it (0.02 s steps then differ from T in the last bits).
+    let period_of = |k: usize| match config.clock {
+        SampleClock::Nanoseconds => sample_time(k + 1) - sample_time(k),
+        _ => period,
+    };
     let mut law = SampledController::new(controller, config.plant_step)?.with_timing(config.timing);
     if let Some(l) = limits {
         law = law.with_limits(l)?;
@@ -178,7 +185,10 @@ where
         if k == samples {
             break;
         }
-        let tau = law.step(period, &y, &desired).map_err(|e| {
+        let dt = period_of(k);
+        let substeps = (dt / config.plant_step).ceil().max(1.0) as usize;
+        let h = dt / substeps as f64;
+        let tau = law.step(dt, &y, &desired).map_err(|e| {
             diverged(
                 t,
                 &x,
@@ -205,7 +215,7 @@ where
             .position(|v| !v.is_finite() || v.abs() > config.divergence_bound)
         {
             return Err(diverged(
-                t + period,
+                t + dt,
                 &x,
                 &desired,
                 format!(
@@ -214,7 +224,7 @@ where
                 ),
             ));
         }
-        desired = reference.advance(period)?;
+        desired = reference.advance(dt)?;
     }
     Ok(out)
 }

@@ -35,8 +35,14 @@ pub struct Callbacks {
 /// The log categories `modelDescription.xml` declares: errors, and the
 /// events of initialization (what was built from the parameters).
 pub const LOG_CATEGORIES: [(&str, &str); 2] = [
-    ("logStatusError", "every call that returns fmi2Error, with the reason"),
-    ("logEvents", "what fmi2ExitInitializationMode built from the parameters"),
+    (
+        "logStatusError",
+        "every call that returns fmi2Error, with the reason",
+    ),
+    (
+        "logEvents",
+        "what fmi2ExitInitializationMode built from the parameters",
+    ),
 ];
 
 /// An instance with what the master gave at instantiation.

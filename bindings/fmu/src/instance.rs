@@ -40,14 +40,14 @@ use crate::slave::{Phase, Slave};
 use crate::variable::Type;
 use crate::variables::*;
 
-/// What the controller computed for the current inputs: τ, s, the desired
-/// state used, and the controller after the period.
+/// What the controller computes from the current inputs: τ, s, the desired
+/// state used, and the measurement.
 #[derive(Clone)]
 struct Pending {
     tau: Vector3<f64>,
     s: Vector3<f64>,
     desired: Desired,
-    next: AsvController,
+    y: Measurement,
 }
 
 /// What the last `doStep` sampled, the outputs with one period of delay.
@@ -258,16 +258,11 @@ impl Instance {
             };
             let desired = self.desired(reference);
             let s = c.surface(&y, &desired);
-            let mut next = c.clone();
-            let tau = next
+            let tau = c
+                .clone()
                 .step(self.real(PERIOD), &y, &desired)
                 .map_err(|e| format!("at t = {} s: {e}", self.time))?;
-            self.pending = Some(Pending {
-                tau,
-                s,
-                desired,
-                next,
-            });
+            self.pending = Some(Pending { tau, s, desired, y });
         }
         self.pending
             .as_ref()
@@ -452,13 +447,23 @@ impl Slave for Instance {
             ));
         }
         let p = self.pending()?;
-        let (next, sampled) = (
-            p.next.clone(),
+        let (y, desired, sampled) = (
+            p.y,
+            p.desired,
             Sampled {
                 s: p.s,
                 desired: p.desired,
             },
         );
+        // The state advances over the h the master passed (a master on an
+        // integer-nanosecond clock passes T within an ulp or so): τ, read
+        // before the step with feedthrough, does not depend on it.
+        let mut next = self
+            .controller
+            .clone()
+            .ok_or("the controller is not initialized")?;
+        next.step(h, &y, &desired)
+            .map_err(|e| format!("at t = {t} s: {e}"))?;
         let mut reference = self.reference.clone();
         if let Some(r) = reference.as_mut() {
             r.advance(h).map_err(|e| e.to_string())?;

@@ -82,7 +82,10 @@ pub fn model_description(kind: Kind) -> String {
                     .range
                     .map(|(lo, hi)| format!(" min=\"{lo}\" max=\"{hi}\""))
                     .unwrap_or_default();
-                format!("<Integer{range}{}/>", v.start.map(start).unwrap_or_default())
+                format!(
+                    "<Integer{range}{}/>",
+                    v.start.map(start).unwrap_or_default()
+                )
             }
             Type::Boolean => format!("<Boolean{}/>", v.start.map(start).unwrap_or_default()),
         };

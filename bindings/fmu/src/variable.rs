@@ -100,11 +100,20 @@ pub fn guid_of(identifier: &str, table: &[Variable]) -> String {
     for v in table {
         text.push_str(&format!(
             "|{}:{}:{:?}:{}:{}:{:?}:{:?}:{:?}",
-            v.name, v.vr, v.kind, v.causality, v.variability, v.unit, v.start.map(f64::to_bits), v.range
+            v.name,
+            v.vr,
+            v.kind,
+            v.causality,
+            v.variability,
+            v.unit,
+            v.start.map(f64::to_bits),
+            v.range
         ));
     }
     let fnv = |offset: u64| {
-        text.bytes().fold(offset, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+        text.bytes().fold(offset, |h, b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+        })
     };
     let (a, b) = (fnv(0xcbf2_9ce4_8422_2325), fnv(0x6c62_272e_07bb_0142));
     format!(

@@ -64,7 +64,10 @@ impl VesselInstance {
         for v in names.iter().filter(|v| v.causality == "parameter") {
             let x = self.reals[&v.vr];
             if !x.is_finite() {
-                return Err(format!("invalid parameter `{}` = {x}: must be finite", v.name));
+                return Err(format!(
+                    "invalid parameter `{}` = {x}: must be finite",
+                    v.name
+                ));
             }
         }
         let h = self.reals[&MAX_STEP];
@@ -78,7 +81,9 @@ impl VesselInstance {
 impl Slave for VesselInstance {
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
         if !self.reals.contains_key(&vr) || (ETA..START).contains(&vr) {
-            return Err(format!("no settable Real with value reference {vr} (η, ν are outputs)"));
+            return Err(format!(
+                "no settable Real with value reference {vr} (η, ν are outputs)"
+            ));
         }
         if vr >= START {
             self.phase.parameters_settable(vr)?;
@@ -152,7 +157,9 @@ impl Slave for VesselInstance {
             );
         }
         if !(h.is_finite() && h > 0.0) {
-            return Err(format!("communicationStepSize = {h}: must be finite and > 0"));
+            return Err(format!(
+                "communicationStepSize = {h}: must be finite and > 0"
+            ));
         }
         if (t - self.time).abs() > 1e-9 * (1.0 + t.abs()) {
             return Err(format!(
@@ -161,15 +168,24 @@ impl Slave for VesselInstance {
             ));
         }
         let (tau, external) = (self.three(TAU), self.three(EXTERNAL));
-        if let Some(i) = tau.iter().chain(external.iter()).position(|v| !v.is_finite()) {
+        if let Some(i) = tau
+            .iter()
+            .chain(external.iter())
+            .position(|v| !v.is_finite())
+        {
             let name = if i < 3 { "tau" } else { "tau_ext" };
-            return Err(format!("input `{name}[{}]` is not finite at t = {t}", i % 3 + 1));
+            return Err(format!(
+                "input `{name}[{}]` is not finite at t = {t}",
+                i % 3 + 1
+            ));
         }
         let plant = Vessel::cybership2();
         let disturbance = &self.disturbance;
         let substeps = (h / self.reals[&MAX_STEP]).ceil().max(1.0);
         if substeps > 1e9 {
-            return Err(format!("communicationStepSize = {h}: more than 1e9 sub-steps of max_step"));
+            return Err(format!(
+                "communicationStepSize = {h}: more than 1e9 sub-steps of max_step"
+            ));
         }
         let dt = h / substeps;
         let mut x = self.state;
@@ -177,7 +193,11 @@ impl Slave for VesselInstance {
             let f = |s: f64, x: &State| {
                 let d = disturbance.value(s);
                 // Added only when set, so that a zero input leaves (42) to the bit.
-                let d = if external == Vector3::zeros() { d } else { d + external };
+                let d = if external == Vector3::zeros() {
+                    d
+                } else {
+                    d + external
+                };
                 let (a, b) = plant.plant_rhs(
                     &x.fixed_rows::<3>(0).into_owned(),
                     &x.fixed_rows::<3>(3).into_owned(),

@@ -34,12 +34,52 @@ pub fn variables() -> Vec<Variable> {
     let held = "thrust tau of (6)-(7), held over the communication step";
     vector(&mut v, "tau", TAU, input, FORCE, Some([0.0; 3]), held);
     let external = "external disturbance added to (42), held over the step";
-    vector(&mut v, "tau_ext", EXTERNAL, input, FORCE, Some([0.0; 3]), external);
-    vector(&mut v, "eta", ETA, output, POSE, None, "pose eta = [x, y, phi] (6)");
-    vector(&mut v, "nu", NU, output, VELOCITY, None, "velocity nu = [u, v, r] (7)");
+    vector(
+        &mut v,
+        "tau_ext",
+        EXTERNAL,
+        input,
+        FORCE,
+        Some([0.0; 3]),
+        external,
+    );
+    vector(
+        &mut v,
+        "eta",
+        ETA,
+        output,
+        POSE,
+        None,
+        "pose eta = [x, y, phi] (6)",
+    );
+    vector(
+        &mut v,
+        "nu",
+        NU,
+        output,
+        VELOCITY,
+        None,
+        "velocity nu = [u, v, r] (7)",
+    );
     let eta0 = [2.0, 1.0, PI / 2.0];
-    vector(&mut v, "eta0", START, fixed, POSE, Some(eta0), "eta at the start time");
-    vector(&mut v, "nu0", START + 3, fixed, VELOCITY, Some([0.0; 3]), "nu at the start time");
+    vector(
+        &mut v,
+        "eta0",
+        START,
+        fixed,
+        POSE,
+        Some(eta0),
+        "eta at the start time",
+    );
+    vector(
+        &mut v,
+        "nu0",
+        START + 3,
+        fixed,
+        VELOCITY,
+        Some([0.0; 3]),
+        "nu at the start time",
+    );
     v.push(real(
         "max_step",
         MAX_STEP,
@@ -49,8 +89,16 @@ pub fn variables() -> Vec<Variable> {
     ));
     let paper = [
         ("disturbance_amplitude", FORCE, [9.0, 6.0, 3.0]),
-        ("disturbance_frequency", ["rad/s"; 3], [0.1 * PI, 0.3 * PI, 0.2 * PI]),
-        ("disturbance_phase", ["rad"; 3], [-PI / 5.0, PI / 6.0, PI / 3.0]),
+        (
+            "disturbance_frequency",
+            ["rad/s"; 3],
+            [0.1 * PI, 0.3 * PI, 0.2 * PI],
+        ),
+        (
+            "disturbance_phase",
+            ["rad"; 3],
+            [-PI / 5.0, PI / 6.0, PI / 3.0],
+        ),
     ];
     for (k, (name, unit, start)) in paper.into_iter().enumerate() {
         vector(
