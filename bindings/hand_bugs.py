@@ -25,12 +25,13 @@ import sys
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
 C_SRC, PY_SRC, FW_SRC = "bindings/c/src", "bindings/python/src", "bindings/firmware/src"
+FMU_SRC = "bindings/fmu/src"
 
 
 @dataclasses.dataclass
 class Bug:
     name: str
-    binding: str  # "c", "python", "firmware"
+    binding: str  # "c", "python", "firmware", "fmu"
     file: str
     old: str
     new: str
@@ -42,6 +43,7 @@ PY_CONF = "bindings/python/tests/test_conformance.py"
 PY_OUT = "bindings/python/tests/test_outputs.py"
 PY_GIL = "bindings/python/tests/test_threads.py"
 PY_CONV = "bindings/python/tests/test_conventions.py"
+FMU_TESTS = "bindings/fmu"  # FMPy and libcosim, and cargo test -p asv-fixed-time-fmu
 
 BUGS = [
     # -- C (bindings/c/tests/conformance.c replays the corpus)
@@ -183,6 +185,88 @@ BUGS = [
         "controller: SampledController::new(law, 1e-3)?,", "controller: SampledController::new(law, 2e-2)?,"),
     Bug("firmware/replay-max-substep-2e-2", "firmware", f"{FW_SRC}/replay.rs",
         "SampledController::new(section_5_3_law()?, 1e-3)?", "SampledController::new(section_5_3_law()?, 2e-2)?"),
+    # -- the FMUs (issue 29: build_fmu.py, cargo test -p asv-fixed-time-fmu, pytest bindings/fmu)
+    Bug("fmu/law-parameter-ignored", "fmu", f"{FMU_SRC}/instance.rs",
+        "law: u32::try_from(self.law)", "law: u32::try_from(2_i32)"),
+    Bug("fmu/observer-1-is-the-papers", "fmu", f"{FMU_SRC}/instance.rs",
+        "1 => (\n                ASV_OBSERVER_UNIFORM,", "1 => (\n                ASV_OBSERVER_PAPER,"),
+    Bug("fmu/law-stepped-by-0.02", "fmu", f"{FMU_SRC}/instance.rs",
+        "next.step(h, &y, &desired)", "next.step(0.02, &y, &desired)"),
+    Bug("fmu/law-stepped-by-the-period-not-h", "fmu", f"{FMU_SRC}/instance.rs",
+        "next.step(h, &y, &desired)", "next.step(self.real(PERIOD), &y, &desired)"),
+    Bug("fmu/max-substep-hard-coded", "fmu", f"{FMU_SRC}/instance.rs",
+        "max_substep: self.real(MAX_SUBSTEP),", "max_substep: 1e-3,"),
+    Bug("fmu/start-time-not-the-reference-models", "fmu", f"{FMU_SRC}/instance.rs",
+        "t0: self.time,", "t0: 0.0,"),
+    Bug("fmu/nu-d-used-is-eta-d", "fmu", f"{FMU_SRC}/instance.rs",
+        "_ if vr < NU_D_USED + 3 => desired.nu()[i - 9],", "_ if vr < NU_D_USED + 3 => desired.eta()[i - 9],"),
+    Bug("fmu/communication-point-unchecked", "fmu", f"{FMU_SRC}/instance.rs",
+        "if (t - self.time).abs() > 1e-9 * (1.0 + t.abs()) {", "if false && (t - self.time).abs() > 1.0 {"),
+    Bug("fmu/step-tolerance-2-percent", "fmu", f"{FMU_SRC}/instance.rs",
+        "if (h - period).abs() > 1e-9 * period {", "if (h - period).abs() > 2e-2 * period {"),
+    Bug("fmu/whole-periods-refused-without-the-reason", "fmu", f"{FMU_SRC}/instance.rs",
+        "let why = if whole >= 2.0", "let why = if whole >= 2e9"),
+    Bug("fmu/reset-does-nothing", "fmu", f"{FMU_SRC}/fmi2.rs",
+        "component.model = Model::new(component.model.kind());", "let _ = Model::new(component.model.kind());"),
+    Bug("fmu/set-state-keeps-the-time", "fmu", f"{FMU_SRC}/fmi2.rs",
+        "component.model = saved.clone();",
+        "let keep = match &component.model { Model::Controller(i) => Some(i.time), _ => None }; "
+        "component.model = saved.clone(); "
+        "if let (Model::Controller(i), Some(t)) = (&mut component.model, keep) { i.time = t; }"),
+    Bug("fmu/get-state-over-an-existing-one-ignored", "fmu", f"{FMU_SRC}/fmi2.rs",
+        "*(*out as *mut Model) = now;", "let _ = now;"),
+    Bug("fmu/set-integer-keeps-a-stale-tau", "fmu", f"{FMU_SRC}/instance.rs",
+        "            TIMING => self.timing = value,\n            _ => return Err(format!(\"no Integer with value reference {vr}\")),\n        }\n        self.pending = None;",
+        "            TIMING => self.timing = value,\n            _ => return Err(format!(\"no Integer with value reference {vr}\")),\n        }"),
+    Bug("fmu/set-boolean-keeps-a-stale-tau", "fmu", f"{FMU_SRC}/instance.rs",
+        "self.own_reference = value;\n        self.pending = None;", "self.own_reference = value;"),
+    Bug("fmu/timing-values-swapped", "fmu", f"{FMU_SRC}/instance.rs",
+        "0 => Ok(Timing::OnePeriodDelay),\n            1 => Ok(Timing::Immediate),",
+        "0 => Ok(Timing::Immediate),\n            1 => Ok(Timing::OnePeriodDelay),"),
+    Bug("fmu/controller-built-without-the-timing", "fmu", f"{FMU_SRC}/instance.rs",
+        ".with_timing(self.timing()?);", ".with_timing(Timing::Immediate);"),
+    Bug("fmu/stale-feedthrough-read-allowed", "fmu", f"{FMU_SRC}/instance.rs",
+        "if !delayed && !self.inputs_fresh && matches!(self.phase, Phase::StepMode) {",
+        "if false && !delayed && !self.inputs_fresh {"),
+    Bug("fmu/setup-in-any-phase", "fmu", f"{FMU_SRC}/slave.rs",
+        "        if self != Phase::Instantiated {\n            return Err(format!(\n                \"fmi2SetupExperiment",
+        "        if false {\n            return Err(format!(\n                \"fmi2SetupExperiment"),
+    Bug("fmu/setup-accepts-nan", "fmu", f"{FMU_SRC}/slave.rs",
+        "if !start.is_finite() {", "if start.is_infinite() {"),
+    Bug("fmu/outputs-refused-after-terminate", "fmu", f"{FMU_SRC}/instance.rs",
+        "                Phase::StepMode | Phase::Terminated => match self.controller.as_ref() {",
+        "                Phase::Terminated => return Err(\"terminated\".into()),\n"
+        "                Phase::StepMode => match self.controller.as_ref() {"),
+    Bug("fmu/logging-on-ignored", "fmu", f"{FMU_SRC}/fmi2.rs",
+        "log_events: logging_on != 0,", "log_events: true,"),
+    Bug("fmu/unknown-log-category-accepted", "fmu", f"{FMU_SRC}/fmi2.rs",
+        "if !LOG_CATEGORIES.iter().any(|(c, _)| *c == name) {", "if false {"),
+    Bug("fmu/guid-ignores-the-table", "fmu", f"{FMU_SRC}/variable.rs",
+        "    for v in table {", "    for v in &table[..0] {"),
+    Bug("fmu/integer-range-not-written", "fmu", f"{FMU_SRC}/model_description.rs",
+        '.map(|(lo, hi)| format!(" min=\\"{lo}\\" max=\\"{hi}\\""))', ".map(|_| String::new())"),
+    Bug("fmu/exports-the-c-abi", "fmu", "bindings/fmu/Cargo.toml",
+        'asv-fixed-time-c = { path = "../c", default-features = false }', 'asv-fixed-time-c = { path = "../c" }'),
+    Bug("fmu/vessel-disturbance-ignored", "fmu", f"{FMU_SRC}/vessel.rs",
+        "let d = disturbance.value(s);", "let d = disturbance.value(s) * 0.0;"),
+    Bug("fmu/vessel-external-input-ignored", "fmu", f"{FMU_SRC}/vessel.rs",
+        "} else {\n                    d + external\n                };", "} else {\n                    d\n                };"),
+    Bug("fmu/vessel-max-step-hard-coded", "fmu", f"{FMU_SRC}/vessel.rs",
+        "(h / self.reals[&MAX_STEP]).ceil()", "(h / 1e-3).ceil()"),
+    Bug("fmu/vessel-sub-step-time-frozen", "fmu", f"{FMU_SRC}/vessel.rs",
+        "x = rk4_step(f, t + j as f64 * dt, &x, dt);", "x = rk4_step(f, t, &x, dt);"),
+    Bug("fmu/vessel-phase-from-the-frequency", "fmu", f"{FMU_SRC}/vessel.rs",
+        "self.three(DISTURBANCE + 6),", "self.three(DISTURBANCE + 3),"),
+    Bug("fmu/vessel-nu0-from-eta0", "fmu", f"{FMU_SRC}/vessel.rs",
+        "(self.three(START), self.three(START + 3))", "(self.three(START), self.three(START))"),
+    # The Rust reference of the libcosim run (the root crate, through the Python package).
+    Bug("python/nanosecond-clock-period-is-t", "python", "src/sim/sampled_loop.rs",
+        "SampleClock::Nanoseconds => sample_time(k + 1) - sample_time(k),",
+        "SampleClock::Nanoseconds => period,", tests="bindings/fmu/tests/test_libcosim.py"),
+    Bug("python/run-sampled-timing-ignored", "python", f"{PY_SRC}/scenario.rs",
+        "timing: crate::sampled::timing_of(timing)?,",
+        "timing: { crate::sampled::timing_of(timing)?; asv_fixed_time::control::Timing::Immediate },",
+        tests="bindings/fmu/tests/test_libcosim.py"),
 ]
 
 
@@ -251,6 +335,22 @@ def firmware_caught() -> tuple[bool, str]:
     return check.returncode != 0, check.stdout.strip().splitlines()[-1][:160]
 
 
+def fmu_caught() -> tuple[bool, str]:
+    """Both FMUs rebuilt, the crate's unit tests, then every FMU test
+    (FMPy, libcosim): caught if any fails."""
+    build = run(sys.executable, "bindings/fmu/build_fmu.py")
+    if build.returncode:
+        return False, "STALE: the bug does not build"
+    unit = run("cargo", "test", "-q", "-p", "asv-fixed-time-fmu")
+    if unit.returncode:
+        failed = [l for l in unit.stdout.splitlines() if "FAILED" in l or "panicked" in l]
+        return True, (failed[0] if failed else "cargo test -p asv-fixed-time-fmu failed")[:160]
+    done = run(sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", FMU_TESTS)
+    failed = [l for l in done.stdout.splitlines() if l.startswith("FAILED")]
+    last = (done.stdout.strip().splitlines() or ["no output"])[-1]
+    return bool(failed), (failed[0] if failed else last)[:160]
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--only", default="", help="run the bugs whose name starts with this")
@@ -273,6 +373,8 @@ def main() -> int:
         probe = Bug("baseline", binding, "", "", "", tests=tests)
         if binding == "c":
             failed, why = c_caught()
+        elif binding == "fmu":
+            failed, why = fmu_caught()
         elif binding == "firmware":
             failed, why = firmware_caught()
         else:
@@ -290,6 +392,8 @@ def main() -> int:
         try:
             if bug.binding == "c":
                 caught, why = c_caught()
+            elif bug.binding == "fmu":
+                caught, why = fmu_caught()
             elif bug.binding == "firmware":
                 caught, why = firmware_caught()
             else:
@@ -303,6 +407,8 @@ def main() -> int:
         c_caught()
     if any(b.binding == "firmware" for b in bugs):
         firmware_caught()
+    if any(b.binding == "fmu" for b in bugs):
+        fmu_caught()
     print(f"{len(bugs) - missed} of {len(bugs)} caught")
     return 1 if missed else 0
 

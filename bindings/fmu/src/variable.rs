@@ -125,3 +125,44 @@ pub fn guid_of(identifier: &str, table: &[Variable]) -> String {
         b & 0xffff_ffff_ffff
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::slave::Kind;
+
+    /// Any change to a variable's table entry changes the GUID (a GUID that
+    /// ignored the table, or a field of it, fails), and the two models differ.
+    #[test]
+    fn the_guid_follows_every_field_of_the_table() {
+        let table = Kind::Controller.variables();
+        let guid = guid_of("AsvFixedTimeController", &table);
+        assert_eq!(guid, Kind::Controller.guid());
+        assert_ne!(guid, Kind::Vessel.guid());
+        assert_eq!(guid.len(), 38);
+        let changes: [fn(&mut Variable); 7] = [
+            |v| v.name.push('x'),
+            |v| v.vr += 1000,
+            |v| v.causality = "local",
+            |v| v.variability = "tunable",
+            |v| v.unit = Some("kg"),
+            |v| v.start = v.start.map(|s| s + 1.0).or(Some(1.0)),
+            |v| v.range = Some((0, 9)),
+        ];
+        for (k, change) in changes.iter().enumerate() {
+            for at in [0, table.len() / 2, table.len() - 1] {
+                let mut t = table.clone();
+                change(&mut t[at]);
+                assert_ne!(
+                    guid_of("AsvFixedTimeController", &t),
+                    guid,
+                    "change {k} at {at}"
+                );
+            }
+        }
+        let mut t = table.clone();
+        t.pop();
+        assert_ne!(guid_of("AsvFixedTimeController", &t), guid);
+        assert_ne!(guid_of("Other", &table), guid);
+    }
+}
