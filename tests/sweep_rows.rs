@@ -275,3 +275,48 @@ fn model_error_rows_name_pose_velocity_and_the_assumption_apart() {
         "settle_max_eta_sigma_1e-3,surface_time,peak_tau,chattering_ratio,bound,bound_held,diverged_at,settle_eta_1e-3,settle_sigma_1e-3,assumption_rate_over_beta"
     ));
 }
+
+/// The delay dimension of the sampling study: a delayed point is run with
+/// one period of delay (its row equals the library's sampled loop with
+/// `Timing::OnePeriodDelay`, and differs from the undelayed one), its
+/// input column says so, and a delay of 2 is refused naming `delays[1]`.
+#[test]
+fn the_sampling_study_runs_a_delayed_point_with_one_period_of_delay() {
+    use asv_fixed_time::control::Timing;
+    use asv_fixed_time::sim::{SampleClock, SampledConfig};
+    let text = "study = \"sampling-and-limits\"\nrates = [50.0]\nlimits = []\nunlimited = true\nhorizon = 2.0\nlaws = [\"ftuo-ismc\"]\ndelays = [0, 1]\n";
+    let study = Study::from_toml(text).unwrap();
+    assert_eq!(study.input_names().last(), Some(&"delay_periods"));
+    let rows: Vec<Row> = (0..2)
+        .map(|i| asv_fixed_time::sweep::run_study_point(&study, i).unwrap())
+        .collect();
+    assert_eq!((rows[0].inputs[4], rows[1].inputs[4]), (0.0, 1.0));
+    let sc = asv_fixed_time::scenario::Scenario::preset("ftuo-ismc").unwrap();
+    let chattering = |timing| {
+        let trace = sc
+            .run_sampled(
+                None,
+                &SampledConfig {
+                    rate: 50.0,
+                    plant_step: sc.sim.step,
+                    horizon: 2.0,
+                    divergence_bound: 1e6,
+                    timing,
+                    clock: SampleClock::Multiples,
+                },
+            )
+            .unwrap();
+        asv_fixed_time::sim::tau_columns(&trace)
+            .iter()
+            .map(|c| asv_fixed_time::report::measurement::chattering_ratio(c, 0.02, 2.0))
+            .fold(0.0, f64::max)
+    };
+    // The delay shifts τ by a period (the same peak) and changes the rest.
+    assert_eq!(rows[1].chattering_ratio, chattering(Timing::OnePeriodDelay));
+    assert_eq!(rows[0].chattering_ratio, chattering(Timing::Immediate));
+    assert_ne!(rows[0].chattering_ratio, rows[1].chattering_ratio);
+    assert_eq!(rows[0].peak_tau, rows[1].peak_tau);
+    let bad = text.replace("delays = [0, 1]", "delays = [0, 2]");
+    let e = Study::from_toml(&bad).unwrap_err().to_string();
+    assert!(e.contains("delays[1]") && e.contains("line 7"), "{e}");
+}

@@ -7,6 +7,7 @@
 //! | `initial-conditions` | η(0) − η_d(0), ν(0), ν_d(0) in a box, φ_d(0) | cases 1 and 2 of Section 5 generalised: the distribution of settling times of each law |
 //! | `model-error` | the plant's inertia and damping, scaled by random factors in ±spread | the title's model uncertainty: where FTDO-ISMC and FTUO-ISMC still track, where they diverge |
 //! | `sampling-and-limits` | sampling rate 10 … 1000 Hz, per-axis thrust limits | what a real loop does to each law: settling, peak demand, chattering |
+//! | `computational-delay` (a `sampling-and-limits` file) | sampling rate 20 … 200 Hz, one period of delay or none | what a Jacobi master's delay costs: settling, band, the rate where tracking is lost |
 //! | `step-size` | the RK4 step h = h₀/2^k | the observed order of the closed loop (mean log₂ ratio of successive differences), with and without the sign() observers |
 //!
 //! A study is a TOML file (or a preset, [`Study::preset`]); parsing refuses
@@ -112,7 +113,8 @@ pub enum StudyError {
 }
 
 /// The preset names of [`Study::preset`].
-pub const PRESETS: [&str; 5] = [
+pub const PRESETS: [&str; 6] = [
+    "computational-delay",
     "fixed-time",
     "initial-conditions",
     "model-error",

@@ -50,6 +50,8 @@ pub enum How {
         rate: f64,
         /// Per-axis magnitude limits.
         limit: Option<[f64; 3]>,
+        /// One period of computational delay.
+        delayed: bool,
     },
     /// The continuous-time closed loop at `step` and at `step`/2.
     StepHalving {

@@ -55,7 +55,12 @@ pub(super) fn run_point(
 ) -> Result<Row, SimulationError> {
     let extras = kind.extra_names().len();
     let built = p.scenario.build()?;
-    if let How::Sampled { rate, limit } = p.how {
+    if let How::Sampled {
+        rate,
+        limit,
+        delayed,
+    } = p.how
+    {
         let limits = limit
             .map(crate::control::ActuatorLimits::magnitude)
             .transpose()?;
@@ -64,7 +69,11 @@ pub(super) fn run_point(
             plant_step: p.scenario.sim.step,
             horizon: p.horizon,
             divergence_bound: 1e6,
-            timing: crate::control::Timing::Immediate,
+            timing: if delayed {
+                crate::control::Timing::OnePeriodDelay
+            } else {
+                crate::control::Timing::Immediate
+            },
             clock: crate::sim::SampleClock::Multiples,
         };
         let mut row = empty_row(index, p, 1.0 / rate, bound, extras);

@@ -14,6 +14,7 @@ impl Study {
     /// A preset study by name (the files in `studies/`).
     pub fn preset(name: &str) -> Option<Study> {
         let text = match name {
+            "computational-delay" => include_str!("../../studies/computational-delay.toml"),
             "fixed-time" => include_str!("../../studies/fixed-time.toml"),
             "initial-conditions" => include_str!("../../studies/initial-conditions.toml"),
             "model-error" => include_str!("../../studies/model-error.toml"),
@@ -21,7 +22,7 @@ impl Study {
             "step-size" => include_str!("../../studies/step-size.toml"),
             _ => return None,
         };
-        // Cannot fail: the five files are compiled in, and
+        // Cannot fail: the six files are compiled in, and
         // tests/cli.rs and tests/sweep.rs parse and run every preset.
         Some(Study::from_toml(text).expect("the preset study files are valid"))
     }

@@ -151,8 +151,9 @@ def test_a_parameter_changed_in_initialization_mode_is_the_one_the_run_uses(name
         return f
 
     def taus(f):
+        got = [f.getReal(vrs(description, *vec("tau")))]  # in initialization mode, after the change
         f.exitInitializationMode()
-        got = [f.getReal(vrs(description, *vec("tau")))]  # the inputs of initialization
+        got.append(f.getReal(vrs(description, *vec("tau"))))  # the inputs of initialization
         got += list(run(f, description, 10))
         f.freeInstance()
         return np.array(got)
@@ -185,14 +186,19 @@ def test_setup_experiment_only_after_instantiation_and_with_a_finite_start(descr
 
 @pytest.mark.parametrize("timing", [FEEDTHROUGH, DELAYED])
 def test_outputs_are_readable_after_terminate(timing, description, unzipped):
+    """Read after fmi2Terminate (nothing read before it, so nothing cached)
+    they equal what the same instance restored to before the termination
+    gives."""
     fmu = started(description, unzipped, timing=timing)
     run(fmu, description, 5)
     outputs = vrs(description, *vec("tau"), *vec("s"), *vec("eta_d_used"), *vec("nu_d_used"))
-    if timing == FEEDTHROUGH:
-        fmu.setReal(vrs(description, *vec("eta"), *vec("nu")), Y)
-    before = fmu.getReal(outputs)
+    fmu.setReal(vrs(description, *vec("eta"), *vec("nu")), Y)
+    saved = fmu.getFMUstate()
     fmu.terminate()
-    assert fmu.getReal(outputs) == before
+    after = fmu.getReal(outputs)
+    fmu.setFMUstate(saved)
+    assert fmu.getReal(outputs) == after
+    fmu.freeFMUstate(saved)
     fmu.freeInstance()
 
 

@@ -1,5 +1,7 @@
 //! The `sampling-and-limits` study: what a real loop does to each law, a
-//! sampling rate and a per-axis thrust limit.
+//! sampling rate, a per-axis thrust limit and one period of computational
+//! delay (the τ computed at a sample applied over the next period, as under
+//! a Jacobi co-simulation master such as OSP's libcosim).
 
 use serde::{Deserialize, Serialize};
 
@@ -14,7 +16,8 @@ use super::{FigurePoint, StudyKind};
 
 /// Each law sampled at each rate, without limits (if `unlimited`) and
 /// under each per-axis magnitude limit on τ (with conditional integration
-/// of z), from the law's Section 5 initial state.
+/// of z), with each computational delay of `delays`, from the law's
+/// Section 5 initial state.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SamplingAndLimitsStudy {
@@ -28,6 +31,14 @@ pub struct SamplingAndLimitsStudy {
     pub horizon: f64,
     /// The laws, by preset name.
     pub laws: Vec<Preset>,
+    /// Computational delays in sampling periods: 0 (τ applied over its own
+    /// period) and/or 1 (over the next one). Default `[0]`.
+    #[serde(default = "no_delay")]
+    pub delays: Vec<u32>,
+}
+
+fn no_delay() -> Vec<u32> {
+    vec![0]
 }
 
 impl StudyKind for SamplingAndLimitsStudy {
@@ -58,6 +69,18 @@ impl StudyKind for SamplingAndLimitsStudy {
                 ));
             }
         }
+        if self.delays.is_empty() {
+            return Err(rule("delays", 0.0, "must name at least one delay (0 or 1)"));
+        }
+        for (i, d) in self.delays.iter().enumerate() {
+            if *d > 1 {
+                return Err(ParameterError::rule(
+                    Field::at("delays", i),
+                    f64::from(*d),
+                    "must be 0 or 1 sampling period",
+                ));
+            }
+        }
         if self.limits.is_empty() && !self.unlimited {
             return Err(rule(
                 "unlimited",
@@ -85,18 +108,24 @@ impl StudyKind for SamplingAndLimitsStudy {
         let mut out = Vec::new();
         for name in &self.laws {
             let sc = Scenario::of(*name);
-            for &rate in &self.rates {
-                for &limit in &cases {
-                    let l = limit.unwrap_or([f64::INFINITY; 3]);
-                    out.push(Point {
-                        law: name.name().to_string(),
-                        terms: Lemma1Terms::FixedTime,
-                        inputs: vec![rate, l[0], l[1], l[2]],
-                        scenario: sc.clone(),
-                        horizon: self.horizon,
-                        scale: 1.0,
-                        how: How::Sampled { rate, limit },
-                    });
+            for &delay in &self.delays {
+                for &rate in &self.rates {
+                    for &limit in &cases {
+                        let l = limit.unwrap_or([f64::INFINITY; 3]);
+                        out.push(Point {
+                            law: name.name().to_string(),
+                            terms: Lemma1Terms::FixedTime,
+                            inputs: vec![rate, l[0], l[1], l[2], f64::from(delay)],
+                            scenario: sc.clone(),
+                            horizon: self.horizon,
+                            scale: 1.0,
+                            how: How::Sampled {
+                                rate,
+                                limit,
+                                delayed: delay == 1,
+                            },
+                        });
+                    }
                 }
             }
         }
@@ -104,7 +133,13 @@ impl StudyKind for SamplingAndLimitsStudy {
     }
 
     fn input_names(&self) -> &'static [&'static str] {
-        &["rate", "limit_surge", "limit_sway", "limit_yaw"]
+        &[
+            "rate",
+            "limit_surge",
+            "limit_sway",
+            "limit_yaw",
+            "delay_periods",
+        ]
     }
 
     fn extra_names(&self) -> &'static [&'static str] {
@@ -128,6 +163,16 @@ impl StudyKind for SamplingAndLimitsStudy {
             )
         } else {
             row.law.clone()
+        };
+        // A delayed line after every undelayed case of its law.
+        let delayed = row.inputs.get(4).is_some_and(|d| *d > 0.0);
+        let (key, case) = if delayed {
+            (
+                format!("{key}, one period of delay"),
+                case + self.limits.len() + 2,
+            )
+        } else {
+            (key, case)
         };
         FigurePoint {
             key,
