@@ -379,22 +379,18 @@ impl Slave for Instance {
         Ok(self.own_reference)
     }
 
-    fn setup(&mut self, start: f64) -> Result<(), String> {
-        self.phase.check_setup(start)?;
-        self.time = start;
-        Ok(())
+    fn phase_mut(&mut self) -> &mut Phase {
+        &mut self.phase
     }
 
-    fn enter_initialization(&mut self) -> Result<(), String> {
-        self.phase.enter_initialization()
+    fn time_mut(&mut self) -> &mut f64 {
+        &mut self.time
     }
 
     /// Builds the controller and the reference model from the parameters;
     /// an error names the parameter.
     fn initialize(&mut self) -> Result<String, String> {
-        if self.phase != Phase::Initialization {
-            return Err("fmi2ExitInitializationMode is allowed only in initialization mode".into());
-        }
+        self.phase.check_exit_initialization()?;
         let (controller, reference) = self.build()?;
         self.controller = Some(controller);
         self.reference = reference;
@@ -414,18 +410,10 @@ impl Slave for Instance {
         ))
     }
 
-    fn terminate(&mut self) -> Result<(), String> {
-        self.phase.terminate()
-    }
-
     /// doStep(t, h): h must be one period; the law's state advances with
     /// the τ the plant receives over it, the reference model by h.
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
-        if self.phase != Phase::StepMode {
-            return Err(
-                "fmi2DoStep is allowed only in step mode (after fmi2ExitInitializationMode)".into(),
-            );
-        }
+        self.phase.check_step(t, self.time)?;
         let period = self.real(PERIOD);
         if (h - period).abs() > 1e-9 * period {
             let whole = (h / period).round();
@@ -438,12 +426,6 @@ impl Slave for Instance {
             };
             return Err(format!(
                 "communicationStepSize = {h}: must equal the parameter period = {period} (a sampled controller){why}"
-            ));
-        }
-        if (t - self.time).abs() > 1e-9 * (1.0 + t.abs()) {
-            return Err(format!(
-                "currentCommunicationPoint = {t}: the FMU is at t = {}",
-                self.time
             ));
         }
         let p = self.pending()?;

@@ -56,6 +56,29 @@ impl Phase {
         Ok(())
     }
 
+    /// fmi2ExitInitializationMode's precondition.
+    pub fn check_exit_initialization(self) -> Result<(), String> {
+        if self != Phase::Initialization {
+            return Err("fmi2ExitInitializationMode is allowed only in initialization mode".into());
+        }
+        Ok(())
+    }
+
+    /// fmi2DoStep's precondition, and that the master is at the FMU's time.
+    pub fn check_step(self, t: f64, now: f64) -> Result<(), String> {
+        if self != Phase::StepMode {
+            return Err(
+                "fmi2DoStep is allowed only in step mode (after fmi2ExitInitializationMode)".into(),
+            );
+        }
+        if (t - now).abs() > 1e-9 * (1.0 + t.abs()) {
+            return Err(format!(
+                "currentCommunicationPoint = {t}: the FMU is at t = {now}"
+            ));
+        }
+        Ok(())
+    }
+
     /// Whether a parameter may be set now (before initialization ends).
     pub fn parameters_settable(self, vr: u32) -> Result<(), String> {
         match self {
@@ -70,6 +93,10 @@ impl Phase {
 /// What the FMI functions ask of a model instance. Every error is a
 /// message the master's logger receives with fmi2Error.
 pub trait Slave {
+    /// Where the instance is in the state machine.
+    fn phase_mut(&mut self) -> &mut Phase;
+    /// The instance's time (the current communication point).
+    fn time_mut(&mut self) -> &mut f64;
     /// fmi2SetReal of one variable.
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String>;
     /// fmi2GetReal of one variable.
@@ -91,14 +118,22 @@ pub trait Slave {
         Err(format!("no Boolean with value reference {vr}"))
     }
     /// fmi2SetupExperiment: the start time.
-    fn setup(&mut self, start: f64) -> Result<(), String>;
+    fn setup(&mut self, start: f64) -> Result<(), String> {
+        self.phase_mut().check_setup(start)?;
+        *self.time_mut() = start;
+        Ok(())
+    }
     /// fmi2EnterInitializationMode.
-    fn enter_initialization(&mut self) -> Result<(), String>;
+    fn enter_initialization(&mut self) -> Result<(), String> {
+        self.phase_mut().enter_initialization()
+    }
     /// fmi2ExitInitializationMode: builds the model from its parameters;
     /// returns a line for the `logEvents` category.
     fn initialize(&mut self) -> Result<String, String>;
     /// fmi2Terminate.
-    fn terminate(&mut self) -> Result<(), String>;
+    fn terminate(&mut self) -> Result<(), String> {
+        self.phase_mut().terminate()
+    }
     /// fmi2DoStep(t, h).
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String>;
 }

@@ -108,20 +108,16 @@ impl Slave for VesselInstance {
             .ok_or_else(|| format!("no Real with value reference {vr}"))
     }
 
-    fn setup(&mut self, start: f64) -> Result<(), String> {
-        self.phase.check_setup(start)?;
-        self.time = start;
-        Ok(())
+    fn phase_mut(&mut self) -> &mut Phase {
+        &mut self.phase
     }
 
-    fn enter_initialization(&mut self) -> Result<(), String> {
-        self.phase.enter_initialization()
+    fn time_mut(&mut self) -> &mut f64 {
+        &mut self.time
     }
 
     fn initialize(&mut self) -> Result<String, String> {
-        if self.phase != Phase::Initialization {
-            return Err("fmi2ExitInitializationMode is allowed only in initialization mode".into());
-        }
+        self.phase.check_exit_initialization()?;
         self.check_parameters()?;
         let (a, w, p) = (
             self.three(DISTURBANCE),
@@ -145,26 +141,12 @@ impl Slave for VesselInstance {
         ))
     }
 
-    fn terminate(&mut self) -> Result<(), String> {
-        self.phase.terminate()
-    }
-
     /// The plant over [t, t + h) with τ and the external disturbance held.
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
-        if self.phase != Phase::StepMode {
-            return Err(
-                "fmi2DoStep is allowed only in step mode (after fmi2ExitInitializationMode)".into(),
-            );
-        }
+        self.phase.check_step(t, self.time)?;
         if !(h.is_finite() && h > 0.0) {
             return Err(format!(
                 "communicationStepSize = {h}: must be finite and > 0"
-            ));
-        }
-        if (t - self.time).abs() > 1e-9 * (1.0 + t.abs()) {
-            return Err(format!(
-                "currentCommunicationPoint = {t}: the FMU is at t = {}",
-                self.time
             ));
         }
         let (tau, external) = (self.three(TAU), self.three(EXTERNAL));
