@@ -95,9 +95,9 @@ def test_the_osp_system_equals_the_rust_loop_with_one_period_of_delay_bit_for_bi
     assert np.array_equal(rust["plant"][1:], plant)
     assert np.array_equal(rust["tau"][1:], taus[:-1])
     assert np.array_equal(rust["tau"][0], np.zeros(3))
-    # The tracking it reaches (stated in docs/embedding.md): |eta_e| 1.0e-2
-    # at 4 s and 6.7e-3 at 10 s, against 5.5e-4 and 3.9e-4 without the
-    # delay (the same law in a set-get-step loop).
+    # The tracking it reaches (stated in docs/fmu.md): |eta_e| 1.03e-2 at
+    # 4 s and 7.3e-3 at 10 s, against 5.2e-4 and 8.3e-4 without the delay
+    # (the same law in a set-get-step loop on the same clock).
     e = eta_error(rust["t"], rust["plant"])
     assert 5e-3 < e[200] < 2e-2 and 3e-3 < e[500] < 1.5e-2
     immediate = asv.Scenario.preset("ftuo-ismc").run_sampled(50.0, horizon=10.0, clock="nanoseconds")
