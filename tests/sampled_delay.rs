@@ -274,9 +274,44 @@ fn the_nanosecond_clock_gives_a_masters_integer_nanosecond_times() {
     assert_ne!(ns.plant, k_t.plant);
     assert_eq!(ns.plant[0], k_t.plant[0]);
     assert_eq!(ns.plant.len(), ns.t.len());
+    // 13 ms: 1/(1/0.013) is an ulp above 0.013, still 13 000 000 ns.
+    let t13 = sc
+        .run_sampled(None, &config(1.0 / 0.013, SampleClock::Nanoseconds))
+        .unwrap()
+        .t;
+    for (k, t) in t13.iter().enumerate() {
+        assert_eq!(*t, (k as f64 * 1.3e7) / 1e9, "sample {k}");
+    }
     let err = sc
         .run_sampled(None, &config(3e4, SampleClock::Nanoseconds))
         .unwrap_err()
         .to_string();
     assert!(err.contains("rate") && err.contains("nanoseconds"), "{err}");
+}
+
+/// Switched to one period of delay after steps, the next step applies the τ
+/// the last one returned (a delayed loop holds its output), not zero;
+/// switched back, it applies its own τ at once. Catches a switch that
+/// keeps a stale pending τ or restarts the delay from zero.
+#[test]
+fn switching_timing_mid_run_holds_the_last_tau_over_the_next_period() {
+    let mut now = SampledController::new(law(), 1e-3).unwrap();
+    for k in 0..5 {
+        let (y, yd) = sample(k);
+        now.step(DT, &y, &yd).unwrap();
+    }
+    let last = now.held_thrust();
+    let mut twin = now.clone();
+    let mut late = now.with_timing(Timing::OnePeriodDelay);
+    let (y, yd) = sample(5);
+    assert_eq!(late.step(DT, &y, &yd).unwrap(), last);
+    let computed = twin.step(DT, &y, &yd).unwrap();
+    assert_eq!(late.progress().pending, computed);
+    let mut back = late.with_timing(Timing::Immediate);
+    assert_eq!(back.progress().pending, Vector3::zeros());
+    let (y, yd) = sample(6);
+    let own = back
+        .controller()
+        .output(back.time(), back.state().unwrap(), &y, &yd);
+    assert_eq!(back.step(DT, &y, &yd).unwrap(), own);
 }

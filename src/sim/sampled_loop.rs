@@ -109,14 +109,14 @@ where
         )
         .into());
     }
+    // 1/rate to within a few ulps (1/(1/0.013) is 0.013 plus an ulp).
     let nanoseconds = (period * 1e9).round();
-    if config.clock == SampleClock::Nanoseconds
-        && (nanoseconds < 1.0 || nanoseconds / 1e9 != period)
-    {
+    let whole = (nanoseconds / 1e9 - period).abs() <= 4.0 * f64::EPSILON * period;
+    if config.clock == SampleClock::Nanoseconds && (nanoseconds < 1.0 || !whole) {
         return Err(ParameterError::rule(
             "rate",
             config.rate,
-            "with the nanosecond clock, 1/rate must be a whole number of nanoseconds",
+            "with the nanosecond clock, 1/rate must be a whole number of nanoseconds (to a few ulps)",
         )
         .into());
     }

@@ -298,8 +298,9 @@ AsvStatus asv_controller_set_limits(AsvController *controller, const AsvActuator
 // Sets when a computed τ is applied: [`ASV_TIMING_IMMEDIATE`] (the
 // default) or [`ASV_TIMING_ONE_PERIOD_DELAY`] (each step returns the τ
 // computed at the previous one, zero at the first: the loop of a Jacobi
-// co-simulation master). Call it before the first step; any other value is
-// `ASV_INVALID_KIND` and leaves the controller as it was.
+// co-simulation master). Set after steps, the delay applies the τ the last
+// step returned over the next period. Any other value is `ASV_INVALID_KIND`
+// and leaves the controller as it was.
 //
 // # Safety
 // `controller` from [`asv_controller_new`].

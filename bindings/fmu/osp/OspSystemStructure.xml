@@ -23,7 +23,7 @@
       <InitialValues>
         <InitialValue variable="law"><Integer value="2"/></InitialValue>
         <InitialValue variable="observer"><Integer value="0"/></InitialValue>
-        <InitialValue variable="timing"><Integer value="0"/></InitialValue>
+        <InitialValue variable="timing"><Integer value="1"/></InitialValue>
         <InitialValue variable="own_reference"><Boolean value="true"/></InitialValue>
         <InitialValue variable="period"><Real value="0.02"/></InitialValue>
         <InitialValue variable="max_substep"><Real value="0.001"/></InitialValue>

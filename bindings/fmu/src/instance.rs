@@ -8,7 +8,7 @@
 //! the period, exactly as `SampledController::step` with the `timing`
 //! parameter's [`Timing`], and the reference model by T. When τ is output:
 //!
-//! - `timing = 0` (default), one period of delay: after `doStep(t_k)` the
+//! - `timing = 1` (default), one period of delay: after `doStep(t_k)` the
 //!   output τ is the one computed from the inputs of t_k, which the plant
 //!   applies over [t_{k+1}, t_{k+2}); over [t_k, t_{k+1}) the law's state
 //!   integrated the τ output before that step (zero before the first). τ
@@ -17,7 +17,7 @@
 //!   and under a Gauss–Seidel one alike. `s`, `eta_d_used`, `nu_d_used`
 //!   are those of the last sample (before the first step, of the current
 //!   inputs).
-//! - `timing = 1`, direct feedthrough: τ_k of the inputs set at t_k is
+//! - `timing = 0`, direct feedthrough: τ_k of the inputs set at t_k is
 //!   output before `doStep(t_k)`, and the step integrates it. Only a master
 //!   that reads τ between setting the inputs and stepping (Gauss–Seidel)
 //!   passes the plant that τ; an output read after a step and before new
@@ -81,7 +81,7 @@ pub struct Instance {
 impl Default for Instance {
     fn default() -> Self {
         let mut reals = BTreeMap::new();
-        let (mut law, mut observer, mut timing, mut own) = (2, 0, 0, true);
+        let (mut law, mut observer, mut timing, mut own) = (2, 0, 1, true);
         for v in variables() {
             let start = v.start.unwrap_or(0.0);
             match (v.kind, v.vr) {
@@ -120,13 +120,14 @@ impl Instance {
         self.reals.get(&vr).copied().unwrap_or(f64::NAN)
     }
 
-    /// The `timing` parameter as the core's [`Timing`].
+    /// The `timing` parameter as the core's [`Timing`], coded as the C
+    /// ABI's `ASV_TIMING_*` and the corpus's `timing`.
     fn timing(&self) -> Result<Timing, String> {
         match self.timing {
-            0 => Ok(Timing::OnePeriodDelay),
-            1 => Ok(Timing::Immediate),
+            0 => Ok(Timing::Immediate),
+            1 => Ok(Timing::OnePeriodDelay),
             other => Err(format!(
-                "timing = {other}: must be 0 (one period of delay) or 1 (direct feedthrough)"
+                "timing = {other}: must be 0 (direct feedthrough) or 1 (one period of delay)"
             )),
         }
     }
@@ -273,9 +274,10 @@ impl Instance {
     /// when each is taken).
     fn output(&mut self, vr: u32) -> Result<f64, String> {
         let delayed = self.timing()? == Timing::OnePeriodDelay;
-        if !delayed && !self.inputs_fresh && matches!(self.phase, Phase::StepMode) {
+        let after_steps = matches!(self.phase, Phase::StepMode | Phase::Terminated);
+        if !delayed && !self.inputs_fresh && after_steps {
             return Err(format!(
-                "output value reference {vr} read at t = {} after fmi2DoStep and before this point's inputs were set: with timing = 1 (direct feedthrough) a master must set eta, nu, then read tau, then step (Gauss-Seidel); a Jacobi master such as libcosim reads after stepping and needs timing = 0",
+                "output value reference {vr} read at t = {} after fmi2DoStep and before this point's inputs were set: with timing = 0 (direct feedthrough) a master must set eta, nu, then read tau, then step (Gauss-Seidel); a Jacobi master such as libcosim reads after stepping and needs timing = 1 (one period of delay)",
                 self.time
             ));
         }
@@ -402,7 +404,7 @@ impl Slave for Instance {
             self.law,
             self.observer,
             self.timing,
-            if self.timing == 0 { "one period of delay" } else { "direct feedthrough" },
+            if self.timing == 1 { "one period of delay" } else { "direct feedthrough" },
             self.real(PERIOD),
             self.real(MAX_SUBSTEP),
             self.own_reference,
@@ -415,9 +417,13 @@ impl Slave for Instance {
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
         self.phase.check_step(t, self.time)?;
         let period = self.real(PERIOD);
-        if (h - period).abs() > 1e-9 * period {
+        // A master on an integer-nanosecond clock passes t_{k+1} − t_k in
+        // f64, which differs from T by an ulp or so of t: late in a long
+        // run (t ≈ 2^18 s at 50 Hz) that is more than 1e-9·T.
+        let tolerance = 1e-9 * period + 8.0 * f64::EPSILON * (t.abs() + h.abs());
+        if (h - period).abs() > tolerance {
             let whole = (h / period).round();
-            let why = if whole >= 2.0 && (h - whole * period).abs() <= 1e-9 * h {
+            let why = if whole >= 2.0 && (h - whole * period).abs() <= whole * tolerance {
                 format!(
                     " ({whole} periods: the FMU would sample {whole} times while the master passes the plant one tau, so the law's state would integrate tau the plant never received; canHandleVariableCommunicationStepSize is false)"
                 )

@@ -1,10 +1,12 @@
 //! `modelDescription.xml` of either FMU, from its variable table: units,
 //! causality, variability, start values, Integer ranges, the log
-//! categories and the outputs' dependencies. The controller's outputs
-//! depend on no input (one period of delay, the default `timing`; FMI 2.0
-//! cannot make the dependencies follow a parameter, and with `timing = 1`
-//! the FMU refuses the reads a master relying on this would make); the
-//! vessel's η, ν on none (its state).
+//! categories and the outputs' dependencies. The controller's τ and s
+//! depend on every input and its desired state used on the matching
+//! desired inputs: true with `timing = 0` (direct feedthrough), a superset
+//! with the default one period of delay, where they depend on none (FMI
+//! 2.0's dependencies cannot follow a parameter, and a superset only
+//! orders a master's calls more strictly than needed). The vessel's η, ν
+//! depend on no input (its state).
 
 use std::fmt::Write;
 
@@ -113,10 +115,27 @@ pub fn model_description(kind: Kind) -> String {
             .collect()
     };
     let outputs = index(&|c| c == "output");
+    let list = |pred: &dyn Fn(&str) -> bool| -> String {
+        vars.iter()
+            .enumerate()
+            .filter(|(_, v)| v.causality == "input" && pred(&v.name))
+            .map(|(i, _)| (i + 1).to_string())
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
     let _ = writeln!(x, "  <ModelStructure>");
     let _ = writeln!(x, "    <Outputs>");
     for o in &outputs {
-        let _ = writeln!(x, r#"      <Unknown index="{o}" dependencies=""/>"#);
+        let name = &vars[o - 1].name;
+        let deps = match kind {
+            Kind::Vessel => String::new(),
+            Kind::Controller if name.starts_with("eta_d_used") => {
+                list(&|n| n.starts_with("eta_d["))
+            }
+            Kind::Controller if name.starts_with("nu_d_used") => list(&|n| n.starts_with("nu_d[")),
+            Kind::Controller => list(&|_| true),
+        };
+        let _ = writeln!(x, r#"      <Unknown index="{o}" dependencies="{deps}"/>"#);
     }
     let _ = writeln!(x, "    </Outputs>");
     // No dependencies attribute: at initialization the outputs depend on

@@ -38,8 +38,8 @@ pub const REFERENCE_START: u32 = 225;
 pub const LAW: u32 = 300;
 /// The observer, Integer parameter: 301 (0 the paper's, 1 uniform with matching gains).
 pub const OBSERVER_KIND: u32 = 301;
-/// When τ reaches the output, Integer parameter: 302 (0 one period of
-/// delay, 1 direct feedthrough).
+/// When τ reaches the output, Integer parameter: 302 (0 direct
+/// feedthrough, 1 one period of delay; as `ASV_TIMING_*`).
 pub const TIMING: u32 = 302;
 /// Whether the FMU runs its own reference model (13)–(14) from
 /// `eta_d0`, `nu_d0` under the paper's τ_d (true), or reads η_d, ν_d, τ_d
@@ -235,9 +235,9 @@ pub fn variables() -> Vec<Variable> {
     v.push(integer(
         "timing",
         TIMING,
-        0.0,
+        1.0,
         (0, 1),
-        "0: tau computed at a communication point is output after that step and applied over the next period (one period of delay, right under any master, libcosim's Jacobi among them); 1: tau of the inputs set at a point is output before its step (direct feedthrough, for a Gauss-Seidel master that sets, gets, then steps)",
+        "1: tau computed at a communication point is output after that step and applied over the next period (one period of delay, right under any master, libcosim's Jacobi among them); 0: tau of the inputs set at a point is output before its step (direct feedthrough, for a Gauss-Seidel master that sets, gets, then steps)",
     ));
     v.push(Variable {
         name: "own_reference".into(),

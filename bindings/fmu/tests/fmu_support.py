@@ -14,8 +14,9 @@ from fmpy.fmi2 import FMU2Slave
 REPO = pathlib.Path(__file__).resolve().parents[3]
 FMU = REPO / "target" / "fmu" / "AsvFixedTimeController.fmu"
 VESSEL_FMU = REPO / "target" / "fmu" / "AsvCyberShip2.fmu"
-# The controller's `timing`: 0 one period of delay (the default), 1 direct feedthrough.
-DELAYED, FEEDTHROUGH = 0, 1
+# The controller's `timing`, coded as the C ABI's ASV_TIMING_* and the corpus's
+# `timing`: 0 direct feedthrough, 1 one period of delay (the default).
+FEEDTHROUGH, DELAYED = 0, 1
 
 
 @pytest.fixture(scope="module")

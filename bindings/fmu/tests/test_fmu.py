@@ -1,6 +1,7 @@
-"""The FMU with direct feedthrough (timing = 1), validated and co-simulated
+"""The FMU with direct feedthrough (timing = 0), validated and co-simulated
 with FMPy as a Gauss-Seidel master drives it (set, get, step); the default
-timing is in test_fmu_timing.py.
+timing (one period of delay) in test_fmu_conformance.py, test_fmu_paths.py
+and test_libcosim.py.
 
 A Python master couples the controller FMU with a NumPy plant (the one of
 bindings/python/examples/embed_ftuo_ismc.py: eqs. (6)-(7), (10)-(12), (42)

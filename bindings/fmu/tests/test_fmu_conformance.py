@@ -12,7 +12,7 @@ other than 0.
 
 Each case is replayed as a Gauss-Seidel master drives it (set the inputs,
 get the outputs, doStep) and, with one period of delay (the corpus's
-`timing 1`, the FMU's `timing = 0`), also as a Jacobi master such as
+`timing 1`, the FMU's default), also as a Jacobi master such as
 libcosim drives it (set, doStep, get), once with own_reference = true where the FMU's own
 reference model can produce the case's desired state, and once with
 own_reference = false, eta_d, nu_d, tau_d set as inputs. At every sample
@@ -74,8 +74,9 @@ def replay(case, description, unzipped, own_reference, order):
     by_name = {v.name: v.valueReference for v in description.modelVariables}
     vr = lambda names: [by_name[n] for n in names]  # noqa: E731
     h = case.header
-    # The corpus's timing 0 (immediate) is the FMU's feedthrough, 1 its delay.
-    timing = {0: FEEDTHROUGH, 1: DELAYED}[int(case.one("timing"))]
+    # The same coding: 0 immediate (the FMU's feedthrough), 1 one period of delay.
+    timing = int(case.one("timing"))
+    assert (FEEDTHROUGH, DELAYED) == (0, 1)
     fmu = slave(description, unzipped, name=case.name, start=case.one("start"), timing=timing)
     fmu.enterInitializationMode()
     fmu.setReal(vr(["period", "max_substep"]), [case.one("period"), case.one("max_substep")])
@@ -130,7 +131,8 @@ def test_the_fmu_replays_the_case_bit_for_bit(case, own_reference, order, descri
     if reason:
         pytest.skip(reason)
     if order == "jacobi" and case.one("timing") == 0:
-        pytest.skip("direct feedthrough is for a Gauss-Seidel master (a Jacobi read is refused: test_fmu_timing.py)")
+        pytest.skip("direct feedthrough is for a Gauss-Seidel master (a Jacobi read is refused: "
+                    "test_fmu_paths.py, test_libcosim.py)")
     if own_reference and not own_reference_fits(case):
         pytest.skip("the FMU's own reference model runs the paper's tau_d from the start time, "
                     "with max_step = max_substep")

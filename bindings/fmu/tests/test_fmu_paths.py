@@ -218,7 +218,7 @@ def test_log_categories_are_declared_and_logging_on_is_honoured(description, unz
         f.freeInstance()
         return capfd.readouterr().out
 
-    assert "law 2 (0 ISMC, 1 FTDO-ISMC, 2 FTUO-ISMC), observer 0, timing 0 (one period of delay)" in init(True)
+    assert "law 2 (0 ISMC, 1 FTDO-ISMC, 2 FTUO-ISMC), observer 0, timing 1 (one period of delay)" in init(True)
     assert "law 2" not in init(False)
     assert "law 2" in init(False, ["logEvents"])
     assert "law 2" not in init(True, ["logStatusError"])
@@ -263,3 +263,36 @@ def test_the_shared_object_exports_the_fmi2_functions_only(fmu_path, unzipped):
     exported = [s for s in symbols[2::3]]
     assert exported and all(s.startswith("fmi2") for s in exported), [s for s in exported if not s.startswith("fmi2")]
     assert "fmi2DoStep" in exported and "fmi2GetFMUstate" in exported
+
+
+def test_the_outputs_declare_the_feedthrough_dependencies(description):
+    """tau and s on every input; eta_d_used, nu_d_used on eta_d, nu_d only."""
+    names = [v.name for v in description.modelVariables]
+    inputs = {v.name for v in description.modelVariables if v.causality == "input"}
+    for unknown in description.outputs:
+        name = unknown.variable.name
+        deps = {d.name for d in unknown.dependencies}
+        if name.startswith(("tau", "s[")):
+            assert deps == inputs, name
+        else:
+            base = "eta_d" if name.startswith("eta_d_used") else "nu_d"
+            assert deps == {f"{base}[{i}]" for i in (1, 2, 3)}, name
+    assert "tau[1]" in names
+
+
+def test_a_long_run_on_a_nanosecond_clock_keeps_stepping(description, unzipped):
+    """Ten days in, libcosim's steps (t_{k+1} - t_k of its integer-nanosecond
+    times in f64) are 0.02 s only to ~1e-10 relative; the FMU takes them."""
+    start_ns = 864_000 * 10**9  # 10 days
+    t = lambda k: (start_ns + k * 20_000_000) / 1e9  # noqa: E731
+    steps = [t(k + 1) - t(k) for k in range(50)]
+    assert max(abs(h - 0.02) for h in steps) > 1e-9 * 0.02
+    fmu = slave(description, unzipped, start=t(0), timing=DELAYED)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    inputs = vrs(description, *vec("eta"), *vec("nu"))
+    for k, h in enumerate(steps):
+        fmu.setReal(inputs, Y)
+        fmu.doStep(currentCommunicationPoint=t(k), communicationStepSize=h)
+    assert all(math.isfinite(v) for v in fmu.getReal(vrs(description, *vec("tau"))))
+    fmu.freeInstance()

@@ -107,7 +107,7 @@ def test_the_osp_system_equals_the_rust_loop_with_one_period_of_delay_bit_for_bi
 
 def test_a_libcosim_driven_controller_around_a_python_plant_equals_the_delayed_rust_controller():
     """The issue's user: the controller FMU alone in libcosim (default
-    parameters: timing = 0), eta, nu set by an override manipulator before
+    parameters: timing = 1, one period of delay), eta, nu set by an override manipulator before
     each step, tau read by a last-value observer after it, and a NumPy
     CyberShip II integrated over each 20 ms with the tau read after the
     previous step (the Jacobi order). tau must equal the package's
@@ -153,7 +153,7 @@ def test_a_libcosim_driven_controller_around_a_python_plant_equals_the_delayed_r
 
 
 def test_direct_feedthrough_under_libcosim_is_refused_not_a_silent_wrong_tau(capfd):
-    """timing = 1 is for a Gauss-Seidel master. libcosim reads after
+    """timing = 0 (direct feedthrough) is for a Gauss-Seidel master. libcosim reads after
     stepping, which with feedthrough would be tau from the last point's
     inputs and the state after the step: the read is an error that names
     the timing, and libcosim's step fails."""
@@ -170,4 +170,4 @@ def test_direct_feedthrough_under_libcosim_is_refused_not_a_silent_wrong_tau(cap
     finally:
         log_output_level(CosimLogLevel.ERROR)
     assert not ok
-    assert "timing = 1 (direct feedthrough)" in messages.out + messages.err
+    assert "timing = 0 (direct feedthrough)" in messages.out + messages.err

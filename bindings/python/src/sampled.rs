@@ -279,12 +279,19 @@ impl PySampledController {
         };
         let x = item("state")?;
         let held = vector3("held", &item("held")?)?;
-        let pending = vector3("pending", &item("pending")?)?;
-        let (time, limited, has_previous, pending_limited): (f64, bool, bool, bool) = (
+        // Absent from a pickle of a version without timing: no pending τ.
+        let pending = match state.get_item("pending")? {
+            Some(p) => vector3("pending", &p)?,
+            None => nalgebra::Vector3::zeros(),
+        };
+        let pending_limited = match state.get_item("pending_limited")? {
+            Some(p) => p.extract()?,
+            None => false,
+        };
+        let (time, limited, has_previous): (f64, bool, bool) = (
             item("time")?.extract()?,
             item("limited")?.extract()?,
             item("has_previous")?.extract()?,
-            item("pending_limited")?.extract()?,
         );
         let err = |e: ParameterError| parameter_error(py, &e);
         macro_rules! resume {

@@ -245,6 +245,12 @@ def test_a_delayed_rollout_branches_with_its_pending_tau(how):
     assert same(a, b)
     with pytest.raises(ValueError, match="timing"):
         asv.SampledController(LAWS["ftuo"], timing="delayed")
+    # A pickle's state from before timing existed (no pending tau) still loads.
+    old_state = c2.__getstate__()
+    del old_state["pending"], old_state["pending_limited"]
+    c3 = asv.SampledController(LAWS["ftuo"], timing="one_period_delay")
+    c3.__setstate__(old_state)
+    assert c3.time == c2.time and same(c3.state, c2.state)
 
 
 @pytest.mark.parametrize("name", asv.Scenario.presets())

@@ -148,7 +148,16 @@ where
     }
 
     /// The same controller with `timing` ([`Timing::Immediate`] unless set).
+    /// Switched to one period of delay after steps, the τ the last step
+    /// returned goes on over the next period (as a delayed loop holds its
+    /// output); switched back, the pending τ is dropped.
     pub fn with_timing(mut self, timing: Timing) -> Self {
+        if timing != self.timing {
+            (self.pending, self.pending_limited) = match timing {
+                Timing::OnePeriodDelay => (self.held, self.limited),
+                _ => (Vector3::zeros(), false),
+            };
+        }
         self.timing = timing;
         self
     }
