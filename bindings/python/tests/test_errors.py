@@ -110,7 +110,7 @@ def test_the_ftuo_law_takes_only_an_inertia_model():
 def test_an_unknown_preset_lists_the_presets():
     with pytest.raises(ValueError, match=r'no scenario preset named "ismc"; the presets are ismc-case1, '):
         asv.Scenario.preset("ismc")
-    with pytest.raises(ValueError, match=r'no study preset named "model"; the presets are fixed-time, '):
+    with pytest.raises(ValueError, match=r'no study preset named "model"; the presets are computational-delay, fixed-time, '):
         asv.Study.preset("model")
 
 

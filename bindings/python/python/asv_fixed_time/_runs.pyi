@@ -147,8 +147,13 @@ class Scenario:
         scenario's), under ``limits`` (an ``ActuatorLimits``; the scenario's
         own are not applied). GIL released. Returns a dict: ``t`` (n+1,),
         ``error`` = max(‖η_e‖∞, ‖σ_e‖∞) at each sample before τ (n+1,),
-        ``tau`` (n, 3), ``limited_samples``. A ``DivergenceError`` here carries
-        η, ν, η_d, ν_d; the law's state entries are zero.
+        ``tau`` (n, 3), ``plant`` = η, ν at each sample (n+1, 6),
+        ``limited_samples``. ``timing`` = ``"immediate"`` applies each τ over
+        its own period, ``"one_period_delay"`` over the next (zero over the
+        first), as a Jacobi master does; ``clock`` = ``"multiples"`` samples
+        at k/rate, ``"nanoseconds"`` at a master's integer-nanosecond times
+        (libcosim's). A ``DivergenceError`` here carries η, ν, η_d, ν_d; the
+        law's state entries are zero.
         """
     def validate(self) -> None:
         """Checks every value's domain (raises ``InvalidParameter``)."""
