@@ -282,6 +282,11 @@ fn the_nanosecond_clock_gives_a_masters_integer_nanosecond_times() {
     for (k, t) in t13.iter().enumerate() {
         assert_eq!(*t, (k as f64 * 1.3e7) / 1e9, "sample {k}");
     }
+    // A period 1e-12 off a whole number of nanoseconds is not one.
+    let off = 1.0 / (0.02 * (1.0 + 1e-12));
+    assert!(sc
+        .run_sampled(None, &config(off, SampleClock::Nanoseconds))
+        .is_err());
     let err = sc
         .run_sampled(None, &config(3e4, SampleClock::Nanoseconds))
         .unwrap_err()
@@ -314,4 +319,81 @@ fn switching_timing_mid_run_holds_the_last_tau_over_the_next_period() {
         .controller()
         .output(back.time(), back.state().unwrap(), &y, &yd);
     assert_eq!(back.step(DT, &y, &yd).unwrap(), own);
+}
+
+/// The sampled loop on the nanosecond clock with one period of delay
+/// against a loop written here from its definition (t_k = (k·2·10⁷)/10⁹,
+/// each period t_{k+1} − t_k for the law, the plant's ⌈dt/1 ms⌉ RK4
+/// sub-steps and the reference model; the τ applied is the one computed a
+/// sample earlier): τ and the recorded η, ν equal at every sample. Catches
+/// the period taken as T on this clock, a ν recorded from the wrong
+/// component, the timing not handed to the controller.
+#[test]
+fn the_nanosecond_delayed_loop_equals_one_written_from_its_definition() {
+    use asv_fixed_time::reference::{ReferenceModel, ReferenceModelSpec};
+    use asv_fixed_time::scenario::Scenario;
+    use asv_fixed_time::sim::{SampleClock, SampledConfig};
+    use nalgebra::SVector;
+    let sc = Scenario::preset("ftdo-ismc").unwrap();
+    let built = sc.build().unwrap();
+    let mut law = SampledController::new(built.controller.as_ref(), 1e-3)
+        .unwrap()
+        .with_timing(Timing::OnePeriodDelay);
+    let ic = sc.initial;
+    let mut reference = ReferenceModel::new(ReferenceModelSpec {
+        model: built.model,
+        thrust: built.thrust,
+        t0: 0.0,
+        eta_d: ic.eta_d.into(),
+        nu_d: ic.nu_d.into(),
+        max_step: 1e-3,
+    })
+    .unwrap();
+    let mut x = SVector::<f64, 6>::from_iterator(ic.eta.iter().chain(&ic.nu).copied());
+    let mut desired = reference.desired();
+    let (mut taus, mut plant) = (Vec::new(), Vec::new());
+    let time = |k: usize| (k as f64 * 2e7) / 1e9;
+    for k in 0..150 {
+        let (t, dt) = (time(k), time(k + 1) - time(k));
+        plant.push(core::array::from_fn::<f64, 6, _>(|i| x[i]));
+        let y = Measurement {
+            eta: x.fixed_rows::<3>(0).into_owned(),
+            nu: x.fixed_rows::<3>(3).into_owned(),
+        };
+        let tau = law.step(dt, &y, &desired).unwrap();
+        taus.push([tau[0], tau[1], tau[2]]);
+        let n = (dt / 1e-3).ceil().max(1.0);
+        let h = dt / n;
+        for j in 0..n as usize {
+            let f = |s: f64, x: &SVector<f64, 6>| {
+                let (a, b) = built.plant.plant_rhs(
+                    &x.fixed_rows::<3>(0).into_owned(),
+                    &x.fixed_rows::<3>(3).into_owned(),
+                    &tau,
+                    &built.disturbance.value(s),
+                );
+                SVector::<f64, 6>::from_iterator(a.iter().chain(&b).copied())
+            };
+            x = asv_fixed_time::ode::rk4_step(f, t + j as f64 * h, &x, h);
+        }
+        desired = reference.advance(dt).unwrap();
+    }
+    plant.push(core::array::from_fn(|i| x[i]));
+    let lib = sc
+        .run_sampled(
+            None,
+            &SampledConfig {
+                rate: 50.0,
+                plant_step: 1e-3,
+                horizon: 3.0,
+                divergence_bound: 1e6,
+                timing: Timing::OnePeriodDelay,
+                clock: SampleClock::Nanoseconds,
+            },
+        )
+        .unwrap();
+    assert_eq!(lib.tau, taus);
+    assert_eq!(lib.plant, plant);
+    // Some periods are not T: the clock's own step.
+    assert!((0..150).any(|k| time(k + 1) - time(k) != 0.02));
 }

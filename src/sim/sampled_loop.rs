@@ -112,7 +112,8 @@ where
     // 1/rate to within a few ulps (1/(1/0.013) is 0.013 plus an ulp).
     let nanoseconds = (period * 1e9).round();
     let whole = (nanoseconds / 1e9 - period).abs() <= 4.0 * f64::EPSILON * period;
-    if config.clock == SampleClock::Nanoseconds && (nanoseconds < 1.0 || !whole) {
+    // (A period under half a nanosecond rounds to 0 and is not whole.)
+    if config.clock == SampleClock::Nanoseconds && !whole {
         return Err(ParameterError::rule(
             "rate",
             config.rate,
