@@ -35,8 +35,9 @@ import asv_fixed_time as asv  # noqa: E402
 REPO = pathlib.Path(__file__).resolve().parents[3]
 OSP = REPO / "bindings" / "fmu" / "osp" / "OspSystemStructure.xml"
 sys.path.insert(0, str(REPO / "bindings" / "python" / "examples"))
+import delay_cost  # noqa: E402  (its |eta_e| against the package's reference model)
 import embed_ftuo_ismc as plant_example  # noqa: E402
-from fmu_support import FEEDTHROUGH, FMU  # noqa: E402
+from fmu_support import FEEDTHROUGH, FMU, vec  # noqa: E402
 
 STEP_NS = 20_000_000
 log_output_level(CosimLogLevel.ERROR)
@@ -45,22 +46,6 @@ log_output_level(CosimLogLevel.ERROR)
 def references(execution, name):
     index = execution.slave_index_from_instance_name(name)
     return index, {v.name.decode(): v.reference for v in execution.slave_variables(index)}
-
-
-def vec(name):
-    return [f"{name}[{i}]" for i in (1, 2, 3)]
-
-
-def eta_error(t, plant):
-    """|eta - eta_d|_inf at each sample, eta_d from the package's reference
-    model advanced over the same periods."""
-    reference = asv.ReferenceModel(asv.Vessel.cybership2(), [1.0, 2.0, math.pi / 4], [0.0] * 3)
-    out = []
-    for k in range(len(t)):
-        out.append(np.abs(plant[k][:3] - reference.desired().eta).max())
-        if k + 1 < len(t):
-            reference.advance(t[k + 1] - t[k])
-    return np.array(out)
 
 
 def run_osp(seconds):
@@ -98,10 +83,10 @@ def test_the_osp_system_equals_the_rust_loop_with_one_period_of_delay_bit_for_bi
     # The tracking it reaches (stated in docs/fmu.md): |eta_e| 1.03e-2 at
     # 4 s and 7.3e-3 at 10 s, against 5.2e-4 and 8.3e-4 without the delay
     # (the same law in a set-get-step loop on the same clock).
-    e = eta_error(rust["t"], rust["plant"])
+    e = delay_cost.eta_error(rust)
     assert 5e-3 < e[200] < 2e-2 and 3e-3 < e[500] < 1.5e-2
     immediate = asv.Scenario.preset("ftuo-ismc").run_sampled(50.0, horizon=10.0, clock="nanoseconds")
-    e_now = eta_error(immediate["t"], immediate["plant"])
+    e_now = delay_cost.eta_error(immediate)
     assert e_now[500] < e[500] / 5
 
 
@@ -149,7 +134,7 @@ def test_a_libcosim_driven_controller_around_a_python_plant_equals_the_delayed_r
     assert np.array_equal(np.array(returned[1:]), np.array(taus[:-1]))
     # The plant tracks as the delayed Rust loop does (|eta_e| near 1e-2 at 4 s).
     t = [(k * STEP_NS) / 1e9 for k in range(len(ys))]
-    assert eta_error(t, np.array(ys))[200] < 2e-2
+    assert delay_cost.eta_error({"t": t, "plant": np.array(ys)})[200] < 2e-2
 
 
 def test_direct_feedthrough_under_libcosim_is_refused_not_a_silent_wrong_tau(capfd):
