@@ -264,3 +264,46 @@ pub fn fresh_dir(tag: &str) -> tempfile::TempDir {
         .tempdir()
         .unwrap()
 }
+
+/// The reference model (13)–(14) of a built scenario from its initial
+/// desired state at t = 0, RK4 at ≤ 1 ms: what the tests' own sampled loops
+/// advance (the library's loop builds its own).
+pub fn scenario_reference(
+    sc: &Scenario,
+    built: &asv_fixed_time::scenario::Built,
+) -> asv_fixed_time::reference::ReferenceModel<asv_fixed_time::reference::PeriodicThrust> {
+    asv_fixed_time::reference::ReferenceModel::new(asv_fixed_time::reference::ReferenceModelSpec {
+        model: built.model,
+        thrust: built.thrust,
+        t0: 0.0,
+        eta_d: sc.initial.eta_d.into(),
+        nu_d: sc.initial.nu_d.into(),
+        max_step: 1e-3,
+    })
+    .unwrap()
+}
+
+/// The built scenario's plant (6)–(7) under its disturbance over `n` RK4
+/// steps of `h` from t with τ held: the tests' own loops' plant.
+pub fn plant_over(
+    built: &asv_fixed_time::scenario::Built,
+    tau: &nalgebra::Vector3<f64>,
+    t: f64,
+    x: nalgebra::SVector<f64, 6>,
+    h: f64,
+    n: usize,
+) -> nalgebra::SVector<f64, 6> {
+    use nalgebra::SVector;
+    let f = |s: f64, x: &SVector<f64, 6>| {
+        let (a, b) = built.plant.plant_rhs(
+            &x.fixed_rows::<3>(0).into_owned(),
+            &x.fixed_rows::<3>(3).into_owned(),
+            tau,
+            &built.disturbance.value(s),
+        );
+        SVector::<f64, 6>::from_iterator(a.iter().chain(&b).copied())
+    };
+    (0..n).fold(x, |x, j| {
+        asv_fixed_time::ode::rk4_step(f, t + j as f64 * h, &x, h)
+    })
+}

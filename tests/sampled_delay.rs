@@ -330,7 +330,6 @@ fn switching_timing_mid_run_holds_the_last_tau_over_the_next_period() {
 /// component, the timing not handed to the controller.
 #[test]
 fn the_nanosecond_delayed_loop_equals_one_written_from_its_definition() {
-    use asv_fixed_time::reference::{ReferenceModel, ReferenceModelSpec};
     use asv_fixed_time::scenario::Scenario;
     use asv_fixed_time::sim::{SampleClock, SampledConfig};
     use nalgebra::SVector;
@@ -339,16 +338,8 @@ fn the_nanosecond_delayed_loop_equals_one_written_from_its_definition() {
     let mut law = SampledController::new(built.controller.as_ref(), 1e-3)
         .unwrap()
         .with_timing(Timing::OnePeriodDelay);
+    let mut reference = crate::common::scenario_reference(&sc, &built);
     let ic = sc.initial;
-    let mut reference = ReferenceModel::new(ReferenceModelSpec {
-        model: built.model,
-        thrust: built.thrust,
-        t0: 0.0,
-        eta_d: ic.eta_d.into(),
-        nu_d: ic.nu_d.into(),
-        max_step: 1e-3,
-    })
-    .unwrap();
     let mut x = SVector::<f64, 6>::from_iterator(ic.eta.iter().chain(&ic.nu).copied());
     let mut desired = reference.desired();
     let (mut taus, mut plant) = (Vec::new(), Vec::new());
@@ -363,19 +354,7 @@ fn the_nanosecond_delayed_loop_equals_one_written_from_its_definition() {
         let tau = law.step(dt, &y, &desired).unwrap();
         taus.push([tau[0], tau[1], tau[2]]);
         let n = (dt / 1e-3).ceil().max(1.0);
-        let h = dt / n;
-        for j in 0..n as usize {
-            let f = |s: f64, x: &SVector<f64, 6>| {
-                let (a, b) = built.plant.plant_rhs(
-                    &x.fixed_rows::<3>(0).into_owned(),
-                    &x.fixed_rows::<3>(3).into_owned(),
-                    &tau,
-                    &built.disturbance.value(s),
-                );
-                SVector::<f64, 6>::from_iterator(a.iter().chain(&b).copied())
-            };
-            x = asv_fixed_time::ode::rk4_step(f, t + j as f64 * h, &x, h);
-        }
+        x = crate::common::plant_over(&built, &tau, t, x, dt / n, n as usize);
         desired = reference.advance(dt).unwrap();
     }
     plant.push(core::array::from_fn(|i| x[i]));

@@ -51,23 +51,13 @@ fn sampled_run_with_thrust(
     rate: f64,
     horizon: f64,
 ) -> (Option<f64>, Option<f64>, f64, f64, Vec<[f64; 3]>) {
-    use asv_fixed_time::ode::rk4_step;
-    use asv_fixed_time::reference::{ReferenceModel, ReferenceModelSpec};
     use asv_fixed_time::scenario::Scenario;
     let sc = Scenario::preset(name).unwrap();
     let built = sc.build().unwrap();
     let period = 1.0 / rate;
     let mut law = SampledController::new(built.controller.as_ref(), 1e-3).unwrap();
     let ic = sc.initial;
-    let mut reference = ReferenceModel::new(ReferenceModelSpec {
-        model: built.model,
-        thrust: built.thrust,
-        t0: 0.0,
-        eta_d: ic.eta_d.into(),
-        nu_d: ic.nu_d.into(),
-        max_step: 1e-3,
-    })
-    .unwrap();
+    let mut reference = crate::common::scenario_reference(&sc, &built);
     let mut x = SVector::<f64, 6>::from_iterator(ic.eta.iter().chain(&ic.nu).copied());
     let substeps = (period / 1e-3).round() as usize;
     let h = period / substeps as f64;
@@ -94,18 +84,7 @@ fn sampled_run_with_thrust(
         let tau = law.step(period, &y, &desired).unwrap();
         thrusts.push([tau[0], tau[1], tau[2]]);
         peak = peak.max(tau.amax());
-        for j in 0..substeps {
-            let f = |t: f64, x: &SVector<f64, 6>| {
-                let (a, b) = built.plant.plant_rhs(
-                    &x.fixed_rows::<3>(0).into_owned(),
-                    &x.fixed_rows::<3>(3).into_owned(),
-                    &tau,
-                    &built.disturbance.value(t),
-                );
-                SVector::<f64, 6>::from_iterator(a.iter().chain(&b).copied())
-            };
-            x = rk4_step(f, t + j as f64 * h, &x, h);
-        }
+        x = crate::common::plant_over(&built, &tau, t, x, h, substeps);
         desired = reference.advance(period).unwrap();
     }
     let settled = |t: f64| (t < horizon - 1.0).then_some(t);
