@@ -232,8 +232,7 @@ def test_log_categories_are_declared_and_logging_on_is_honoured(description, unz
 def test_integer_parameters_declare_their_range(description):
     by_name = {v.name: v for v in description.modelVariables}
     for name, top in (("law", 2), ("observer", 1), ("timing", 1)):
-        assert (by_name[name].min, by_name[name].max) == ("0", str(top)) or \
-            (int(by_name[name].min), int(by_name[name].max)) == (0, top)
+        assert (int(by_name[name].min), int(by_name[name].max)) == (0, top), name
 
 
 def test_the_two_models_have_their_own_guid_and_the_binary_refuses_others(description, unzipped):
@@ -267,7 +266,6 @@ def test_the_shared_object_exports_the_fmi2_functions_only(fmu_path, unzipped):
 
 def test_the_outputs_declare_the_feedthrough_dependencies(description):
     """tau and s on every input; eta_d_used, nu_d_used on eta_d, nu_d only."""
-    names = [v.name for v in description.modelVariables]
     inputs = {v.name for v in description.modelVariables if v.causality == "input"}
     for unknown in description.outputs:
         name = unknown.variable.name
@@ -277,7 +275,7 @@ def test_the_outputs_declare_the_feedthrough_dependencies(description):
         else:
             base = "eta_d" if name.startswith("eta_d_used") else "nu_d"
             assert deps == {f"{base}[{i}]" for i in (1, 2, 3)}, name
-    assert "tau[1]" in names
+    assert len(description.outputs) == 12
 
 
 def test_a_long_run_on_a_nanosecond_clock_keeps_stepping(description, unzipped):
