@@ -120,7 +120,7 @@ fn certificate(c: &mut Criterion) {
     for rho in [0.3, 0.7] {
         let law = FixedTimeLaw::new(FixedTimeGains::uniform(rho, 5.0)).unwrap();
         group.bench_function(format!("rho = {rho}"), |b| {
-            b.iter(|| asv_fixed_time::report::lemma1_certificate(&law).unwrap())
+            b.iter(|| asv_fixed_time::certificate::standard_lemma1_certificate(&law).unwrap())
         });
     }
     group.finish();

@@ -8,8 +8,10 @@
 //! crate `asv-fixed-time-core` (`crates/asv-fixed-time-core`), re-exported
 //! here at the same paths: `asv_fixed_time::control::FtuoIsmc` is
 //! `asv_fixed_time_core::control::FtuoIsmc`. Layers 6 and up are this crate;
-//! the report and the study engine need the feature `report` (plotters), the
-//! command-line tool `cli` (clap, indicatif, anyhow); both are on by default.
+//! the studies compute without any feature (their figures as plain
+//! [`plot`] data); drawing figures needs the feature `plot` (plotters), the
+//! Section 5 report `report`, the command-line tool `cli` (clap, indicatif,
+//! anyhow); all are on by default.
 //!
 //! Layers, bottom to top; each module imports only from the ones above it
 //! in this table (`tests/architecture.rs` checks it; `docs/architecture.md`
@@ -23,12 +25,11 @@
 //! | 3 | [`transform`] | Section 4.1: Θ (17), (19), the transformed dynamics (16) |
 //! | 4 | [`reference`](mod@reference), [`disturbance`] | desired trajectory (13)–(14), Θ_d of (19), the reference model for a user's loop; d(t) of (7) and (42) |
 //! | 5 | [`control`] | Section 4: Lemma 1 (2)–(3), (22)–(24), FTDO (29)–(31), FTUO (36)–(39) |
-//! | 6 | [`sim`] | closed loop of (6)–(7), (13)–(14) and the controller states; RK4, DOPRI5; measurement noise |
-//! | 7 | [`bounds`] | T₀ of Lemma 2 on (27), the exact reaching time, the observer time after (30) |
-//! | 8 | [`certificate`], [`verdict`] | the Lemma 1 t_f certificate; verdicts and their criteria |
-//! | 9 | [`growth`] | fixed-time claims tested over decades of initial error |
-//! | 10 | [`scenario`] | Section 5 presets (errata R3), scenario files |
-//! | 11 | [`report`] | Section 5 traces, Figures 1–17, claims-vs-measured report; beyond the paper: the uniform observer, Figure 18 |
+//! | 6 | [`sim`]; [`plot`] | closed loop of (6)–(7), (13)–(14) and the controller states; RK4, DOPRI5; measurement noise; figures as data (a leaf) |
+//! | 7 | [`analysis`]: [`bounds`], [`certificate`], [`verdict`], [`analysis::metrics`] | T₀ of Lemma 2 on (27), the exact reaching time, the observer time after (30); the Lemma 1 t_f certificate; verdicts and their criteria; what is measured on a trace |
+//! | 8 | [`growth`] | fixed-time claims tested over decades of initial error |
+//! | 9 | [`scenario`] | Section 5 presets (errata R3), scenario files |
+//! | 10 | [`report`], [`sweep`] | Section 5 traces, Figures 1–17, claims-vs-measured report; beyond the paper: the uniform observer, Figure 18; the studies of `studies/*.toml` (siblings) |
 //!
 //! ## Example
 //!
@@ -64,8 +65,9 @@ pub mod sim;
 // The analysis modules at the paths they had before the folder.
 pub use analysis::{bounds, certificate, verdict};
 
-// The Section 5 report, its figures and the study engine.
+// Figures as data (drawn with the feature `plot`), the studies beyond the
+// paper, and the Section 5 report (feature `report`).
+pub mod plot;
 #[cfg(feature = "report")]
 pub mod report;
-#[cfg(feature = "report")]
 pub mod sweep;

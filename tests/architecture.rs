@@ -15,19 +15,20 @@ use crate::import_scan::{cycles, reexports_of, scan_file, scan_workspace, Scan};
 
 /// Bottom to top; a module may use only modules of lower layers. Layers
 /// 0–5 are the core crate, the rest the root crate.
-const LAYERS: [&[&str]; 12] = [
+const LAYERS: [&[&str]; 11] = [
     &["error", "scalar", "ode"],
     &["geometry"],
     &["vessel"],
     &["transform"],
     &["reference", "disturbance"],
     &["control"],
-    &["sim"],
+    // `plot` is a leaf: figures as data and their drawing, nothing of ours.
+    &["sim", "plot"],
     &["analysis"],
     &["growth"],
     &["scenario"],
-    &["report"],
-    &["sweep"],
+    // Siblings: the Section 5 report and the studies share no code.
+    &["report", "sweep"],
 ];
 
 /// The layers the core crate holds.
@@ -132,10 +133,14 @@ fn a_planted_super_import_that_climbs_a_layer_fails() {
     );
     let report_cycles = cycles(&scan.siblings["src/report"]);
     assert_eq!(scan.violations.len(), 5, "{:?}", scan.violations);
-    assert!(scan.violations[0].contains("sim (layer 6) uses report (layer 10)"));
-    assert!(scan.violations[1].contains("analysis (layer 7) uses sweep (layer 11)"));
+    assert!(
+        scan.violations[0].contains("sim (layer 6) uses report (layer 10)"),
+        "{:?}",
+        scan.violations
+    );
+    assert!(scan.violations[1].contains("analysis (layer 7) uses sweep (layer 10)"));
     assert!(scan.violations[2].contains("names std::"));
-    assert!(scan.violations[3].contains("sim/grouped.rs:1: sim (layer 6) uses sweep (layer 11)"));
+    assert!(scan.violations[3].contains("sim/grouped.rs:1: sim (layer 6) uses sweep (layer 10)"));
     assert!(scan.violations[4].contains("names extern crate alloc"));
     assert_eq!(report_cycles, ["a -> b", "b -> a"]);
     // Through an item the module's mod.rs re-exports from a file.
@@ -155,6 +160,28 @@ fn a_planted_super_import_that_climbs_a_layer_fails() {
     );
     assert_eq!(unknown.violations.len(), 1, "{:?}", unknown.violations);
     assert!(unknown.violations[0].contains("nonesuch is in no layer"));
+    // Siblings on one layer cannot use each other: the report and the
+    // studies, the plotting leaf and the simulator.
+    let mut siblings = Scan::default();
+    let sweep_in_report = "use crate::sweep::Study;\n";
+    scan_file(
+        "src",
+        Path::new("report/output.rs"),
+        sweep_in_report,
+        false,
+        &mut siblings,
+    );
+    let sim_in_plot = "use crate::sim::Trace;\n";
+    scan_file(
+        "src",
+        Path::new("plot/mod.rs"),
+        sim_in_plot,
+        false,
+        &mut siblings,
+    );
+    assert_eq!(siblings.violations.len(), 2, "{:?}", siblings.violations);
+    assert!(siblings.violations[0].contains("report (layer 10) uses sweep (layer 10)"));
+    assert!(siblings.violations[1].contains("plot (layer 6) uses sim (layer 6)"));
     // Downward and sideways-within-a-module imports pass.
     let mut ok = Scan::default();
     scan_file(

@@ -3,10 +3,10 @@
 //! corrected (2). The observer and closed-loop decade sweeps: tests/growth.rs;
 //! the observer bound after (30): tests/observer_bound.rs.
 
+use asv_fixed_time::analysis::metrics::measure;
 use asv_fixed_time::bounds::*;
 use asv_fixed_time::control::*;
 use asv_fixed_time::growth::{lemma1_growth, Lemma1Sweep};
-use asv_fixed_time::report::measurement::measure;
 use asv_fixed_time::scenario::Scenario;
 use asv_fixed_time::sim::{StepSeries, STEP_LEVELS};
 use nalgebra::Vector3;

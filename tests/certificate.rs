@@ -11,8 +11,8 @@
 //! [`AGREEMENT`] states that window.
 
 use asv_fixed_time::certificate::{lemma1_settling_time, SETTLING_RESOLUTION};
+use asv_fixed_time::certificate::{CERTIFICATE_DIRECTIONS, CERTIFICATE_TOLERANCE};
 use asv_fixed_time::control::{FixedTimeGains, FixedTimeLaw};
-use asv_fixed_time::report::{CERTIFICATE_DIRECTIONS, CERTIFICATE_TOLERANCE};
 use nalgebra::Vector2;
 use serde::Deserialize;
 

@@ -6,10 +6,10 @@
 
 use std::collections::BTreeMap;
 
-use asv_fixed_time::growth::{assess, Growth};
-use asv_fixed_time::report::measurement::{
+use asv_fixed_time::analysis::metrics::{
     AssumptionCheck, ObserverMetrics, RunMetrics, SettlingTimes,
 };
+use asv_fixed_time::growth::{assess, Growth};
 use asv_fixed_time::report::{fixed_time_claims, judge, Claim, RunBounds, RunSummary, StepHalving};
 use asv_fixed_time::scenario::Law;
 use asv_fixed_time::verdict::*;

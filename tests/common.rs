@@ -190,7 +190,7 @@ pub fn section5_certificate(rho: f64) -> &'static asv_fixed_time::certificate::S
     };
     CERTIFICATES[slot].get_or_init(|| {
         let law = FixedTimeLaw::new(FixedTimeGains::uniform(rho, 5.0)).unwrap();
-        asv_fixed_time::report::lemma1_certificate(&law).unwrap()
+        asv_fixed_time::certificate::standard_lemma1_certificate(&law).unwrap()
     })
 }
 

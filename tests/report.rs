@@ -99,7 +99,7 @@ fn reproduce_writes_every_file() {
             step: sc.sim.step / 2f64.powi(k),
             ..sc.sim
         };
-        asv_fixed_time::report::measurement::measure(&sc.run_with(&config).unwrap(), beta)
+        asv_fixed_time::analysis::metrics::measure(&sc.run_with(&config).unwrap(), beta)
     };
     for (name, levels) in [
         ("ftdo-ismc", &[1, 2][..]),

@@ -269,7 +269,7 @@ fn measurement_noise_is_seeded_has_its_statistics_and_its_effect_is_measured() {
                 ..Scenario::preset(name).unwrap()
             };
             let trace = sc.run().unwrap();
-            let m = asv_fixed_time::report::measurement::measure(&trace, Some([9.0, 6.0, 3.0]));
+            let m = asv_fixed_time::analysis::metrics::measure(&trace, Some([9.0, 6.0, 3.0]));
             let band = m.observer.map(|o| o.band).unwrap_or([f64::NAN; 3]);
             let late = crate::common::late_eta_error(&trace, 40.0);
             println!(

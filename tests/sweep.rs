@@ -118,7 +118,7 @@ fn fixed_time_plateaus_while_finite_time_and_exponential_grow() {
     let sc = asv_fixed_time::scenario::Scenario::preset("ismc-case1").unwrap();
     let law = asv_fixed_time::control::FixedTimeLaw::new(sc.fixed_time).unwrap();
     let t_f1 = asv_fixed_time::bounds::reaching_time_bound(&sc.reaching)
-        + asv_fixed_time::report::lemma1_certificate(&law)
+        + asv_fixed_time::certificate::standard_lemma1_certificate(&law)
             .unwrap()
             .bound;
     for r in rows.iter().filter(|r| r.law == "fixed-time") {

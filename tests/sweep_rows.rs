@@ -14,7 +14,7 @@ use crate::sweep::blank_row;
 /// names the study.
 #[test]
 fn study_figures_keep_lines_apart_and_mark_runs_that_never_settle() {
-    use asv_fixed_time::report::figures::{Mark, Stroke};
+    use asv_fixed_time::plot::{Mark, Stroke};
     let study = Study::preset("sampling-and-limits").unwrap();
     // The preset's limits: [100, 100, 20] and [50, 50, 10].
     let row = |law: &str, limit: f64, rate: f64, settle: Option<f64>| Row {
@@ -308,7 +308,7 @@ fn the_sampling_study_runs_a_delayed_point_with_one_period_of_delay() {
             .unwrap();
         asv_fixed_time::sim::tau_columns(&trace)
             .iter()
-            .map(|c| asv_fixed_time::report::measurement::chattering_ratio(c, 0.02, 2.0))
+            .map(|c| asv_fixed_time::analysis::metrics::chattering_ratio(c, 0.02, 2.0))
             .fold(0.0, f64::max)
     };
     // The delay shifts τ by a period (the same peak) and changes the rest.

@@ -16,6 +16,14 @@ use crate::sim::{integrate_adaptive_until, settling_time, AdaptiveTolerances, Si
 /// the certificate's bound adds it.
 pub const SETTLING_RESOLUTION: f64 = 1e-3;
 
+/// Settling threshold of the standard certificate, equal to the strictest
+/// settling threshold the report judges.
+pub const CERTIFICATE_TOLERANCE: f64 = 1e-4;
+
+/// Directions of the standard certificate's grid over [0, π) (the law is
+/// odd, so x and −x settle alike).
+pub const CERTIFICATE_DIRECTIONS: usize = 24;
+
 /// Settling time of the Lemma 1 double integrator (1)–(2) from x(0) = `x0`
 /// to |x|∞ < `threshold` (adaptive pair; see [`lemma1_settling_certificate`]
 /// for the early stop).
@@ -147,4 +155,26 @@ pub fn lemma1_settling_certificate(
         tolerance,
         gains: *law.gains(),
     })
+}
+
+/// The Lemma 1 t_f certificate of `law` on the standard grid: the one the
+/// report, the studies and the bindings use — [`CERTIFICATE_DIRECTIONS`]
+/// directions, radii 1e-3 … 1e6 (one per decade), threshold
+/// [`CERTIFICATE_TOLERANCE`], horizon 20 s.
+///
+/// # Errors
+///
+/// As [`lemma1_settling_certificate`]: a run that does not settle within the
+/// horizon, or an integration failure.
+pub fn standard_lemma1_certificate(
+    law: &FixedTimeLaw,
+) -> Result<SettlingCertificate, SimulationError> {
+    lemma1_settling_certificate(
+        law,
+        CERTIFICATE_DIRECTIONS,
+        -3,
+        6,
+        CERTIFICATE_TOLERANCE,
+        20.0,
+    )
 }

@@ -8,4 +8,5 @@
 
 pub mod bounds;
 pub mod certificate;
+pub mod metrics;
 pub mod verdict;

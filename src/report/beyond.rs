@@ -9,11 +9,8 @@
 
 use std::collections::BTreeMap;
 
-use plotters::style::RGBColor;
+use crate::plot::Rgb;
 
-use super::figures::{
-    add_unsettled_rows, Figure, Mark, Panel, Series, Stroke, BLUE, GREEN, ORANGE, UNSETTLED_NOTE,
-};
 use super::schema::{BeyondThePaper, ConditionMargin, ObserverPair, RunOutcome, SupremumEvidence};
 use crate::analysis::verdict::Verdict;
 use crate::control::{EstimateKind, ObserverLaw, UniformCondition, UniformObserverGains};
@@ -21,6 +18,9 @@ use crate::error::ParameterError;
 use crate::growth::{
     observer_growth, observer_settling_time, observer_supremum, Growth, ObserverErrorSweep,
     SupremumGrid,
+};
+use crate::plot::{
+    add_unsettled_rows, Figure, Mark, Panel, Series, Stroke, BLUE, GREEN, ORANGE, UNSETTLED_NOTE,
 };
 use crate::scenario::DisturbanceSpec;
 use crate::scenario::Preset;
@@ -251,7 +251,7 @@ pub fn uniform_observer_study(
 /// sweep), one colour per axis, a dot at every decade swept. A decade that
 /// did not settle is a cross in its line's colour above the data.
 pub fn convergence_figure(b: &BeyondThePaper) -> Figure {
-    const AXIS_COLORS: [RGBColor; 3] = [BLUE, ORANGE, GREEN];
+    const AXIS_COLORS: [Rgb; 3] = [BLUE, ORANGE, GREEN];
     let points = |g: &Growth| -> Vec<(f64, f64)> {
         g.scales
             .iter()

@@ -7,9 +7,11 @@ use std::collections::BTreeMap;
 
 use rayon::prelude::*;
 
-use super::measurement::AssumptionCheck;
-use super::schema::{RunOutcome, CERTIFICATE_DIRECTIONS, CERTIFICATE_TOLERANCE};
-use crate::analysis::certificate::{lemma1_settling_certificate, SettlingCertificate};
+use super::schema::RunOutcome;
+use crate::analysis::certificate::{
+    standard_lemma1_certificate, SettlingCertificate, CERTIFICATE_TOLERANCE,
+};
+use crate::analysis::metrics::AssumptionCheck;
 use crate::control::{EstimateKind, FixedTimeLaw, Lemma1Form, ObserverLaw};
 use crate::error::ParameterError;
 use crate::growth::{
@@ -223,7 +225,12 @@ pub fn certificates_of(
             .or_insert(sc.fixed_time);
     }
     laws.into_par_iter()
-        .map(|(key, gains)| Ok((key, lemma1_certificate(&FixedTimeLaw::new(gains)?)?)))
+        .map(|(key, gains)| {
+            Ok((
+                key,
+                standard_lemma1_certificate(&FixedTimeLaw::new(gains)?)?,
+            ))
+        })
         .collect::<Vec<Result<_, SimulationError>>>()
         .into_iter()
         .collect()
@@ -235,16 +242,4 @@ pub(super) fn missing_certificate(_key: &str) -> SimulationError {
         f64::NAN,
         "no Lemma 1 certificate was computed for these gains (certificates_of)",
     ))
-}
-
-/// The Lemma 1 t_f certificate for `law` on the report's grid.
-pub fn lemma1_certificate(law: &FixedTimeLaw) -> Result<SettlingCertificate, SimulationError> {
-    lemma1_settling_certificate(
-        law,
-        CERTIFICATE_DIRECTIONS,
-        -3,
-        6,
-        CERTIFICATE_TOLERANCE,
-        20.0,
-    )
 }

@@ -6,7 +6,6 @@ use std::collections::BTreeMap;
 
 use rayon::prelude::*;
 
-use super::measurement::{measure, RunMetrics};
 use super::schema::{
     ObserverVariant, RunBounds, RunOutcome, RunSummary, StepConvergence, StepHalving,
 };
@@ -15,6 +14,7 @@ use crate::analysis::bounds::{
     ObserverBoundUndefined,
 };
 use crate::analysis::certificate::SettlingCertificate;
+use crate::analysis::metrics::{measure, RunMetrics};
 use crate::analysis::verdict::within;
 use crate::control::ObserverLaw;
 use crate::error::ParameterError;

@@ -12,13 +12,13 @@ use super::evidence::{certificates_of, fixed_time_evidence};
 use super::experiments::{
     add_step_study, finer_traces, observer_variant, run_at_h_and_half, ReportOptions,
 };
-use super::figures::{self, FigureError};
 use super::markdown::markdown;
 use super::paper_figures::{self, write_paper_figures, Drawn, FIRST};
 use super::schema::{
     derivations, CertificateSummary, Integration, RunOutcome, RunSummary, Summary,
 };
 use crate::analysis::verdict::Criteria;
+use crate::plot::{self, FigureError};
 use crate::scenario::{Scenario, SECTION5_RUNS, UNIFORM_OBSERVER_RUNS};
 use crate::sim::SimulationError;
 use rayon::prelude::*;
@@ -267,7 +267,7 @@ pub fn reproduce(
     write_paper_figures(&dir, &outcomes)?;
     if let Some(b) = &summary.beyond {
         progress("figure 18 (beyond the paper)");
-        figures::write_figure(&dir, &convergence_figure(b))?;
+        plot::write_figure(&dir, &convergence_figure(b))?;
     }
     Ok(summary)
 }
@@ -340,7 +340,7 @@ pub fn simulate(
     }
     progress("figures (SVG and PNG)");
     for f in &figs {
-        figures::write_figure(&dir, f)?;
+        plot::write_figure(&dir, f)?;
     }
     Ok(summary)
 }

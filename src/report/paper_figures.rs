@@ -5,11 +5,11 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use super::figures::{write_figure, FigureError};
 use super::schema::{RunBounds, RunOutcome};
-use plotters::style::RGBColor;
+use crate::plot::Rgb;
+use crate::plot::{write_figure, FigureError};
 
-use super::figures::{Figure, Panel, Series, BLUE, GREEN, ORANGE, PURPLE};
+use crate::plot::{Figure, Panel, Series, BLUE, GREEN, ORANGE, PURPLE};
 use crate::scenario::Preset;
 use crate::sim::Trace;
 
@@ -20,7 +20,7 @@ pub struct Drawn<'a> {
     /// Legend name.
     pub name: &'a str,
     /// Colour.
-    pub color: RGBColor,
+    pub color: Rgb,
 }
 
 const POSITION: [(&str, &str); 3] = [("x", "x (m)"), ("y", "y (m)"), ("φ", "φ (rad)")];
@@ -30,7 +30,7 @@ const INPUT: [&str; 3] = ["τ₁ = F_u (N)", "τ₂ = F_v (N)", "τ₃ = F_r (N�
 fn series(
     trace: &Trace,
     label: String,
-    color: RGBColor,
+    color: Rgb,
     dashed: bool,
     f: impl Fn(&crate::sim::Sample) -> f64,
 ) -> Series {
@@ -76,7 +76,7 @@ pub fn planar(number: u8, title: &str, runs: &[Drawn]) -> Figure {
     s.push(Series::line(
         "desired",
         desired.collect(),
-        RGBColor(0, 0, 0),
+        Rgb(0, 0, 0),
         true,
     ));
     Figure {
@@ -120,7 +120,7 @@ fn tracking(
             s.push(series(
                 runs[0].trace,
                 format!("{}_d desired", names[i].0),
-                RGBColor(0, 0, 0),
+                Rgb(0, 0, 0),
                 true,
                 |p| desired(p)[i],
             ));
@@ -291,9 +291,9 @@ pub fn estimate(
 }
 
 /// Default colours of the first and second run of a comparison.
-pub const FIRST: RGBColor = BLUE;
+pub const FIRST: Rgb = BLUE;
 /// Second run colour.
-pub const SECOND: RGBColor = ORANGE;
+pub const SECOND: Rgb = ORANGE;
 
 /// Writes the paper's 17 figures of the Section 5 runs.
 pub fn write_paper_figures(
@@ -313,7 +313,7 @@ pub fn write_paper_figures(
         get(Preset::FtdoIsmc.name())?,
         get(Preset::FtuoIsmc.name())?,
     );
-    fn dr<'a>(r: &'a RunOutcome, name: &'a str, color: plotters::style::RGBColor) -> Drawn<'a> {
+    fn dr<'a>(r: &'a RunOutcome, name: &'a str, color: Rgb) -> Drawn<'a> {
         Drawn {
             trace: &r.trace,
             name,

@@ -5,8 +5,8 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use super::measurement::RunMetrics;
-use crate::analysis::certificate::SettlingCertificate;
+use crate::analysis::certificate::{SettlingCertificate, CERTIFICATE_DIRECTIONS};
+use crate::analysis::metrics::RunMetrics;
 use crate::analysis::verdict::{Criteria, Verdict};
 use crate::control::UniformCondition;
 use crate::growth::{Growth, ObserverSupremum, SupremumGrid};
@@ -15,12 +15,6 @@ use crate::sim::{SimConfig, StepSeries, Trace};
 
 /// The SymPy derivation records of `verification/derivations.json`.
 pub const DERIVATIONS_JSON: &str = include_str!("../../verification/derivations.json");
-
-/// Settling threshold of the Lemma 1 certificate, equal to the strictest settling threshold reported.
-pub const CERTIFICATE_TOLERANCE: f64 = 1e-4;
-
-/// Directions of the certificate grid over [0, π) (the law is odd, so x and −x settle alike).
-pub const CERTIFICATE_DIRECTIONS: usize = 24;
 
 /// One record of the derivation table.
 #[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]

@@ -1,8 +1,8 @@
 //! A study's figure, one panel per question the study asks.
 
-use plotters::style::RGBColor;
+use crate::plot::Rgb;
 
-use crate::report::figures::{
+use crate::plot::{
     add_unsettled_rows, Figure, Mark, Panel, Series, Stroke, BLUE, GREEN, GREY, ORANGE, PURPLE,
     UNSETTLED_NOTE,
 };
@@ -12,18 +12,18 @@ use super::*;
 /// The colour of a law, the same in every study's figure: the Okabe–Ito
 /// palette by preset (and by the fixed-time study's three laws); `None`
 /// for a name not listed.
-fn law_color(law: &str) -> Option<RGBColor> {
-    const BY_NAME: [(&str, RGBColor); 10] = [
+fn law_color(law: &str) -> Option<Rgb> {
+    const BY_NAME: [(&str, Rgb); 10] = [
         ("ismc-case1", BLUE),
         ("fixed-time", BLUE),
         ("ftdo-ismc", ORANGE),
         ("finite-time", ORANGE),
         ("ftuo-ismc", GREEN),
         ("exponential", GREEN),
-        ("ismc-case2", RGBColor(86, 180, 233)),
-        ("ismc-disturbed", RGBColor(0, 0, 0)),
+        ("ismc-case2", Rgb(86, 180, 233)),
+        ("ismc-disturbed", Rgb(0, 0, 0)),
         ("ftdo-ismc-uniform", PURPLE),
-        ("ftuo-ismc-uniform", RGBColor(230, 159, 0)),
+        ("ftuo-ismc-uniform", Rgb(230, 159, 0)),
     ];
     BY_NAME
         .iter()
@@ -32,12 +32,12 @@ fn law_color(law: &str) -> Option<RGBColor> {
 }
 
 /// Colours for lines whose law [`law_color`] does not list, in turn.
-const OTHERS: [RGBColor; 5] = [
+const OTHERS: [Rgb; 5] = [
     GREY,
-    RGBColor(240, 228, 66),
-    RGBColor(0, 0, 0),
-    RGBColor(120, 60, 20),
-    RGBColor(150, 150, 255),
+    Rgb(240, 228, 66),
+    Rgb(0, 0, 0),
+    Rgb(120, 60, 20),
+    Rgb(150, 150, 255),
 ];
 
 /// The study's figure, one line per law (and limit case), through the

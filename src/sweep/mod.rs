@@ -41,12 +41,11 @@ pub use points::{How, Point};
 pub use row::{Integrator, Row};
 pub use run::{join_rows, mean_observed_order, run_study, run_study_point};
 
-use std::path::Path;
-
 use serde::{Deserialize, Serialize};
 
 use crate::error::ParameterError;
-use crate::report::figures::write_figure;
+#[cfg(feature = "plot")]
+use crate::plot::write_figure;
 use crate::scenario::Preset;
 use crate::sim::SimulationError;
 
@@ -123,13 +122,16 @@ pub const PRESETS: [&str; 6] = [
 ];
 
 /// Runs `study` and writes `DIR/STUDY.csv` and
-/// `DIR/STUDY-figures/fig01.{svg,png}`; returns the rows.
+/// `DIR/STUDY-figures/fig01.{svg,png}`; returns the rows (feature `plot`;
+/// without it, [`run_study`], [`rows_csv`] and [`study_figure`] compute the
+/// same rows, file and figure data).
+#[cfg(feature = "plot")]
 pub fn sweep(
     study: &Study,
-    out: &Path,
+    out: &std::path::Path,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<Row>, StudyError> {
-    let io = |path: &Path, e: String| StudyError::Io {
+    let io = |path: &std::path::Path, e: String| StudyError::Io {
         path: path.display().to_string(),
         message: e,
     };

@@ -4,10 +4,10 @@
 use rayon::prelude::*;
 
 use crate::analysis::bounds::reaching_time_bound;
+use crate::analysis::certificate::standard_lemma1_certificate;
+use crate::analysis::metrics::{chattering_ratio, measure};
 use crate::control::{FixedTimeLaw, Ismc, Lemma1Terms, ReachingLaw, SimulatedController};
 use crate::error::{ParameterError, Requirement};
-use crate::report::evidence::lemma1_certificate;
-use crate::report::measurement::{chattering_ratio, measure};
 use crate::scenario::Law;
 use crate::sim::{integrate_adaptive, AdaptiveTolerances, ClosedLoop, SimConfig, SimulationError};
 
@@ -189,7 +189,7 @@ pub(super) fn fill_from_trace(
     row: &mut Row,
     trace: &crate::sim::Trace,
     beta: Option<[f64; 3]>,
-) -> crate::report::measurement::RunMetrics {
+) -> crate::analysis::metrics::RunMetrics {
     let m = measure(trace, beta);
     let t: Vec<f64> = trace.samples.iter().map(|s| s.t).collect();
     let err: Vec<f64> = trace
@@ -288,7 +288,7 @@ pub(super) fn bounds_of(points: &[Point]) -> Result<Vec<Option<f64>>, StudyError
                         index,
                         error: e.into(),
                     })?;
-                    let b = lemma1_certificate(&law)
+                    let b = standard_lemma1_certificate(&law)
                         .map_err(|error| StudyError::Run { index, error })?
                         .bound;
                     cache.push((sc.fixed_time, b));

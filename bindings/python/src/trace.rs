@@ -8,8 +8,8 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use asv_fixed_time::analysis::metrics::measure;
 use asv_fixed_time::control::{ControllerState, EstimateKind};
-use asv_fixed_time::report::measurement::measure;
 use asv_fixed_time::sim::{Sample, SimConfig, Trace};
 use nalgebra::Vector3;
 

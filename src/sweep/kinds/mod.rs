@@ -14,8 +14,8 @@ pub use model_error::ModelErrorStudy;
 pub use sampling_and_limits::SamplingAndLimitsStudy;
 pub use step_size::StepSizeStudy;
 
+use crate::analysis::metrics::RunMetrics;
 use crate::error::ParameterError;
-use crate::report::measurement::RunMetrics;
 use crate::sim::Trace;
 
 use super::points::Point;

@@ -5,9 +5,9 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use crate::analysis::metrics::RunMetrics;
 use crate::control::Lemma1Terms;
 use crate::error::ParameterError;
-use crate::report::measurement::RunMetrics;
 use crate::scenario::{PlantSpec, Preset, Scenario};
 use crate::sim::{settling_time, Trace};
 

@@ -1,5 +1,4 @@
-//! The 17 figures of Section 5 as SVG and PNG (plotters, with the DejaVu Sans
-//! font embedded so that no system font library is needed).
+//! Drawing a [`Figure`] to SVG and PNG with plotters (feature `plot`).
 
 use std::path::Path;
 
@@ -7,155 +6,12 @@ use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
-/// How a line is stroked.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Stroke {
-    /// Solid. Solid lines of one panel are layered: the first drawn widest,
-    /// the last narrowest, so that a line laid over another leaves it seen.
-    Solid,
-    /// Dashed (desired and estimated signals, a first limited case).
-    Dashed,
-    /// Dotted (a second limited case).
-    Dotted,
+use super::{Figure, Mark, Panel, Rgb, Series, Stroke, BOUND_COLORS};
+
+/// The plotters colour of `c`.
+fn rgb(c: Rgb) -> RGBColor {
+    RGBColor(c.0, c.1, c.2)
 }
-
-/// What marks a line's points.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Mark {
-    /// The line alone (a single point gets a dot, so that it is seen).
-    Line,
-    /// The line with a dot at every point (sampled values, not a trace).
-    LineAndDots,
-    /// Crosses (×) and no line: the runs of a study that never settled, in
-    /// rows above the data ([`add_unsettled_rows`]).
-    Crosses,
-}
-
-/// One line of a panel.
-#[derive(Debug, Clone)]
-pub struct Series {
-    /// Legend text; an empty label draws no legend entry.
-    pub label: String,
-    /// (x, y) points.
-    pub points: Vec<(f64, f64)>,
-    /// Line colour.
-    pub color: RGBColor,
-    /// Solid, dashed or dotted.
-    pub stroke: Stroke,
-    /// Line, line and dots, or crosses.
-    pub mark: Mark,
-}
-
-impl Series {
-    /// A line of `points`: solid, or dashed if `dashed`.
-    pub fn line(
-        label: impl Into<String>,
-        points: Vec<(f64, f64)>,
-        color: RGBColor,
-        dashed: bool,
-    ) -> Self {
-        Self {
-            label: label.into(),
-            points,
-            color,
-            stroke: if dashed {
-                Stroke::Dashed
-            } else {
-                Stroke::Solid
-            },
-            mark: Mark::Line,
-        }
-    }
-}
-
-/// One panel (axes) of a figure.
-#[derive(Debug, Clone)]
-pub struct Panel {
-    /// x-axis label with unit.
-    pub x_label: String,
-    /// y-axis label with unit.
-    pub y_label: String,
-    /// The lines.
-    pub series: Vec<Series>,
-    /// Vertical lines (x, legend text): the theoretical bounds.
-    pub vertical_lines: Vec<(f64, String)>,
-    /// x range; the data's range when `None`.
-    pub x_range: Option<(f64, f64)>,
-    /// Equal scaling of both axes (planar trajectories).
-    pub equal_aspect: bool,
-    /// A legend entry under the others, after a black cross: what the
-    /// crosses mean. Drawn only where the panel draws crosses.
-    pub note: Option<String>,
-}
-
-/// Adds, for each line `series[i]` with inputs `xs` whose runs never
-/// settled, a row of crosses (×) in the line's colour above every line's
-/// data, one row per line (top to bottom in the order given), so that no
-/// two lines' crosses fall on each other. A line with no settled point
-/// hands its legend entry to its crosses, so that it is still named; the
-/// others' crosses carry none (`UNSETTLED_NOTE` explains them).
-pub fn add_unsettled_rows(series: &mut Vec<Series>, unsettled: &[(usize, Vec<f64>)]) {
-    let ys = series.iter().flat_map(|s| s.points.iter().map(|p| p.1));
-    let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
-        (a.min(y), b.max(y))
-    });
-    let (lo, hi) = if lo.is_finite() { (lo, hi) } else { (0.0, 1.0) };
-    let gap = 0.12 * (hi - lo).max(1e-3 * hi.abs().max(1.0));
-    let mut row = 0;
-    for (line, xs) in unsettled {
-        if xs.is_empty() {
-            continue;
-        }
-        let line_series = &mut series[*line];
-        let label = if line_series.points.is_empty() {
-            core::mem::take(&mut line_series.label) + ": never settled"
-        } else {
-            String::new()
-        };
-        let y = hi + gap * (1 + row) as f64;
-        row += 1;
-        let color = line_series.color;
-        series.push(Series {
-            label,
-            points: xs.iter().map(|x| (*x, y)).collect(),
-            color,
-            stroke: Stroke::Solid,
-            mark: Mark::Crosses,
-        });
-    }
-}
-
-/// The note a panel with [`add_unsettled_rows`]' crosses carries (the
-/// legend draws a black cross before it).
-pub const UNSETTLED_NOTE: &str = "did not settle (a row per line, in its colour)";
-
-/// A figure of the paper: a title (the caption) and stacked panels.
-#[derive(Debug, Clone)]
-pub struct Figure {
-    /// Figure number, 1–17 for the paper's, 18 beyond it (the file name
-    /// `figNN`); a study's figure is number 1 of its own folder.
-    pub number: u8,
-    /// What the figure is called above its caption: "Figure 4", or the
-    /// study's name for a study's figure.
-    pub heading: String,
-    /// The paper's caption.
-    pub title: String,
-    /// Panels, top to bottom.
-    pub panels: Vec<Panel>,
-}
-
-/// Colours used for the runs (colour-blind safe palette).
-pub const BLUE: RGBColor = RGBColor(0, 114, 178);
-/// Second colour.
-pub const ORANGE: RGBColor = RGBColor(213, 94, 0);
-/// Third colour.
-pub const GREEN: RGBColor = RGBColor(0, 158, 115);
-/// Fourth colour.
-pub const PURPLE: RGBColor = RGBColor(204, 121, 167);
-/// Colour of the bound lines.
-pub const GREY: RGBColor = RGBColor(90, 90, 90);
-/// Colours of successive bound lines in a panel.
-pub const BOUND_COLORS: [RGBColor; 2] = [GREY, RGBColor(200, 30, 30)];
 
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
@@ -265,7 +121,7 @@ fn draw_legend<DB: DrawingBackend>(
     let (x, mut y) = (8, 18);
     for entry in entries {
         let (label, color, width, stroke, mark) = match entry {
-            Entry::Series(s, w) => (s.label.as_str(), s.color, *w, s.stroke, s.mark),
+            Entry::Series(s, w) => (s.label.as_str(), rgb(s.color), *w, s.stroke, s.mark),
             Entry::Bound(l, c) => (*l, *c, 2, Stroke::Dashed, Mark::Line),
         };
         let style = color.stroke_width(width);
@@ -380,7 +236,7 @@ fn draw_panel<DB: DrawingBackend>(
     let widths = widths(&series);
     let mut entries = Vec::new();
     for ((s, pts), width) in drawn.iter().zip(&widths) {
-        let color = s.color;
+        let color = rgb(s.color);
         let style = color.stroke_width(*width);
         if s.mark == Mark::Crosses {
             chart
@@ -407,7 +263,7 @@ fn draw_panel<DB: DrawingBackend>(
         }
     }
     for (k, (x, label)) in panel.vertical_lines.iter().enumerate() {
-        let color = BOUND_COLORS[k % BOUND_COLORS.len()];
+        let color = rgb(BOUND_COLORS[k % BOUND_COLORS.len()]);
         if *x >= x0 && *x <= x1 {
             chart
                 .draw_series(DashedLineSeries::new(

@@ -1,4 +1,4 @@
-//! What the report measures on a recorded run: settling times, the surface
+//! What is measured on a recorded run: settling times, the surface
 //! reaching time, observer convergence and band, peak and total variation of
 //! τ, a chattering ratio, and the sup of ḋ and Φ̇ (Assumptions 1 and 2).
 
