@@ -1,7 +1,7 @@
 //! Shared strategies and comparison helpers.
 
 use asv_fixed_time::control::{FixedTimeGains, FixedTimeLaw, ReachingGains, ReachingLaw};
-use asv_fixed_time::report::csv::TraceRow;
+use asv_fixed_time::report::TraceRow;
 use asv_fixed_time::scenario::Scenario;
 use asv_fixed_time::sim::SimConfig;
 use nalgebra::{SMatrix, Vector3};

@@ -26,7 +26,7 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-use asv_fixed_time::report::csv::trace_csv;
+use asv_fixed_time::report::trace_csv;
 use asv_fixed_time::scenario::{Scenario, SECTION5_RUNS, UNIFORM_OBSERVER_RUNS};
 use asv_fixed_time::sim::Trace;
 use serde::Deserialize;

@@ -89,7 +89,7 @@ fn implements(text: &str, name: &str) -> bool {
     impls.any(|t| has_word(t.split('{').next().unwrap_or_default(), name))
 }
 
-/// Checks one path (`vessel::Vessel`, `Vessel::new`, `report::csv::HEADER`)
+/// Checks one path (`vessel::Vessel`, `Vessel::new`, `report::TRACE_HEADER`)
 /// against `sources`; `Err` says which segment the code lacks.
 fn check(path: &str, sources: &[(String, String)]) -> Result<(), String> {
     let segs: Vec<&str> = path.split("::").collect();

@@ -3,12 +3,12 @@
 //! supremum is the grid's largest run, the odd symmetry the grid's halving
 //! relies on holds, and the condition's margins are the documented ratios.
 
+use asv_fixed_time::bounds::condition_margin;
 use asv_fixed_time::control::{ObserverGains, ObserverLaw, UniformObserverGains};
 use asv_fixed_time::growth::{
     observer_settling_time, observer_supremum, ObserverErrorSweep, SupremumGrid,
     OBSERVER_SETTLING_WINDOW,
 };
-use asv_fixed_time::report::beyond::condition_margin;
 use asv_fixed_time::sim::SimulationError;
 use nalgebra::Vector2;
 use proptest::prelude::*;

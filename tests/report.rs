@@ -31,9 +31,9 @@ fn reproduce_writes_every_file() {
         let header = lines.next().unwrap();
         let observer = run.starts_with("ft");
         let expected = if observer {
-            format!("{},{}", report::csv::HEADER, report::csv::OBSERVER_HEADER)
+            format!("{},{}", report::TRACE_HEADER, report::TRACE_OBSERVER_HEADER)
         } else {
-            report::csv::HEADER.to_string()
+            report::TRACE_HEADER.to_string()
         };
         assert_eq!(header, expected);
         let rows: Vec<&str> = lines.collect();
@@ -393,4 +393,38 @@ fn simulate_writes_trace_figures_and_summary_for_a_user_scenario() {
         );
     }
     assert!(out.join("summary.json").exists() && out.join("report.md").exists());
+}
+
+/// The scope, not the scenarios, says what is computed beside the runs:
+/// the Section 5 presets themselves at `Scope::Runs` get no sweep, variant
+/// or uniform-observer study (before `Scope`, scenarios equal to the
+/// presets switched them on unasked), and the summary `run` returns is the
+/// one `simulate` writes.
+#[test]
+fn the_scope_not_the_scenarios_decides_the_sweeps() {
+    // The presets unchanged (50 s each), more than one: what the old rule
+    // took for `reproduce`.
+    let presets: Vec<Scenario> = ["ismc-case1", "ftdo-ismc"]
+        .into_iter()
+        .map(|n| Scenario::preset(n).unwrap())
+        .collect();
+    let options = report::ReportOptions::with_step_levels(3).unwrap();
+    let runs = report::run(&presets, report::Scope::Runs, &options, &mut |_| {}).unwrap();
+    assert_eq!(runs.summary.runs.len(), 2);
+    assert!(runs.summary.fixed_time.is_empty());
+    assert!(runs.summary.observer_variants.is_empty());
+    assert!(runs.summary.beyond.is_none());
+    assert_eq!(runs.summary.schema, report::SUMMARY_SCHEMA);
+    // `simulate` writes what `run` computes at `Scope::Runs`.
+    let guard = fresh_dir("scope");
+    let written = report::simulate(&presets[1], guard.path(), &options, &mut |_| {}).unwrap();
+    let alone = report::run(&presets[1..], report::Scope::Runs, &options, &mut |_| {}).unwrap();
+    // As JSON: a summary holds NaN (an undefined order), and NaN != NaN.
+    let json = |s: &report::Summary| serde_json::to_string_pretty(s).unwrap() + "\n";
+    assert!(
+        json(&written) == json(&alone.summary),
+        "simulate's summary differs"
+    );
+    let file = std::fs::read_to_string(guard.path().join("summary.json")).unwrap();
+    assert!(file == json(&alone.summary), "summary.json differs");
 }

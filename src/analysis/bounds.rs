@@ -1,12 +1,14 @@
 //! The paper's time bounds as formulas: the reaching time T₀ of Lemma 2
 //! applied to (27), the exact reaching time of (25) and its supremum, and the
-//! observer time bound after (30). The Lemma 1 settling time t_f, for which
+//! observer time bound after (30), and the margins of the uniform
+//! observer's convergence condition. The Lemma 1 settling time t_f, for which
 //! the paper gives no formula, is a numerical certificate, beside this file
 //! (`certificate`); Assumptions 1 and 2 are measured along runs by the report.
 
 use nalgebra::Vector3;
 
-use crate::control::{ObserverGains, ReachingGains};
+use crate::control::{ObserverGains, ReachingGains, UniformCondition, UniformObserverGains};
+use crate::error::ParameterError;
 
 /// T₀ of Theorem 1, Lemma 2 applied per component to V = sᵢ²/2 (errata E6):
 /// V̇ = −2^((α+1)/2)ξ₁V^((α+1)/2) − 2^((β+1)/2)ξ₂V^((β+1)/2), so
@@ -226,4 +228,37 @@ pub fn observer_time_bounds(
             kappa[i],
         )
     })
+}
+
+/// The relative margins of the uniform observer's condition on one axis.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct ConditionMargin {
+    /// k₂μ₁²/(2L) − 1 = k₂/δ − 1: how far the sign gain exceeds the rate
+    /// bound L (k₂ > δ).
+    pub switching: f64,
+    /// k₁/(√(k₂ + δ) − √(k₂ − δ)) − 1: how far k₁ exceeds its lower limit.
+    pub correction: f64,
+}
+
+/// The relative margins of the uniform observer's condition
+/// ([`UniformObserverGains::condition`]) on `axis` at rate bound
+/// `rate_bound` (`None` where the condition fails).
+///
+/// # Errors
+///
+/// As [`UniformObserverGains::condition`]: an axis ≥ 3, a negative or
+/// non-finite bound, or invalid gains.
+pub fn condition_margin(
+    gains: &UniformObserverGains,
+    axis: usize,
+    rate_bound: f64,
+) -> Result<Option<ConditionMargin>, ParameterError> {
+    let UniformCondition::Holds { k_1_min } = gains.condition(axis, rate_bound)? else {
+        return Ok(None);
+    };
+    let delta = 2.0 * rate_bound / (gains.mu_1[axis] * gains.mu_1[axis]);
+    Ok(Some(ConditionMargin {
+        switching: gains.k_2[axis] / delta - 1.0,
+        correction: gains.k_1[axis] / k_1_min - 1.0,
+    }))
 }

@@ -11,9 +11,10 @@ use std::collections::BTreeMap;
 
 use crate::plot::Rgb;
 
-use super::schema::{BeyondThePaper, ConditionMargin, ObserverPair, RunOutcome, SupremumEvidence};
+use super::schema::{BeyondThePaper, ObserverPair, RunOutcome, SupremumEvidence};
+use crate::analysis::bounds::condition_margin;
 use crate::analysis::verdict::Verdict;
-use crate::control::{EstimateKind, ObserverLaw, UniformCondition, UniformObserverGains};
+use crate::control::{EstimateKind, ObserverLaw, UniformCondition};
 use crate::error::ParameterError;
 use crate::growth::{
     observer_growth, observer_settling_time, observer_supremum, Growth, ObserverErrorSweep,
@@ -55,23 +56,6 @@ pub const SWEEP_THRESHOLD: f64 = 0.2;
 /// about 0.35 s of `reproduce` each (2 cores); the largest run is rerun at
 /// h/2, h/4 and 1e-4 beside it.
 pub const SUPREMUM_STEP: f64 = 1e-3;
-
-/// The relative margins of the condition on `axis` at rate bound `rate_bound`
-/// (`None` where the condition fails).
-pub fn condition_margin(
-    gains: &UniformObserverGains,
-    axis: usize,
-    rate_bound: f64,
-) -> Result<Option<ConditionMargin>, ParameterError> {
-    let UniformCondition::Holds { k_1_min } = gains.condition(axis, rate_bound)? else {
-        return Ok(None);
-    };
-    let delta = 2.0 * rate_bound / (gains.mu_1[axis] * gains.mu_1[axis]);
-    Ok(Some(ConditionMargin {
-        switching: gains.k_2[axis] / delta - 1.0,
-        correction: gains.k_1[axis] / k_1_min - 1.0,
-    }))
-}
 
 /// The supremum of `sweep`'s settling time over [`SupremumGrid::report`] at
 /// [`SUPREMUM_STEP`], and its largest run again at h/2, h/4 and `sweep.step`

@@ -7,9 +7,10 @@ use serde::{Deserialize, Serialize};
 use crate::sim::Trace;
 
 /// The header of every trace file (the fields of [`TraceRow`] without the observer columns).
-pub const HEADER: &str = "t,x,y,phi,u,v,r,x_d,y_d,phi_d,u_d,v_d,r_d,s_1,s_2,s_3,tau_1,tau_2,tau_3";
+pub const TRACE_HEADER: &str =
+    "t,x,y,phi,u,v,r,x_d,y_d,phi_d,u_d,v_d,r_d,s_1,s_2,s_3,tau_1,tau_2,tau_3";
 /// The extra columns of observer runs (d or Φ, and its estimate).
-pub const OBSERVER_HEADER: &str = "true_1,true_2,true_3,est_1,est_2,est_3";
+pub const TRACE_OBSERVER_HEADER: &str = "true_1,true_2,true_3,est_1,est_2,est_3";
 
 /// One row of a trace file: t, η, ν, η_d, ν_d, s (22), τ, and for the
 /// observer laws the estimated quantity (d or Φ) and its estimate.

@@ -117,22 +117,6 @@ pub(super) fn section(name: &str) -> &'static str {
     }
 }
 
-/// Runs one scenario, its step-halving twin and, for an observer law, the
-/// further halvings to h/2^(levels − 1) of `options`, and measures it.
-pub fn run_scenario(
-    scenario: &Scenario,
-    certificates: &BTreeMap<String, SettlingCertificate>,
-    options: &ReportOptions,
-) -> Result<RunOutcome, SimulationError> {
-    // The run at h and its twin at h/2, then (for an observer law) h/4 …,
-    // each level an independent run (rayon; each is deterministic, so the
-    // thread count changes no number).
-    let (mut outcome, start) = run_at_h_and_half(scenario, certificates)?;
-    let finer = finer_traces(scenario, options)?;
-    add_step_study(&mut outcome, start, &finer);
-    Ok(outcome)
-}
-
 /// The settings of step level k of a run: its step h/2^k, the rest as given.
 pub(super) fn at_level(sim: &SimConfig, k: usize) -> SimConfig {
     SimConfig {
@@ -228,7 +212,8 @@ pub fn add_step_study(
 }
 
 /// Runs one scenario at h and h/2 and measures and bounds it: everything of
-/// [`run_scenario`] but the step study at h/4 … ([`add_step_study`]).
+/// a run's outcome but the step study at h/4 … ([`add_step_study`]), which
+/// the report's `run` adds when the finer levels are done.
 pub fn run_at_h_and_half(
     scenario: &Scenario,
     certificates: &BTreeMap<String, SettlingCertificate>,

@@ -5,6 +5,7 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
+use crate::analysis::bounds::ConditionMargin;
 use crate::analysis::certificate::{SettlingCertificate, CERTIFICATE_DIRECTIONS};
 use crate::analysis::metrics::RunMetrics;
 use crate::analysis::verdict::{Criteria, Verdict};
@@ -12,6 +13,10 @@ use crate::control::UniformCondition;
 use crate::growth::{Growth, ObserverSupremum, SupremumGrid};
 use crate::scenario::{Law, Scenario};
 use crate::sim::{SimConfig, StepSeries, Trace};
+
+/// The version of `summary.json`'s schema ([`Summary::schema`]; the
+/// changes between versions are in `docs/summary.md`).
+pub const SUMMARY_SCHEMA: u32 = 3;
 
 /// The SymPy derivation records of `verification/derivations.json`.
 pub const DERIVATIONS_JSON: &str = include_str!("../../verification/derivations.json");
@@ -224,6 +229,7 @@ pub struct ObserverVariant {
 }
 
 /// A run with everything measured on it.
+#[derive(Debug, Clone)]
 pub struct RunOutcome {
     /// The scenario.
     pub scenario: Scenario,
@@ -257,16 +263,6 @@ pub struct ObserverPair {
     /// Per axis where the condition holds: the uniform observer's settling
     /// time, supremum over phases of ḋ and initial states.
     pub supremum: [Option<SupremumEvidence>; 3],
-}
-
-/// The relative margins of the uniform observer's condition on one axis.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct ConditionMargin {
-    /// k₂μ₁²/(2L) − 1 = k₂/δ − 1: how far the sign gain exceeds the rate
-    /// bound L (k₂ > δ).
-    pub switching: f64,
-    /// k₁/(√(k₂ + δ) − √(k₂ − δ)) − 1: how far k₁ exceeds its lower limit.
-    pub correction: f64,
 }
 
 /// The uniform observer's worst case on one axis: the supremum over the
