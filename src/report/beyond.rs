@@ -28,7 +28,7 @@ use crate::scenario::Preset;
 use crate::sim::SimulationError;
 
 /// The paper's runs with an observer and their uniform-observer reruns.
-pub const OBSERVER_PAIRS: [(&str, &str, &str); 2] = [
+pub(crate) const OBSERVER_PAIRS: [(&str, &str, &str); 2] = [
     (
         "5.2",
         Preset::FtdoIsmc.name(),
@@ -42,25 +42,25 @@ pub const OBSERVER_PAIRS: [(&str, &str, &str); 2] = [
 ];
 
 /// Decades of initial estimation error swept for both observers, 1e0 … 1e4.
-pub const SWEEP_DECADES: (i32, i32) = (0, 4);
+pub(crate) const SWEEP_DECADES: (i32, i32) = (0, 4);
 
 /// The longer sweep of the uniform observer alone, 1e0 … 1e8 (the paper's
 /// observer would need about 1e8/β s of simulated time there).
-pub const EXTENDED_DECADES: (i32, i32) = (0, 8);
+pub(crate) const EXTENDED_DECADES: (i32, i32) = (0, 8);
 
 /// |χ₁| below this counts as converged (as in the report's observer sweeps).
-pub const SWEEP_THRESHOLD: f64 = 0.2;
+pub(crate) const SWEEP_THRESHOLD: f64 = 0.2;
 
 /// The RK4 step of the supremum's grid runs (s): 10× the decade sweeps'
 /// 1e-4, which keeps the 192 runs per axis of [`SupremumGrid::report`] to
 /// about 0.35 s of `reproduce` each (2 cores); the largest run is rerun at
 /// h/2, h/4 and 1e-4 beside it.
-pub const SUPREMUM_STEP: f64 = 1e-3;
+pub(crate) const SUPREMUM_STEP: f64 = 1e-3;
 
 /// The supremum of `sweep`'s settling time over [`SupremumGrid::report`] at
 /// [`SUPREMUM_STEP`], and its largest run again at h/2, h/4 and `sweep.step`
 /// (none if no run settled).
-pub fn supremum_evidence(sweep: &ObserverErrorSweep) -> Result<SupremumEvidence, SimulationError> {
+pub(crate) fn supremum_evidence(sweep: &ObserverErrorSweep) -> Result<SupremumEvidence, SimulationError> {
     let grid = SupremumGrid::report();
     let coarse = ObserverErrorSweep {
         step: SUPREMUM_STEP,
@@ -92,7 +92,7 @@ fn missing(what: &'static str) -> SimulationError {
 
 /// The comparison on the pairs of [`OBSERVER_PAIRS`] present in `outcomes`
 /// (`None` if none is); `progress` is told of each sweep.
-pub fn uniform_observer_study(
+pub(crate) fn uniform_observer_study(
     outcomes: &BTreeMap<String, RunOutcome>,
     progress: &mut dyn FnMut(&str),
 ) -> Result<Option<BeyondThePaper>, SimulationError> {
@@ -234,7 +234,7 @@ pub fn uniform_observer_study(
 /// the paper's observer solid, the uniform observer dashed (its 1e0 … 1e8
 /// sweep), one colour per axis, a dot at every decade swept. A decade that
 /// did not settle is a cross in its line's colour above the data.
-pub fn convergence_figure(b: &BeyondThePaper) -> Figure {
+pub(crate) fn convergence_figure(b: &BeyondThePaper) -> Figure {
     const AXIS_COLORS: [Rgb; 3] = [BLUE, ORANGE, GREEN];
     let points = |g: &Growth| -> Vec<(f64, f64)> {
         g.scales

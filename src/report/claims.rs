@@ -14,7 +14,7 @@ use crate::scenario::Preset;
 /// Settling time of both ‖η_e‖∞ and ‖σ_e‖∞ below `level`: `None` if the
 /// level was not measured on this run; `Some(None)` if either did not
 /// settle; else the later of the two times.
-pub fn tracking_time(run: &RunSummary, level: f64) -> Option<Option<f64>> {
+pub(crate) fn tracking_time(run: &RunSummary, level: f64) -> Option<Option<f64>> {
     let k = level_key(level);
     let eta = *run.metrics.settling_time.eta.get(&k)?;
     let sigma = *run.metrics.settling_time.sigma.get(&k)?;
@@ -234,7 +234,7 @@ pub fn judge(runs: &BTreeMap<String, RunSummary>, criteria: &Criteria) -> Vec<Cl
 
 /// The fixed-time claims (id, source, claim); a sweep is evidence for the
 /// claim whose id its `claim_id` names.
-pub const FIXED_TIME_CLAIMS: [(&str, &str, &str); 3] = [
+pub(crate) const FIXED_TIME_CLAIMS: [(&str, &str, &str); 3] = [
     ("laws-fixed-time", "Lemma 1, Lemma 2, Theorems 1-2", "the convergence time of the corrected Lemma 1 law, the reaching law and the ISMC and FTDO-ISMC closed loops stays bounded as the initial error grows"),
     ("observers-fixed-time", "after (30) and (38), Theorems 2-3", "the observer errors vanish in a time independent of the initial estimation error"),
     ("printed-lemma1", "(2) as printed (errata E1)", "the printed law (2) is fixed-time"),

@@ -53,7 +53,7 @@ pub struct TraceRow {
 }
 
 /// The rows of `trace`, keeping every `stride`-th sample.
-pub fn trace_rows(trace: &Trace, stride: usize) -> impl Iterator<Item = TraceRow> + '_ {
+pub(crate) fn trace_rows(trace: &Trace, stride: usize) -> impl Iterator<Item = TraceRow> + '_ {
     trace.samples.iter().step_by(stride.max(1)).map(move |p| {
         let truth = p.estimated_truth(trace.estimate_kind);
         let est = truth.map(|_| p.controller.estimate);
@@ -88,7 +88,7 @@ pub fn trace_rows(trace: &Trace, stride: usize) -> impl Iterator<Item = TraceRow
 }
 
 /// Writes the trace as CSV, keeping every `stride`-th sample.
-pub fn write_trace<W: std::io::Write>(
+pub(crate) fn write_trace<W: std::io::Write>(
     trace: &Trace,
     stride: usize,
     out: W,

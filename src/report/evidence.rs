@@ -48,7 +48,7 @@ pub(super) fn not_an_observer_run(_name: &str) -> SimulationError {
 /// The fixed-time claims tested over decades of initial error, on the runs
 /// of `outcomes` (their scenarios, not presets looked up by name); `progress`
 /// is told of each sweep.
-pub fn fixed_time_evidence(
+pub(crate) fn fixed_time_evidence(
     certificates: &BTreeMap<String, SettlingCertificate>,
     outcomes: &BTreeMap<String, RunOutcome>,
     progress: &mut dyn FnMut(&str),
@@ -206,7 +206,7 @@ pub fn fixed_time_evidence(
 
 /// The key of a run's Lemma 1 certificate in the report: ϱ alone for the
 /// paper's k = 5 gains, ϱ and the gains otherwise.
-pub fn certificate_key(gains: &crate::control::FixedTimeGains) -> String {
+pub(crate) fn certificate_key(gains: &crate::control::FixedTimeGains) -> String {
     if *gains == crate::control::FixedTimeGains::uniform(gains.rho, 5.0) {
         format!("{}", gains.rho)
     } else {
@@ -216,7 +216,7 @@ pub fn certificate_key(gains: &crate::control::FixedTimeGains) -> String {
 
 /// The Lemma 1 certificates of `scenarios`, one per distinct key, computed in
 /// parallel.
-pub fn certificates_of(
+pub(crate) fn certificates_of(
     scenarios: &[Scenario],
 ) -> Result<BTreeMap<String, SettlingCertificate>, SimulationError> {
     let mut laws = BTreeMap::new();

@@ -72,7 +72,7 @@ impl ReportOptions {
 
 /// Runs the γ = 1.5 variant of an observer run and checks its observer times
 /// against the bound after (30)/(38), defined there.
-pub fn observer_variant(scenario: &Scenario) -> Result<ObserverVariant, SimulationError> {
+pub(crate) fn observer_variant(scenario: &Scenario) -> Result<ObserverVariant, SimulationError> {
     let mut sc = scenario.clone();
     let gamma = [1.5; 3];
     let gains = sc
@@ -128,7 +128,7 @@ pub(super) fn at_level(sim: &SimConfig, k: usize) -> SimConfig {
 /// What a step study keeps of a run at h and h/2 ([`run_at_h_and_half`])
 /// for [`add_step_study`].
 #[derive(Debug, Clone)]
-pub struct StepStudyStart {
+pub(crate) struct StepStudyStart {
     /// The h/2 twin's measurements, the study's second level.
     half_step: RunMetrics,
     /// The observer's switching gain β, for an observer law.
@@ -145,7 +145,7 @@ impl StepStudyStart {
 /// The traces of `scenario` at h/4 … h/2^(levels − 1) for an observer law
 /// (the step study's levels beyond h and h/2), none otherwise; independent
 /// runs, in parallel.
-pub fn finer_traces(
+pub(crate) fn finer_traces(
     scenario: &Scenario,
     options: &ReportOptions,
 ) -> Result<Vec<crate::sim::Trace>, SimulationError> {
@@ -168,7 +168,7 @@ pub fn finer_traces(
 
 /// Completes `outcome` with its step study from the traces at h/4 …
 /// (`finer`, in order; nothing for a law without an observer).
-pub fn add_step_study(
+pub(crate) fn add_step_study(
     outcome: &mut RunOutcome,
     start: StepStudyStart,
     finer: &[crate::sim::Trace],
@@ -214,7 +214,7 @@ pub fn add_step_study(
 /// Runs one scenario at h and h/2 and measures and bounds it: everything of
 /// a run's outcome but the step study at h/4 … ([`add_step_study`]), which
 /// the report's `run` adds when the finer levels are done.
-pub fn run_at_h_and_half(
+pub(crate) fn run_at_h_and_half(
     scenario: &Scenario,
     certificates: &BTreeMap<String, SettlingCertificate>,
 ) -> Result<(RunOutcome, StepStudyStart), SimulationError> {

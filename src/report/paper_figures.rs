@@ -14,7 +14,7 @@ use crate::scenario::Preset;
 use crate::sim::Trace;
 
 /// A run as drawn: its trace, legend name and colour.
-pub struct Drawn<'a> {
+pub(crate) struct Drawn<'a> {
     /// The trace.
     pub trace: &'a Trace,
     /// Legend name.
@@ -60,7 +60,7 @@ fn time_panel(
 }
 
 /// Planar trajectory (x, y) of each run and of the desired trajectory.
-pub fn planar(number: u8, title: &str, runs: &[Drawn]) -> Figure {
+pub(crate) fn planar(number: u8, title: &str, runs: &[Drawn]) -> Figure {
     let mut s: Vec<Series> = runs
         .iter()
         .map(|r| {
@@ -136,7 +136,7 @@ fn tracking(
 }
 
 /// Position tracking: x, y, φ against x_d, y_d, φ_d.
-pub fn position(number: u8, title: &str, runs: &[Drawn]) -> Figure {
+pub(crate) fn position(number: u8, title: &str, runs: &[Drawn]) -> Figure {
     tracking(
         number,
         title,
@@ -148,7 +148,7 @@ pub fn position(number: u8, title: &str, runs: &[Drawn]) -> Figure {
 }
 
 /// Velocity tracking: u, v, r against u_d, v_d, r_d.
-pub fn velocity(number: u8, title: &str, runs: &[Drawn]) -> Figure {
+pub(crate) fn velocity(number: u8, title: &str, runs: &[Drawn]) -> Figure {
     tracking(
         number,
         title,
@@ -200,7 +200,7 @@ fn errors(
 }
 
 /// Position tracking errors η − η_d, with the theoretical bounds as vertical lines.
-pub fn position_errors(
+pub(crate) fn position_errors(
     number: u8,
     title: &str,
     runs: &[Drawn],
@@ -213,7 +213,7 @@ pub fn position_errors(
 }
 
 /// Velocity tracking errors ν − ν_d, with the theoretical bounds as vertical lines.
-pub fn velocity_errors(
+pub(crate) fn velocity_errors(
     number: u8,
     title: &str,
     runs: &[Drawn],
@@ -227,7 +227,7 @@ pub fn velocity_errors(
 }
 
 /// The control input τ of one run.
-pub fn input(number: u8, title: &str, run: &Drawn, x_range: (f64, f64)) -> Figure {
+pub(crate) fn input(number: u8, title: &str, run: &Drawn, x_range: (f64, f64)) -> Figure {
     let panels = (0..3)
         .map(|i| {
             time_panel(
@@ -253,7 +253,7 @@ pub fn input(number: u8, title: &str, run: &Drawn, x_range: (f64, f64)) -> Figur
 }
 
 /// The estimated quantity (d or Φ) and its estimate, per axis.
-pub fn estimate(
+pub(crate) fn estimate(
     number: u8,
     title: &str,
     run: &Drawn,
@@ -291,12 +291,12 @@ pub fn estimate(
 }
 
 /// Default colours of the first and second run of a comparison.
-pub const FIRST: Rgb = BLUE;
+pub(crate) const FIRST: Rgb = BLUE;
 /// Second run colour.
-pub const SECOND: Rgb = ORANGE;
+pub(crate) const SECOND: Rgb = ORANGE;
 
 /// Writes the paper's 17 figures of the Section 5 runs.
-pub fn write_paper_figures(
+pub(crate) fn write_paper_figures(
     dir: &Path,
     runs: &BTreeMap<String, RunOutcome>,
 ) -> Result<(), FigureError> {
@@ -435,7 +435,7 @@ pub fn write_paper_figures(
 
 /// The legend text of a run's whole-time bound: T_f1 = T₀ + t_f of
 /// Theorem 1, or T_f = t_obs + T₀ + t_f where an observer's time adds to it.
-pub fn total_bound_label(bounds: &RunBounds, total: f64) -> String {
+pub(crate) fn total_bound_label(bounds: &RunBounds, total: f64) -> String {
     if bounds.observer.is_some() {
         format!("T_f = t_obs + T₀ + t_f = {total:.2} s")
     } else {
