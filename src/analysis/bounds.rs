@@ -9,14 +9,15 @@ use nalgebra::Vector3;
 
 use crate::control::{ObserverGains, ReachingGains, UniformCondition, UniformObserverGains};
 use crate::error::ParameterError;
+use crate::scalar::math;
 
 /// T₀ of Theorem 1, Lemma 2 applied per component to V = sᵢ²/2 (errata E6):
 /// V̇ = −2^((α+1)/2)ξ₁V^((α+1)/2) − 2^((β+1)/2)ξ₂V^((β+1)/2), so
 /// T₀ = 1/(2^((α−1)/2) ξ₁(1−α)) + 1/(2^((β−1)/2) ξ₂(β−1)).
 /// The same formula is T₁ of Theorem 2 and T₂ of Theorem 3.
 pub fn reaching_time_bound(g: &ReachingGains) -> f64 {
-    1.0 / (2f64.powf((g.alpha - 1.0) / 2.0) * g.xi_1 * (1.0 - g.alpha))
-        + 1.0 / (2f64.powf((g.beta - 1.0) / 2.0) * g.xi_2 * (g.beta - 1.0))
+    1.0 / (math::powf(2f64, (g.alpha - 1.0) / 2.0) * g.xi_1 * (1.0 - g.alpha))
+        + 1.0 / (math::powf(2f64, (g.beta - 1.0) / 2.0) * g.xi_2 * (g.beta - 1.0))
 }
 
 /// Where, in u = ln s, the log-grid quadrature of the reaching-time integral
@@ -28,9 +29,9 @@ pub fn reaching_time_bound(g: &ReachingGains) -> f64 {
 /// leave the series too slow to converge).
 fn quadrature_limits(g: &ReachingGains) -> (f64, f64) {
     let gap = g.beta - g.alpha;
-    let ratio = (g.xi_1 / g.xi_2).ln();
-    let low = ((1e-12f64.ln() + ratio) / gap).min(1e-12f64.ln());
-    let high = ((1e3f64.ln() + ratio) / gap).max(1e12f64.ln());
+    let ratio = math::ln(g.xi_1 / g.xi_2);
+    let low = ((math::ln(1e-12f64) + ratio) / gap).min(math::ln(1e-12f64));
+    let high = ((math::ln(1e3f64) + ratio) / gap).max(math::ln(1e12f64));
     (low, high)
 }
 
@@ -41,7 +42,7 @@ fn power_series_integral(c: f64, p: f64, r: f64, delta: f64, ln_a: f64, from_zer
     (0..8)
         .map(|k| {
             let e = 1.0 - p + k as f64 * delta;
-            let term = (-r).powi(k) * (e * ln_a).exp() / (c * e);
+            let term = math::powi(-r, k) * math::exp(e * ln_a) / (c * e);
             if from_zero {
                 term
             } else {
@@ -77,8 +78,9 @@ fn log_grid_quadrature(h: impl Fn(f64) -> f64, a: f64, b: f64, panels: usize) ->
 /// the log grid in u = ln s beyond it.
 fn reaching_time_to(g: &ReachingGains, ln_s0: f64) -> f64 {
     // s/(ξ₁s^α + ξ₂s^β) at s = e^u, written so that no power of s is formed.
-    let h =
-        |u: f64| 1.0 / (g.xi_1 * ((g.alpha - 1.0) * u).exp() + g.xi_2 * ((g.beta - 1.0) * u).exp());
+    let h = |u: f64| {
+        1.0 / (g.xi_1 * math::exp((g.alpha - 1.0) * u) + g.xi_2 * math::exp((g.beta - 1.0) * u))
+    };
     let (low, _) = quadrature_limits(g);
     let a = ln_s0.min(low);
     let head = power_series_integral(g.xi_1, g.alpha, g.xi_2 / g.xi_1, g.beta - g.alpha, a, true);
@@ -100,7 +102,7 @@ pub fn exact_reaching_time(g: &ReachingGains, s0: f64) -> f64 {
     if s0 == 0.0 {
         return 0.0;
     }
-    reaching_time_to(g, s0.ln())
+    reaching_time_to(g, math::ln(s0))
 }
 
 /// The least upper bound of the reaching time of ṡ = −ξ₁⌈s⌋^α − ξ₂⌈s⌋^β
@@ -123,8 +125,8 @@ pub fn exact_reaching_time(g: &ReachingGains, s0: f64) -> f64 {
 /// `verification/` and against the quadrature of [`reaching_time_supremum`].
 pub fn reaching_time_least_upper_bound(g: &ReachingGains) -> f64 {
     let m = (1.0 - g.alpha) / (g.beta - g.alpha);
-    let reflection = core::f64::consts::PI / (core::f64::consts::PI * m).sin();
-    reflection * g.xi_1.powf(m - 1.0) * g.xi_2.powf(-m) / (g.beta - g.alpha)
+    let reflection = core::f64::consts::PI / math::sin(core::f64::consts::PI * m);
+    reflection * math::powf(g.xi_1, m - 1.0) * math::powf(g.xi_2, -m) / (g.beta - g.alpha)
 }
 
 /// sup over s₀ of the exact reaching time: ∫₀^∞ ds/(ξ₁s^α + ξ₂s^β), which is
@@ -199,7 +201,7 @@ pub fn observer_time_bound(
     }
     let big_m = beta - kappa;
     let small_m = beta + kappa;
-    let h = 1.0 / lambda_1 + (2.0 * core::f64::consts::E / (small_m * lambda_1)).cbrt();
+    let h = 1.0 / lambda_1 + math::cbrt(2.0 * core::f64::consts::E / (small_m * lambda_1));
     let inner = 1.0 / big_m - h / lambda_1;
     if inner <= 0.0 {
         return Err(ObserverBoundUndefined::NonPositiveFactor(inner));
@@ -209,8 +211,8 @@ pub fn observer_time_bound(
     // ε* = (2a(γ−1)/b)^(1/(γ−1/2)) with a = 1/(λ₂(γ−1)), b = 2/λ₁.
     let a = 1.0 / (lambda_2 * (gamma - 1.0));
     let b = 2.0 / lambda_1;
-    let eps = (2.0 * a * (gamma - 1.0) / b).powf(1.0 / (gamma - 0.5));
-    Ok((a * eps.powf(1.0 - gamma) + b * eps.sqrt()) * factor)
+    let eps = math::powf(2.0 * a * (gamma - 1.0) / b, 1.0 / (gamma - 0.5));
+    Ok((a * math::powf(eps, 1.0 - gamma) + b * math::sqrt(eps)) * factor)
 }
 
 /// Per-axis observer bounds for `gains` against rate bounds κ (Assumption 1)

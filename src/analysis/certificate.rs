@@ -8,6 +8,7 @@
 use nalgebra::Vector2;
 
 use crate::control::{FixedTimeGains, FixedTimeLaw};
+use crate::scalar::math;
 use crate::sim::{integrate_adaptive_until, settling_time, AdaptiveTolerances, SimulationError};
 
 /// The spacing of the output samples a settling time is read from (s). A
@@ -115,9 +116,9 @@ pub fn lemma1_settling_certificate(
     let mut best = (f64::NEG_INFINITY, (0.0, 0.0), 0usize);
     for k in 0..directions {
         let angle = core::f64::consts::PI * k as f64 / directions as f64;
-        let (s, c) = angle.sin_cos();
+        let (s, c) = math::sin_cos(angle);
         for decade in min_decade..=max_decade {
-            let r = 10f64.powi(decade);
+            let r = math::powi(10f64, decade);
             // Both half-planes: the law is odd, so (−x) settles like x.
             let t = settle(r * c, r * s)?;
             if t > best.0 {
@@ -126,10 +127,10 @@ pub fn lemma1_settling_certificate(
         }
     }
     let angle = core::f64::consts::PI * best.2 as f64 / directions as f64;
-    let (s, c) = angle.sin_cos();
+    let (s, c) = math::sin_cos(angle);
     let decade_times: Vec<(f64, f64)> = (min_decade..=max_decade)
         .map(|d| {
-            let r = 10f64.powi(d);
+            let r = math::powi(10f64, d);
             Ok((r, settle(r * c, r * s)?))
         })
         .collect::<Result<_, SimulationError>>()?;

@@ -8,6 +8,7 @@ use super::{assess, decades, Growth};
 use crate::analysis::bounds::exact_reaching_time;
 use crate::analysis::certificate::lemma1_settling_time;
 use crate::control::{FixedTimeLaw, ReachingGains, ReachingLaw};
+use crate::scalar::math;
 use crate::sim::{integrate_adaptive_until, AdaptiveTolerances, SimulationError};
 
 /// A decade sweep of the Lemma 1 law: x(0) = r·(cos θ, sin θ) for
@@ -34,10 +35,10 @@ pub struct Lemma1Sweep {
 pub fn lemma1_growth(law: &FixedTimeLaw, sweep: &Lemma1Sweep) -> Result<Growth, SimulationError> {
     let (lo, hi) = sweep.decades;
     let scales: Vec<f64> = (lo..=hi)
-        .map(|d| 10f64.powf(d as f64 + sweep.offset))
+        .map(|d| math::powf(10f64, d as f64 + sweep.offset))
         .collect();
     let angle = sweep.angle;
-    let (s, c) = angle.sin_cos();
+    let (s, c) = math::sin_cos(angle);
     let times = scales
         .par_iter()
         .map(|&r| {

@@ -31,6 +31,7 @@ pub use observer_supremum::*;
 use serde::Serialize;
 
 use crate::analysis::verdict::{bounded_growth, running_max, Criteria, Verdict};
+use crate::scalar::math;
 
 /// Convergence time per initial-error scale.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -130,5 +131,5 @@ pub fn assess(
 }
 
 pub(super) fn decades(lo: i32, hi: i32) -> Vec<f64> {
-    (lo..=hi).map(|d| 10f64.powi(d)).collect()
+    (lo..=hi).map(|d| math::powi(10f64, d)).collect()
 }

@@ -7,6 +7,7 @@ use rayon::prelude::*;
 use crate::control::ObserverLaw;
 use crate::error::{require_finite, require_positive, ParameterError};
 use crate::ode::{rk4_step, StageMemo};
+use crate::scalar::math;
 use crate::sim::{integrate_adaptive_until, AdaptiveTolerances, SimulationError};
 
 use super::*;
@@ -178,7 +179,7 @@ pub fn observer_settling_time(
         )
     };
     // ḋ(t) = κ cos(ωt + φ), the rate of a sinusoidal disturbance of (42).
-    let disturbance_rate = |t: f64| kappa * (omega * t + phase).cos();
+    let disturbance_rate = |t: f64| kappa * math::cos(omega * t + phase);
     let f = |t: f64, x: &Vector2<f64>| error_rate(x, disturbance_rate(t));
     let tolerances = AdaptiveTolerances {
         rtol: 1e-10,
@@ -203,7 +204,7 @@ pub fn observer_settling_time(
             return 1;
         }
         let stiffness = (observer.correction_axis(axis, x0) / x0).abs()
-            + (observer.estimate_rate_axis(axis, x0) / x0).abs().sqrt();
+            + math::sqrt((observer.estimate_rate_axis(axis, x0) / x0).abs());
         let ratio = step * stiffness;
         if ratio > 0.5 {
             // At most 1e6 sub-steps (a χ₀ near 1e20 at a 1 ms step).

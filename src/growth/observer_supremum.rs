@@ -11,6 +11,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::error::ParameterError;
+use crate::scalar::math;
 use crate::sim::SimulationError;
 
 use super::{observer_settling_time, ObserverErrorSweep};
@@ -59,7 +60,7 @@ impl SupremumGrid {
     pub fn starts(&self) -> Vec<[f64; 2]> {
         let mut values = vec![0.0];
         for &e in &self.exponents {
-            let m = 10f64.powi(e);
+            let m = math::powi(10f64, e);
             values.push(m);
             values.push(-m);
         }

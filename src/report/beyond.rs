@@ -10,6 +10,7 @@
 use std::collections::BTreeMap;
 
 use crate::plot::Rgb;
+use crate::scalar::math;
 
 use super::schema::{BeyondThePaper, ObserverPair, RunOutcome, SupremumEvidence};
 use crate::analysis::bounds::condition_margin;
@@ -60,7 +61,9 @@ pub(crate) const SUPREMUM_STEP: f64 = 1e-3;
 /// The supremum of `sweep`'s settling time over [`SupremumGrid::report`] at
 /// [`SUPREMUM_STEP`], and its largest run again at h/2, h/4 and `sweep.step`
 /// (none if no run settled).
-pub(crate) fn supremum_evidence(sweep: &ObserverErrorSweep) -> Result<SupremumEvidence, SimulationError> {
+pub(crate) fn supremum_evidence(
+    sweep: &ObserverErrorSweep,
+) -> Result<SupremumEvidence, SimulationError> {
     let grid = SupremumGrid::report();
     let coarse = ObserverErrorSweep {
         step: SUPREMUM_STEP,
@@ -240,7 +243,10 @@ pub(crate) fn convergence_figure(b: &BeyondThePaper) -> Figure {
         g.scales
             .iter()
             .zip(&g.times)
-            .filter_map(|(r, t)| t.filter(|t| *t > 0.0).map(|t| (r.log10(), t.log10())))
+            .filter_map(|(r, t)| {
+                t.filter(|t| *t > 0.0)
+                    .map(|t| (math::log10(*r), math::log10(t)))
+            })
             .collect()
     };
     let unsettled = |g: &Growth| -> Vec<f64> {
@@ -248,7 +254,7 @@ pub(crate) fn convergence_figure(b: &BeyondThePaper) -> Figure {
             .iter()
             .zip(&g.times)
             .filter(|(_, t)| !t.is_some_and(|t| t > 0.0))
-            .map(|(r, _)| r.log10())
+            .map(|(r, _)| math::log10(*r))
             .collect()
     };
     let panels = b
@@ -276,7 +282,7 @@ pub(crate) fn convergence_figure(b: &BeyondThePaper) -> Figure {
                 ];
                 for (sweep, which, stroke) in swept {
                     let Some(sweep) = sweep else { continue };
-                    let last = sweep.scales.last().map_or(0.0, |r| r.log10());
+                    let last = sweep.scales.last().map_or(0.0, |r| math::log10(*r));
                     never.push((series.len(), unsettled(sweep)));
                     series.push(Series {
                         label: format!(

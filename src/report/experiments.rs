@@ -19,6 +19,7 @@ use crate::analysis::verdict::within;
 use crate::control::ObserverLaw;
 use crate::error::ParameterError;
 use crate::growth::measured_reaching_time;
+use crate::scalar::math;
 use crate::scenario::{Law, Preset, Scenario};
 use crate::sim::{SimConfig, SimulationError, StepSeries, STEP_LEVELS};
 
@@ -120,7 +121,7 @@ pub(super) fn section(name: &str) -> &'static str {
 /// The settings of step level k of a run: its step h/2^k, the rest as given.
 pub(super) fn at_level(sim: &SimConfig, k: usize) -> SimConfig {
     SimConfig {
-        step: sim.step / 2f64.powi(k as i32),
+        step: sim.step / math::powi(2f64, k as i32),
         ..*sim
     }
 }

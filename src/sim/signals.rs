@@ -1,5 +1,7 @@
 //! Settling times and the chattering index read off a recorded run.
 
+use crate::scalar::math;
+
 /// The first time after which `value` stays below `tolerance` until the end
 /// of the record: the sample after the last one at or above it. `None` if the
 /// last sample is not below it.
@@ -60,7 +62,7 @@ impl StepSeries {
             .windows(2)
             .map(|d| {
                 if d[0] != 0.0 && d[1] != 0.0 && d[0].signum() == d[1].signum() {
-                    (d[0] / d[1]).log2()
+                    math::log2(d[0] / d[1])
                 } else {
                     f64::NAN
                 }
@@ -78,7 +80,7 @@ impl StepSeries {
             Some(last)
         } else if asymptotic {
             let p = orders[orders.len() - 1];
-            Some(last - diffs[diffs.len() - 1] / (2f64.powf(p) - 1.0))
+            Some(last - diffs[diffs.len() - 1] / (math::powf(2f64, p) - 1.0))
         } else {
             None
         };

@@ -85,6 +85,14 @@ def rotation(phi):
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
+def within_one_ulp(got, want):
+    """Each entry within one unit in the last place of Python's: the crate's
+    sin and cos are the libm crate's, Python's the C library's, and each is
+    within an ulp of the exact value (a sign or a transposition is not)."""
+    got, want = np.asarray(got), np.asarray(want)
+    return bool(np.all(np.abs(got - want) <= np.spacing(np.abs(want))))
+
+
 def test_the_corpus_covers_what_the_bindings_must_replay():
     """The corpus's own coverage, so a regenerated corpus cannot drop a path."""
     h = [c.header for c in CASES]
@@ -146,7 +154,7 @@ def test_the_package_replays_the_case_bit_for_bit(case):
         of_model = asv.Desired.of_model(ref_vessel, s.eta_d, s.nu_d, s.tau_d)
         assert corpus.same_bits(of_model.theta, s.theta_d)
         desired = asv.Desired(s.eta_d, s.nu_d, s.tau_d, s.theta_d)
-        assert np.array_equal(desired.rotation, rotation(s.eta_d[2]))
+        assert within_one_ulp(desired.rotation, rotation(s.eta_d[2]))
         before = controller.state
         x0 = law.initial_state(s.eta, s.nu, desired) if before is None else before
         t = controller.time

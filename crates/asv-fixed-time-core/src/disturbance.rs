@@ -1,15 +1,11 @@
 //! External disturbances d(t) entering the plant (7) as M Rᵀ d: the paper's
 //! sinusoid (42), none, and the rate bound κ of Assumption 1.
 
-// f64 has no powf, sin, cos without std: they come from nalgebra's
-// ComplexField (libm). Where std is in the build (the root crate), std's
-// inherent f64 methods take precedence and the import goes unused.
-#[allow(unused_imports)]
-use nalgebra::ComplexField;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{require_finite, Field, ParameterError};
+use crate::scalar::math;
 
 /// An external disturbance d(t) in the earth frame, eq. (7): a pure function
 /// of t, shareable between threads (Sync) for parallel runs.
@@ -75,14 +71,14 @@ impl SinusoidalDisturbance {
 impl Disturbance for SinusoidalDisturbance {
     fn value(&self, t: f64) -> Vector3<f64> {
         Vector3::from_fn(|i, _| {
-            self.amplitude[i] * (self.angular_frequency[i] * t + self.phase[i]).sin()
+            self.amplitude[i] * math::sin(self.angular_frequency[i] * t + self.phase[i])
         })
     }
     fn rate(&self, t: f64) -> Vector3<f64> {
         Vector3::from_fn(|i, _| {
             self.amplitude[i]
                 * self.angular_frequency[i]
-                * (self.angular_frequency[i] * t + self.phase[i]).cos()
+                * math::cos(self.angular_frequency[i] * t + self.phase[i])
         })
     }
     /// κᵢ = |aᵢ ωᵢ|; for (42), κ = [0.9π, 1.8π, 0.6π] (errata E10).

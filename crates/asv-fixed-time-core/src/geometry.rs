@@ -5,9 +5,11 @@
 
 use nalgebra::{Matrix3, Matrix3x4, RealField, Vector3};
 
+use crate::scalar::math;
+
 /// Rotation from body to earth frame about the z axis, eq. (8).
 pub fn rotation<T: RealField + Copy>(phi: T) -> Matrix3<T> {
-    let (s, c) = phi.sin_cos();
+    let (s, c) = math::sin_cos(phi);
     let (o, l) = (T::zero(), T::one());
     Matrix3::new(c, -s, o, s, c, o, o, o, l)
 }

@@ -20,10 +20,11 @@
 //! | 4 | [`reference`](mod@reference), [`disturbance`] | desired trajectory (13)–(14), Θ_d of (19), the reference model for a user's loop; d(t) of (7) and (42) |
 //! | 5 | [`control`] | Section 4: Lemma 1 (2)–(3), (22)–(24), FTDO (29)–(31), FTUO (36)–(39), actuator limits, the sampled controller |
 //!
-//! The transcendental functions (sqrt, powf, sin, cos) come from nalgebra's
-//! `ComplexField`: libm in a build of this crate alone, std's own where a
-//! crate of the same build enables `nalgebra/std` (the root crate does, so
-//! its traces are those of std's functions). The two differ in last bits.
+//! The transcendental functions (powf, exp, ln, sin, cos, sqrt) of `f64`
+//! and `f32` come from the `libm` crate in every build ([`scalar::math`]):
+//! the same bits whether or not a crate of the build enables `nalgebra/std`,
+//! and on every platform (`tests/corpus_bits.rs` replays the conformance
+//! corpus bit for bit in both builds).
 //!
 //! Equation numbers are the paper's; where the printed paper is wrong the
 //! code follows the reading in the repository's `docs/errata.md`, and each

@@ -1,19 +1,20 @@
 //! The desired trajectory of eqs. (13)–(14): the same vessel model with no
 //! disturbance, driven by a desired thrust τ_d(t).
 
-// f64 has no powf, sin, cos without std: they come from nalgebra's
-// ComplexField (libm). Where std is in the build (the root crate), std's
-// inherent f64 methods take precedence and the import goes unused.
-#[allow(unused_imports)]
-use nalgebra::ComplexField;
 use nalgebra::{Matrix3, RealField, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::scalar::math;
+// f64 has no ceil without std: it comes from nalgebra's ComplexField. ceil
+// is exact, so its source changes no bit; where std is in the build, std's
+// inherent method takes precedence and the import goes unused.
 use crate::error::{require_finite, require_positive, ParameterError};
 use crate::geometry::rotation;
 use crate::ode::rk4_step;
 use crate::transform::theta_rotated;
 use crate::vessel::Vessel;
+#[allow(unused_imports)]
+use nalgebra::ComplexField;
 
 /// What the desired trajectory (13)–(14) lets a law know at one instant: the
 /// desired state (η_d, ν_d), the thrust τ_d driving it, and Θ_d(η_d, σ_d) of
@@ -159,7 +160,7 @@ impl Default for PeriodicThrust {
 
 impl ReferenceThrust for PeriodicThrust {
     fn thrust(&self, t: f64) -> Vector3<f64> {
-        let (s, c) = (self.angular_frequency * t).sin_cos();
+        let (s, c) = math::sin_cos(self.angular_frequency * t);
         Vector3::new(self.surge, self.sway * c * c, self.yaw * s * s)
     }
 }

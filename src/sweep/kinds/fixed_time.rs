@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::Lemma1Terms;
 use crate::error::ParameterError;
+use crate::scalar::math;
 use crate::scenario::{Preset, Scenario};
 
 use super::super::points::{How, Point};
@@ -64,7 +65,7 @@ impl StudyKind for FixedTimeStudy {
     }
 
     fn finest_step(&self) -> f64 {
-        step_for(1e-3, 10f64.powi(self.decades[1]))
+        step_for(1e-3, math::powi(10f64, self.decades[1]))
     }
 
     fn points(&self) -> Vec<Point> {
@@ -72,7 +73,7 @@ impl StudyKind for FixedTimeStudy {
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         let mut out = Vec::new();
         for k in self.decades[0]..=self.decades[1] {
-            let r = 10f64.powi(k);
+            let r = math::powi(10f64, k);
             for _ in 0..self.samples_per_decade {
                 let theta: f64 = rng.random_range(-core::f64::consts::PI..core::f64::consts::PI);
                 // The heading error grows with r up to ±π.
@@ -80,8 +81,8 @@ impl StudyKind for FixedTimeStudy {
                 let mut sc = base.clone();
                 let ic = &mut sc.initial;
                 ic.eta = [
-                    ic.eta_d[0] + r * theta.cos(),
-                    ic.eta_d[1] + r * theta.sin(),
+                    ic.eta_d[0] + r * math::cos(theta),
+                    ic.eta_d[1] + r * math::sin(theta),
                     ic.eta_d[2] + heading,
                 ];
                 ic.nu = ic.nu_d;
@@ -106,7 +107,7 @@ impl StudyKind for FixedTimeStudy {
     }
 
     fn figure_point(&self, row: &Row) -> FigurePoint {
-        let mut point = law_line(row, row.inputs[0].log10(), row.settling[2]);
+        let mut point = law_line(row, math::log10(row.inputs[0]), row.settling[2]);
         // The legend says which terms of (2) each law keeps.
         point.key += match row.law.as_str() {
             "fixed-time" => " (every term of (2))",

@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::Lemma1Terms;
 use crate::error::{Field, ParameterError};
+use crate::scalar::math;
 use crate::scenario::{Preset, Scenario};
 
 use super::super::points::{How, Point};
@@ -177,7 +178,7 @@ impl StudyKind for SamplingAndLimitsStudy {
         FigurePoint {
             key,
             case,
-            x: row.inputs[0].log10(),
+            x: math::log10(row.inputs[0]),
             y: row.settling[1],
         }
     }

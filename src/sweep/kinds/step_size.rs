@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::Lemma1Terms;
 use crate::error::{ParameterError, Requirement};
+use crate::scalar::math;
 use crate::scenario::{Preset, Scenario};
 
 use super::super::points::{How, Point};
@@ -61,7 +62,7 @@ impl StudyKind for StepSizeStudy {
     }
 
     fn finest_step(&self) -> f64 {
-        self.coarsest / 2f64.powi(self.levels as i32)
+        self.coarsest / math::powi(2f64, self.levels as i32)
     }
 
     fn points(&self) -> Vec<Point> {
@@ -69,7 +70,7 @@ impl StudyKind for StepSizeStudy {
         for name in &self.laws {
             let sc = Scenario::of(*name);
             for k in 0..self.levels {
-                let step = self.coarsest / 2f64.powi(k as i32);
+                let step = self.coarsest / math::powi(2f64, k as i32);
                 out.push(Point {
                     law: name.name().to_string(),
                     terms: Lemma1Terms::FixedTime,
@@ -94,7 +95,7 @@ impl StudyKind for StepSizeStudy {
 
     fn figure_point(&self, row: &Row) -> FigurePoint {
         let d = row.extra.first().copied().flatten().filter(|d| *d > 0.0);
-        law_line(row, row.inputs[0].log10(), d.map(f64::log10))
+        law_line(row, math::log10(row.inputs[0]), d.map(math::log10))
     }
 
     fn axes(&self) -> (&'static str, &'static str) {
@@ -116,7 +117,7 @@ impl StudyKind for StepSizeStudy {
             let next = rows[k + 1].extra.first().copied().flatten();
             if let (Some(a), Some(b)) = (rows[k].extra.first().copied().flatten(), next) {
                 if let Some(order) = rows[k].extra.get_mut(1).filter(|_| a > 0.0 && b > 0.0) {
-                    *order = Some((a / b).log2());
+                    *order = Some(math::log2(a / b));
                 }
             }
         }

@@ -6,15 +6,11 @@
 //! only finite-time. [`Lemma1Form::Printed`] keeps the printed form so tests
 //! can show the difference.
 
-// f64 has no powf, sin, cos without std: they come from nalgebra's
-// ComplexField (libm). Where std is in the build (the root crate), std's
-// inherent f64 methods take precedence and the import goes unused.
-#[allow(unused_imports)]
-use nalgebra::ComplexField;
 use nalgebra::{Matrix3, RealField, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{require_open_interval, require_positive, ParameterError};
+use crate::scalar::math;
 use crate::scalar::{cst, signed_powers, signed_powers_summing_to_two};
 
 /// Which form of eq. (2) to evaluate.
@@ -232,7 +228,7 @@ impl FixedTimeLaw {
             if k == 0.0 {
                 0.0
             } else {
-                k * (a * x.abs().powf(a - 1.0))
+                k * (a * math::powf(x.abs(), a - 1.0))
             }
         };
         (

@@ -18,15 +18,11 @@
 //!   error is large; `docs/uniform_observer.md` states what is proved, what
 //!   is cited and what is only measured.
 
-// f64 has no powf, sin, cos without std: they come from nalgebra's
-// ComplexField (libm). Where std is in the build (the root crate), std's
-// inherent f64 methods take precedence and the import goes unused.
-#[allow(unused_imports)]
-use nalgebra::ComplexField;
 use nalgebra::{RealField, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{require_finite, require_positive, Field, ParameterError, Requirement};
+use crate::scalar::math;
 use crate::scalar::{cst, sign, signed_powers};
 
 /// Observer gains of (29) and (37), one per axis.
@@ -210,7 +206,7 @@ impl UniformObserverGains {
                 rate_bound,
             });
         }
-        let k_1_min = (k_2 + delta).sqrt() - (k_2 - delta).sqrt();
+        let k_1_min = math::sqrt(k_2 + delta) - math::sqrt(k_2 - delta);
         Ok(if self.k_1[axis] > k_1_min {
             UniformCondition::Holds { k_1_min }
         } else {

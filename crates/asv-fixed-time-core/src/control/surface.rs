@@ -1,15 +1,11 @@
 //! The integral sliding surface of eq. (22) and its reaching law
 //! −ξ₁⌈s⌋^α − ξ₂⌈s⌋^β of eqs. (24)–(25), with the Lyapunov function (26).
 
-// f64 has no powf, sin, cos without std: they come from nalgebra's
-// ComplexField (libm). Where std is in the build (the root crate), std's
-// inherent f64 methods take precedence and the import goes unused.
-#[allow(unused_imports)]
-use nalgebra::ComplexField;
 use nalgebra::{Matrix3, RealField, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{require_open_interval, require_positive, ParameterError};
+use crate::scalar::math;
 use crate::scalar::{cst, signed_powers};
 
 /// Integral sliding surface s = σ_e + z, z = ∫u_n dt, eq. (22).
@@ -74,8 +70,8 @@ impl ReachingLaw {
     pub fn term_jacobian(&self, s: &Vector3<f64>) -> Matrix3<f64> {
         let g = &self.gains;
         Matrix3::from_diagonal(&s.map(|x| {
-            g.xi_1 * g.alpha * x.abs().powf(g.alpha - 1.0)
-                + g.xi_2 * g.beta * x.abs().powf(g.beta - 1.0)
+            g.xi_1 * g.alpha * math::powf(x.abs(), g.alpha - 1.0)
+                + g.xi_2 * g.beta * math::powf(x.abs(), g.beta - 1.0)
         }))
     }
 
@@ -83,7 +79,10 @@ impl ReachingLaw {
     pub fn lyapunov_rate(&self, s: &Vector3<f64>) -> f64 {
         let g = &self.gains;
         -s.iter()
-            .map(|x| g.xi_1 * x.abs().powf(g.alpha + 1.0) + g.xi_2 * x.abs().powf(g.beta + 1.0))
+            .map(|x| {
+                g.xi_1 * math::powf(x.abs(), g.alpha + 1.0)
+                    + g.xi_2 * math::powf(x.abs(), g.beta + 1.0)
+            })
             .sum::<f64>()
     }
 }

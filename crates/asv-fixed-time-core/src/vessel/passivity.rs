@@ -13,13 +13,10 @@
 //! Above that speed νᵀDν > 0 in every sampled direction.
 
 use core::f64::consts::PI;
-// f64 has no powf, sin, cos without std: they come from nalgebra's
-// ComplexField (libm). Where std is in the build (the root crate), std's
-// inherent f64 methods take precedence and the import goes unused.
-#[allow(unused_imports)]
-use nalgebra::ComplexField;
 
 use nalgebra::{RealField, Vector3};
+
+use crate::scalar::math;
 
 use super::Vessel;
 
@@ -51,9 +48,9 @@ pub fn passivity_boundary_speed(vessel: &Vessel, polar: usize) -> (Option<f64>, 
         for j in 0..2 * polar {
             let psi = PI * j as f64 / polar as f64;
             let w = Vector3::new(
-                theta.cos(),
-                theta.sin() * psi.cos(),
-                theta.sin() * psi.sin(),
+                math::cos(theta),
+                math::sin(theta) * math::cos(psi),
+                math::sin(theta) * math::sin(psi),
             );
             let speed = failing_speed_along(vessel, &w);
             match speed {
@@ -98,9 +95,9 @@ pub fn failing_speed_along(vessel: &Vessel, w: &Vector3<f64>) -> Option<f64> {
             // loses the digits of 4ac (seven of them from a direction of
             // small surge, where C ∝ u⁴), so it is 2a/(−b − √disc) there.
             let root = if b <= 0.0 {
-                (-b + disc.sqrt()) / (2.0 * c)
+                (-b + math::sqrt(disc)) / (2.0 * c)
             } else {
-                (2.0 * a) / (-b - disc.sqrt())
+                (2.0 * a) / (-b - math::sqrt(disc))
             };
             // A root at or below 0 (−0.0 from a = −0) is 0.
             Some(if root > 0.0 { root } else { 0.0 })

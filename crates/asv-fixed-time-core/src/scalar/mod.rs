@@ -3,6 +3,8 @@
 //! in its plain form ([`signed_power`], one `powf` per power) and its fast
 //! form ([`signed_powers`], the powers of one argument sharing one ln|x|).
 
+pub mod math;
+
 use nalgebra::{RealField, Vector3};
 
 /// Converts an `f64` parameter into the generic scalar `T` (exact for `f64`,
@@ -18,7 +20,7 @@ pub fn signed_power<T: RealField + Copy>(x: T, a: T) -> T {
     if x == T::zero() {
         T::zero()
     } else {
-        x.abs().powf(a) * x.signum()
+        math::powf(x.abs(), a) * x.signum()
     }
 }
 
@@ -47,17 +49,17 @@ pub fn signed_powers<T: RealField + Copy, const N: usize>(x: T, exponents: [f64;
     let ln = if exponents.iter().all(|&a| special(a)) {
         T::zero()
     } else {
-        abs.ln()
+        math::ln(abs)
     };
     exponents.map(|a| {
         let magnitude = if a == 0.5 {
-            abs.sqrt()
+            math::sqrt(abs)
         } else if a == 1.0 {
             abs
         } else if a == 2.0 {
             abs * abs
         } else {
-            (cst::<T>(a) * ln).exp()
+            math::exp(cst::<T>(a) * ln)
         };
         magnitude * sign
     })
