@@ -6,6 +6,7 @@
 use std::hint::black_box;
 
 use asv_fixed_time::scenario::Scenario;
+use asv_fixed_time::sim::Sensor;
 use asv_fixed_time::vessel::Vessel;
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Vector3;
@@ -27,7 +28,7 @@ fn closed_loop_step(c: &mut Criterion) {
         let sc = Scenario::preset(name).unwrap();
         let built = sc.build().unwrap();
         let cl = built.closed_loop();
-        let x = cl.initial_state(&sc.initial);
+        let x = cl.initial_state(&sc.initial, &Sensor::Exact);
         c.bench_function(&format!("closed-loop RK4 step, {name}"), |b| {
             b.iter(|| cl.step(black_box(1.0), black_box(&x), 1e-3))
         });

@@ -18,6 +18,7 @@
 //! (no PRESET: the three laws, 20 000 steps each)
 
 use asv_fixed_time::scenario::Scenario;
+use asv_fixed_time::sim::Sensor;
 use std::hint::black_box;
 use std::process::ExitCode;
 
@@ -54,7 +55,7 @@ fn main() -> ExitCode {
         };
         let cl = built.closed_loop();
         let h = scenario.sim.step;
-        let mut x = cl.initial_state(&scenario.initial);
+        let mut x = cl.initial_state(&scenario.initial, &Sensor::Exact);
         let start = std::time::Instant::now();
         for k in 0..steps {
             x = cl.step(black_box(k as f64 * h), black_box(&x), h);
@@ -63,7 +64,7 @@ fn main() -> ExitCode {
         println!(
             "{name}: {steps} steps of {h} s, {:.3} µs a step (wall), x after: {:.6e}",
             per_step * 1e6,
-            x[0]
+            x.eta()[0]
         );
     }
     ExitCode::SUCCESS

@@ -8,6 +8,7 @@ use asv_fixed_time::bounds::*;
 use asv_fixed_time::control::*;
 use asv_fixed_time::growth::{observer_growth, Growth, ObserverErrorSweep};
 use asv_fixed_time::scenario::Scenario;
+use asv_fixed_time::sim::Sensor;
 use nalgebra::Vector3;
 
 /// The sweep of axis 1 of 5.2 (ḋ₁ = 0.9π cos(0.1πt), the disturbance (42)).
@@ -233,6 +234,7 @@ fn observer_sweep_settings_are_validated_and_unsettled_decades_say_why() {
 /// max(‖η_e‖∞, ‖σ_e‖∞) of a closed-loop state, written out here.
 fn tracking_error(x: &asv_fixed_time::sim::ClosedLoopState) -> f64 {
     use asv_fixed_time::geometry::rotation;
+    let x = x.to_array();
     let p = (0..3).map(|i| (x[i] - x[6 + i]).abs()).fold(0.0, f64::max);
     let v = rotation(x[2]) * Vector3::new(x[3], x[4], x[5])
         - rotation(x[8]) * Vector3::new(x[9], x[10], x[11]);
@@ -298,7 +300,7 @@ fn the_closed_loop_sweep_agrees_with_a_plain_fixed_step_run() {
         // The plain loop's first sample below the descent's level, per decade.
         let mut first_below_level = Vec::new();
         for (r, got) in growth.scales.iter().zip(&growth.times) {
-            let mut x = cl.initial_state(&kind.offset(&sc.initial, *r));
+            let mut x = cl.initial_state(&kind.offset(&sc.initial, *r), &Sensor::Exact);
             let h = 1e-4;
             let mut last_above = (tracking_error(&x) >= threshold).then_some(0.0);
             let mut below_level = (tracking_error(&x) < 100.0 * threshold).then_some(0.0);
@@ -337,7 +339,8 @@ fn the_closed_loop_sweep_agrees_with_a_plain_fixed_step_run() {
             let ctx = format!("{name} {kind:?} r = {r}: {w:?}");
             // The descent runs exactly where the error starts at 100 × the
             // threshold or more, and hands over before the settling time.
-            let start = tracking_error(&cl.initial_state(&kind.offset(&sc.initial, *r)));
+            let start =
+                tracking_error(&cl.initial_state(&kind.offset(&sc.initial, *r), &Sensor::Exact));
             let descends = adaptive_descent && start >= 100.0 * threshold;
             assert_eq!(w.adaptive_accepted > 0, descends, "{ctx}");
             assert!(w.handover < got, "{ctx}");
@@ -376,7 +379,7 @@ fn the_error_scaled_step_carries_the_sweep_where_a_fixed_step_diverges() {
     let built = sc.build().unwrap();
     let cl = built.closed_loop();
     let r = 1e4;
-    let mut x = cl.initial_state(&ErrorKind::Position.offset(&sc.initial, r));
+    let mut x = cl.initial_state(&ErrorKind::Position.offset(&sc.initial, r), &Sensor::Exact);
     let h = 1e-4;
     let mut diverged = false;
     for k in 0..(20.0 / h) as usize {

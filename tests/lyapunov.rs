@@ -24,8 +24,8 @@
 use asv_fixed_time::bounds::exact_reaching_time;
 use asv_fixed_time::control::ReachingGains;
 use asv_fixed_time::scenario::Scenario;
-use asv_fixed_time::sim::{ClosedLoopState, Sample};
-use nalgebra::Vector3;
+use asv_fixed_time::sim::{ClosedLoopState, Sample, Sensor};
+use nalgebra::{SVector, Vector3};
 use num_dual::{Dual64, DualNum};
 use proptest::prelude::*;
 
@@ -86,7 +86,7 @@ fn surface<D: DualNum + Copy>(x: &[D; 21]) -> [D; 3] {
 /// (Vᵢ, V̇ᵢ) per component at x: Vᵢ = sᵢ²/2 and its derivative along the
 /// closed loop's right-hand side `f`, by a dual number in the direction f(x).
 fn lyapunov_by_ad(x: &ClosedLoopState, f: &ClosedLoopState) -> [(f64, f64); 3] {
-    let dual: [Dual64; 21] = core::array::from_fn(|k| Dual64::new(x[k], f[k]));
+    let dual: [Dual64; 21] = core::array::from_fn(|k| Dual64::new(x.vector()[k], f.vector()[k]));
     surface(&dual).map(|s| {
         let v = s * s * 0.5;
         (v.re, v.eps)
@@ -110,7 +110,7 @@ fn at_state<R>(
     sc.reaching = g;
     let built = sc.build().unwrap();
     let cl = built.closed_loop();
-    let mut x = ClosedLoopState::zeros();
+    let mut x = SVector::<f64, 21>::zeros();
     for (k, v) in state.iter().enumerate() {
         x.fixed_rows_mut::<3>(3 * k).copy_from(v);
     }
@@ -125,8 +125,9 @@ fn at_state<R>(
         (Vector3::from(surface(&plain)) - s).amax() <= 1e-12 * (1.0 + s.amax()),
         "s is not the one asked for"
     );
-    let (f, tau) = cl.rhs(t, &x);
-    check(&x, &f, tau, &cl.sample(t, &x))
+    let x = ClosedLoopState::from_vector(x);
+    let (f, tau) = cl.rhs(t, &x, &Sensor::Exact);
+    check(&x, &f, tau, &cl.sample(t, &x, &Sensor::Exact))
 }
 
 /// The rounding allowance on V̇ᵢ: ṡ is a sum of terms of size ‖M⁻¹τ‖ ≲ |τ|/25
@@ -352,16 +353,16 @@ fn the_lyapunov_monitor_reports_v_its_rate_and_the_estimation_term() {
         assert_eq!(points.len(), trace.samples.len());
         let built = sc.build().unwrap();
         let cl = built.closed_loop();
-        let mut x = cl.initial_state(&sc.initial);
+        let mut x = cl.initial_state(&sc.initial, &Sensor::Exact);
         let stride = (config.record_interval / config.step).round() as usize;
         for (k, m) in points.iter().enumerate() {
             let t = k as f64 * config.record_interval;
-            let (f, tau) = cl.rhs(t, &x);
+            let (f, tau) = cl.rhs(t, &x, &Sensor::Exact);
             let per_axis = lyapunov_by_ad(&x, &f);
             let v: f64 = per_axis.iter().map(|p| p.0).sum();
             let v_dot: f64 = per_axis.iter().map(|p| p.1).sum();
             let mut plain = [0.0; 21];
-            plain.copy_from_slice(x.as_slice());
+            plain.copy_from_slice(x.vector().as_slice());
             let s = Vector3::from(surface(&plain));
             let rate: f64 = (0..3)
                 .map(|i| {
@@ -370,7 +371,7 @@ fn the_lyapunov_monitor_reports_v_its_rate_and_the_estimation_term() {
                 })
                 .sum();
             let d = disturbance_42(t);
-            let estimate = Vector3::new(x[18], x[19], x[20]);
+            let estimate = x.controller().estimate;
             // The ISMC of 5.1 runs undisturbed, where the unmatched term is
             // d = 0; the FTDO's is d − d̂.
             let unmatched = if run == "ftdo-ismc" {

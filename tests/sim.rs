@@ -384,13 +384,13 @@ fn the_shared_mid_stage_forcing_changes_no_bit() {
     let sc = Scenario::preset("ftdo-ismc").unwrap();
     let built = sc.build().unwrap();
     let cl = built.closed_loop();
-    let mut x = cl.initial_state(&sc.initial);
+    let mut x = cl.initial_state(&sc.initial, &Sensor::Exact);
     let mut y = x;
     let h = 1e-3;
     for k in 0..2000 {
         let t = 0.37 + k as f64 * h;
         x = cl.step(t, &x, h);
-        y = rk4_step(|t, x| cl.rhs(t, x).0, t, &y, h);
+        y = rk4_step(|t, x| cl.rhs(t, x, &Sensor::Exact).0, t, &y, h);
         assert_eq!(x, y, "step {k}");
     }
 }

@@ -142,11 +142,11 @@ fn a_closed_loop_step_does_not_allocate() {
         actuator: Some(&limits),
         noise: None,
     };
-    let mut x = cl.initial_state(&InitialConditions::case1());
+    let mut x = cl.initial_state(&InitialConditions::case1(), &Sensor::Exact);
     let (count, _) = allocations_during(|| {
         for k in 0..1000 {
             x = cl.step(k as f64 * 1e-3, &x, 1e-3);
-            let _ = cl.sample(k as f64 * 1e-3, &x);
+            let _ = cl.sample(k as f64 * 1e-3, &x, &Sensor::Exact);
         }
     });
     assert_eq!(count, 0, "1000 closed-loop steps allocated {count} times");
@@ -292,9 +292,13 @@ fn the_closed_loops_tracking_errors_are_those_of_its_state() {
     let sc = Scenario::preset("ftuo-ismc").unwrap();
     let built = sc.build().unwrap();
     let cl = built.closed_loop();
-    let mut x = cl.initial_state(&sc.initial);
+    let mut x = cl.initial_state(&sc.initial, &Sensor::Exact);
     let h = 1e-3;
-    let part = |x: &ClosedLoopState, i: usize| Vector3::new(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+    // The layout written out here: [η, ν, η_d, ν_d, …].
+    let part = |x: &ClosedLoopState, i: usize| {
+        let x = x.to_array();
+        Vector3::new(x[3 * i], x[3 * i + 1], x[3 * i + 2])
+    };
     let rot = |phi: f64| nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), phi);
     for k in 0..1500 {
         let t = k as f64 * h;
@@ -316,8 +320,10 @@ fn the_closed_loops_tracking_errors_are_those_of_its_state() {
 fn a_state_exactly_at_the_divergence_bound_has_not_diverged() {
     let sc = Scenario::preset("ismc-case1").unwrap();
     let built = sc.build().unwrap();
-    let x0 = built.closed_loop().initial_state(&sc.initial);
-    let bound = x0.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let x0 = built
+        .closed_loop()
+        .initial_state(&sc.initial, &Sensor::Exact);
+    let bound = x0.vector().iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     assert!(bound > 0.0);
     let config = SimConfig {
         horizon: sc.sim.step,

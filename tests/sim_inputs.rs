@@ -383,24 +383,28 @@ fn a_measurement_offset_reaches_the_law_as_eta_plus_o_and_nu_plus_o() {
         let sc = Scenario::preset(name).unwrap();
         let built = sc.build().unwrap();
         let cl = built.closed_loop();
-        let x = cl.initial_state(&sc.initial);
+        let x = cl.initial_state(&sc.initial, &Sensor::Exact);
         let o = [0.05, -0.04, 0.03, 0.2, -0.1, 0.07];
-        let mut shifted = x;
+        // The plant state itself moved by o, written out in the layout.
+        let mut shifted = x.to_array();
         for i in 0..6 {
             shifted[i] += o[i];
         }
+        let shifted = ClosedLoopState::from_vector(shifted.into());
+        let sensor = Sensor::Offset {
+            eta: Vector3::new(o[0], o[1], o[2]),
+            nu: Vector3::new(o[3], o[4], o[5]),
+        };
         let t = 0.3;
-        let (dx, tau) = cl.rhs_measured(t, &x, Some(&o));
-        let (_, tau_shifted) = cl.rhs(t, &shifted);
-        let (_, tau_true) = cl.rhs(t, &x);
+        let (dx, tau) = cl.rhs(t, &x, &sensor);
+        let (_, tau_shifted) = cl.rhs(t, &shifted, &Sensor::Exact);
+        let (_, tau_true) = cl.rhs(t, &x, &Sensor::Exact);
         assert_eq!(tau, tau_shifted, "{name}");
         assert_ne!(tau, tau_true, "{name}");
-        let (true_dx, _) = cl.rhs(t, &x);
-        let eta_dot = Vector3::new(dx[0], dx[1], dx[2]);
-        let true_eta_dot = Vector3::new(true_dx[0], true_dx[1], true_dx[2]);
-        assert_eq!(eta_dot, true_eta_dot, "{name}: η̇ is the true state's");
-        let (y, _, _) = cl.unpack_measured(t, &x, Some(&o));
-        let (y_true, _, _) = cl.unpack(t, &x);
+        let (true_dx, _) = cl.rhs(t, &x, &Sensor::Exact);
+        assert_eq!(dx.eta(), true_dx.eta(), "{name}: η̇ is the true state's");
+        let (y, _, _) = cl.unpack(t, &x, &sensor);
+        let (y_true, _, _) = cl.unpack(t, &x, &Sensor::Exact);
         assert_eq!(y.eta, y_true.eta + Vector3::new(o[0], o[1], o[2]), "{name}");
         assert_eq!(y.nu, y_true.nu + Vector3::new(o[3], o[4], o[5]), "{name}");
     }
@@ -419,25 +423,25 @@ fn the_lumped_disturbance_rate_is_the_derivative_of_the_lumped_disturbance() {
         let sc = Scenario::preset(name).unwrap();
         let built = sc.build().unwrap();
         let cl = built.closed_loop();
-        let mut x = cl.initial_state(&sc.initial);
+        let mut x = cl.initial_state(&sc.initial, &Sensor::Exact);
         let (h, delta) = (1e-3, 1e-6);
         for k in 0..2000 {
             let t = k as f64 * h;
             // Not at t = 0, where ν = 0 sits on the kinks of |u|, |v|, |r|.
             if k % 500 == 250 {
-                let (dx, _) = cl.rhs(t, &x);
+                let (dx, _) = cl.rhs(t, &x, &Sensor::Exact);
                 // The premise: no component of ν crosses 0 (a kink of |·|)
                 // within x ± δẋ.
                 for i in 0..3 {
                     assert!(
-                        x[3 + i].abs() > 1e3 * delta * dx[3 + i].abs(),
+                        x.nu()[i].abs() > 1e3 * delta * dx.nu()[i].abs(),
                         "{name}, t = {t}: ν[{i}] = {} is at a kink",
-                        x[3 + i]
+                        x.nu()[i]
                     );
                 }
-                let s = cl.sample(t, &x);
-                let plus = cl.sample(t + delta, &(x + dx * delta));
-                let minus = cl.sample(t - delta, &(x - dx * delta));
+                let s = cl.sample(t, &x, &Sensor::Exact);
+                let plus = cl.sample(t + delta, &(x + dx * delta), &Sensor::Exact);
+                let minus = cl.sample(t - delta, &(x - dx * delta), &Sensor::Exact);
                 let fd = (plus.lumped_disturbance - minus.lumped_disturbance) / (2.0 * delta);
                 let gap = (fd - s.lumped_disturbance_rate).amax();
                 assert!(

@@ -3,11 +3,12 @@
 //! stopped after a settling window. What the decades' times mean is judged
 //! apart, by [`assess`](super::assess) in [`closed_loop_growth`](super::closed_loop_growth).
 
+use nalgebra::SVector;
 use serde::Serialize;
 
 use crate::sim::{
     integrate_adaptive_until, settling_time, AdaptiveTolerances, ClosedLoop, ClosedLoopState,
-    InitialConditions, SimulationError,
+    InitialConditions, Sensor, SimulationError, STATE_DIM,
 };
 
 use super::ClosedLoopSweep;
@@ -84,7 +85,8 @@ pub fn integrate_decade(
         let e = cl.tracking_errors(x);
         e.eta_e.amax().max(e.sigma_e.amax())
     };
-    let x0 = cl.initial_state(ic);
+    let err_of_vector = |v: &SVector<f64, STATE_DIM>| err(&ClosedLoopState::from_vector(*v));
+    let x0 = cl.initial_state(ic, &Sensor::Exact);
     let mut work = DecadeIntegration::default();
     let (mut t, mut e) = (vec![0.0], vec![err(&x0)]);
     // A decade whose error grows past this has diverged: a measured
@@ -127,13 +129,13 @@ pub fn integrate_decade(
             // chunk whole; a sample below the level ends it too.)
             let level = CLOSED_LOOP_DESCENT_LEVEL * threshold;
             let chunk = match integrate_adaptive_until(
-                |t, x| cl.rhs(t, x).0,
+                cl.vector_field(),
                 grid(k),
                 grid(end),
-                x,
+                *x.vector(),
                 CLOSED_LOOP_RECORD_INTERVAL,
                 tolerances,
-                Some((&err, level)),
+                Some((&err_of_vector, level)),
             ) {
                 Ok(sol) => sol,
                 // A budget is a limit of this study, named, not a result.
@@ -150,13 +152,14 @@ pub fn integrate_decade(
                 if k >= end || (ti - grid(k + 1)).abs() > 1e-9 {
                     continue;
                 }
-                let ei = err(xi);
+                let xi = ClosedLoopState::from_vector(*xi);
+                let ei = err(&xi);
                 if ei.is_nan() || ei > divergence {
                     work.end = *ti;
                     return Ok((None, work));
                 }
                 k += 1;
-                x = *xi;
+                x = xi;
                 t.push(grid(k));
                 e.push(ei);
                 if ei < level || k >= last {

@@ -11,10 +11,9 @@ use crate::ode::{rk4_step, rk4_step_with, StageMemo};
 use crate::reference::ReferenceThrust;
 use crate::vessel::Vessel;
 
-use super::records::{InitialConditions, Sample, SimConfig, SimulationError, Trace, STATE_DIM};
-
-/// The closed-loop state vector [η, ν, η_d, ν_d, z, observer, estimate].
-pub type ClosedLoopState = SVector<f64, STATE_DIM>;
+use super::noise::Sensor;
+use super::records::{InitialConditions, Sample, SimConfig, SimulationError, Trace};
+use super::state::{ClosedLoopState, STATE_DIM};
 
 /// τ_d(t) and d(t) at one time.
 #[derive(Debug, Clone, Copy)]
@@ -44,58 +43,29 @@ pub struct ClosedLoop<'a> {
     pub noise: Option<&'a super::MeasurementNoise>,
 }
 
-fn v3(x: &ClosedLoopState, offset: usize) -> Vector3<f64> {
-    x.fixed_rows::<3>(offset).into_owned()
-}
-
-/// x_c, the entries 12.. of the closed-loop state.
-fn controller_state_at(x: &ClosedLoopState) -> ControllerState {
-    ControllerState {
-        z: v3(x, 12),
-        observer: v3(x, 15),
-        estimate: v3(x, 18),
-    }
-}
-
 impl ClosedLoop<'_> {
-    /// Splits the state into measurement, desired state (with τ_d(t)) and x_c.
-    pub fn unpack(&self, t: f64, x: &ClosedLoopState) -> (Measurement, Desired, ControllerState) {
-        self.unpack_measured(t, x, None)
-    }
-
-    /// As [`Self::unpack`], the measurement offset by `offset` (η then ν)
-    /// where one is given: what a noisy sensor hands the controller.
-    pub fn unpack_measured(
+    /// Splits the state into what the controller reads through `sensor`,
+    /// the desired state (with τ_d(t) and Θ_d of (19)) and x_c.
+    pub fn unpack(
         &self,
         t: f64,
         x: &ClosedLoopState,
-        offset: Option<&[f64; 6]>,
+        sensor: &Sensor,
     ) -> (Measurement, Desired, ControllerState) {
-        let (mut y, yd, xc) = self.unpack_true(t, x);
-        if let Some(o) = offset {
-            y.eta += Vector3::new(o[0], o[1], o[2]);
-            y.nu += Vector3::new(o[3], o[4], o[5]);
-        }
-        (y, yd, xc)
+        let (y, yd, xc) = self.unpack_forced(x, self.thrust.thrust(t));
+        (sensor.read(&y), yd, xc)
     }
 
-    fn unpack_true(&self, t: f64, x: &ClosedLoopState) -> (Measurement, Desired, ControllerState) {
-        self.unpack_forced(x, self.thrust.thrust(t))
-    }
-
-    /// [`Self::unpack_true`] with τ_d(t) given.
+    /// The true state split, with τ_d(t) given.
     fn unpack_forced(
         &self,
         x: &ClosedLoopState,
         thrust: Vector3<f64>,
     ) -> (Measurement, Desired, ControllerState) {
         (
-            Measurement {
-                eta: v3(x, 0),
-                nu: v3(x, 3),
-            },
-            Desired::of_model(self.reference_model, v3(x, 6), v3(x, 9), thrust),
-            controller_state_at(x),
+            x.plant(),
+            Desired::of_model(self.reference_model, x.eta_d(), x.nu_d(), thrust),
+            x.controller(),
         )
     }
 
@@ -103,52 +73,49 @@ impl ClosedLoop<'_> {
     /// and σ_e need η, ν, η_d and ν_d only, so the desired state is built
     /// without τ_d and Θ_d of (19), which they do not read.
     pub fn tracking_errors(&self, x: &ClosedLoopState) -> TrackingErrors {
-        let y = Measurement {
-            eta: v3(x, 0),
-            nu: v3(x, 3),
+        let yd = Desired::from_parts(x.eta_d(), x.nu_d(), Vector3::zeros(), Vector3::zeros());
+        TrackingErrors::new(&x.plant(), &yd)
+    }
+
+    /// x(0) from the initial conditions; x_c(0) from the controller, from
+    /// what it reads through `sensor` (a noisy first sample where offset).
+    pub fn initial_state(&self, ic: &InitialConditions, sensor: &Sensor) -> ClosedLoopState {
+        let plant = Measurement {
+            eta: ic.eta.into(),
+            nu: ic.nu.into(),
         };
-        let yd = Desired::from_parts(v3(x, 6), v3(x, 9), Vector3::zeros(), Vector3::zeros());
-        TrackingErrors::new(&y, &yd)
+        let x = ClosedLoopState::new(
+            &plant,
+            &ic.eta_d.into(),
+            &ic.nu_d.into(),
+            &ControllerState::default(),
+        );
+        let (y, yd, _) = self.unpack(0.0, &x, sensor);
+        x.with_controller(&self.controller.initial_packed(&y, &yd))
     }
 
-    /// x(0) from the initial conditions; x_c(0) from the controller.
-    pub fn initial_state(&self, ic: &InitialConditions) -> ClosedLoopState {
-        self.initial_state_measured(ic, None)
-    }
-
-    /// As [`Self::initial_state`], x_c(0) initialised from the measurement
-    /// offset by `offset` (a noisy first sample).
-    pub fn initial_state_measured(
-        &self,
-        ic: &InitialConditions,
-        offset: Option<&[f64; 6]>,
-    ) -> ClosedLoopState {
-        let mut x = ClosedLoopState::zeros();
-        x.as_mut_slice()[0..3].copy_from_slice(&ic.eta);
-        x.as_mut_slice()[3..6].copy_from_slice(&ic.nu);
-        x.as_mut_slice()[6..9].copy_from_slice(&ic.eta_d);
-        x.as_mut_slice()[9..12].copy_from_slice(&ic.nu_d);
-        let (y, yd, _) = self.unpack_measured(0.0, &x, offset);
-        let xc = self.controller.initial_packed(&y, &yd);
-        x.as_mut_slice()[12..].copy_from_slice(&xc.to_array());
-        x
-    }
-
-    /// The closed-loop right-hand side ẋ = f(t, x) of (6)–(7), (13)–(14) and the
-    /// controller's state, with the thrust τ it applied.
-    pub fn rhs(&self, t: f64, x: &ClosedLoopState) -> (ClosedLoopState, Vector3<f64>) {
-        self.rhs_measured(t, x, None)
-    }
-
-    /// As [`Self::rhs`], the controller seeing the measurement offset by
-    /// `offset` (the plant and the reference are integrated on the true state).
-    pub fn rhs_measured(
+    /// The closed-loop right-hand side ẋ = f(t, x) of (6)–(7), (13)–(14) and
+    /// the controller's state, with the thrust τ it applied: the controller
+    /// reads the plant through `sensor`, the plant and the reference are
+    /// integrated on the true state.
+    pub fn rhs(
         &self,
         t: f64,
         x: &ClosedLoopState,
-        offset: Option<&[f64; 6]>,
+        sensor: &Sensor,
     ) -> (ClosedLoopState, Vector3<f64>) {
-        self.rhs_forced(t, x, offset, &self.forcing(t))
+        self.rhs_forced(t, x, sensor, &self.forcing(t))
+    }
+
+    /// The right-hand side on the flat state vector, the controller reading
+    /// the true state: what the adaptive integrator integrates.
+    pub fn vector_field(
+        &self,
+    ) -> impl Fn(f64, &SVector<f64, STATE_DIM>) -> SVector<f64, STATE_DIM> + '_ {
+        move |t, v| {
+            let (dx, _) = self.rhs(t, &ClosedLoopState::from_vector(*v), &Sensor::Exact);
+            *dx.vector()
+        }
     }
 
     /// τ_d(t) and d(t): what the right-hand side needs of t.
@@ -165,26 +132,22 @@ impl ClosedLoop<'_> {
     /// way).
     fn rk4_rhs<'s>(
         &'s self,
-        offset: Option<&'s [f64; 6]>,
+        sensor: &'s Sensor,
     ) -> impl Fn(f64, &ClosedLoopState) -> (ClosedLoopState, Vector3<f64>) + 's {
         let forcing = StageMemo::new(|t| self.forcing(t));
-        move |t, x| self.rhs_forced(t, x, offset, &forcing.at(t))
+        move |t, x| self.rhs_forced(t, x, sensor, &forcing.at(t))
     }
 
-    /// [`Self::rhs_measured`] with τ_d(t) and d(t) given.
+    /// [`Self::rhs`] with τ_d(t) and d(t) given.
     fn rhs_forced(
         &self,
         t: f64,
         x: &ClosedLoopState,
-        offset: Option<&[f64; 6]>,
+        sensor: &Sensor,
         forcing: &Forcing,
     ) -> (ClosedLoopState, Vector3<f64>) {
         let (y_true, yd, xc) = self.unpack_forced(x, forcing.thrust);
-        let mut y = y_true;
-        if let Some(o) = offset {
-            y.eta += Vector3::new(o[0], o[1], o[2]);
-            y.nu += Vector3::new(o[3], o[4], o[5]);
-        }
+        let y = sensor.read(&y_true);
         // τ and ẋ_c in one fused call, the actuator between output and state.
         let mut limited = false;
         let actuator = self.actuator;
@@ -210,51 +173,44 @@ impl ClosedLoop<'_> {
         if limited && actuator.is_some_and(|l| l.anti_windup) {
             xc_dot.z = Vector3::zeros();
         }
-        let xc_dot = xc_dot.to_array();
-        let mut dx = ClosedLoopState::zeros();
-        let out = dx.as_mut_slice();
-        out[0..3].copy_from_slice(eta_dot.as_slice());
-        out[3..6].copy_from_slice(nu_dot.as_slice());
-        out[6..9].copy_from_slice(eta_d_dot.as_slice());
-        out[9..12].copy_from_slice(nu_d_dot.as_slice());
-        out[12..].copy_from_slice(&xc_dot);
+        let dx = ClosedLoopState::new(
+            &Measurement {
+                eta: eta_dot,
+                nu: nu_dot,
+            },
+            &eta_d_dot,
+            &nu_d_dot,
+            &xc_dot,
+        );
         (dx, tau)
     }
 
-    /// One RK4 step of the closed loop, every law evaluated in every stage.
+    /// One RK4 step of the closed loop, every law evaluated in every stage,
+    /// the controller reading the true state ([`Sensor::Exact`]).
     pub fn step(&self, t: f64, x: &ClosedLoopState, h: f64) -> ClosedLoopState {
-        let f = self.rk4_rhs(None);
+        let f = self.rk4_rhs(&Sensor::Exact);
         rk4_step(|t, x| f(t, x).0, t, x, h)
     }
 
-    /// The recorded quantities at (t, x): errors (20), s (22), ṡ, τ, d and Φ (36).
-    pub fn sample(&self, t: f64, x: &ClosedLoopState) -> Sample {
-        self.sample_measured(t, x, None)
-    }
-
-    /// As [`Self::sample`], with τ from the measurement offset by `offset`;
-    /// the recorded state, errors and disturbances are the true ones.
-    pub fn sample_measured(
-        &self,
-        t: f64,
-        x: &ClosedLoopState,
-        offset: Option<&[f64; 6]>,
-    ) -> Sample {
-        let (y, yd, xc) = self.unpack(t, x);
-        let (dx, tau) = self.rhs_measured(t, x, offset);
+    /// The recorded quantities at (t, x): errors (20), s (22), ṡ, τ, d and
+    /// Φ (36); τ from what the controller reads through `sensor`, the
+    /// recorded state, errors and disturbances the true ones.
+    pub fn sample(&self, t: f64, x: &ClosedLoopState, sensor: &Sensor) -> Sample {
+        let (y, yd, xc) = self.unpack(t, x, &Sensor::Exact);
+        let (dx, tau) = self.rhs(t, x, sensor);
         let e = TrackingErrors::new(&y, &yd);
         // σ̇_e = R S(r) ν + R ν̇ − R_d S(r_d) ν_d − R_d ν̇_d, ż = u_n: ṡ = σ̇_e + ż.
         let r = rotation(y.eta[2]);
         let rd = rotation(yd.eta()[2]);
-        let sigma_e_dot = r * (skew(y.nu[2]) * y.nu + v3(&dx, 3))
-            - rd * (skew(yd.nu()[2]) * yd.nu() + v3(&dx, 9));
+        let sigma_e_dot =
+            r * (skew(y.nu[2]) * y.nu + dx.nu()) - rd * (skew(yd.nu()[2]) * yd.nu() + dx.nu_d());
         let d = self.disturbance.value(t);
         let m_inv = self.plant.mass_matrix_inverse();
         let force = self.plant.hydrodynamic_force(&y.nu);
         let lumped = -(r * (m_inv * force)) + d;
         let d_rate = self.disturbance.rate(t);
         let lumped_rate = -(r * skew(y.nu[2]) * (m_inv * force))
-            - r * (m_inv * (self.plant.hydrodynamic_force_jacobian(&y.nu) * v3(&dx, 3)))
+            - r * (m_inv * (self.plant.hydrodynamic_force_jacobian(&y.nu) * dx.nu()))
             + d_rate;
         Sample {
             t,
@@ -265,7 +221,7 @@ impl ClosedLoop<'_> {
             eta_e: e.eta_e,
             sigma_e: e.sigma_e,
             s: e.sigma_e + xc.z,
-            s_dot: sigma_e_dot + v3(&dx, 12),
+            s_dot: sigma_e_dot + dx.controller().z,
             tau,
             disturbance: d,
             lumped_disturbance: lumped,
@@ -276,27 +232,24 @@ impl ClosedLoop<'_> {
     }
 
     fn check(&self, t: f64, x: &ClosedLoopState, bound: f64) -> Result<(), SimulationError> {
-        let reason = if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+        let v = x.vector();
+        let reason = if let Some(i) = v.iter().position(|v| !v.is_finite()) {
             Some(format!("state component {i} is not finite"))
         } else {
-            x.iter().position(|v| v.abs() > bound).map(|i| {
+            v.iter().position(|v| v.abs() > bound).map(|i| {
                 format!(
                     "state component {i} = {:e} exceeds the divergence bound {bound:e}",
-                    x[i]
+                    v[i]
                 )
             })
         };
         match reason {
             None => Ok(()),
-            Some(reason) => {
-                let mut state = [0.0; STATE_DIM];
-                state.copy_from_slice(x.as_slice());
-                Err(SimulationError::Diverged {
-                    time: t,
-                    reason,
-                    state: Box::new(state),
-                })
-            }
+            Some(reason) => Err(SimulationError::Diverged {
+                time: t,
+                reason,
+                state: Box::new(x.to_array()),
+            }),
         }
     }
 
@@ -321,22 +274,23 @@ impl ClosedLoop<'_> {
         // offset of step k is drawn before the sample at t_k, which records
         // the τ of that step.
         let mut stream = self.noise.map(|n| n.stream());
-        let mut offset = stream.as_mut().map(|s| s.next_offset());
-        let mut x = self.initial_state_measured(ic, offset.as_ref());
+        let mut next = || stream.as_mut().map_or(Sensor::Exact, |s| s.next_reading());
+        let mut sensor = next();
+        let mut x = self.initial_state(ic, &sensor);
         self.check(0.0, &x, config.divergence_bound)?;
-        samples.push(self.sample_measured(0.0, &x, offset.as_ref()));
+        samples.push(self.sample(0.0, &x, &sensor));
         let h = config.step;
         for k in 0..steps {
             let t = k as f64 * h;
             // Classical RK4, its first stage kept for the applied τ.
-            let (next, tau) = rk4_step_with(self.rk4_rhs(offset.as_ref()), t, &x, h);
+            let (after, tau) = rk4_step_with(self.rk4_rhs(&sensor), t, &x, h);
             step_tau.push([tau[0], tau[1], tau[2]]);
-            x = next;
-            offset = stream.as_mut().map(|s| s.next_offset());
+            x = after;
+            sensor = next();
             let t_next = (k + 1) as f64 * config.step;
             self.check(t_next, &x, config.divergence_bound)?;
             if (k + 1) % stride == 0 {
-                samples.push(self.sample_measured(t_next, &x, offset.as_ref()));
+                samples.push(self.sample(t_next, &x, &sensor));
             }
         }
         Ok(Trace {

@@ -11,16 +11,18 @@ mod noise;
 mod records;
 mod sampled_loop;
 mod signals;
+mod state;
 
 pub use adaptive::{
     integrate_adaptive, integrate_adaptive_until, AdaptiveSolution, AdaptiveTolerances, StopRule,
     DEFAULT_STEP_BUDGET,
 };
-pub use closed_loop::{ClosedLoop, ClosedLoopState};
+pub use closed_loop::ClosedLoop;
 pub use monitor::{lyapunov_monitor, LyapunovPoint};
-pub use noise::{MeasurementNoise, NoiseStream};
-pub use records::{InitialConditions, Sample, SimConfig, SimulationError, Trace, STATE_DIM};
+pub use noise::{MeasurementNoise, NoiseStream, Sensor};
+pub use records::{InitialConditions, Sample, SimConfig, SimulationError, Trace};
 pub use sampled_loop::{
     peak_thrust, run_sampled, tau_columns, SampleClock, SampledConfig, SampledTrace,
 };
 pub use signals::{settling_time, total_variation, StepSeries, STEP_LEVELS};
+pub use state::{ClosedLoopState, STATE_DIM};

@@ -3,17 +3,50 @@
 //! samples of the given standard deviations, drawn once per integration
 //! step and held over its RK4 stages (a sensor sampled at the step rate),
 //! from a ChaCha8 stream seeded by `seed`: the same seed gives the same
-//! stream on every platform (the normal sampler's rare slow path calls exp
-//! and ln, so bit-for-bit equality carries the same libm caveat as the
-//! golden traces). The plant and the recorded errors use the true state; only the
-//! controller sees y.
+//! stream on every platform, but for the normal sampler's rare slow path,
+//! which calls exp and ln through `rand_distr` (std's, not the core's libm).
+//! The plant and the recorded errors use the true state; only the
+//! controller sees y, through a [`Sensor`].
 
+use nalgebra::Vector3;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
+use crate::control::Measurement;
 use crate::error::{require_finite, Field, ParameterError, Requirement};
+
+/// What the controller reads of the plant's η and ν: the one input stage
+/// between the closed loop's true state and the law. The plant, the
+/// reference and the recorded errors always use the true state.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Sensor {
+    /// The true η and ν (the paper's measurement).
+    #[default]
+    Exact,
+    /// η and ν offset by one sample of [`MeasurementNoise`] (bias plus
+    /// noise), held over a step's RK4 stages.
+    Offset {
+        /// Added to η.
+        eta: Vector3<f64>,
+        /// Added to ν.
+        nu: Vector3<f64>,
+    },
+}
+
+impl Sensor {
+    /// The measurement the law is handed when the plant is at `truth`.
+    pub fn read(&self, truth: &Measurement) -> Measurement {
+        match self {
+            Sensor::Exact => *truth,
+            Sensor::Offset { eta, nu } => Measurement {
+                eta: truth.eta + eta,
+                nu: truth.nu + nu,
+            },
+        }
+    }
+}
 
 /// Noise and bias of the measured η = (x, y, φ) and ν = (u, v, r).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -101,5 +134,14 @@ impl NoiseStream {
             *o = bias + std * b;
         }
         out
+    }
+
+    /// The next step's reading: [`Self::next_offset`] as a [`Sensor`].
+    pub fn next_reading(&mut self) -> Sensor {
+        let o = self.next_offset();
+        Sensor::Offset {
+            eta: Vector3::new(o[0], o[1], o[2]),
+            nu: Vector3::new(o[3], o[4], o[5]),
+        }
     }
 }

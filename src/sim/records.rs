@@ -7,10 +7,9 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::control::{ControllerState, EstimateKind};
-use crate::error::{require_finite, require_positive, Field, ParameterError, Requirement};
 
-/// Dimension of the closed-loop state: η, ν, η_d, ν_d (3 each) and x_c (9).
-pub const STATE_DIM: usize = 12 + ControllerState::<f64>::DIM;
+use super::state::{describe_state, STATE_DIM};
+use crate::error::{require_finite, require_positive, Field, ParameterError, Requirement};
 
 /// Initial conditions of Section 5 (the controller's own follow from them).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -204,21 +203,4 @@ pub enum SimulationError {
         /// Where the budget ran out.
         time: f64,
     },
-}
-
-pub(super) fn describe_state(x: &[f64; STATE_DIM]) -> String {
-    const NAMES: [&str; 7] = ["eta", "nu", "eta_d", "nu_d", "z", "observer", "estimate"];
-    NAMES
-        .iter()
-        .enumerate()
-        .map(|(k, n)| {
-            format!(
-                "{n} = [{:.6e}, {:.6e}, {:.6e}]",
-                x[3 * k],
-                x[3 * k + 1],
-                x[3 * k + 2]
-            )
-        })
-        .collect::<Vec<_>>()
-        .join(", ")
 }

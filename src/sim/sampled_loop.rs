@@ -14,7 +14,8 @@
 use nalgebra::SVector;
 
 use crate::control::{
-    ActuatorLimits, Controller, IntegrableState, Measurement, SampledController, Timing,
+    ActuatorLimits, Controller, ControllerState, IntegrableState, Measurement, SampledController,
+    Timing,
 };
 use crate::disturbance::Disturbance;
 use crate::error::{require_positive, ParameterError};
@@ -23,7 +24,7 @@ use crate::ode::rk4_step;
 use crate::reference::{Desired, ReferenceModel, ReferenceModelSpec, ReferenceThrust};
 use crate::vessel::Vessel;
 
-use super::{InitialConditions, SimulationError, STATE_DIM};
+use super::{ClosedLoopState, InitialConditions, SimulationError};
 
 /// What a sampled run recorded, one entry per sample.
 #[derive(Debug, Clone, PartialEq)]
@@ -156,14 +157,20 @@ where
     let diverged = |t: f64, x: &SVector<f64, 6>, desired: &Desired, reason: String| {
         // η, ν of the plant and η_d, ν_d of the last sample; the law's own
         // state stays zero (`C::State` is any law's, not the packed one).
-        let mut state = [0.0; STATE_DIM];
-        state[..6].copy_from_slice(x.as_slice());
-        state[6..9].copy_from_slice(desired.eta().as_slice());
-        state[9..12].copy_from_slice(desired.nu().as_slice());
+        let plant = Measurement {
+            eta: x.fixed_rows::<3>(0).into_owned(),
+            nu: x.fixed_rows::<3>(3).into_owned(),
+        };
+        let state = ClosedLoopState::new(
+            &plant,
+            &desired.eta(),
+            &desired.nu(),
+            &ControllerState::default(),
+        );
         SimulationError::Diverged {
             time: t,
             reason,
-            state: Box::new(state),
+            state: Box::new(state.to_array()),
         }
     };
     for k in 0..=samples {

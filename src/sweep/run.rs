@@ -9,7 +9,10 @@ use crate::analysis::metrics::{chattering_ratio, measure};
 use crate::control::{FixedTimeLaw, Ismc, Lemma1Terms, ReachingLaw, SimulatedController};
 use crate::error::{ParameterError, Requirement};
 use crate::scenario::Law;
-use crate::sim::{integrate_adaptive, AdaptiveTolerances, ClosedLoop, SimConfig, SimulationError};
+use crate::sim::{
+    integrate_adaptive, AdaptiveTolerances, ClosedLoop, ClosedLoopState, Sensor, SimConfig,
+    SimulationError,
+};
 
 use super::row::{step_for, Integrator, Row};
 use super::*;
@@ -220,9 +223,9 @@ pub(super) fn adaptive_row(
         max_step: 0.01,
         ..AdaptiveTolerances::default()
     };
-    let x0 = cl.initial_state(&p.scenario.initial);
-    let sol = match integrate_adaptive(|t, x| cl.rhs(t, x).0, 0.0, p.horizon, x0, 0.01, tolerances)
-    {
+    let x0 = cl.initial_state(&p.scenario.initial, &Sensor::Exact);
+    let field = cl.vector_field();
+    let sol = match integrate_adaptive(field, 0.0, p.horizon, *x0.vector(), 0.01, tolerances) {
         Ok(sol) => sol,
         Err(SimulationError::StepBudgetExceeded { .. }) => return Ok(None),
         Err(SimulationError::Diverged { time, .. }) => {
@@ -248,7 +251,7 @@ pub(super) fn adaptive_row(
             .t
             .iter()
             .zip(&sol.y)
-            .map(|(t, x)| cl.sample(*t, x))
+            .map(|(t, x)| cl.sample(*t, &ClosedLoopState::from_vector(*x), &Sensor::Exact))
             .collect(),
         step_tau: Vec::new(),
     };
