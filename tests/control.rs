@@ -235,6 +235,7 @@ fn gamma_below_one_is_accepted_with_a_readable_warning() {
         .iter()
         .map(|w| match w {
             ObserverWarning::GammaNotAboveOne { axis, .. } => *axis,
+            other => panic!("a warning of another kind: {other}"),
         })
         .collect();
     assert_eq!(axes, vec![0, 1, 2]);

@@ -427,4 +427,7 @@ fn the_scope_not_the_scenarios_decides_the_sweeps() {
     );
     let file = std::fs::read_to_string(guard.path().join("summary.json")).unwrap();
     assert!(file == json(&alone.summary), "summary.json differs");
+    // Nothing to run is an error, not a panic.
+    let none = report::run(&[], report::Scope::Runs, &options, &mut |_| {});
+    assert!(matches!(none, Err(report::ReportError::NoScenarios)));
 }

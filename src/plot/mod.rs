@@ -8,7 +8,7 @@
 #[cfg(feature = "plot")]
 mod render;
 #[cfg(feature = "plot")]
-pub use render::{register_fonts, size, write_figure, FigureError};
+pub use render::{register_fonts, size, write_figure};
 
 /// A colour, 8 bits per channel (sRGB).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -163,3 +163,13 @@ pub const PURPLE: Rgb = Rgb(204, 121, 167);
 pub const GREY: Rgb = Rgb(90, 90, 90);
 /// Colours of successive bound lines in a panel.
 pub const BOUND_COLORS: [Rgb; 2] = [GREY, Rgb(200, 30, 30)];
+
+/// A figure that could not be drawn or written, with the file and plotters' message.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("figure {path}: {message}")]
+pub struct FigureError {
+    /// The file being written.
+    pub path: std::path::PathBuf,
+    /// What plotters reported (its error type is generic over the backend).
+    pub message: String,
+}

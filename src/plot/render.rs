@@ -6,7 +6,7 @@ use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
-use super::{Figure, Mark, Panel, Rgb, Series, Stroke, BOUND_COLORS};
+use super::{Figure, FigureError, Mark, Panel, Rgb, Series, Stroke, BOUND_COLORS};
 
 /// The plotters colour of `c`.
 fn rgb(c: Rgb) -> RGBColor {
@@ -325,16 +325,6 @@ pub fn size(figure: &Figure) -> (u32, u32) {
         let panel = 250.max(40 + 20 * entries);
         (900 + legend, 36 + panel * figure.panels.len() as u32)
     }
-}
-
-/// A figure that could not be drawn or written, with the file and plotters' message.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("figure {path}: {message}")]
-pub struct FigureError {
-    /// The file being written.
-    pub path: std::path::PathBuf,
-    /// What plotters reported (its error type is generic over the backend).
-    pub message: String,
 }
 
 /// Writes `figNN.svg` and `figNN.png` into `dir`.

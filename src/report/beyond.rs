@@ -16,7 +16,6 @@ use super::schema::{BeyondThePaper, ObserverPair, RunOutcome, SupremumEvidence};
 use crate::analysis::bounds::condition_margin;
 use crate::analysis::verdict::Verdict;
 use crate::control::{EstimateKind, ObserverLaw, UniformCondition};
-use crate::error::ParameterError;
 use crate::growth::{
     observer_growth, observer_settling_time, observer_supremum, Growth, ObserverErrorSweep,
     SupremumGrid,
@@ -89,8 +88,10 @@ pub(crate) fn supremum_evidence(
     })
 }
 
+/// A run or measurement the uniform-observer study takes from the report's
+/// runs and did not find there.
 fn missing(what: &'static str) -> SimulationError {
-    SimulationError::Parameter(ParameterError::rule("uniform_observer", f64::NAN, what))
+    SimulationError::Invariant(what)
 }
 
 /// The comparison on the pairs of [`OBSERVER_PAIRS`] present in `outcomes`

@@ -29,8 +29,9 @@ pub enum Scope {
     /// Also the paper's further evidence (`reproduce`): the γ = 1.5
     /// observer variants (errata E8), the fixed-time sweeps over decades of
     /// initial error and the uniform-observer study beside the paper's.
-    /// Its sweeps start from the runs given, which must then include the
-    /// Section 5 presets the uniform-observer study pairs.
+    /// Its sweeps start from the runs given; the uniform-observer study
+    /// compares the pairs of Section 5 runs it finds among them by name
+    /// (none found: no study).
     Paper,
 }
 
@@ -100,6 +101,7 @@ fn variants_and_sweeps(
 ///
 /// # Errors
 ///
+/// [`ReportError::NoScenarios`] for an empty `scenarios`,
 /// [`ReportError::Run`] naming the run or the phase that failed (a
 /// parameter outside its domain, a divergence),
 /// [`ReportError::UntaggedEvidence`] for a sweep no claim judges, and
@@ -126,6 +128,9 @@ pub fn run(
     options: &ReportOptions,
     progress: &mut dyn FnMut(&str),
 ) -> Result<Report, ReportError> {
+    if scenarios.is_empty() {
+        return Err(ReportError::NoScenarios);
+    }
     progress(&format!(
         "Lemma 1 certificates, then {} runs at h and h/2 in parallel",
         scenarios.len()

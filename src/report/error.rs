@@ -8,6 +8,7 @@ use crate::sim::SimulationError;
 
 /// Errors of the report commands.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ReportError {
     /// A run failed.
     #[error("run {run}")]
@@ -42,6 +43,9 @@ pub enum ReportError {
     /// The committed derivation table does not parse.
     #[error("verification/derivations.json")]
     Derivations(#[source] serde_json::Error),
+    /// No scenario was given to run.
+    #[error("no scenario to run")]
+    NoScenarios,
     /// A run the report needs is not a preset.
     #[error("no Section 5 preset named {0}")]
     MissingPreset(String),

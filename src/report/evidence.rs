@@ -13,7 +13,6 @@ use crate::analysis::certificate::{
 };
 use crate::analysis::metrics::AssumptionCheck;
 use crate::control::{EstimateKind, FixedTimeLaw, Lemma1Form, ObserverLaw};
-use crate::error::ParameterError;
 use crate::growth::{
     closed_loop_growth, lemma1_growth, observer_growth, reaching_growth, ClosedLoopSweep,
     ErrorKind, Growth, Lemma1Sweep, ObserverErrorSweep,
@@ -36,13 +35,10 @@ pub(super) fn observer_rate_bound(
     }
 }
 
-/// The error of an experiment that needs an observer run and got another.
+/// The error of an experiment that needs an observer run and got another
+/// (the report hands it only its observer runs).
 pub(super) fn not_an_observer_run(_name: &str) -> SimulationError {
-    SimulationError::Parameter(ParameterError::rule(
-        "observer",
-        f64::NAN,
-        "the run has no observer: the experiment needs FTDO-ISMC or FTUO-ISMC",
-    ))
+    SimulationError::Invariant("an observer experiment was handed a run without an observer")
 }
 
 /// The fixed-time claims tested over decades of initial error, on the runs
@@ -236,10 +232,8 @@ pub(crate) fn certificates_of(
         .collect()
 }
 
+/// A run whose gains have no certificate (`certificates_of` computes one
+/// for every run's gains).
 pub(super) fn missing_certificate(_key: &str) -> SimulationError {
-    SimulationError::Parameter(ParameterError::rule(
-        "fixed_time",
-        f64::NAN,
-        "no Lemma 1 certificate was computed for these gains (certificates_of)",
-    ))
+    SimulationError::Invariant("no Lemma 1 certificate was computed for a run's gains")
 }

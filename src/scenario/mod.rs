@@ -246,6 +246,7 @@ impl Scenario {
 
 /// A scenario file that could not be used.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum ScenarioError {
     /// Malformed TOML, an unknown key or a missing field (the message has the line).
     #[error("scenario file: {0}")]

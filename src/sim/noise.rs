@@ -21,6 +21,7 @@ use crate::error::{require_finite, Field, ParameterError, Requirement};
 /// between the closed loop's true state and the law. The plant, the
 /// reference and the recorded errors always use the true state.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[non_exhaustive]
 pub enum Sensor {
     /// The true η and ν (the paper's measurement).
     #[default]

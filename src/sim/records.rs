@@ -179,6 +179,7 @@ pub struct Trace {
 
 /// A run that could not finish.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum SimulationError {
     /// A parameter of the run is outside its domain.
     #[error(transparent)]
@@ -203,4 +204,7 @@ pub enum SimulationError {
         /// Where the budget ran out.
         time: f64,
     },
+    /// An invariant of this crate broke: a bug, not the input's fault.
+    #[error("internal error (a bug in asv-fixed-time, please report it): {0}")]
+    Invariant(&'static str),
 }

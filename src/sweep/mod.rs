@@ -46,6 +46,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::ParameterError;
 #[cfg(feature = "plot")]
 use crate::plot::write_figure;
+use crate::plot::FigureError;
 use crate::scenario::Preset;
 use crate::sim::SimulationError;
 
@@ -60,6 +61,7 @@ pub const LEVELS: [f64; 3] = [1e-1, 1e-2, 1e-3];
 /// each kind checks, draws and computes is in its own file under `kinds/`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "study", rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum Study {
     /// Theorem 1's fixed time over decades of initial position error.
     FixedTime(FixedTimeStudy),
@@ -74,7 +76,8 @@ pub enum Study {
 }
 
 /// A study file that could not be used, with its line where known.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum StudyError {
     /// Malformed TOML, an unknown key or a missing field, with its line.
     #[error("study file{}: {message}", line.map(|l| format!(", line {l}")).unwrap_or_default())]
@@ -101,14 +104,18 @@ pub enum StudyError {
         #[source]
         error: SimulationError,
     },
-    /// Writing the CSV or the figure failed.
-    #[error("writing {path}: {message}")]
+    /// Writing the CSV or making its directory failed.
+    #[error("writing {}", path.display())]
     Io {
-        /// The file.
-        path: String,
+        /// The file or directory.
+        path: std::path::PathBuf,
         /// What went wrong.
-        message: String,
+        #[source]
+        source: std::io::Error,
     },
+    /// The study's figure could not be drawn or written.
+    #[error(transparent)]
+    Figure(#[from] FigureError),
 }
 
 /// The preset names of [`Study::preset`].
@@ -131,16 +138,16 @@ pub fn sweep(
     out: &std::path::Path,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<Row>, StudyError> {
-    let io = |path: &std::path::Path, e: String| StudyError::Io {
-        path: path.display().to_string(),
-        message: e,
+    let io = |path: &std::path::Path| {
+        let path = path.to_path_buf();
+        move |source| StudyError::Io { path, source }
     };
-    std::fs::create_dir_all(out).map_err(|e| io(out, e.to_string()))?;
+    std::fs::create_dir_all(out).map_err(io(out))?;
     let rows = run_study(study, progress)?;
     let csv_path = out.join(format!("{}.csv", study.name()));
-    std::fs::write(&csv_path, rows_csv(study, &rows)).map_err(|e| io(&csv_path, e.to_string()))?;
+    std::fs::write(&csv_path, rows_csv(study, &rows)).map_err(io(&csv_path))?;
     let dir = out.join(format!("{}-figures", study.name()));
-    std::fs::create_dir_all(&dir).map_err(|e| io(&dir, e.to_string()))?;
-    write_figure(&dir, &study_figure(study, &rows)).map_err(|e| io(&dir, e.message))?;
+    std::fs::create_dir_all(&dir).map_err(io(&dir))?;
+    write_figure(&dir, &study_figure(study, &rows))?;
     Ok(rows)
 }

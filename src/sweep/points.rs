@@ -41,6 +41,7 @@ pub struct Point {
 
 /// How a point is run.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum How {
     /// The continuous-time closed loop at the step rule's h.
     Continuous,

@@ -3,6 +3,7 @@
 
 /// The integrator that ran a point (the CSV's `integrator` column).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Integrator {
     /// Fixed-step classical RK4 of the closed loop ([`crate::sim`]).
     Rk4,

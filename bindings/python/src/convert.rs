@@ -56,7 +56,8 @@ pub fn parameter_error(py: Python<'_>, e: &ParameterError) -> PyErr {
 
 /// A [`SimulationError`]: a parameter error as [`InvalidParameter`], a
 /// divergence as [`DivergenceError`] with its time and state, a spent step
-/// budget as `RuntimeError`.
+/// budget, a broken internal invariant or a kind a later version adds as
+/// `RuntimeError`.
 pub fn simulation_error(py: Python<'_>, e: &SimulationError) -> PyErr {
     match e {
         SimulationError::Parameter(p) => parameter_error(py, p),
@@ -67,7 +68,7 @@ pub fn simulation_error(py: Python<'_>, e: &SimulationError) -> PyErr {
             let _ = value.setattr("state", PyArray1::from_slice(py, &state[..]));
             err
         }
-        SimulationError::StepBudgetExceeded { .. } => PyRuntimeError::new_err(e.to_string()),
+        _ => PyRuntimeError::new_err(e.to_string()),
     }
 }
 

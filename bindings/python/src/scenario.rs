@@ -30,7 +30,7 @@ fn scenario_error(py: Python<'_>, e: ScenarioError) -> PyErr {
     let line = match &e {
         ScenarioError::Invalid { line, .. } => *line,
         // toml's message carries the line and column itself.
-        ScenarioError::Parse(_) => None,
+        _ => None,
     };
     file_error(py, e.to_string(), line)
 }

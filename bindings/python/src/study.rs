@@ -37,7 +37,10 @@ fn study_error(py: Python<'_>, e: StudyError) -> PyErr {
             file_error(py, e.to_string(), line)
         }
         StudyError::Run { error, .. } => simulation_error(py, &error),
-        StudyError::Io { .. } => pyo3::exceptions::PyOSError::new_err(e.to_string()),
+        StudyError::Io { .. } | StudyError::Figure(_) => {
+            pyo3::exceptions::PyOSError::new_err(e.to_string())
+        }
+        _ => pyo3::exceptions::PyRuntimeError::new_err(e.to_string()),
     }
 }
 

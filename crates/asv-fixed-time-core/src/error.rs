@@ -108,6 +108,7 @@ impl<const N: usize> fmt::Write for FixedText<N> {
 
 /// The requirement a parameter failed, with its numbers.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum Requirement {
     /// The value must be finite.
     Finite,

@@ -86,6 +86,7 @@ impl ObserverGains {
 
 /// A condition of the paper's observer theorems that the parameters violate.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum ObserverWarning {
     /// γᵢ ≤ 1: the fixed-time bound after (30)/(38) needs γᵢ > 1, so only the
     /// finite-time (super-twisting) convergence remains.
