@@ -293,3 +293,27 @@ fn no_code_file_is_over_500_lines() {
         .collect();
     assert!(long.is_empty(), "over 500 lines: {long:?}");
 }
+
+/// `plot` is a leaf: figures as plain data and their drawing, nothing of
+/// this crate or the core. Its layer (beside `sim`) would let it import
+/// the core's modules; this reads every file of `src/plot` for a path into
+/// another module. Checked by hand: a `use crate::control::Ismc;` planted
+/// in `src/plot/mod.rs` fails it.
+#[test]
+fn the_plot_module_imports_nothing_of_ours() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/plot");
+    let mut files = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        for (n, line) in text.lines().enumerate() {
+            let code = line.split("//").next().unwrap_or("");
+            let outside = code.contains("crate::") && !code.contains("crate::plot")
+                || code.contains("asv_fixed_time")
+                || code.contains("super::super");
+            assert!(!outside, "{}:{}: {line}", path.display(), n + 1);
+        }
+        files += 1;
+    }
+    assert!(files >= 2, "src/plot holds mod.rs and render.rs");
+}

@@ -373,8 +373,8 @@ fn the_noise_stream_is_bias_plus_std_times_the_seeded_normals() {
 /// offset-free right-hand side at the state whose η and ν are x's plus o
 /// (the law reads only the measurement, the desired state and its own
 /// state), bit for bit, and unlike the τ at x itself; the plant's part of ẋ
-/// is that of the true state (η̇ = R(ψ)ν of x). `unpack_measured` hands out
-/// η + o and ν + o. Catches an offset subtracted, or added to ν's place
+/// is that of the true state (η̇ = R(ψ)ν of x). `unpack` through the offset
+/// sensor hands out η + o and ν + o. Catches an offset subtracted, or added to ν's place
 /// from η's, in either (cargo-mutants: `y.nu += …` → `-=` survived in both;
 /// the bias test above moves η only).
 #[test]

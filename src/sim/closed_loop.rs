@@ -37,9 +37,10 @@ pub struct ClosedLoop<'a> {
     /// Magnitude limits on τ after the law, with conditional integration of
     /// z while limited (rate limits are for sampled loops and are ignored here).
     pub actuator: Option<&'a ActuatorLimits>,
-    /// Noise and bias on what the controller measures (none: exact). Applied
-    /// by [`Self::run`] only; [`Self::step`], [`Self::rhs`] and the sweeps
-    /// built on them are noise-free.
+    /// Noise and bias on what the controller measures (none: exact), drawn
+    /// by [`Self::run`] once per step as a [`Sensor`]; [`Self::rhs`],
+    /// [`Self::sample`] and [`Self::initial_state`] read the sensor they are
+    /// given, [`Self::step`] and the sweeps built on it the exact one.
     pub noise: Option<&'a super::MeasurementNoise>,
 }
 

@@ -4,15 +4,15 @@
 use nalgebra::{Matrix3, RealField, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::scalar::math;
-// f64 has no ceil without std: it comes from nalgebra's ComplexField. ceil
-// is exact, so its source changes no bit; where std is in the build, std's
-// inherent method takes precedence and the import goes unused.
 use crate::error::{require_finite, require_positive, ParameterError};
 use crate::geometry::rotation;
 use crate::ode::rk4_step;
+use crate::scalar::math;
 use crate::transform::theta_rotated;
 use crate::vessel::Vessel;
+// f64 has no ceil without std: it comes from nalgebra's ComplexField. ceil
+// is exact, so its source changes no bit; where std is in the build, std's
+// inherent method takes precedence and the import goes unused.
 #[allow(unused_imports)]
 use nalgebra::ComplexField;
 

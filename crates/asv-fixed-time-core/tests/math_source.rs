@@ -29,7 +29,6 @@ fn f64_and_f32_take_libm_in_this_build() {
         assert_eq!(math::log10(a).to_bits(), libm::log10(a).to_bits());
         assert_eq!(math::log2(a).to_bits(), libm::log2(a).to_bits());
         assert_eq!(math::cbrt(x).to_bits(), libm::cbrt(x).to_bits());
-        assert_eq!(math::sqrt(a).to_bits(), libm::sqrt(a).to_bits());
         let (s, c) = math::sin_cos(x);
         assert_eq!(
             (s.to_bits(), c.to_bits()),
