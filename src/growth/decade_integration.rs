@@ -33,7 +33,7 @@ pub struct DecadeIntegration {
 }
 
 /// How long the error of a closed-loop sweep must stay below the
-/// threshold, after its last crossing, for [`closed_loop_growth`] to stop
+/// threshold, after its last crossing, for [`super::closed_loop_growth`] to stop
 /// integrating (s).
 pub const CLOSED_LOOP_SETTLING_WINDOW: f64 = 5.0;
 

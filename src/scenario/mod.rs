@@ -5,8 +5,8 @@
 //! unknown key or a missing field, and validation rejects a value outside its
 //! domain; both errors name the field and its line in the file.
 //!
-//! One job per file: [`plant`] (the plant beside the model, `[plant]`),
-//! [`presets`] (Section 5's runs), [`build`](mod@build) (a scenario's parts
+//! One job per file: `plant` (the plant beside the model, `[plant]`),
+//! `presets` (Section 5's runs), `build` (a scenario's parts
 //! built and validated); this file holds the types of a scenario file and
 //! its parsing.
 

@@ -11,7 +11,7 @@
 //! | module | paper |
 //! |---|---|
 //! | [`controller`] | ISMC (24), FTDO-ISMC (29)–(31), FTUO-ISMC (36)–(39), sliding surface (22), actuator limits |
-//! | [`reference`] | desired trajectory (13)–(14), Θ_d of (19); CyberShip II's parameters |
+//! | [`reference`](mod@reference) | desired trajectory (13)–(14), Θ_d of (19); CyberShip II's parameters |
 //! | [`status`] | status codes, the last error's message, the panic guard |
 //!
 //! Every function returns an [`AsvStatus`](status::AsvStatus); on failure

@@ -30,7 +30,7 @@ pub const MAX_SUBSTEP: u32 = 201;
 pub const FIXED_TIME: u32 = 202;
 /// ξ₁, ξ₂, α, β of (24): 209–212.
 pub const REACHING: u32 = 209;
-/// λ₁[3], λ₂[3], β[3], γ[3] of (29)/(37): 213–224.
+/// λ₁, λ₂, β, γ of (29)/(37), three each: 213–224.
 pub const OBSERVER: u32 = 213;
 /// η_d(0), ν_d(0) of the FMU's own reference model: 225–230.
 pub const REFERENCE_START: u32 = 225;
