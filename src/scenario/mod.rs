@@ -189,6 +189,32 @@ pub const SECTION5_RUNS: [&str; 5] = [
 
 impl Scenario {
     /// Parses a scenario file; errors name the key and line.
+    ///
+    /// # Errors
+    ///
+    /// [`ScenarioError::Parse`] for malformed TOML, an unknown key or a
+    /// missing field (toml's message gives the line);
+    /// [`ScenarioError::Invalid`] for a value outside its domain, with the
+    /// field and its line.
+    ///
+    /// # Examples
+    ///
+    /// A preset's file read back is the preset; a negative mass is refused
+    /// with its field and line:
+    ///
+    /// ```
+    /// use asv_fixed_time::scenario::{Scenario, ScenarioError};
+    ///
+    /// let preset = Scenario::preset("ismc-case1").unwrap();
+    /// let text = preset.to_toml();
+    /// assert_eq!(Scenario::from_toml(&text).unwrap(), preset);
+    /// let bad = text.replacen("m = 23.8", "m = -23.8", 1);
+    /// let Err(ScenarioError::Invalid { error, line }) = Scenario::from_toml(&bad) else {
+    ///     panic!("a negative mass is refused");
+    /// };
+    /// assert_eq!(error.field.to_string(), "vessel.m");
+    /// assert_eq!(bad.lines().nth(line.unwrap() - 1).unwrap().trim(), "m = -23.8");
+    /// ```
     pub fn from_toml(text: &str) -> Result<Scenario, ScenarioError> {
         let scenario: Scenario = toml::from_str(text).map_err(ScenarioError::Parse)?;
         if let Err(e) = scenario.validate() {

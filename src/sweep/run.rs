@@ -334,6 +334,30 @@ pub fn run_study(study: &Study, progress: &(dyn Fn() + Sync)) -> Result<Vec<Row>
 /// machines (the Python binding's Dask example). A step-size study's observed
 /// order joins successive rows: [`join_rows`] fills it once the rows are
 /// together. An index past the last point is an error naming it.
+///
+/// # Errors
+///
+/// [`StudyError::Invalid`] for a study whose points cannot be drawn or an
+/// index past the last point; [`StudyError::Run`] for a run that could not
+/// be set up (a divergence is a row, not an error).
+///
+/// # Examples
+///
+/// The `step-size` study's first point is the ISMC at the coarsest step,
+/// h = 1e-2, run against its own run at h/2, and it does not diverge; an
+/// index past the last point is refused (the whole study: `cargo run
+/// --release -- sweep --preset step-size`).
+///
+/// ```
+/// use asv_fixed_time::sweep::{run_study_point, Study, StudyError};
+///
+/// let study = Study::preset("step-size").unwrap();
+/// let row = run_study_point(&study, 0).unwrap();
+/// assert_eq!((row.law.as_str(), row.step), ("ismc-case1", 1e-2));
+/// assert!(row.diverged_at.is_none());
+/// let past = run_study_point(&study, 10_000);
+/// assert!(matches!(past, Err(StudyError::Invalid { .. })));
+/// ```
 pub fn run_study_point(study: &Study, index: usize) -> Result<Row, StudyError> {
     let points = study
         .points()

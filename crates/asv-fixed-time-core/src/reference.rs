@@ -207,6 +207,39 @@ pub struct ReferenceModelSpec<R: ReferenceThrust> {
 impl<R: ReferenceThrust> ReferenceModel<R> {
     /// A reference model starting at (η_d(t₀), ν_d(t₀)) at time `t0`;
     /// `max_step` > 0 bounds the RK4 sub-step. Errors name the field.
+    ///
+    /// # Errors
+    ///
+    /// A non-finite t₀, τ_d(t₀), η_d(t₀) or ν_d(t₀), or a `max_step` that is
+    /// not finite and positive, named.
+    ///
+    /// # Examples
+    ///
+    /// From rest under a constant surge thrust of 5 N, (13)–(14) start as
+    /// u̇_d = τ_d,1/m₁₁ with m₁₁ = m − X_u̇ = 25.8 kg of (10):
+    ///
+    /// ```
+    /// use asv_fixed_time_core::reference::{PeriodicThrust, ReferenceModel, ReferenceModelSpec};
+    /// use asv_fixed_time_core::vessel::Vessel;
+    /// use nalgebra::Vector3;
+    ///
+    /// let thrust = PeriodicThrust { surge: 5.0, sway: 0.0, yaw: 0.0, angular_frequency: 0.0 };
+    /// let spec = ReferenceModelSpec {
+    ///     model: Vessel::cybership2(),
+    ///     thrust,
+    ///     t0: 0.0,
+    ///     eta_d: Vector3::zeros(),
+    ///     nu_d: Vector3::zeros(),
+    ///     max_step: 1e-3,
+    /// };
+    /// let mut reference = ReferenceModel::new(spec.clone()).unwrap();
+    /// let desired = reference.advance(0.01).unwrap();
+    /// let expected = 5.0 / 25.8 * 0.01;
+    /// assert!((desired.nu()[0] - expected).abs() < 1e-2 * expected);
+    /// assert_eq!(reference.time(), 0.01);
+    /// let bad = ReferenceModelSpec { t0: f64::NAN, ..spec };
+    /// assert_eq!(ReferenceModel::new(bad).unwrap_err().field, "t0");
+    /// ```
     pub fn new(spec: ReferenceModelSpec<R>) -> Result<Self, ParameterError> {
         let ReferenceModelSpec {
             model,

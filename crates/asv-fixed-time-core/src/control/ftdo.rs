@@ -87,6 +87,35 @@ pub struct FtdoIsmc {
 
 impl FtdoIsmc {
     /// Combines the ISMC of (24) with the FTDO of (29).
+    ///
+    /// # Examples
+    ///
+    /// The law (31) starts with d̂(0) = 0 and χ(0) = σ_e(0): on the desired
+    /// trajectory it hands over τ_d, and its estimate then moves with the
+    /// observer (29) only:
+    ///
+    /// ```
+    /// use asv_fixed_time_core::control::{
+    ///     Controller, FixedTimeGains, FixedTimeLaw, Measurement, ReachingGains, ReachingLaw,
+    /// };
+    /// use asv_fixed_time_core::control::{Desired, Ftdo, FtdoIsmc, Ismc, ObserverGains};
+    /// use asv_fixed_time_core::vessel::Vessel;
+    /// use nalgebra::Vector3;
+    ///
+    /// let fixed = FixedTimeLaw::new(FixedTimeGains::uniform(0.7, 5.0)).unwrap();
+    /// let reaching =
+    ///     ReachingLaw::new(ReachingGains { xi_1: 3.0, xi_2: 3.0, alpha: 0.5, beta: 2.0 }).unwrap();
+    /// let vessel = Vessel::cybership2();
+    /// let observer = Ftdo::new(ObserverGains::section_5_2()).unwrap();
+    /// let law = FtdoIsmc::new(Ismc::new(vessel.clone(), fixed, reaching), observer);
+    /// let (eta, nu) = (Vector3::new(1.0, 2.0, 0.8), Vector3::new(0.3, -0.1, 0.05));
+    /// let tau_d = Vector3::new(5.0, 1.0, 0.2);
+    /// let yd = Desired::of_model(&vessel, eta, nu, tau_d);
+    /// let y = Measurement { eta, nu };
+    /// let x0 = law.initial_state(&y, &yd);
+    /// assert_eq!(x0.estimate, Vector3::zeros());
+    /// assert!((law.output(0.0, &x0, &y, &yd) - tau_d).amax() < 1e-12);
+    /// ```
     pub fn new(law: Ismc, observer: Ftdo) -> Self {
         Self { law, observer }
     }

@@ -180,6 +180,38 @@ pub struct FtuoIsmc {
 
 impl FtuoIsmc {
     /// The FTUO-ISMC with the observer `observer`; the inertia is the observer's.
+    ///
+    /// # Examples
+    ///
+    /// The law (39) knows M alone. On the desired trajectory at rest, where
+    /// C(ν) and D(ν) vanish, it hands over τ_d; moving, it cannot cancel the
+    /// damping it does not know, and the gap is what Φ̂ of (37) must learn:
+    ///
+    /// ```
+    /// use asv_fixed_time_core::control::{
+    ///     Controller, Desired, FixedTimeGains, FixedTimeLaw, Ftuo, FtuoIsmc, InertiaModel,
+    ///     Measurement, ObserverGains, ReachingGains, ReachingLaw,
+    /// };
+    /// use asv_fixed_time_core::vessel::Vessel;
+    /// use nalgebra::Vector3;
+    ///
+    /// let fixed = FixedTimeLaw::new(FixedTimeGains::uniform(0.3, 5.0)).unwrap();
+    /// let reaching =
+    ///     ReachingLaw::new(ReachingGains { xi_1: 3.0, xi_2: 3.0, alpha: 0.5, beta: 2.0 }).unwrap();
+    /// let vessel = Vessel::cybership2();
+    /// let observer = Ftuo::new(InertiaModel::of(&vessel), ObserverGains::section_5_3()).unwrap();
+    /// let law = FtuoIsmc::new(fixed, reaching, observer);
+    /// let tau_d = Vector3::new(5.0, 1.0, 0.2);
+    /// let tau_on_trajectory = |nu: Vector3<f64>| {
+    ///     let eta = Vector3::new(1.0, 2.0, 0.8);
+    ///     let yd = Desired::of_model(&vessel, eta, nu, tau_d);
+    ///     let y = Measurement { eta, nu };
+    ///     law.output(0.0, &law.initial_state(&y, &yd), &y, &yd)
+    /// };
+    /// assert!((tau_on_trajectory(Vector3::zeros()) - tau_d).amax() < 1e-12);
+    /// let moving = tau_on_trajectory(Vector3::new(0.3, -0.1, 0.05));
+    /// assert!((moving - tau_d).amax() > 1e-2);
+    /// ```
     pub fn new(fixed_time: FixedTimeLaw, reaching: ReachingLaw, observer: Ftuo) -> Self {
         Self {
             inertia: observer.inertia,

@@ -33,6 +33,33 @@ pub struct Ismc {
 
 impl Ismc {
     /// An ISMC for the vessel model `model` (the plant as the controller knows it).
+    ///
+    /// # Examples
+    ///
+    /// On the desired trajectory itself (no error, z(0) = 0 so s = 0) the
+    /// law (24) cancels the dynamics it knows and hands over the reference's
+    /// own thrust τ_d, to rounding:
+    ///
+    /// ```
+    /// use asv_fixed_time_core::control::{
+    ///     Controller, FixedTimeGains, FixedTimeLaw, Measurement, ReachingGains, ReachingLaw,
+    /// };
+    /// use asv_fixed_time_core::control::{Desired, Ismc};
+    /// use asv_fixed_time_core::vessel::Vessel;
+    /// use nalgebra::Vector3;
+    ///
+    /// let fixed = FixedTimeLaw::new(FixedTimeGains::uniform(0.7, 5.0)).unwrap();
+    /// let reaching =
+    ///     ReachingLaw::new(ReachingGains { xi_1: 3.0, xi_2: 3.0, alpha: 0.5, beta: 2.0 }).unwrap();
+    /// let vessel = Vessel::cybership2();
+    /// let law = Ismc::new(vessel.clone(), fixed, reaching);
+    /// let (eta, nu) = (Vector3::new(1.0, 2.0, 0.8), Vector3::new(0.3, -0.1, 0.05));
+    /// let tau_d = Vector3::new(5.0, 1.0, 0.2);
+    /// let yd = Desired::of_model(&vessel, eta, nu, tau_d);
+    /// let y = Measurement { eta, nu };
+    /// let tau = law.output(0.0, &law.initial_state(&y, &yd), &y, &yd);
+    /// assert!((tau - tau_d).amax() < 1e-12);
+    /// ```
     pub fn new(model: Vessel, fixed_time: FixedTimeLaw, reaching: ReachingLaw) -> Self {
         Self {
             model,

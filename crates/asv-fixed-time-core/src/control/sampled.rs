@@ -130,6 +130,40 @@ where
     /// the first step from that step's (y, y_d), as (22), (29), (37) set it.
     /// `max_substep` (> 0, finite) bounds the RK4 step that advances x_c
     /// within one sample (1e-3 s resolves the observers of Section 5).
+    ///
+    /// # Errors
+    ///
+    /// A `max_substep` that is not finite and positive, named.
+    ///
+    /// # Examples
+    ///
+    /// FTUO-ISMC sampled at 50 Hz: the first step initialises x_c from its
+    /// sample and returns τ_d there (the vessel at rest on its trajectory);
+    /// the clock advances by the time that passed; a zero period is refused.
+    ///
+    /// ```
+    /// use asv_fixed_time_core::control::{
+    ///     Desired, FixedTimeGains, FixedTimeLaw, Ftuo, FtuoIsmc, InertiaModel, Measurement,
+    ///     ObserverGains, ReachingGains, ReachingLaw, SampledController,
+    /// };
+    /// use asv_fixed_time_core::vessel::Vessel;
+    /// use nalgebra::Vector3;
+    ///
+    /// let vessel = Vessel::cybership2();
+    /// let law = FtuoIsmc::new(
+    ///     FixedTimeLaw::new(FixedTimeGains::uniform(0.3, 5.0)).unwrap(),
+    ///     ReachingLaw::new(ReachingGains { xi_1: 3.0, xi_2: 3.0, alpha: 0.5, beta: 2.0 }).unwrap(),
+    ///     Ftuo::new(InertiaModel::of(&vessel), ObserverGains::section_5_3()).unwrap(),
+    /// );
+    /// let mut controller = SampledController::new(law, 1e-3).unwrap();
+    /// let (eta, tau_d) = (Vector3::new(1.0, 2.0, 0.8), Vector3::new(5.0, 1.0, 0.2));
+    /// let yd = Desired::of_model(&vessel, eta, Vector3::zeros(), tau_d);
+    /// let y = Measurement { eta, nu: Vector3::zeros() };
+    /// let tau = controller.step(0.02, &y, &yd).unwrap();
+    /// assert!((tau - tau_d).amax() < 1e-12);
+    /// assert_eq!(controller.time(), 0.02);
+    /// assert_eq!(controller.step(0.0, &y, &yd).unwrap_err().field, "dt");
+    /// ```
     pub fn new(controller: C, max_substep: T) -> Result<Self, ParameterError> {
         require_positive("max_substep", as_f64(max_substep))?;
         Ok(Self {
