@@ -11,21 +11,47 @@ use crate::analysis::verdict::{
 use crate::growth::Growth;
 use crate::scenario::Preset;
 
-/// Settling time of both ‖η_e‖∞ and ‖σ_e‖∞ below `level`: `None` if the
-/// level was not measured on this run; `Some(None)` if either did not
-/// settle; else the later of the two times.
-pub(crate) fn tracking_time(run: &RunSummary, level: f64) -> Option<Option<f64>> {
+/// When a run tracked to a level: both ‖η_e‖∞ and ‖σ_e‖∞ below it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Tracking {
+    /// The level was not among the run's measured settling levels.
+    NotMeasured,
+    /// η_e or σ_e did not settle by the horizon.
+    NotSettled,
+    /// Both settled; the later of the two times (s).
+    SettledAt(f64),
+}
+
+impl Tracking {
+    /// The settling time, if there is one.
+    fn time(self) -> Option<f64> {
+        match self {
+            Tracking::SettledAt(t) => Some(t),
+            Tracking::NotMeasured | Tracking::NotSettled => None,
+        }
+    }
+}
+
+/// When `run` tracked to `level` ([`Tracking`]).
+pub(crate) fn tracking_time(run: &RunSummary, level: f64) -> Tracking {
     let k = level_key(level);
-    let eta = *run.metrics.settling_time.eta.get(&k)?;
-    let sigma = *run.metrics.settling_time.sigma.get(&k)?;
-    Some(eta.zip(sigma).map(|(a, b)| a.max(b)))
+    let (Some(eta), Some(sigma)) = (
+        run.metrics.settling_time.eta.get(&k),
+        run.metrics.settling_time.sigma.get(&k),
+    ) else {
+        return Tracking::NotMeasured;
+    };
+    match eta.zip(*sigma) {
+        Some((a, b)) => Tracking::SettledAt(a.max(b)),
+        None => Tracking::NotSettled,
+    }
 }
 
 /// [`within`] for a tracking time that may not have been measured (not checkable).
-fn tracked_within(time: Option<Option<f64>>, bound: Option<f64>) -> Verdict {
+fn tracked_within(time: Tracking, bound: Option<f64>) -> Verdict {
     match time {
-        None => Verdict::NotCheckable,
-        Some(t) => within(t, bound),
+        Tracking::NotMeasured => Verdict::NotCheckable,
+        t => within(t.time(), bound),
     }
 }
 
@@ -59,7 +85,7 @@ pub fn judge(runs: &BTreeMap<String, RunSummary>, criteria: &Criteria) -> Vec<Cl
         let tf1 = c1.bounds.total;
         let (ma, mb) = (tracking_time(c1, level), tracking_time(c2, level));
         let converged = Verdict::all([tracked_within(ma, tf1), tracked_within(mb, tf1)]);
-        let (a, b) = (ma.flatten(), mb.flatten());
+        let (a, b) = (ma.time(), mb.time());
         let tf1 = tf1.unwrap_or(f64::INFINITY);
         claims.push(Claim {
             id: "ismc-fixed-time".into(),
@@ -68,10 +94,9 @@ pub fn judge(runs: &BTreeMap<String, RunSummary>, criteria: &Criteria) -> Vec<Cl
             verdict: converged,
             evidence: format!("|eta_e|, |sigma_e| < {level:e} from {} (case 1) and {} (case 2); T_f1 = {:.3} + {:.3} = {tf1:.3} s", fmt_opt(a), fmt_opt(b), c1.bounds.reaching, c1.bounds.lemma1),
         });
-        let alike = match (ma, mb) {
-            (Some(_), Some(_)) => {
-                Verdict::all([similar(a, b, criteria.similarity_fraction), converged])
-            }
+        let measured = |t: Tracking| t != Tracking::NotMeasured;
+        let alike = match (measured(ma), measured(mb)) {
+            (true, true) => Verdict::all([similar(a, b, criteria.similarity_fraction), converged]),
             _ => Verdict::NotCheckable,
         };
         claims.push(Claim {
@@ -194,7 +219,7 @@ pub fn judge(runs: &BTreeMap<String, RunSummary>, criteria: &Criteria) -> Vec<Cl
         });
         let level = criteria.observer_tracking_level;
         let measured = tracking_time(r, level);
-        let tracked = measured.flatten();
+        let tracked = measured.time();
         let comparison = runs
             .get(reference)
             .map(|q| format!(", against {:.2e} for {reference} (the ISMC of 5.2: rho = 0.7, alpha = 0.5, no estimate)", q.metrics.final_error.get("eta").copied().unwrap_or(f64::NAN)))
@@ -207,8 +232,8 @@ pub fn judge(runs: &BTreeMap<String, RunSummary>, criteria: &Criteria) -> Vec<Cl
                 id.to_uppercase()
             ),
             verdict: match measured {
-                None => Verdict::NotCheckable,
-                Some(t) => Verdict::from_bool(t.is_some()),
+                Tracking::NotMeasured => Verdict::NotCheckable,
+                t => Verdict::from_bool(t.time().is_some()),
             },
             evidence: format!(
                 "|eta_e|, |sigma_e| < {level:e} from {}; final |eta_e| = {:.2e}{comparison}",
@@ -232,19 +257,41 @@ pub fn judge(runs: &BTreeMap<String, RunSummary>, criteria: &Criteria) -> Vec<Cl
     claims
 }
 
-/// The fixed-time claims (id, source, claim); a sweep is evidence for the
-/// claim whose id its `claim_id` names.
-pub(crate) const FIXED_TIME_CLAIMS: [(&str, &str, &str); 3] = [
-    ("laws-fixed-time", "Lemma 1, Lemma 2, Theorems 1-2", "the convergence time of the corrected Lemma 1 law, the reaching law and the ISMC and FTDO-ISMC closed loops stays bounded as the initial error grows"),
-    ("observers-fixed-time", "after (30) and (38), Theorems 2-3", "the observer errors vanish in a time independent of the initial estimation error"),
-    ("printed-lemma1", "(2) as printed (errata E1)", "the printed law (2) is fixed-time"),
+/// A fixed-time claim of the paper, judged on the decade sweeps.
+pub(crate) struct FixedTimeClaim {
+    /// The claim's id in `summary.json`; a sweep is evidence for the claim
+    /// its `claim_id` names.
+    pub(crate) id: &'static str,
+    /// Where the paper makes it.
+    pub(crate) source: &'static str,
+    /// What it claims.
+    pub(crate) claim: &'static str,
+}
+
+/// The fixed-time claims.
+pub(crate) const FIXED_TIME_CLAIMS: [FixedTimeClaim; 3] = [
+    FixedTimeClaim {
+        id: "laws-fixed-time",
+        source: "Lemma 1, Lemma 2, Theorems 1-2",
+        claim: "the convergence time of the corrected Lemma 1 law, the reaching law and the ISMC and FTDO-ISMC closed loops stays bounded as the initial error grows",
+    },
+    FixedTimeClaim {
+        id: "observers-fixed-time",
+        source: "after (30) and (38), Theorems 2-3",
+        claim: "the observer errors vanish in a time independent of the initial estimation error",
+    },
+    FixedTimeClaim {
+        id: "printed-lemma1",
+        source: "(2) as printed (errata E1)",
+        claim: "the printed law (2) is fixed-time",
+    },
 ];
 
 /// Claims of fixed-time convergence judged on the decade sweeps: the laws
 /// (Lemma 1, reaching law, closed loop) and the observers (30)/(38).
 pub fn fixed_time_claims(evidence: &[Growth]) -> Vec<Claim> {
     let mut claims = Vec::new();
-    for (id, source, claim) in FIXED_TIME_CLAIMS {
+    for FixedTimeClaim { id, source, claim } in FIXED_TIME_CLAIMS {
         let picked: Vec<&Growth> = evidence.iter().filter(|g| g.claim_id == id).collect();
         if picked.is_empty() {
             continue;

@@ -81,7 +81,7 @@ fn variants_and_sweeps(
     })?;
     if let Some(g) = evidence
         .iter()
-        .find(|g| !FIXED_TIME_CLAIMS.iter().any(|(id, _, _)| *id == g.claim_id))
+        .find(|g| !FIXED_TIME_CLAIMS.iter().any(|c| c.id == g.claim_id))
     {
         return Err(ReportError::UntaggedEvidence(g.claim.clone()));
     }
