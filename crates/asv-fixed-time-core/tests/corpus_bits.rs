@@ -81,8 +81,12 @@ impl Case {
         self.get(key)[0]
     }
     fn vessel(&self, key: &str) -> Vessel {
+        let numbers = self.get(key);
+        // Every field from the file: a short line must not leave CyberShip
+        // II's values in place unnoticed.
+        assert_eq!(numbers.len(), 23, "{}: `{key}` has 23 numbers", self.name);
         let mut params = VesselParams::cybership2();
-        for ((_, slot), x) in params.fields_mut().into_iter().zip(self.get(key)) {
+        for ((_, slot), x) in params.fields_mut().into_iter().zip(numbers) {
             *slot = *x;
         }
         Vessel::new(params).unwrap()
