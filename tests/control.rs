@@ -119,7 +119,7 @@ proptest! {
     fn ftdo_ismc_jacobian_matches_dual_numbers(p in law_point()) {
         let law = FtdoIsmc::new(Ismc::new(Vessel::cybership2(), fixed_time(0.7), reaching(0.5)), Ftdo::new(ObserverGains::section_5_2()).unwrap());
         let auto = auto_jacobian(&p, |y, yd, z, d| {
-            let xc = ControllerState { z: *z, observer: Vector3::zeros(), estimate: *d };
+            let xc = ObserverLawState { z: *z, observer: Vector3::zeros(), estimate: *d };
             Controller::<D6>::output(&law, D6::from_re(0.0), &xc, y, yd)
         });
         assert_matrix_close("∂τ_FTDO-ISMC/∂(η_e,σ_e)", &law.thrust_jacobian(&p.y, &p.yd, &p.z, &p.estimate), &auto, AD_TOLERANCE);
@@ -131,7 +131,7 @@ proptest! {
         let ftuo = Ftuo::new(InertiaModel::of(&vessel), ObserverGains::section_5_3()).unwrap();
         let law = FtuoIsmc::new(fixed_time(0.3), reaching(0.1), ftuo);
         let auto = auto_jacobian(&p, |y, yd, z, phi| {
-            let xc = ControllerState { z: *z, observer: Vector3::zeros(), estimate: *phi };
+            let xc = ObserverLawState { z: *z, observer: Vector3::zeros(), estimate: *phi };
             Controller::<D6>::output(&law, D6::from_re(0.0), &xc, y, yd)
         });
         assert_matrix_close("∂τ_FTUO-ISMC/∂(η_e,σ_e)", &law.thrust_jacobian(&p.y, &p.yd, &p.z, &p.estimate), &auto, AD_TOLERANCE);

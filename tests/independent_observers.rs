@@ -168,7 +168,7 @@ fn measure(trace: &Trace) -> Vec<Option<f64>> {
         let truth = s
             .estimated_truth(trace.estimate_kind)
             .expect("an observer law");
-        (s.controller.estimate[i] - truth[i]).abs()
+        (s.controller.estimate()[i] - truth[i]).abs()
     };
     let half = p.len() / 2;
     let from_10 = p.iter().position(|s| s.t >= 10.0 - 1e-9).unwrap();

@@ -204,9 +204,8 @@ proptest! {
         let law = build_law(kind, ft, rg, og, ug);
         let y = Measurement { eta: eta.into(), nu: nu.into() };
         let yd = Desired::of_model(&Vessel::cybership2(), eta_d.into(), nu_d.into(), Vector3::new(5.0, 2.0, 1.0));
-        let xc = ControllerState::from_array(&xc);
         // The packed state of the ISMC is z alone: compare what it uses.
-        let xc = if kind == 0 { ControllerState { z: xc.z, ..ControllerState::default() } } else { xc };
+        let xc = if kind == 0 { zero_after_z(xc) } else { PackedState::from_array(&xc) };
         let clamp = |v: Vector3<f64>| v.map(|x| x.clamp(-limit, limit));
         let plain_tau = clamp(law.output_packed(t, &xc, &y, &yd));
         let plain_dx = law.derivative_packed(t, &xc, &y, &yd, &plain_tau);
@@ -242,9 +241,8 @@ proptest! {
         ];
         let y = Measurement { eta: eta.into(), nu: nu.into() };
         let yd = Desired::of_model(&vessel, Vector3::new(1.0, 2.0, 0.7), Vector3::new(0.3, 0.0, 0.1), Vector3::new(5.0, 2.0, 1.0));
-        let xc = ControllerState::from_array(&xc);
         for (k, law) in laws.iter().enumerate() {
-            let xc = if k == 0 { ControllerState { z: xc.z, ..ControllerState::default() } } else { xc };
+            let xc = if k == 0 { zero_after_z(xc) } else { PackedState::from_array(&xc) };
             let plain_tau = law.output_packed(0.0, &xc, &y, &yd);
             let plain_dx = law.derivative_packed(0.0, &xc, &y, &yd, &plain_tau);
             let (tau, dx) = law.evaluate_packed(0.0, &xc, &y, &yd, &mut |v| v);
@@ -285,4 +283,12 @@ proptest! {
         prop_assert_eq!(err.field.name, expected);
         prop_assert_eq!(err.field.index, Some(axis));
     }
+}
+
+/// The packed state of nine numbers with everything after z zero: what the
+/// ISMC, whose state is z of (22) alone, reads and writes of it.
+fn zero_after_z(slots: [f64; 9]) -> PackedState {
+    let mut slots = slots;
+    slots[3..].fill(0.0);
+    PackedState::from_array(&slots)
 }

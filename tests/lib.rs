@@ -1,6 +1,7 @@
 //! Integration tests of asv-fixed-time; one module per concern, mirroring `src/`.
 
 mod alloc_counter;
+mod anti_windup;
 mod architecture;
 mod bounds;
 mod certificate;

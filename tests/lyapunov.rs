@@ -311,7 +311,7 @@ fn the_observer_runs_satisfy_the_identity_with_the_recorded_estimation_error() {
             })
             .unwrap();
         for p in &trace.samples {
-            let e = p.estimated_truth(trace.estimate_kind).unwrap() - p.controller.estimate;
+            let e = p.estimated_truth(trace.estimate_kind).unwrap() - p.controller.estimate();
             for i in 0..3 {
                 let s = p.s[i];
                 let v_dot = s * p.s_dot[i];
@@ -371,7 +371,7 @@ fn the_lyapunov_monitor_reports_v_its_rate_and_the_estimation_term() {
                 })
                 .sum();
             let d = disturbance_42(t);
-            let estimate = x.controller().estimate;
+            let estimate = x.controller().estimate();
             // The ISMC of 5.1 runs undisturbed, where the unmatched term is
             // d = 0; the FTDO's is d − d̂.
             let unmatched = if run == "ftdo-ismc" {

@@ -144,9 +144,9 @@ impl<T: nalgebra::RealField + Copy> FromParts<T> for Vector3<T> {
     }
 }
 
-impl<T: nalgebra::RealField + Copy> FromParts<T> for ControllerState<T> {
+impl<T: nalgebra::RealField + Copy> FromParts<T> for ObserverLawState<T> {
     fn from_parts(z: Vector3<T>, estimate: Vector3<T>) -> Self {
-        ControllerState {
+        ObserverLawState {
             z,
             observer: Vector3::zeros(),
             estimate,

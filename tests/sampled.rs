@@ -138,15 +138,25 @@ fn sampled_controller_input_errors_name_their_field() {
     );
     let packed: Box<dyn SimulatedController> = Box::new(law());
     let mut c = SampledController::new(packed.as_ref(), 1e-3).unwrap();
-    let mut xc = ControllerState::default();
-    xc.estimate[0] = f64::NAN;
-    assert_eq!(c.set_state(xc).unwrap_err().field, "estimate[0]");
-    xc.estimate[0] = 1.0;
-    xc.observer[2] = f64::INFINITY;
-    assert_eq!(c.set_state(xc).unwrap_err().field, "observer[2]");
-    xc.observer[2] = 0.0;
-    c.set_state(xc).unwrap();
-    assert_eq!(c.state().unwrap().estimate[0], 1.0);
+    let mut slots = [0.0; 9];
+    slots[6] = f64::NAN;
+    assert_eq!(
+        c.set_state(PackedState::from_array(&slots))
+            .unwrap_err()
+            .field,
+        "estimate[0]"
+    );
+    slots[6] = 1.0;
+    slots[5] = f64::INFINITY;
+    assert_eq!(
+        c.set_state(PackedState::from_array(&slots))
+            .unwrap_err()
+            .field,
+        "observer[2]"
+    );
+    slots[5] = 0.0;
+    c.set_state(PackedState::from_array(&slots)).unwrap();
+    assert_eq!(c.state().unwrap().estimate()[0], 1.0);
 }
 
 #[test]
@@ -264,8 +274,14 @@ fn sampled_controller_sub_steps_follow_max_substep() {
     let l = law();
     let f = |t: f64, x: &SVector<f64, 9>| {
         SVector::from(
-            l.derivative(t, &ControllerState::from_array(&(*x).into()), &y, &yd, &tau)
-                .to_array(),
+            l.derivative(
+                t,
+                &ObserverLawState::from_array(&(*x).into()),
+                &y,
+                &yd,
+                &tau,
+            )
+            .to_array(),
         )
     };
     let mut x = SVector::from(l.initial_state(&y, &yd).to_array());

@@ -66,7 +66,7 @@ fn by_hand(
     law: &FtdoIsmc,
     limits: Option<ActuatorLimits>,
     n: usize,
-) -> Vec<(Vector3<f64>, ControllerState)> {
+) -> Vec<(Vector3<f64>, ObserverLawState)> {
     let mut state = None;
     let (mut pending, mut pending_limited) = (Vector3::zeros(), false);
     let mut out = Vec::new();

@@ -319,7 +319,7 @@ fn a_non_finite_reference_thrust_is_named() {
 /// the plant (a change of the trace alone would not tell which was used).
 #[test]
 fn the_laws_and_the_reference_model_are_built_from_the_model_not_the_plant() {
-    use asv_fixed_time::control::{ControllerState, Desired, Measurement};
+    use asv_fixed_time::control::{Desired, Measurement, PackedState};
     use asv_fixed_time::scenario::{PlantSpec, Preset};
     use nalgebra::Vector3;
     let plant_spec = PlantSpec {
@@ -350,19 +350,11 @@ fn the_laws_and_the_reference_model_are_built_from_the_model_not_the_plant() {
                 Vector3::new(0.1, 0.0, 0.02),
                 asv_fixed_time::reference::ReferenceThrust::thrust(&sc.reference, 0.3),
             );
-            let xc = ControllerState {
-                z: Vector3::new(0.01, -0.02, 0.005),
-                observer: Vector3::new(0.1, 0.05, -0.02),
-                estimate: Vector3::new(0.3, -0.2, 0.1),
-            };
-            let xc = if preset == Preset::IsmcCase1 {
-                ControllerState {
-                    z: xc.z,
-                    ..ControllerState::default()
-                }
-            } else {
-                xc
-            };
+            let mut slots = [0.01, -0.02, 0.005, 0.1, 0.05, -0.02, 0.3, -0.2, 0.1];
+            if preset == Preset::IsmcCase1 {
+                slots[3..].fill(0.0);
+            }
+            let xc = PackedState::from_array(&slots);
             b.controller.output_packed(0.3, &xc, &y, &yd)
         };
         let got = tau_of(&with_plant, &built);

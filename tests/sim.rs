@@ -77,7 +77,7 @@ fn surface_follows_eq_32_and_40_under_the_observer_laws() {
         let trace = sc.run().unwrap();
         let law = ReachingLaw::new(sc.reaching).unwrap();
         for p in &trace.samples {
-            let error = p.estimated_truth(trace.estimate_kind).unwrap() - p.controller.estimate;
+            let error = p.estimated_truth(trace.estimate_kind).unwrap() - p.controller.estimate();
             let expected = error - law.term(&p.s);
             assert!(
                 (p.s_dot - expected).amax() <= 1e-9 * (1.0 + expected.amax()),
@@ -116,7 +116,7 @@ fn ftdo_without_disturbance_stays_near_zero_and_surface_follows_eq_25() {
     let worst_estimate = trace
         .samples
         .iter()
-        .map(|p| p.controller.estimate.amax())
+        .map(|p| p.controller.estimate().amax())
         .fold(0.0, f64::max);
     assert!(
         worst_estimate < switching_step,
@@ -138,7 +138,7 @@ fn ftdo_without_disturbance_stays_near_zero_and_surface_follows_eq_25() {
 fn estimation_band(trace: &Trace) -> [f64; 3] {
     let mut band = [0.0_f64; 3];
     for p in trace.samples.iter().filter(|p| p.t >= 10.0) {
-        let err = p.estimated_truth(trace.estimate_kind).unwrap() - p.controller.estimate;
+        let err = p.estimated_truth(trace.estimate_kind).unwrap() - p.controller.estimate();
         for i in 0..3 {
             band[i] = band[i].max(err[i].abs());
         }
@@ -193,7 +193,7 @@ fn observers_converge_to_a_band_that_shrinks_with_the_step() {
         // Before convergence the error is the full disturbance: d(0) or Φ(0).
         let first = &coarse.samples[0];
         assert!(
-            (first.estimated_truth(coarse.estimate_kind).unwrap() - first.controller.estimate)
+            (first.estimated_truth(coarse.estimate_kind).unwrap() - first.controller.estimate())
                 .amax()
                 > 2.0
         );

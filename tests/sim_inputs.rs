@@ -127,7 +127,7 @@ fn actuator_limits_bound_the_applied_thrust_and_their_effect_is_measured() {
         // the limits over the first record interval, so every RK4 stage
         // there is limited and z of (22) stays exactly 0 with anti-windup,
         // while without it z integrates u_n from the first step.
-        let z_first = trace.samples[1].controller.z;
+        let z_first = trace.samples[1].controller.z();
         match anti_windup {
             Some(true) => assert_eq!(z_first, Vector3::zeros(), "z moved while limited"),
             Some(false) | None => assert!(z_first.amax() > 0.0, "{label}: z did not integrate"),

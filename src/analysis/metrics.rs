@@ -151,7 +151,7 @@ pub fn measure(trace: &Trace, beta: Option<[f64; 3]>) -> RunMetrics {
                 crate::control::EstimateKind::LumpedDisturbance => p.lumped_disturbance,
             };
             let err: [Vec<f64>; 3] = core::array::from_fn(|i| {
-                column(trace, |p| (truth_of(p) - p.controller.estimate)[i])
+                column(trace, |p| (truth_of(p) - p.controller.estimate())[i])
             });
             let truth: [Vec<f64>; 3] = core::array::from_fn(|i| column(trace, |p| truth_of(p)[i]));
             let half = ((t.len() as f64) * criteria.observer_band_from) as usize;

@@ -56,7 +56,7 @@ pub struct TraceRow {
 pub(crate) fn trace_rows(trace: &Trace, stride: usize) -> impl Iterator<Item = TraceRow> + '_ {
     trace.samples.iter().step_by(stride.max(1)).map(move |p| {
         let truth = p.estimated_truth(trace.estimate_kind);
-        let est = truth.map(|_| p.controller.estimate);
+        let est = truth.map(|_| p.controller.estimate());
         TraceRow {
             t: p.t,
             x: p.eta[0],

@@ -272,7 +272,7 @@ pub(crate) fn estimate(
                 format!("estimated {symbol}{}", i + 1),
                 PURPLE,
                 true,
-                |p| p.controller.estimate[i],
+                |p| p.controller.estimate()[i],
             );
             time_panel(
                 &format!("{symbol}{} {}", i + 1, unit[i]),

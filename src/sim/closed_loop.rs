@@ -3,7 +3,7 @@
 use nalgebra::{SVector, Vector3};
 
 use crate::control::{
-    ActuatorLimits, ControllerState, Desired, Measurement, SimulatedController, TrackingErrors,
+    ActuatorLimits, Desired, Measurement, PackedState, SimulatedController, TrackingErrors,
 };
 use crate::disturbance::Disturbance;
 use crate::geometry::{rotation, skew};
@@ -52,7 +52,7 @@ impl ClosedLoop<'_> {
         t: f64,
         x: &ClosedLoopState,
         sensor: &Sensor,
-    ) -> (Measurement, Desired, ControllerState) {
+    ) -> (Measurement, Desired, PackedState) {
         let (y, yd, xc) = self.unpack_forced(x, self.thrust.thrust(t));
         (sensor.read(&y), yd, xc)
     }
@@ -62,7 +62,7 @@ impl ClosedLoop<'_> {
         &self,
         x: &ClosedLoopState,
         thrust: Vector3<f64>,
-    ) -> (Measurement, Desired, ControllerState) {
+    ) -> (Measurement, Desired, PackedState) {
         (
             x.plant(),
             Desired::of_model(self.reference_model, x.eta_d(), x.nu_d(), thrust),
@@ -89,7 +89,7 @@ impl ClosedLoop<'_> {
             &plant,
             &ic.eta_d.into(),
             &ic.nu_d.into(),
-            &ControllerState::default(),
+            &PackedState::default(),
         );
         let (y, yd, _) = self.unpack(0.0, &x, sensor);
         x.with_controller(&self.controller.initial_packed(&y, &yd))
@@ -152,7 +152,7 @@ impl ClosedLoop<'_> {
         // τ and ẋ_c in one fused call, the actuator between output and state.
         let mut limited = false;
         let actuator = self.actuator;
-        let (tau, mut xc_dot) = self
+        let (tau, xc_dot) = self
             .controller
             .evaluate_packed(t, &xc, &y, &yd, &mut |command| match actuator {
                 None => command,
@@ -171,9 +171,10 @@ impl ClosedLoop<'_> {
             &yd.thrust(),
             &Vector3::zeros(),
         );
-        if limited && actuator.is_some_and(|l| l.anti_windup) {
-            xc_dot.z = Vector3::zeros();
-        }
+        let xc_dot = match actuator {
+            None => xc_dot,
+            Some(l) => l.integrated_rate(self.controller, xc_dot, limited),
+        };
         let dx = ClosedLoopState::new(
             &Measurement {
                 eta: eta_dot,
@@ -221,8 +222,8 @@ impl ClosedLoop<'_> {
             nu_d: yd.nu(),
             eta_e: e.eta_e,
             sigma_e: e.sigma_e,
-            s: e.sigma_e + xc.z,
-            s_dot: sigma_e_dot + dx.controller().z,
+            s: e.sigma_e + xc.z(),
+            s_dot: sigma_e_dot + dx.controller().z(),
             tau,
             disturbance: d,
             lumped_disturbance: lumped,

@@ -31,7 +31,7 @@ pub fn lyapunov_monitor(trace: &Trace, reaching: &ReachingLaw) -> Vec<LyapunovPo
             // The unmatched term of ṡ: x − x̂ for the observer laws ((32), (40)),
             // d itself for a law without observer under a disturbance.
             let estimation_term = match p.estimated_truth(trace.estimate_kind) {
-                Some(truth) => p.s.dot(&(truth - p.controller.estimate)),
+                Some(truth) => p.s.dot(&(truth - p.controller.estimate())),
                 None => p.s.dot(&p.disturbance),
             };
             LyapunovPoint {

@@ -6,7 +6,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::control::{ControllerState, EstimateKind};
+use crate::control::{EstimateKind, PackedState};
 
 use super::state::{describe_state, STATE_DIM};
 use crate::error::{require_finite, require_positive, Field, ParameterError, Requirement};
@@ -148,7 +148,7 @@ pub struct Sample {
     /// ḋ(t) (Assumption 1).
     pub disturbance_rate: Vector3<f64>,
     /// The controller state x_c.
-    pub controller: ControllerState,
+    pub controller: PackedState,
 }
 
 impl Sample {

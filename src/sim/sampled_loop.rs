@@ -14,7 +14,7 @@
 use nalgebra::SVector;
 
 use crate::control::{
-    ActuatorLimits, Controller, ControllerState, IntegrableState, Measurement, SampledController,
+    ActuatorLimits, Controller, IntegrableState, Measurement, PackedState, SampledController,
     Timing,
 };
 use crate::disturbance::Disturbance;
@@ -165,7 +165,7 @@ where
             &plant,
             &desired.eta(),
             &desired.nu(),
-            &ControllerState::default(),
+            &PackedState::default(),
         );
         SimulationError::Diverged {
             time: t,

@@ -8,10 +8,10 @@ use core::ops::{Add, Mul, Sub};
 
 use nalgebra::{SVector, Vector3};
 
-use crate::control::{ControllerState, Measurement};
+use crate::control::{Measurement, PackedState};
 
 /// Dimension of the closed-loop state: η, ν, η_d, ν_d (3 each) and x_c (9).
-pub const STATE_DIM: usize = 12 + ControllerState::<f64>::DIM;
+pub const STATE_DIM: usize = 12 + PackedState::DIM;
 
 /// The parts of the state in their order, as an error message names them.
 const PARTS: [&str; 7] = ["eta", "nu", "eta_d", "nu_d", "z", "observer", "estimate"];
@@ -34,14 +34,14 @@ impl ClosedLoopState {
         plant: &Measurement,
         eta_d: &Vector3<f64>,
         nu_d: &Vector3<f64>,
-        controller: &ControllerState,
+        controller: &PackedState,
     ) -> Self {
         let mut x = SVector::<f64, STATE_DIM>::zeros();
         x.fixed_rows_mut::<3>(ETA).copy_from(&plant.eta);
         x.fixed_rows_mut::<3>(NU).copy_from(&plant.nu);
         x.fixed_rows_mut::<3>(ETA_D).copy_from(eta_d);
         x.fixed_rows_mut::<3>(NU_D).copy_from(nu_d);
-        x.fixed_rows_mut::<{ ControllerState::<f64>::DIM }>(CONTROLLER)
+        x.fixed_rows_mut::<{ PackedState::DIM }>(CONTROLLER)
             .copy_from_slice(&controller.to_array());
         Self(x)
     }
@@ -94,18 +94,20 @@ impl ClosedLoopState {
     }
 
     /// x_c, the controller's state.
-    pub fn controller(&self) -> ControllerState {
-        ControllerState {
-            z: self.part(CONTROLLER),
-            observer: self.part(CONTROLLER + 3),
-            estimate: self.part(CONTROLLER + 6),
-        }
+    pub fn controller(&self) -> PackedState {
+        let mut slots = [0.0; PackedState::DIM];
+        slots.copy_from_slice(
+            self.0
+                .fixed_rows::<{ PackedState::DIM }>(CONTROLLER)
+                .as_slice(),
+        );
+        PackedState::from_array(&slots)
     }
 
     /// The state with x_c replaced by `controller`.
-    pub fn with_controller(mut self, controller: &ControllerState) -> Self {
+    pub fn with_controller(mut self, controller: &PackedState) -> Self {
         self.0
-            .fixed_rows_mut::<{ ControllerState::<f64>::DIM }>(CONTROLLER)
+            .fixed_rows_mut::<{ PackedState::DIM }>(CONTROLLER)
             .copy_from_slice(&controller.to_array());
         self
     }

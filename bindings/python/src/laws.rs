@@ -12,7 +12,7 @@ use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 
 use asv_fixed_time::control::{
-    Controller, ControllerState, Ftdo, FtdoIsmc, Ftuo, FtuoIsmc, InertiaModel, Ismc, Measurement,
+    Controller, Ftdo, FtdoIsmc, Ftuo, FtuoIsmc, InertiaModel, Ismc, Measurement, ObserverLawState,
 };
 use asv_fixed_time::control::{FixedTimeLaw, ReachingLaw};
 
@@ -55,18 +55,18 @@ impl StateArray for Vector3<f64> {
     }
 }
 
-impl StateArray for ControllerState<f64> {
+impl StateArray for ObserverLawState<f64> {
     const LEN: usize = 9;
     fn to_py<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         PyArray1::from_slice(py, &self.to_array())
     }
     fn from_py(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Self> {
-        Ok(ControllerState::from_array(&floats::<9>(name, obj)?))
+        Ok(ObserverLawState::from_array(&floats::<9>(name, obj)?))
     }
     fn from_row(row: &[f64]) -> Self {
         let mut a = [0.0; 9];
         a.copy_from_slice(row);
-        ControllerState::from_array(&a)
+        ObserverLawState::from_array(&a)
     }
     fn to_row(&self) -> Vec<f64> {
         self.to_array().to_vec()
@@ -306,7 +306,7 @@ impl PyFtdoIsmc {
         })
     }
 }
-dynamic_system!(PyFtdoIsmc, ControllerState<f64>);
+dynamic_system!(PyFtdoIsmc, ObserverLawState<f64>);
 
 /// What the FTUO-ISMC knows of the plant: its inertia M of (10), nothing
 /// else. ``InertiaModel(mass)`` takes a symmetric positive definite float64
@@ -427,4 +427,4 @@ impl PyFtuoIsmc {
         })
     }
 }
-dynamic_system!(PyFtuoIsmc, ControllerState<f64>);
+dynamic_system!(PyFtuoIsmc, ObserverLawState<f64>);

@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use asv_fixed_time::analysis::metrics::measure;
-use asv_fixed_time::control::{ControllerState, EstimateKind};
+use asv_fixed_time::control::{EstimateKind, PackedState};
 use asv_fixed_time::sim::{Sample, SimConfig, Trace};
 use nalgebra::Vector3;
 
@@ -65,7 +65,10 @@ impl PyTrace {
     /// z of (22), shape (n, 3).
     #[getter]
     fn z<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
-        rows3(py, self.trace.samples.iter().map(|s| s.controller.z.into()))
+        rows3(
+            py,
+            self.trace.samples.iter().map(|s| s.controller.z().into()),
+        )
     }
 
     /// The observer's estimate (d̂ for FTDO-ISMC, Φ̂ for FTUO-ISMC), shape
@@ -78,7 +81,7 @@ impl PyTrace {
                 self.trace
                     .samples
                     .iter()
-                    .map(|s| s.controller.estimate.into()),
+                    .map(|s| s.controller.estimate().into()),
             )
         })
     }
@@ -185,7 +188,7 @@ fn unpack(x: &[f64]) -> Sample {
         lumped_disturbance: g(10),
         lumped_disturbance_rate: g(11),
         disturbance_rate: g(12),
-        controller: ControllerState::from_array(&c),
+        controller: PackedState::from_array(&c),
     }
 }
 

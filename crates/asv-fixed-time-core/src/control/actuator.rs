@@ -14,6 +14,7 @@
 use nalgebra::{RealField, Vector3};
 use serde::{Deserialize, Serialize};
 
+use super::Controller;
 use crate::error::{Field, ParameterError, Requirement};
 
 /// Per-axis limits on τ (N, N, N m); `f64::INFINITY` leaves an axis free.
@@ -40,6 +41,23 @@ fn yes() -> bool {
 }
 
 impl ActuatorLimits {
+    /// The rate a law's state integrates over a stage in which τ was
+    /// `limited` or not: `dx` itself, or `dx` with ż of (22) suspended
+    /// ([`Controller::suspend_integral`]) while limited with anti-windup
+    /// on. The one place anti-windup is decided, for the sampled controller
+    /// and the closed loop alike.
+    pub fn integrated_rate<T, C>(&self, law: &C, dx: C::State, limited: bool) -> C::State
+    where
+        T: RealField + Copy,
+        C: Controller<T> + ?Sized,
+    {
+        if limited && self.anti_windup {
+            law.suspend_integral(dx)
+        } else {
+            dx
+        }
+    }
+
     /// Magnitude limits only, with anti-windup.
     pub fn magnitude(limits: [f64; 3]) -> Result<Self, ParameterError> {
         let l = Self {

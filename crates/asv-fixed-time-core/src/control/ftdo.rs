@@ -5,9 +5,9 @@
 use nalgebra::{Matrix3x6, RealField, Vector3};
 
 use super::{
-    observer_initial_state, thrust_from_bracket, thrust_jacobian, Analysis, Controller,
-    ControllerState, Desired, EstimateKind, FixedTimeLaw, Ismc, Measurement, ObserverGains,
-    ObserverLaw, ObserverWarning, ReachingLaw, SlidingObserver, TrackingErrors,
+    observer_initial_state, thrust_from_bracket, thrust_jacobian, Analysis, Controller, Desired,
+    EstimateKind, FixedTimeLaw, Ismc, Measurement, ObserverGains, ObserverLaw, ObserverLawState,
+    ObserverWarning, ReachingLaw, SlidingObserver, TrackingErrors,
 };
 use crate::error::ParameterError;
 
@@ -146,42 +146,6 @@ impl FtdoIsmc {
         )
     }
 
-    /// τ of (31) through `limit` (the actuator, or the identity) and the
-    /// state derivative (ż = u_n, the observer (29) driven by that τ), from
-    /// one evaluation of the terms of (24): the simulator's fast path, equal
-    /// to [`Controller::output`] then [`Controller::derivative`].
-    pub fn evaluate<T: RealField + Copy>(
-        &self,
-        xc: &ControllerState<T>,
-        y: &Measurement<T>,
-        yd: &Desired<T>,
-        limit: impl FnOnce(Vector3<T>) -> Vector3<T>,
-    ) -> (Vector3<T>, ControllerState<T>) {
-        let k = self.law.terms(y, yd, &xc.z);
-        let tau = limit(thrust_from_bracket(
-            &self.law.model().mass_matrix_as(),
-            &k.errors.rotation,
-            &(k.bracket - xc.estimate),
-        ));
-        let (observer, estimate) = self.observer.derivative_from(
-            &self.law,
-            &k.errors,
-            &k.theta_error,
-            yd,
-            &tau,
-            &xc.observer,
-            &xc.estimate,
-        );
-        (
-            tau,
-            ControllerState {
-                z: k.u_n,
-                observer,
-                estimate,
-            },
-        )
-    }
-
     /// Explicit ∂τ/∂(η_e, σ_e) of (31), with z and d̂ fixed.
     pub fn thrust_jacobian(
         &self,
@@ -203,14 +167,14 @@ impl FtdoIsmc {
 }
 
 impl<T: RealField + Copy> Controller<T> for FtdoIsmc {
-    type State = ControllerState<T>;
-    fn initial_state(&self, y: &Measurement<T>, yd: &Desired<T>) -> ControllerState<T> {
+    type State = ObserverLawState<T>;
+    fn initial_state(&self, y: &Measurement<T>, yd: &Desired<T>) -> ObserverLawState<T> {
         observer_initial_state(y, yd)
     }
     fn output(
         &self,
         _t: T,
-        xc: &ControllerState<T>,
+        xc: &ObserverLawState<T>,
         y: &Measurement<T>,
         yd: &Desired<T>,
     ) -> Vector3<T> {
@@ -219,23 +183,59 @@ impl<T: RealField + Copy> Controller<T> for FtdoIsmc {
     fn derivative(
         &self,
         t: T,
-        xc: &ControllerState<T>,
+        xc: &ObserverLawState<T>,
         y: &Measurement<T>,
         yd: &Desired<T>,
         tau: &Vector3<T>,
-    ) -> ControllerState<T> {
+    ) -> ObserverLawState<T> {
         let z = <Ismc as Controller<T>>::derivative(&self.law, t, &xc.z, y, yd, tau);
         let (observer, estimate) =
             self.observer
                 .derivative(&self.law, y, yd, tau, &xc.observer, &xc.estimate);
-        ControllerState {
+        ObserverLawState {
             z,
             observer,
             estimate,
         }
     }
+    /// τ of (31) through `limit` (the actuator, or the identity) and the
+    /// state derivative (ż = u_n, the observer (29) driven by that τ), from
+    /// one evaluation of the terms of (24): the simulator's fast path, equal
+    /// to [`Controller::output`] then [`Controller::derivative`].
+    fn evaluate(
+        &self,
+        _t: T,
+        xc: &ObserverLawState<T>,
+        y: &Measurement<T>,
+        yd: &Desired<T>,
+        limit: &mut dyn FnMut(Vector3<T>) -> Vector3<T>,
+    ) -> (Vector3<T>, ObserverLawState<T>) {
+        let k = self.law.terms(y, yd, &xc.z);
+        let tau = limit(thrust_from_bracket(
+            &self.law.model().mass_matrix_as(),
+            &k.errors.rotation,
+            &(k.bracket - xc.estimate),
+        ));
+        let (observer, estimate) = self.observer.derivative_from(
+            &self.law,
+            &k.errors,
+            &k.theta_error,
+            yd,
+            &tau,
+            &xc.observer,
+            &xc.estimate,
+        );
+        (
+            tau,
+            ObserverLawState {
+                z: k.u_n,
+                observer,
+                estimate,
+            },
+        )
+    }
     /// ż = 0; the observer keeps running on the applied τ.
-    fn suspend_integral(&self, dx: ControllerState<T>) -> ControllerState<T> {
+    fn suspend_integral(&self, dx: ObserverLawState<T>) -> ObserverLawState<T> {
         dx.without_surface_integral()
     }
 }
@@ -263,5 +263,3 @@ impl Analysis for FtdoIsmc {
         Some(&self.observer.core)
     }
 }
-
-super::simulated_controller!(FtdoIsmc);

@@ -25,8 +25,8 @@ use nalgebra::{Matrix3, Matrix3x6, RealField, Vector3};
 
 use super::{
     observer_initial_state, sliding_surface, thrust_from_bracket, thrust_jacobian, Analysis,
-    Controller, ControllerState, Desired, EstimateKind, FixedTimeLaw, Measurement, ObserverGains,
-    ObserverLaw, ObserverWarning, ReachingLaw, SlidingObserver, TrackingErrors,
+    Controller, Desired, EstimateKind, FixedTimeLaw, Measurement, ObserverGains, ObserverLaw,
+    ObserverLawState, ObserverWarning, ReachingLaw, SlidingObserver, TrackingErrors,
 };
 use crate::error::ParameterError;
 use crate::geometry::{skew_product, skew_product_jacobian};
@@ -268,32 +268,6 @@ impl FtuoIsmc {
         (e, u_n, b)
     }
 
-    /// τ of (39) through `limit` (the actuator, or the identity) and the
-    /// state derivative (ż = u_n, the observer (37) driven by that τ), from
-    /// one evaluation of the errors and u_n: the simulator's fast path,
-    /// equal to [`Controller::output`] then [`Controller::derivative`].
-    pub fn evaluate<T: RealField + Copy>(
-        &self,
-        xc: &ControllerState<T>,
-        y: &Measurement<T>,
-        yd: &Desired<T>,
-        limit: impl FnOnce(Vector3<T>) -> Vector3<T>,
-    ) -> (Vector3<T>, ControllerState<T>) {
-        let (e, u_n, b) = self.terms(y, yd, &xc.z, &xc.estimate);
-        let tau = limit(thrust_from_bracket(&self.inertia.mass(), &e.rotation, &b));
-        let (observer, estimate) =
-            self.observer
-                .derivative_from(&e, yd, &tau, &xc.observer, &xc.estimate);
-        (
-            tau,
-            ControllerState {
-                z: u_n,
-                observer,
-                estimate,
-            },
-        )
-    }
-
     /// τ of eq. (39) (completed unless [`Law39Form::Printed`] was chosen).
     pub fn thrust<T: RealField + Copy>(
         &self,
@@ -324,14 +298,14 @@ impl FtuoIsmc {
 }
 
 impl<T: RealField + Copy> Controller<T> for FtuoIsmc {
-    type State = ControllerState<T>;
-    fn initial_state(&self, y: &Measurement<T>, yd: &Desired<T>) -> ControllerState<T> {
+    type State = ObserverLawState<T>;
+    fn initial_state(&self, y: &Measurement<T>, yd: &Desired<T>) -> ObserverLawState<T> {
         observer_initial_state(y, yd)
     }
     fn output(
         &self,
         _t: T,
-        xc: &ControllerState<T>,
+        xc: &ObserverLawState<T>,
         y: &Measurement<T>,
         yd: &Desired<T>,
     ) -> Vector3<T> {
@@ -340,23 +314,49 @@ impl<T: RealField + Copy> Controller<T> for FtuoIsmc {
     fn derivative(
         &self,
         _t: T,
-        xc: &ControllerState<T>,
+        xc: &ObserverLawState<T>,
         y: &Measurement<T>,
         yd: &Desired<T>,
         tau: &Vector3<T>,
-    ) -> ControllerState<T> {
+    ) -> ObserverLawState<T> {
         let e = TrackingErrors::new(y, yd);
         let (observer, estimate) = self
             .observer
             .derivative(y, yd, tau, &xc.observer, &xc.estimate);
-        ControllerState {
+        ObserverLawState {
             z: self.fixed_time.output(&e.eta_e, &e.sigma_e),
             observer,
             estimate,
         }
     }
+    /// τ of (39) through `limit` (the actuator, or the identity) and the
+    /// state derivative (ż = u_n, the observer (37) driven by that τ), from
+    /// one evaluation of the errors and u_n: the simulator's fast path,
+    /// equal to [`Controller::output`] then [`Controller::derivative`].
+    fn evaluate(
+        &self,
+        _t: T,
+        xc: &ObserverLawState<T>,
+        y: &Measurement<T>,
+        yd: &Desired<T>,
+        limit: &mut dyn FnMut(Vector3<T>) -> Vector3<T>,
+    ) -> (Vector3<T>, ObserverLawState<T>) {
+        let (e, u_n, b) = self.terms(y, yd, &xc.z, &xc.estimate);
+        let tau = limit(thrust_from_bracket(&self.inertia.mass(), &e.rotation, &b));
+        let (observer, estimate) =
+            self.observer
+                .derivative_from(&e, yd, &tau, &xc.observer, &xc.estimate);
+        (
+            tau,
+            ObserverLawState {
+                z: u_n,
+                observer,
+                estimate,
+            },
+        )
+    }
     /// ż = 0; the observer keeps running on the applied τ.
-    fn suspend_integral(&self, dx: ControllerState<T>) -> ControllerState<T> {
+    fn suspend_integral(&self, dx: ObserverLawState<T>) -> ObserverLawState<T> {
         dx.without_surface_integral()
     }
 }
@@ -384,5 +384,3 @@ impl Analysis for FtuoIsmc {
         Some(&self.observer.core)
     }
 }
-
-super::simulated_controller!(FtuoIsmc);

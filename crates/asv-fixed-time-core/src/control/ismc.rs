@@ -107,26 +107,6 @@ impl Ismc {
         }
     }
 
-    /// τ of (24) through `limit` (the actuator, or the identity) and ż = u_n
-    /// of (22)–(23), from one evaluation of the shared terms: the simulator's
-    /// fast path, equal to [`Controller::output`] then
-    /// [`Controller::derivative`] (test `law_domain::fused_evaluation_*`).
-    pub fn evaluate<T: RealField + Copy>(
-        &self,
-        z: &Vector3<T>,
-        y: &Measurement<T>,
-        yd: &Desired<T>,
-        limit: impl FnOnce(Vector3<T>) -> Vector3<T>,
-    ) -> (Vector3<T>, Vector3<T>) {
-        let k = self.terms(y, yd, z);
-        let tau = limit(thrust_from_bracket(
-            &self.model.mass_matrix_as(),
-            &k.errors.rotation,
-            &k.bracket,
-        ));
-        (tau, k.u_n)
-    }
-
     /// The bracket b of (24) and the tracking errors it was computed from.
     pub fn bracket<T: RealField + Copy>(
         &self,
@@ -202,6 +182,26 @@ impl<T: RealField + Copy> Controller<T> for Ismc {
         let e = TrackingErrors::new(y, yd);
         self.fixed_time.output(&e.eta_e, &e.sigma_e)
     }
+    /// τ of (24) through `limit` (the actuator, or the identity) and ż = u_n
+    /// of (22)–(23), from one evaluation of the shared terms: the simulator's
+    /// fast path, equal to [`Controller::output`] then
+    /// [`Controller::derivative`] (test `law_domain::fused_evaluation_*`).
+    fn evaluate(
+        &self,
+        _t: T,
+        z: &Vector3<T>,
+        y: &Measurement<T>,
+        yd: &Desired<T>,
+        limit: &mut dyn FnMut(Vector3<T>) -> Vector3<T>,
+    ) -> (Vector3<T>, Vector3<T>) {
+        let k = self.terms(y, yd, z);
+        let tau = limit(thrust_from_bracket(
+            &self.model.mass_matrix_as(),
+            &k.errors.rotation,
+            &k.bracket,
+        ));
+        (tau, k.u_n)
+    }
     /// ż = 0: the whole state is z of (22).
     fn suspend_integral(&self, _dx: Vector3<T>) -> Vector3<T> {
         Vector3::zeros()
@@ -219,5 +219,3 @@ impl Analysis for Ismc {
         &self.fixed_time
     }
 }
-
-super::simulated_controller!(Ismc);

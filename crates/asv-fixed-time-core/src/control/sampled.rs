@@ -205,7 +205,7 @@ where
     /// returned τ is rate-limited around the previous sample's (from the
     /// second step after `new` or `reset` on, also after a `set_state`) and
     /// clamped in magnitude; while any axis is limited, ż is suspended
-    /// ([`Controller::suspend_integral`]) if `anti_windup` is set; the
+    /// ([`ActuatorLimits::integrated_rate`]) if `anti_windup` is set; the
     /// observers see the applied τ.
     pub fn with_limits(mut self, limits: ActuatorLimits) -> Result<Self, ParameterError> {
         limits.validate()?;
@@ -344,13 +344,12 @@ where
             Timing::Immediate => (computed, computed_limited),
             Timing::OnePeriodDelay => (self.pending, self.pending_limited),
         };
-        let freeze_z = limited && self.limits.is_some_and(|l| l.anti_windup);
+        let limits = self.limits;
         let f = |t: T, x: &C::State| {
             let dx = c.derivative(t, x, y, yd, &tau);
-            if freeze_z {
-                c.suspend_integral(dx)
-            } else {
-                dx
+            match &limits {
+                None => dx,
+                Some(l) => l.integrated_rate(c, dx, limited),
             }
         };
         let n = (as_f64(dt) / as_f64(self.max_substep)).ceil().max(1.0);

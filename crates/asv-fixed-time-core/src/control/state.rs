@@ -1,6 +1,8 @@
-//! The laws' states x_c: the packed [`ControllerState`] of the observer laws
-//! (z of (22), χ of (29) or e of (37), d̂ or Φ̂), and what the sampled
-//! controller needs of any state to integrate it ([`IntegrableState`]).
+//! The laws' states x_c: [`ObserverLawState`] of the observer laws (z of
+//! (22), χ of (29) or e of (37), d̂ or Φ̂), the state of a static law
+//! ([`Stateless`]), and what the sampled controller needs of any state to
+//! integrate it ([`IntegrableState`]). The simulator's packed form of every
+//! law's state is a type of its own, `PackedState`.
 
 use core::ops::{Add, Mul};
 
@@ -10,10 +12,9 @@ use crate::error::Field;
 
 /// The state x_c of the observer laws: the surface integral z of (22), and
 /// the observer's auxiliary state (χ of (29) or e of (37)) and estimate (d̂ or
-/// Φ̂). It is also the simulator's packed form of every law's state (the ISMC
-/// uses only z).
+/// Φ̂), as FTDO-ISMC (31) and FTUO-ISMC (39) carry it.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ControllerState<T: RealField + Copy = f64> {
+pub struct ObserverLawState<T: RealField + Copy = f64> {
     /// z = ∫u_n dt of (22), z(0) = 0.
     pub z: Vector3<T>,
     /// χ of (29) or e of (37).
@@ -22,7 +23,7 @@ pub struct ControllerState<T: RealField + Copy = f64> {
     pub estimate: Vector3<T>,
 }
 
-impl<T: RealField + Copy> Default for ControllerState<T> {
+impl<T: RealField + Copy> Default for ObserverLawState<T> {
     /// All zero.
     fn default() -> Self {
         Self {
@@ -33,7 +34,7 @@ impl<T: RealField + Copy> Default for ControllerState<T> {
     }
 }
 
-impl<T: RealField + Copy> ControllerState<T> {
+impl<T: RealField + Copy> ObserverLawState<T> {
     /// Number of scalars in the state.
     pub const DIM: usize = 9;
 
@@ -44,11 +45,11 @@ impl<T: RealField + Copy> ControllerState<T> {
     }
 
     /// The same state in the scalar `U` (f32 ↔ f64), entry by entry.
-    pub fn cast<U>(&self) -> ControllerState<U>
+    pub fn cast<U>(&self) -> ObserverLawState<U>
     where
         U: RealField + Copy + simba::scalar::SupersetOf<T>,
     {
-        ControllerState {
+        ObserverLawState {
             z: self.z.cast::<U>(),
             observer: self.observer.cast::<U>(),
             estimate: self.estimate.cast::<U>(),
@@ -56,7 +57,7 @@ impl<T: RealField + Copy> ControllerState<T> {
     }
 
     /// The same rate with ż of (22) zero: what anti-windup integrates
-    /// ([`super::Controller::suspend_integral`] of the observer laws).
+    /// (`Controller::suspend_integral` of the observer laws).
     pub fn without_surface_integral(self) -> Self {
         Self {
             z: Vector3::zeros(),
@@ -74,7 +75,7 @@ impl<T: RealField + Copy> ControllerState<T> {
     }
 }
 
-impl<T: RealField + Copy> Add for ControllerState<T> {
+impl<T: RealField + Copy> Add for ObserverLawState<T> {
     type Output = Self;
     /// Entry by entry, as the 9-vector of [`Self::to_array`] would add.
     fn add(self, other: Self) -> Self {
@@ -86,7 +87,7 @@ impl<T: RealField + Copy> Add for ControllerState<T> {
     }
 }
 
-impl<T: RealField + Copy> Mul<T> for ControllerState<T> {
+impl<T: RealField + Copy> Mul<T> for ObserverLawState<T> {
     type Output = Self;
     /// Every entry times `k`.
     fn mul(self, k: T) -> Self {
@@ -107,7 +108,7 @@ pub trait IntegrableState<T>: Copy + Add<Output = Self> + Mul<T, Output = Self> 
     fn first_non_finite(&self) -> Option<(Field, T)>;
 }
 
-fn first_non_finite_of<T: RealField + Copy>(
+pub(super) fn first_non_finite_of<T: RealField + Copy>(
     name: &'static str,
     v: &Vector3<T>,
 ) -> Option<(Field, T)> {
@@ -123,7 +124,7 @@ impl<T: RealField + Copy> IntegrableState<T> for Vector3<T> {
     }
 }
 
-impl<T: RealField + Copy> IntegrableState<T> for ControllerState<T> {
+impl<T: RealField + Copy> IntegrableState<T> for ObserverLawState<T> {
     fn first_non_finite(&self) -> Option<(Field, T)> {
         first_non_finite_of("z", &self.z)
             .or_else(|| first_non_finite_of("observer", &self.observer))
@@ -152,34 +153,5 @@ impl<T> Mul<T> for Stateless {
 impl<T> IntegrableState<T> for Stateless {
     fn first_non_finite(&self) -> Option<(Field, T)> {
         None
-    }
-}
-
-/// A law state with a packed form (the simulator's 9 numbers).
-pub trait PackedState: Sized {
-    /// Into the packed form (unused entries zero).
-    fn pack(&self) -> ControllerState;
-    /// Out of the packed form.
-    fn unpack(packed: &ControllerState) -> Self;
-}
-
-impl PackedState for Vector3<f64> {
-    fn pack(&self) -> ControllerState {
-        ControllerState {
-            z: *self,
-            ..ControllerState::default()
-        }
-    }
-    fn unpack(packed: &ControllerState) -> Self {
-        packed.z
-    }
-}
-
-impl PackedState for ControllerState {
-    fn pack(&self) -> ControllerState {
-        *self
-    }
-    fn unpack(packed: &ControllerState) -> Self {
-        *packed
     }
 }

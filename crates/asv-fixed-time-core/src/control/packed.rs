@@ -1,0 +1,144 @@
+//! The simulator's packed form of a law's state: nine numbers in three
+//! slots, whatever the law ([`PackedState`]), and the map from a law's own
+//! state into it and back ([`Pack`]).
+//!
+//! The closed loop integrates every law in one state vector, so a law
+//! chosen at run time must hand its x_c over in one shape. The slots follow
+//! the observer laws' x_c: z of (22), the observer's auxiliary state (χ of
+//! (29) or e of (37)) and its estimate (d̂ or Φ̂); a law without an observer
+//! leaves the last two zero. Only the packing knows this layout; a law sees
+//! its own state.
+
+use core::ops::{Add, Mul};
+
+use nalgebra::Vector3;
+
+use super::state::{first_non_finite_of, IntegrableState, ObserverLawState};
+use crate::error::Field;
+
+/// A law's state x_c as the simulator carries it: z of (22), then the
+/// observer's auxiliary state and its estimate, zero for a law without one.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PackedState {
+    z: Vector3<f64>,
+    observer: Vector3<f64>,
+    estimate: Vector3<f64>,
+}
+
+impl PackedState {
+    /// Number of scalars in the packed state.
+    pub const DIM: usize = 9;
+
+    /// z = ∫u_n dt of (22): every law of Section 4 has it, so s = σ_e + z.
+    pub fn z(&self) -> Vector3<f64> {
+        self.z
+    }
+
+    /// χ of (29) or e of (37); zero for a law without an observer.
+    pub fn observer(&self) -> Vector3<f64> {
+        self.observer
+    }
+
+    /// d̂ of (29) or Φ̂ of (37); zero for a law without an observer.
+    pub fn estimate(&self) -> Vector3<f64> {
+        self.estimate
+    }
+
+    /// The nine numbers (z, observer, estimate).
+    pub fn to_array(&self) -> [f64; 9] {
+        let (z, o, e) = (&self.z, &self.observer, &self.estimate);
+        [z[0], z[1], z[2], o[0], o[1], o[2], e[0], e[1], e[2]]
+    }
+
+    /// The inverse of [`Self::to_array`].
+    pub fn from_array(a: &[f64; 9]) -> Self {
+        Self {
+            z: Vector3::new(a[0], a[1], a[2]),
+            observer: Vector3::new(a[3], a[4], a[5]),
+            estimate: Vector3::new(a[6], a[7], a[8]),
+        }
+    }
+}
+
+impl Add for PackedState {
+    type Output = Self;
+    /// Entry by entry.
+    fn add(self, other: Self) -> Self {
+        Self {
+            z: self.z + other.z,
+            observer: self.observer + other.observer,
+            estimate: self.estimate + other.estimate,
+        }
+    }
+}
+
+impl Mul<f64> for PackedState {
+    type Output = Self;
+    /// Every entry times `k`.
+    fn mul(self, k: f64) -> Self {
+        Self {
+            z: self.z * k,
+            observer: self.observer * k,
+            estimate: self.estimate * k,
+        }
+    }
+}
+
+impl IntegrableState<f64> for PackedState {
+    /// Named after the slot: `z[i]`, `observer[i]` or `estimate[i]`.
+    fn first_non_finite(&self) -> Option<(Field, f64)> {
+        first_non_finite_of("z", &self.z)
+            .or_else(|| first_non_finite_of("observer", &self.observer))
+            .or_else(|| first_non_finite_of("estimate", &self.estimate))
+    }
+}
+
+/// A law's own state with a packed form: what makes a
+/// `Controller<f64>` a `SimulatedController`.
+pub trait Pack: Sized {
+    /// Into the packed form (unused slots zero).
+    fn pack(&self) -> PackedState;
+    /// Out of the packed form.
+    fn unpack(packed: &PackedState) -> Self;
+}
+
+/// The ISMC's z of (22): the first slot.
+impl Pack for Vector3<f64> {
+    fn pack(&self) -> PackedState {
+        PackedState {
+            z: *self,
+            ..PackedState::default()
+        }
+    }
+    fn unpack(packed: &PackedState) -> Self {
+        packed.z
+    }
+}
+
+/// The observer laws' x_c: slot for slot.
+impl Pack for ObserverLawState {
+    fn pack(&self) -> PackedState {
+        PackedState {
+            z: self.z,
+            observer: self.observer,
+            estimate: self.estimate,
+        }
+    }
+    fn unpack(packed: &PackedState) -> Self {
+        ObserverLawState {
+            z: packed.z,
+            observer: packed.observer,
+            estimate: packed.estimate,
+        }
+    }
+}
+
+/// The packed state is its own packing (a law chosen at run time).
+impl Pack for PackedState {
+    fn pack(&self) -> PackedState {
+        *self
+    }
+    fn unpack(packed: &PackedState) -> Self {
+        *packed
+    }
+}
