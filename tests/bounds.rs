@@ -166,7 +166,10 @@ fn printed_lemma1_is_not_fixed_time_and_corrected_is() {
 fn assumptions_1_and_2_measured_along_the_runs() {
     // Assumption 1 holds for (42): sup|ḋ| = [0.9π, 1.8π, 0.6π] < β = [9, 6, 3].
     let sc = Scenario::preset("ftdo-ismc").unwrap();
-    let m = measure(&sc.run().unwrap(), Some(sc.observer.unwrap().beta));
+    let m = measure(
+        &sc.run().unwrap(),
+        Some(sc.law.paper_observer().unwrap().beta),
+    );
     let a = m.assumption.unwrap();
     assert_eq!(a.holds, [true, true, true]);
     for (got, want) in a.sup_rate.iter().zip([0.9, 1.8, 0.6]) {
@@ -179,7 +182,7 @@ fn assumptions_1_and_2_measured_along_the_runs() {
     // do not shrink geometrically (not in the asymptotic range), so whether
     // its h → 0 value exceeds β₂ = 7 is not decided; axis 1 stays below β₁.
     let sc = Scenario::preset("ftuo-ismc").unwrap();
-    let beta = sc.observer.unwrap().beta;
+    let beta = sc.law.paper_observer().unwrap().beta;
     let mut initial = None;
     let rates: Vec<[f64; 3]> = (0..STEP_LEVELS)
         .map(|k| {

@@ -4,6 +4,7 @@
 
 use std::collections::BTreeMap;
 
+use asv_fixed_time::control::ObserverLaw;
 use asv_fixed_time::scenario::{DisturbanceSpec, Scenario};
 
 use crate::common::golden_rows;
@@ -127,21 +128,19 @@ fn one_percent(name: &str, group: &str) -> Option<Scenario> {
         }
         // The paper's observer's λ and β; for the uniform observer their
         // counterparts, the correction gain k₁ and the rate gain k₂, and μ.
-        "lambda" => match (sc.observer.as_mut(), sc.uniform_observer.as_mut()) {
-            (Some(o), _) => {
+        "lambda" => match sc.law.observer_mut()? {
+            ObserverLaw::Paper(o) => {
                 o.lambda_1 = o.lambda_1.map(|v| v * f);
                 o.lambda_2 = o.lambda_2.map(|v| v * f);
             }
-            (None, Some(u)) => u.k_1 = u.k_1.map(|v| v * f),
-            (None, None) => return None,
+            ObserverLaw::Uniform(u) => u.k_1 = u.k_1.map(|v| v * f),
         },
-        "beta" => match (sc.observer.as_mut(), sc.uniform_observer.as_mut()) {
-            (Some(o), _) => o.beta = o.beta.map(|v| v * f),
-            (None, Some(u)) => u.k_2 = u.k_2.map(|v| v * f),
-            (None, None) => return None,
+        "beta" => match sc.law.observer_mut()? {
+            ObserverLaw::Paper(o) => o.beta = o.beta.map(|v| v * f),
+            ObserverLaw::Uniform(u) => u.k_2 = u.k_2.map(|v| v * f),
         },
         "mu" => {
-            let u = sc.uniform_observer.as_mut()?;
+            let u = sc.law.uniform_observer_mut()?;
             u.mu_1 = u.mu_1.map(|v| v * f);
             u.mu_2 = u.mu_2.map(|v| v * f);
         }

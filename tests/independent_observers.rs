@@ -356,7 +356,7 @@ type Planted = fn(&mut Scenario);
 #[test]
 fn planted_changes_are_caught() {
     fn gains(s: &mut Scenario) -> &mut asv_fixed_time::control::ObserverGains {
-        s.observer.as_mut().unwrap()
+        s.law.paper_observer_mut().unwrap()
     }
     fn flip_d3(s: &mut Scenario) {
         if let DisturbanceSpec::Sinusoidal { amplitude, .. } = &mut s.disturbance {

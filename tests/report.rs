@@ -92,9 +92,10 @@ fn reproduce_writes_every_file() {
     let own = |name: &str, k: i32| {
         let sc = Scenario::preset(name).unwrap();
         let beta = sc
-            .observer
+            .law
+            .paper_observer()
             .map(|o| o.beta)
-            .or(sc.uniform_observer.map(|u| u.switching_gain()));
+            .or(sc.law.uniform_observer().map(|u| u.switching_gain()));
         let config = asv_fixed_time::sim::SimConfig {
             step: sc.sim.step / 2f64.powi(k),
             ..sc.sim
@@ -204,7 +205,7 @@ fn reproduce_writes_every_file() {
                 asv_fixed_time::growth::observer_settling_time(
                     &asv_fixed_time::growth::ObserverErrorSweep {
                         observer: asv_fixed_time::control::ObserverLaw::Uniform(
-                            uniform.uniform_observer.unwrap(),
+                            uniform.law.uniform_observer().unwrap(),
                         ),
                         axis: i,
                         kappa: p.rate_bound[i],

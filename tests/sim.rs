@@ -104,9 +104,10 @@ fn ftdo_without_disturbance_stays_near_zero_and_surface_follows_eq_25() {
     // sign(χ₀) switches and d̂ random-walks in steps of βᵢh. Measured: |d̂| ≤ 1.5e-3
     // over 10 s at h = 1 ms, below one switching step β₁h = 9e-3.
     let sc = Scenario {
-        law: asv_fixed_time::scenario::Law::FtdoIsmc,
+        law: asv_fixed_time::scenario::LawSpec::FtdoIsmc(ObserverLaw::Paper(
+            ObserverGains::section_5_2(),
+        )),
         disturbance: DisturbanceSpec::None,
-        observer: Some(ObserverGains::section_5_2()),
         ..preset("ismc-case2")
     };
     let sc = with_horizon(sc, 10.0);

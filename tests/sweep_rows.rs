@@ -238,7 +238,7 @@ fn model_error_rows_name_pose_velocity_and_the_assumption_apart() {
         let t: Vec<f64> = trace.samples.iter().map(|p| p.t).collect();
         let eta: Vec<f64> = trace.samples.iter().map(|p| p.eta_e.amax()).collect();
         let sigma: Vec<f64> = trace.samples.iter().map(|p| p.sigma_e.amax()).collect();
-        let beta = sc.observer.unwrap().beta;
+        let beta = sc.law.paper_observer().unwrap().beta;
         let lumped = row.law == "ftuo-ismc";
         let ratio = (0..3)
             .map(|i| {

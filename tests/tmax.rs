@@ -135,7 +135,7 @@ fn section_5_1_reaches_the_surface_by_t0_and_settles_by_tf1() {
 fn section_5_2_and_5_3_follow_the_chain_from_the_measured_observer_time() {
     for (run, rho) in [("ftdo-ismc", 0.7), ("ftuo-ismc", 0.3)] {
         let sc = Scenario::preset(run).unwrap();
-        let gains = sc.observer.unwrap();
+        let gains = sc.law.paper_observer().unwrap();
         // The theorem's own t₁ (t₂) is undefined for the paper's γ: asserted,
         // for that reason (κ does not matter: γ ≤ 1 is decisive).
         let kappa = Vector3::new(1.0, 1.0, 1.0);

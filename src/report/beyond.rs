@@ -110,14 +110,15 @@ pub(crate) fn uniform_observer_study(
         else {
             continue;
         };
-        let paper_gains = paper.scenario.observer.ok_or_else(|| {
+        let paper_gains = paper.scenario.law.paper_observer().ok_or_else(|| {
             missing(
                 "the uniform-observer comparison needs the paper's run to have an [observer] table",
             )
         })?;
         let uniform_gains = uniform
             .scenario
-            .uniform_observer
+            .law
+            .uniform_observer()
             .ok_or_else(|| missing("the uniform-observer comparison needs the rerun to have a [uniform_observer] table"))?;
         let Some(paper_assumption) = paper.summary.metrics.assumption.as_ref() else {
             return Err(missing(

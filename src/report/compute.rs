@@ -61,7 +61,10 @@ fn variants_and_sweeps(
     ReportError,
 > {
     let mut variants = Vec::new();
-    for outcome in outcomes.values().filter(|o| o.scenario.observer.is_some()) {
+    for outcome in outcomes
+        .values()
+        .filter(|o| o.scenario.law.paper_observer().is_some())
+    {
         progress(&format!(
             "{}: gamma = 1.5 observer variant",
             outcome.scenario.name

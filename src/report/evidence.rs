@@ -168,7 +168,10 @@ pub(crate) fn fixed_time_evidence(
     ] {
         let Some(r) = outcomes.get(run) else { continue };
         let sc = &r.scenario;
-        let (Some(g), Some(a)) = (sc.observer, r.summary.metrics.assumption.as_ref()) else {
+        let (Some(g), Some(a)) = (
+            sc.law.paper_observer(),
+            r.summary.metrics.assumption.as_ref(),
+        ) else {
             return Err(not_an_observer_run(run));
         };
         let omega = match sc.disturbance {

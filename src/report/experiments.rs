@@ -20,7 +20,7 @@ use crate::control::ObserverLaw;
 use crate::error::ParameterError;
 use crate::growth::measured_reaching_time;
 use crate::scalar::math;
-use crate::scenario::{Law, Preset, Scenario};
+use crate::scenario::{LawSpec, Preset, Scenario};
 use crate::sim::{SimConfig, SimulationError, StepSeries, STEP_LEVELS};
 
 use super::evidence::{
@@ -77,8 +77,8 @@ pub(crate) fn observer_variant(scenario: &Scenario) -> Result<ObserverVariant, S
     let mut sc = scenario.clone();
     let gamma = [1.5; 3];
     let gains = sc
-        .observer
-        .as_mut()
+        .law
+        .paper_observer_mut()
         .ok_or_else(|| not_an_observer_run(&scenario.name))?;
     gains.gamma = gamma;
     let gains = *gains;
@@ -272,7 +272,7 @@ pub(crate) fn run_at_h_and_half(
         _ => (None, None, Some(0.0)),
     };
     let disturbed = scenario.disturbance != crate::scenario::DisturbanceSpec::None;
-    let (total, total_undefined) = if scenario.law == Law::Ismc && disturbed {
+    let (total, total_undefined) = if scenario.law == LawSpec::Ismc && disturbed {
         (
             None,
             Some("Theorem 1 assumes d = 0: no bound for the ISMC under a disturbance".to_string()),
@@ -297,7 +297,7 @@ pub(crate) fn run_at_h_and_half(
         total_undefined,
     };
     let summary = RunSummary {
-        law: scenario.law,
+        law: scenario.law.kind(),
         section: section(&scenario.name).into(),
         metrics,
         bounds,

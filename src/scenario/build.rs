@@ -32,64 +32,21 @@ impl Scenario {
         };
         let fixed_time = FixedTimeLaw::new(self.fixed_time).map_err(|e| prefix("fixed_time", e))?;
         let reaching = ReachingLaw::new(self.reaching).map_err(|e| prefix("reaching", e))?;
-        let observer = || {
-            self.observer.ok_or_else(|| {
-                ParameterError::rule(
-                    "observer",
-                    f64::NAN,
-                    "the law (ftdo-ismc, ftuo-ismc) needs an [observer] table",
-                )
-            })
+        // The observer's gains name their table: `observer` for (29)/(37),
+        // `uniform_observer` for the uniform observer.
+        let table = |o: &ObserverLaw| match o {
+            ObserverLaw::Paper(_) => "observer",
+            ObserverLaw::Uniform(_) => "uniform_observer",
         };
-        let uniform = || {
-            let g = self.uniform_observer.ok_or_else(|| {
-                ParameterError::rule(
-                    "uniform_observer",
-                    f64::NAN,
-                    "the law (ftdo-ismc-uniform, ftuo-ismc-uniform) needs a [uniform_observer] table",
-                )
-            })?;
-            Ok::<_, ParameterError>(ObserverLaw::Uniform(g))
-        };
-        let (wants_paper, wants_uniform) = match self.law {
-            Law::Ismc => (false, false),
-            Law::FtdoIsmc | Law::FtuoIsmc => (true, false),
-            Law::FtdoIsmcUniform | Law::FtuoIsmcUniform => (false, true),
-        };
-        for (table, present, wanted) in [
-            ("observer", self.observer.is_some(), wants_paper),
-            (
-                "uniform_observer",
-                self.uniform_observer.is_some(),
-                wants_uniform,
-            ),
-        ] {
-            if present && !wanted {
-                return Err(ParameterError::rule(
-                    table,
-                    f64::NAN,
-                    "the scenario's law does not use this table: remove it",
-                ));
-            }
-        }
         let controller: Box<dyn SimulatedController> = match self.law {
-            Law::Ismc => Box::new(Ismc::new(model, fixed_time, reaching)),
-            Law::FtdoIsmc => {
-                let ftdo = Ftdo::new(observer()?).map_err(|e| prefix("observer", e))?;
+            LawSpec::Ismc => Box::new(Ismc::new(model, fixed_time, reaching)),
+            LawSpec::FtdoIsmc(o) => {
+                let ftdo = Ftdo::with_law(o).map_err(|e| prefix(table(&o), e))?;
                 Box::new(FtdoIsmc::new(Ismc::new(model, fixed_time, reaching), ftdo))
             }
-            Law::FtuoIsmc => {
-                let ftuo = Ftuo::new(InertiaModel::of(&model), observer()?)
-                    .map_err(|e| prefix("observer", e))?;
-                Box::new(FtuoIsmc::new(fixed_time, reaching, ftuo))
-            }
-            Law::FtdoIsmcUniform => {
-                let ftdo = Ftdo::with_law(uniform()?).map_err(|e| prefix("uniform_observer", e))?;
-                Box::new(FtdoIsmc::new(Ismc::new(model, fixed_time, reaching), ftdo))
-            }
-            Law::FtuoIsmcUniform => {
-                let ftuo = Ftuo::with_law(InertiaModel::of(&model), uniform()?)
-                    .map_err(|e| prefix("uniform_observer", e))?;
+            LawSpec::FtuoIsmc(o) => {
+                let ftuo = Ftuo::with_law(InertiaModel::of(&model), o)
+                    .map_err(|e| prefix(table(&o), e))?;
                 Box::new(FtuoIsmc::new(fixed_time, reaching, ftuo))
             }
         };

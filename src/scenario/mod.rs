@@ -5,64 +5,31 @@
 //! unknown key or a missing field, and validation rejects a value outside its
 //! domain; both errors name the field and its line in the file.
 //!
-//! One job per file: `plant` (the plant beside the model, `[plant]`),
-//! `presets` (Section 5's runs), `build` (a scenario's parts
-//! built and validated); this file holds the types of a scenario file and
-//! its parsing.
+//! One job per file: `law` (the law and its observer, one tagged value),
+//! `file` (a scenario as its TOML file writes it), `plant` (the plant
+//! beside the model, `[plant]`), `presets` (Section 5's runs), `build` (a
+//! scenario's parts built and validated); this file holds the scenario's
+//! types and its parsing.
 
 mod build;
+mod file;
+mod law;
 mod plant;
 mod presets;
 
 pub use build::Built;
+pub use law::{Law, LawSpec, LawTableError, TableProblem};
 pub use plant::{PlantSpec, VesselOverrides};
 pub use presets::Preset;
 
 use serde::{Deserialize, Serialize};
 
-use crate::control::{
-    ActuatorLimits, FixedTimeGains, ObserverGains, ReachingGains, UniformObserverGains,
-};
+use crate::control::{ActuatorLimits, FixedTimeGains, ReachingGains};
 use crate::disturbance::{Disturbance, NoDisturbance, SinusoidalDisturbance};
 use crate::error::ParameterError;
 use crate::reference::PeriodicThrust;
 use crate::sim::{InitialConditions, MeasurementNoise, SimConfig, SimulationError, Trace};
 use crate::vessel::VesselParams;
-
-/// Which control law of Section 4 a scenario runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Law {
-    /// ISMC, eq. (24).
-    #[serde(rename = "ismc")]
-    Ismc,
-    /// FTDO-ISMC, eqs. (29), (31).
-    #[serde(rename = "ftdo-ismc")]
-    FtdoIsmc,
-    /// FTUO-ISMC, eqs. (37), (39).
-    #[serde(rename = "ftuo-ismc")]
-    FtuoIsmc,
-    /// FTDO-ISMC (31) with the uniform observer in the slots of (29)
-    /// (beyond the paper; gains in `[uniform_observer]`).
-    #[serde(rename = "ftdo-ismc-uniform")]
-    FtdoIsmcUniform,
-    /// FTUO-ISMC (39) with the uniform observer in the slots of (37)
-    /// (beyond the paper; gains in `[uniform_observer]`).
-    #[serde(rename = "ftuo-ismc-uniform")]
-    FtuoIsmcUniform,
-}
-
-impl Law {
-    /// The name used in scenario files and by [`crate::control::Analysis::name`].
-    pub fn name(&self) -> &'static str {
-        match self {
-            Law::Ismc => "ismc",
-            Law::FtdoIsmc => "ftdo-ismc",
-            Law::FtuoIsmc => "ftuo-ismc",
-            Law::FtdoIsmcUniform => "ftdo-ismc-uniform",
-            Law::FtuoIsmcUniform => "ftuo-ismc-uniform",
-        }
-    }
-}
 
 /// The disturbance d(t) of a scenario.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -113,47 +80,37 @@ impl DisturbanceSpec {
     }
 }
 
-/// A complete simulation scenario (one run).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// A complete simulation scenario (one run). Its TOML file writes the law
+/// by name with its observer's gains in an `[observer]` or
+/// `[uniform_observer]` table (`scenario/file.rs`).
+#[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
     /// Run name, used for file names.
     pub name: String,
-    /// The law.
-    pub law: Law,
+    /// The law, with the observer it runs.
+    pub law: LawSpec,
     /// The nominal model of (10)–(12): what the laws know (ISMC and FTDO-ISMC
     /// its M, C, D; FTUO-ISMC only its M) and the reference model (13)–(14);
     /// CyberShip II by default. `[model]` is accepted for `[vessel]`.
-    #[serde(default, alias = "model")]
     pub vessel: VesselParams,
     /// The plant the simulator integrates, as a deviation from the model
     /// (none: the plant is the model).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub plant: Option<PlantSpec>,
     /// Lemma 1 gains of u_n (23).
     pub fixed_time: FixedTimeGains,
     /// Reaching-law gains of (24).
     pub reaching: ReachingGains,
-    /// Observer gains of (29) or (37) (FTDO-ISMC and FTUO-ISMC only).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub observer: Option<ObserverGains>,
-    /// Gains of the uniform observer (the `-uniform` laws only).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub uniform_observer: Option<UniformObserverGains>,
     /// Initial conditions (Section 5, cases 1 and 2).
     pub initial: InitialConditions,
     /// d(t).
     pub disturbance: DisturbanceSpec,
     /// τ_d(t) of (13)–(14).
-    #[serde(default)]
     pub reference: PeriodicThrust,
     /// Integration settings.
     pub sim: SimConfig,
     /// Magnitude limits on τ with anti-windup (beyond the paper; none by default).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub actuator: Option<ActuatorLimits>,
     /// Seeded noise and bias on the measured η, ν (beyond the paper; none by default).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub noise: Option<MeasurementNoise>,
 }
 
@@ -172,7 +129,7 @@ pub const SECTION5_SIM: SimConfig = SimConfig {
 
 /// The runs beyond the paper: Sections 5.2 and 5.3 with the uniform
 /// observer in place of the paper's, its gains matched to the paper's
-/// ([`UniformObserverGains::matching`]); everything else as in the paper's run.
+/// ([`crate::control::UniformObserverGains::matching`]); everything else as in the paper's run.
 pub const UNIFORM_OBSERVER_RUNS: [&str; 2] = [
     Preset::FtdoIsmcUniform.name(),
     Preset::FtuoIsmcUniform.name(),
@@ -194,6 +151,8 @@ impl Scenario {
     ///
     /// [`ScenarioError::Parse`] for malformed TOML, an unknown key or a
     /// missing field (toml's message gives the line);
+    /// [`ScenarioError::LawTable`] for a law without its observer table or
+    /// a table the law does not use, with the line;
     /// [`ScenarioError::Invalid`] for a value outside its domain, with the
     /// field and its line.
     ///
@@ -216,7 +175,13 @@ impl Scenario {
     /// assert_eq!(bad.lines().nth(line.unwrap() - 1).unwrap().trim(), "m = -23.8");
     /// ```
     pub fn from_toml(text: &str) -> Result<Scenario, ScenarioError> {
-        let scenario: Scenario = toml::from_str(text).map_err(ScenarioError::Parse)?;
+        let file: file::ScenarioFile = toml::from_str(text).map_err(ScenarioError::Parse)?;
+        let scenario = file
+            .into_scenario()
+            .map_err(|error| ScenarioError::LawTable {
+                line: locate(text, error.table).or_else(|| locate(text, "law")),
+                error,
+            })?;
         if let Err(e) = scenario.validate() {
             let line = locate(text, &e.field.to_string());
             return Err(ScenarioError::Invalid { error: e, line });
@@ -277,6 +242,16 @@ pub enum ScenarioError {
     /// Malformed TOML, an unknown key or a missing field (the message has the line).
     #[error("scenario file: {0}")]
     Parse(#[source] toml::de::Error),
+    /// A law and observer tables that do not go together: the law needs a
+    /// table the file lacks, or the file has one the law does not use.
+    #[error("scenario file{}: {error}", line.map(|l| format!(", line {l}")).unwrap_or_default())]
+    LawTable {
+        /// The law, the table and what is wrong with it.
+        error: LawTableError,
+        /// The 1-based line of the table in the file (of `law` if the
+        /// table is missing), where found.
+        line: Option<usize>,
+    },
     /// A value outside its domain.
     #[error("scenario file{}: {error}", line.map(|l| format!(", line {l}")).unwrap_or_default())]
     Invalid {

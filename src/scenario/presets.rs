@@ -1,7 +1,9 @@
 //! The Section 5 presets (errata R3): the paper's five runs and the two
 //! uniform-observer reruns beyond it.
 
-use crate::control::{FixedTimeGains, ObserverGains, ReachingGains, UniformObserverGains};
+use crate::control::{
+    FixedTimeGains, ObserverGains, ObserverLaw, ReachingGains, UniformObserverGains,
+};
 use crate::reference::PeriodicThrust;
 use crate::sim::InitialConditions;
 use crate::vessel::VesselParams;
@@ -82,40 +84,35 @@ impl Scenario {
             alpha,
             beta: 2.0,
         };
-        let base =
-            |name: &str, law, fixed_time, reaching, observer, initial, disturbance| Scenario {
-                name: name.to_string(),
-                law,
-                vessel: VesselParams::cybership2(),
-                fixed_time,
-                reaching,
-                observer,
-                uniform_observer: None,
-                plant: None,
-                initial,
-                disturbance,
-                reference: PeriodicThrust::paper(),
-                sim: SECTION5_SIM,
-                actuator: None,
-                noise: None,
-            };
+        let base = |name: &str, law, fixed_time, reaching, initial, disturbance| Scenario {
+            name: name.to_string(),
+            law,
+            vessel: VesselParams::cybership2(),
+            fixed_time,
+            reaching,
+            plant: None,
+            initial,
+            disturbance,
+            reference: PeriodicThrust::paper(),
+            sim: SECTION5_SIM,
+            actuator: None,
+            noise: None,
+        };
         let case1 = InitialConditions::case1();
         match preset {
             Preset::IsmcCase1 => base(
                 preset.name(),
-                Law::Ismc,
+                LawSpec::Ismc,
                 k5(0.7),
                 reach(3.0, 0.5),
-                None,
                 case1,
                 DisturbanceSpec::None,
             ),
             Preset::IsmcCase2 => base(
                 preset.name(),
-                Law::Ismc,
+                LawSpec::Ismc,
                 k5(0.7),
                 reach(3.0, 0.5),
-                None,
                 InitialConditions::case2(),
                 DisturbanceSpec::None,
             ),
@@ -123,28 +120,25 @@ impl Scenario {
             // disturbance estimate is the only difference.
             Preset::IsmcDisturbed => base(
                 preset.name(),
-                Law::Ismc,
+                LawSpec::Ismc,
                 k5(0.7),
                 reach(4.0, 0.5),
-                None,
                 case1,
                 DisturbanceSpec::paper(),
             ),
             Preset::FtdoIsmc => base(
                 preset.name(),
-                Law::FtdoIsmc,
+                LawSpec::FtdoIsmc(ObserverLaw::Paper(ObserverGains::section_5_2())),
                 k5(0.7),
                 reach(4.0, 0.5),
-                Some(ObserverGains::section_5_2()),
                 case1,
                 DisturbanceSpec::paper(),
             ),
             Preset::FtuoIsmc => base(
                 preset.name(),
-                Law::FtuoIsmc,
+                LawSpec::FtuoIsmc(ObserverLaw::Paper(ObserverGains::section_5_3())),
                 k5(0.3),
                 reach(4.0, 0.1),
-                Some(ObserverGains::section_5_3()),
                 case1,
                 DisturbanceSpec::paper(),
             ),
@@ -154,7 +148,10 @@ impl Scenario {
                 } else {
                     Preset::FtuoIsmc
                 });
-                let paper_gains = paper.observer.unwrap_or_else(ObserverGains::section_5_2);
+                let paper_gains = paper
+                    .law
+                    .paper_observer()
+                    .unwrap_or_else(ObserverGains::section_5_2);
                 // Cannot fail: `matching` refuses gains that fail their own
                 // validation or have λ₂ ≠ λ₁, and the paper's 5.2 and 5.3
                 // gains pass it with λ₂ = λ₁ (tests/golden.rs runs both).
@@ -162,13 +159,10 @@ impl Scenario {
                     .expect("the paper's observer gains match a uniform observer");
                 Scenario {
                     name: preset.name().to_string(),
-                    law: if paper.law == Law::FtdoIsmc {
-                        Law::FtdoIsmcUniform
-                    } else {
-                        Law::FtuoIsmcUniform
+                    law: match paper.law {
+                        LawSpec::FtdoIsmc(_) => LawSpec::FtdoIsmc(ObserverLaw::Uniform(gains)),
+                        _ => LawSpec::FtuoIsmc(ObserverLaw::Uniform(gains)),
                     },
-                    observer: None,
-                    uniform_observer: Some(gains),
                     ..paper
                 }
             }

@@ -8,7 +8,7 @@ use crate::analysis::certificate::standard_lemma1_certificate;
 use crate::analysis::metrics::{chattering_ratio, measure};
 use crate::control::{FixedTimeLaw, Ismc, Lemma1Terms, ReachingLaw, SimulatedController};
 use crate::error::{ParameterError, Requirement};
-use crate::scenario::Law;
+use crate::scenario::LawSpec;
 use crate::sim::{
     integrate_adaptive, AdaptiveTolerances, ClosedLoop, ClosedLoopState, Sensor, SimConfig,
     SimulationError,
@@ -275,7 +275,7 @@ pub(super) fn bounds_of(points: &[Point]) -> Result<Vec<Option<f64>>, StudyError
         .enumerate()
         .map(|(index, p)| {
             let sc = &p.scenario;
-            let theorem1 = sc.law == Law::Ismc
+            let theorem1 = sc.law == LawSpec::Ismc
                 && sc.disturbance == crate::scenario::DisturbanceSpec::None
                 && sc.plant.is_none()
                 && sc.actuator.is_none()

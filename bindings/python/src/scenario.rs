@@ -28,7 +28,7 @@ pub struct PyScenario {
 
 fn scenario_error(py: Python<'_>, e: ScenarioError) -> PyErr {
     let line = match &e {
-        ScenarioError::Invalid { line, .. } => *line,
+        ScenarioError::Invalid { line, .. } | ScenarioError::LawTable { line, .. } => *line,
         // toml's message carries the line and column itself.
         _ => None,
     };
