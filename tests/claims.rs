@@ -9,8 +9,10 @@ use std::collections::BTreeMap;
 use asv_fixed_time::analysis::metrics::{
     AssumptionCheck, ObserverMetrics, RunMetrics, SettlingTimes,
 };
-use asv_fixed_time::growth::{assess, Growth};
-use asv_fixed_time::report::{fixed_time_claims, judge, Claim, RunBounds, RunSummary, StepHalving};
+use asv_fixed_time::growth::assess;
+use asv_fixed_time::report::{
+    fixed_time_claims, judge, Claim, ClaimEvidence, RunBounds, RunSummary, StepHalving, SweepClaim,
+};
 use asv_fixed_time::scenario::Law;
 use asv_fixed_time::verdict::*;
 
@@ -150,10 +152,6 @@ fn assess_uses_the_report_criteria() {
     assert_eq!(c.growth_shrink_factor, 0.8);
     let g = assess("x", scales, vec![Some(1.0); 5], 1e-3, Some(1.0));
     assert_eq!(g.verdict, Holds);
-    assert!(
-        g.claim_id.is_empty(),
-        "the report, not the sweep, names the claim"
-    );
 }
 
 /// A run summary with the given times; everything else neutral.
@@ -327,7 +325,7 @@ fn the_observer_claims_at_their_boundaries() {
     assert_eq!(claim(&claims, "ftdo-fixed-time-observer").verdict, Holds);
 }
 
-fn growth(id: &str, claim: &str, verdict: Verdict) -> Growth {
+fn growth(claim_id: SweepClaim, claim: &str, verdict: Verdict) -> ClaimEvidence {
     let mut g = assess(
         claim,
         vec![1.0, 10.0],
@@ -335,18 +333,23 @@ fn growth(id: &str, claim: &str, verdict: Verdict) -> Growth {
         1e-3,
         Some(2.0),
     );
-    g.claim_id = id.into();
     g.verdict = verdict;
-    g
+    ClaimEvidence { claim_id, sweep: g }
 }
 
 #[test]
 fn fixed_time_claims_take_their_evidence_by_id_not_by_prose() {
     // The prose says "printed" and "observer error", the ids say otherwise.
     let evidence = [
-        growth("laws-fixed-time", "printed observer error sweep", Holds),
-        growth("laws-fixed-time", "another", Holds),
-        growth("printed-lemma1", "corrected law", Fails),
+        growth(
+            SweepClaim::LawsFixedTime,
+            "printed observer error sweep",
+            Holds,
+        ),
+        growth(SweepClaim::LawsFixedTime, "another", Holds),
+        growth(SweepClaim::PrintedLemma1, "corrected law", Fails),
+        // Evidence for a claim that is not a fixed-time one is not taken.
+        growth(SweepClaim::BeyondPaperObserver, "observer error", Fails),
     ];
     let claims = fixed_time_claims(&evidence);
     assert_eq!(claim(&claims, "laws-fixed-time").verdict, Holds);
@@ -356,8 +359,8 @@ fn fixed_time_claims_take_their_evidence_by_id_not_by_prose() {
         "no evidence, no claim"
     );
     let with_failure = [
-        growth("laws-fixed-time", "x", Holds),
-        growth("laws-fixed-time", "y", Fails),
+        growth(SweepClaim::LawsFixedTime, "x", Holds),
+        growth(SweepClaim::LawsFixedTime, "y", Fails),
     ];
     assert_eq!(
         claim(&fixed_time_claims(&with_failure), "laws-fixed-time").verdict,

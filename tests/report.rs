@@ -259,7 +259,7 @@ fn reproduce_writes_every_file() {
         } else {
             "beyond-uniform-observer"
         };
-        assert_eq!(g.claim_id, expected, "{}", g.claim);
+        assert_eq!(g.claim_id.id(), expected, "{}", g.sweep.claim);
     }
     // Every claim has a verdict of the three kinds and its numbers.
     for c in &summary.claims {

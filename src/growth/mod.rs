@@ -36,9 +36,6 @@ use crate::scalar::math;
 /// Convergence time per initial-error scale.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Growth {
-    /// The id of the report's claim this sweep is evidence for (set by the
-    /// report; empty for a sweep run on its own).
-    pub claim_id: String,
     /// What was measured.
     pub claim: String,
     /// Initial-error scales (one per decade).
@@ -111,7 +108,6 @@ pub fn assess(
         _ => String::new(),
     };
     Growth {
-        claim_id: String::new(),
         claim: claim.into(),
         scales,
         times,

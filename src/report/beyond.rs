@@ -12,7 +12,9 @@ use std::collections::BTreeMap;
 use crate::plot::Rgb;
 use crate::scalar::math;
 
-use super::schema::{BeyondThePaper, ObserverPair, RunOutcome, SupremumEvidence};
+use super::schema::{
+    BeyondThePaper, ClaimEvidence, ObserverPair, RunOutcome, SupremumEvidence, SweepClaim,
+};
 use crate::analysis::bounds::condition_margin;
 use crate::analysis::verdict::Verdict;
 use crate::control::{EstimateKind, ObserverLaw, UniformCondition};
@@ -168,32 +170,35 @@ pub(crate) fn uniform_observer_study(
                 step: 1e-4,
                 bound: None,
             };
-            let label = |law: &str, mut g: Growth| {
-                g.claim_id = format!("beyond-{law}-observer");
-                g.claim = format!("{section} ({paper_name}) axis {}: {}", axis + 1, g.claim);
-                g
+            let label = |claim_id: SweepClaim, mut sweep: Growth| {
+                sweep.claim = format!(
+                    "{section} ({paper_name}) axis {}: {}",
+                    axis + 1,
+                    sweep.claim
+                );
+                ClaimEvidence { claim_id, sweep }
             };
             let p = label(
-                "paper",
+                SweepClaim::BeyondPaperObserver,
                 observer_growth(&sweep(ObserverLaw::Paper(paper_gains), SWEEP_DECADES))?,
             );
             let u = label(
-                "uniform",
+                SweepClaim::BeyondUniformObserver,
                 observer_growth(&sweep(ObserverLaw::Uniform(uniform_gains), SWEEP_DECADES))?,
             );
             let x = label(
-                "uniform",
+                SweepClaim::BeyondUniformObserver,
                 observer_growth(&sweep(
                     ObserverLaw::Uniform(uniform_gains),
                     EXTENDED_DECADES,
                 ))?,
             );
             if paper_assumption_holds[axis] {
-                paper_verdicts.push(p.verdict);
+                paper_verdicts.push(p.sweep.verdict);
             }
             if condition[axis].holds() {
-                uniform_verdicts.push(u.verdict);
-                extended_verdicts.push(x.verdict);
+                uniform_verdicts.push(u.sweep.verdict);
+                extended_verdicts.push(x.sweep.verdict);
                 progress(&format!(
                     "uniform observer's supremum over phases and starts, {section} axis {}",
                     axis + 1
@@ -272,12 +277,12 @@ pub(crate) fn convergence_figure(b: &BeyondThePaper) -> Figure {
                 // uniform one alone; a shorter (hand-built) value draws less.
                 let swept = [
                     (
-                        b.sweeps.get(6 * k + 2 * axis),
+                        b.sweeps.get(6 * k + 2 * axis).map(|e| &e.sweep),
                         "paper's observer",
                         Stroke::Solid,
                     ),
                     (
-                        b.extended_sweeps.get(3 * k + axis),
+                        b.extended_sweeps.get(3 * k + axis).map(|e| &e.sweep),
                         "uniform observer",
                         Stroke::Dashed,
                     ),

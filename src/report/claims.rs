@@ -4,7 +4,7 @@
 
 use std::collections::BTreeMap;
 
-use super::{Claim, RunSummary};
+use super::{Claim, ClaimEvidence, RunSummary, SweepClaim};
 use crate::analysis::verdict::{
     all_below, converged_below, level_key, similar, within, Criteria, Verdict,
 };
@@ -261,7 +261,7 @@ pub fn judge(runs: &BTreeMap<String, RunSummary>, criteria: &Criteria) -> Vec<Cl
 pub(crate) struct FixedTimeClaim {
     /// The claim's id in `summary.json`; a sweep is evidence for the claim
     /// its `claim_id` names.
-    pub(crate) id: &'static str,
+    pub(crate) id: SweepClaim,
     /// Where the paper makes it.
     pub(crate) source: &'static str,
     /// What it claims.
@@ -271,17 +271,17 @@ pub(crate) struct FixedTimeClaim {
 /// The fixed-time claims.
 pub(crate) const FIXED_TIME_CLAIMS: [FixedTimeClaim; 3] = [
     FixedTimeClaim {
-        id: "laws-fixed-time",
+        id: SweepClaim::LawsFixedTime,
         source: "Lemma 1, Lemma 2, Theorems 1-2",
         claim: "the convergence time of the corrected Lemma 1 law, the reaching law and the ISMC and FTDO-ISMC closed loops stays bounded as the initial error grows",
     },
     FixedTimeClaim {
-        id: "observers-fixed-time",
+        id: SweepClaim::ObserversFixedTime,
         source: "after (30) and (38), Theorems 2-3",
         claim: "the observer errors vanish in a time independent of the initial estimation error",
     },
     FixedTimeClaim {
-        id: "printed-lemma1",
+        id: SweepClaim::PrintedLemma1,
         source: "(2) as printed (errata E1)",
         claim: "the printed law (2) is fixed-time",
     },
@@ -289,10 +289,14 @@ pub(crate) const FIXED_TIME_CLAIMS: [FixedTimeClaim; 3] = [
 
 /// Claims of fixed-time convergence judged on the decade sweeps: the laws
 /// (Lemma 1, reaching law, closed loop) and the observers (30)/(38).
-pub fn fixed_time_claims(evidence: &[Growth]) -> Vec<Claim> {
+pub fn fixed_time_claims(evidence: &[ClaimEvidence]) -> Vec<Claim> {
     let mut claims = Vec::new();
     for FixedTimeClaim { id, source, claim } in FIXED_TIME_CLAIMS {
-        let picked: Vec<&Growth> = evidence.iter().filter(|g| g.claim_id == id).collect();
+        let picked: Vec<&Growth> = evidence
+            .iter()
+            .filter(|e| e.claim_id == id)
+            .map(|e| &e.sweep)
+            .collect();
         if picked.is_empty() {
             continue;
         }
@@ -302,7 +306,7 @@ pub fn fixed_time_claims(evidence: &[Growth]) -> Vec<Claim> {
             .map(|g| format!("{}: {}", g.claim, g.evidence))
             .collect();
         claims.push(Claim {
-            id: id.into(),
+            id: id.id().into(),
             source: source.into(),
             claim: claim.into(),
             verdict: Verdict::all(picked.iter().map(|g| g.verdict)),

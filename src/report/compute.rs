@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use rayon::prelude::*;
 
 use super::beyond::uniform_observer_study;
-use super::claims::{fixed_time_claims, judge, FIXED_TIME_CLAIMS};
+use super::claims::{fixed_time_claims, judge};
 use super::error::ReportError;
 use super::evidence::{certificates_of, fixed_time_evidence};
 use super::experiments::{
@@ -54,7 +54,7 @@ fn variants_and_sweeps(
     progress: &mut dyn FnMut(&str),
 ) -> Result<
     (
-        Vec<crate::growth::Growth>,
+        Vec<super::schema::ClaimEvidence>,
         Vec<super::schema::ObserverVariant>,
         Option<super::schema::BeyondThePaper>,
     ),
@@ -82,12 +82,6 @@ fn variants_and_sweeps(
             error,
         }
     })?;
-    if let Some(g) = evidence
-        .iter()
-        .find(|g| !FIXED_TIME_CLAIMS.iter().any(|c| c.id == g.claim_id))
-    {
-        return Err(ReportError::UntaggedEvidence(g.claim.clone()));
-    }
     let beyond = uniform_observer_study(outcomes, progress).map_err(|error| ReportError::Run {
         run: "uniform-observer sweeps".into(),
         error,

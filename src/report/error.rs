@@ -49,7 +49,4 @@ pub enum ReportError {
     /// A run the report needs is not a preset.
     #[error("no Section 5 preset named {0}")]
     MissingPreset(String),
-    /// A sweep names no claim of the report (its evidence would be dropped).
-    #[error("sweep `{0}` is evidence for no fixed-time claim")]
-    UntaggedEvidence(String),
 }

@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 
 use rayon::prelude::*;
 
-use super::schema::RunOutcome;
+use super::schema::{ClaimEvidence, RunOutcome, SweepClaim};
 use crate::analysis::certificate::{
     standard_lemma1_certificate, SettlingCertificate, CERTIFICATE_TOLERANCE,
 };
@@ -48,12 +48,9 @@ pub(crate) fn fixed_time_evidence(
     certificates: &BTreeMap<String, SettlingCertificate>,
     outcomes: &BTreeMap<String, RunOutcome>,
     progress: &mut dyn FnMut(&str),
-) -> Result<Vec<Growth>, SimulationError> {
+) -> Result<Vec<ClaimEvidence>, SimulationError> {
     let mut out = Vec::new();
-    let tagged = |mut g: Growth, id: &str| {
-        g.claim_id = id.into();
-        g
-    };
+    let tagged = |sweep: Growth, claim_id: SweepClaim| ClaimEvidence { claim_id, sweep };
     // Out of sample: a direction between the certificate's grid directions
     // (kπ/24) and radii at half decades, out to 10^7.5, past the grid's 1e6.
     let angle = core::f64::consts::PI / 48.0;
@@ -71,8 +68,8 @@ pub(crate) fn fixed_time_evidence(
             horizon: 40.0,
             bound: Some(cert.bound),
         };
-        let mut g = tagged(lemma1_growth(&law, &sweep)?, "laws-fixed-time");
-        g.claim = format!("Lemma 1 (corrected (2)), rho = {rho}: x(0) = r(cos pi/48, sin pi/48), off the certificate grid");
+        let mut g = tagged(lemma1_growth(&law, &sweep)?, SweepClaim::LawsFixedTime);
+        g.sweep.claim = format!("Lemma 1 (corrected (2)), rho = {rho}: x(0) = r(cos pi/48, sin pi/48), off the certificate grid");
         out.push(g);
         let printed = law.with_form(Lemma1Form::Printed);
         let sweep = Lemma1Sweep {
@@ -80,8 +77,8 @@ pub(crate) fn fixed_time_evidence(
             bound: None,
             ..sweep
         };
-        let mut g = tagged(lemma1_growth(&printed, &sweep)?, "printed-lemma1");
-        g.claim =
+        let mut g = tagged(lemma1_growth(&printed, &sweep)?, SweepClaim::PrintedLemma1);
+        g.sweep.claim =
             format!("Lemma 1 as printed in (2) (no rho' terms), rho = {rho}: same initial states");
         out.push(g);
     }
@@ -89,9 +86,10 @@ pub(crate) fn fixed_time_evidence(
         if let Some(r) = outcomes.get(name) {
             let mut g = tagged(
                 reaching_growth(&r.scenario.reaching, -6, 6, r.summary.bounds.reaching),
-                "laws-fixed-time",
+                SweepClaim::LawsFixedTime,
             );
-            g.claim = format!("reaching law (25) with the gains of {name}: s(0) = r, against T0");
+            g.sweep.claim =
+                format!("reaching law (25) with the gains of {name}: s(0) = r, against T0");
             out.push(g);
         }
     }
@@ -156,7 +154,7 @@ pub(crate) fn fixed_time_evidence(
         let built = r.scenario.build()?;
         out.push(tagged(
             closed_loop_growth(name, &built.closed_loop(), &r.scenario.initial, &sweep)?,
-            "laws-fixed-time",
+            SweepClaim::LawsFixedTime,
         ));
     }
     // The observer error dynamics (30)/(38): chi_1(0) is the initial estimation error.
@@ -195,8 +193,8 @@ pub(crate) fn fixed_time_evidence(
                 step: 1e-4,
                 bound: None,
             };
-            let mut e = tagged(observer_growth(&sweep)?, "observers-fixed-time");
-            e.claim = format!("{run} observer error, axis {}: {}", axis + 1, e.claim);
+            let mut e = tagged(observer_growth(&sweep)?, SweepClaim::ObserversFixedTime);
+            e.sweep.claim = format!("{run} observer error, axis {}: {}", axis + 1, e.sweep.claim);
             out.push(e);
         }
     }

@@ -150,7 +150,7 @@ fn beyond_section(b: &BeyondThePaper, summary: &Summary) -> String {
         b.uniform_extended_verdict
     ));
     for g in b.sweeps.iter().chain(&b.extended_sweeps) {
-        md.push_str(&growth_row(g));
+        md.push_str(&growth_row(&g.sweep));
     }
     md
 }
@@ -353,7 +353,7 @@ pub fn markdown(summary: &Summary) -> String {
     if !summary.fixed_time.is_empty() {
         md.push_str("\n## Fixed-time claims over decades of initial error\n\nThe definition of fixed-time stability: the convergence time stays below one bound however large the initial error. Times are to the threshold given; `—` = not converged.\n\n| claim | threshold | r → time (s) | bound (s) | verdict | evidence |\n|---|---|---|---|---|---|\n");
         for g in &summary.fixed_time {
-            md.push_str(&growth_row(g));
+            md.push_str(&growth_row(&g.sweep));
         }
     }
     if !summary.observer_variants.is_empty() {

@@ -36,7 +36,7 @@ pub use experiments::ReportOptions;
 pub use markdown::markdown;
 pub use output::{reproduce, simulate};
 pub use schema::{
-    derivations, BeyondThePaper, CertificateSummary, Claim, DerivationRecord, Integration,
-    ObserverPair, ObserverVariant, RunBounds, RunOutcome, RunSummary, StepConvergence, StepHalving,
-    Summary, SupremumEvidence, DERIVATIONS_JSON, SUMMARY_SCHEMA,
+    derivations, BeyondThePaper, CertificateSummary, Claim, ClaimEvidence, DerivationRecord,
+    Integration, ObserverPair, ObserverVariant, RunBounds, RunOutcome, RunSummary, StepConvergence,
+    StepHalving, Summary, SupremumEvidence, SweepClaim, DERIVATIONS_JSON, SUMMARY_SCHEMA,
 };

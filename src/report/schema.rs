@@ -146,7 +146,7 @@ pub struct Summary {
     /// Claims and verdicts.
     pub claims: Vec<Claim>,
     /// Fixed-time claims tested over decades of initial error.
-    pub fixed_time: Vec<crate::growth::Growth>,
+    pub fixed_time: Vec<ClaimEvidence>,
     /// Observer time bound after (30)/(38) checked on γ > 1 variants of 5.2 and 5.3.
     pub observer_variants: Vec<ObserverVariant>,
     /// Beyond the paper: the uniform observer beside the paper's (schema 3).
@@ -281,6 +281,52 @@ pub struct SupremumEvidence {
     pub at_finer_steps: Vec<(f64, Option<f64>)>,
 }
 
+/// The claim a decade sweep is evidence for; `claim_id` in `summary.json`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SweepClaim {
+    /// `laws-fixed-time`: Lemma 1, Lemma 2, Theorems 1–2.
+    LawsFixedTime,
+    /// `observers-fixed-time`: after (30) and (38), Theorems 2–3.
+    ObserversFixedTime,
+    /// `printed-lemma1`: (2) as printed (errata E1).
+    PrintedLemma1,
+    /// `beyond-paper-observer`: the paper's observer beside the uniform one.
+    BeyondPaperObserver,
+    /// `beyond-uniform-observer`: the uniform observer (beyond the paper).
+    BeyondUniformObserver,
+}
+
+impl SweepClaim {
+    /// The id `summary.json` writes.
+    pub fn id(self) -> &'static str {
+        match self {
+            SweepClaim::LawsFixedTime => "laws-fixed-time",
+            SweepClaim::ObserversFixedTime => "observers-fixed-time",
+            SweepClaim::PrintedLemma1 => "printed-lemma1",
+            SweepClaim::BeyondPaperObserver => "beyond-paper-observer",
+            SweepClaim::BeyondUniformObserver => "beyond-uniform-observer",
+        }
+    }
+}
+
+impl Serialize for SweepClaim {
+    /// As its [`Self::id`].
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.id())
+    }
+}
+
+/// A decade sweep and the claim it is evidence for: `summary.json` writes
+/// the sweep's fields after `claim_id`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClaimEvidence {
+    /// The claim.
+    pub claim_id: SweepClaim,
+    /// The sweep.
+    #[serde(flatten)]
+    pub sweep: Growth,
+}
+
 /// The uniform observer against the paper's: runs, conditions and sweeps.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BeyondThePaper {
@@ -288,9 +334,9 @@ pub struct BeyondThePaper {
     pub pairs: Vec<ObserverPair>,
     /// Decade sweeps 1e0 … 1e4 of both observers on every axis of every
     /// pair (κ and ω of the paper's run on that axis), paper's first.
-    pub sweeps: Vec<Growth>,
+    pub sweeps: Vec<ClaimEvidence>,
     /// Decade sweeps 1e0 … 1e8 of the uniform observer alone.
-    pub extended_sweeps: Vec<Growth>,
+    pub extended_sweeps: Vec<ClaimEvidence>,
     /// The paper's observer over 1e0 … 1e4 on the axes where its Assumption holds.
     pub paper_verdict: Verdict,
     /// The uniform observer over 1e0 … 1e4 on the axes where its condition holds.
