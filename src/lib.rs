@@ -27,9 +27,9 @@
 //! | 5 | [`control`] | Section 4: Lemma 1 (2)–(3), (22)–(24), FTDO (29)–(31), FTUO (36)–(39) |
 //! | 6 | [`sim`]; [`plot`] | closed loop of (6)–(7), (13)–(14) and the controller states; RK4, DOPRI5; measurement noise; figures as data (a leaf) |
 //! | 7 | [`analysis`]: [`bounds`], [`certificate`], [`verdict`], [`analysis::metrics`] | T₀ of Lemma 2 on (27), the exact reaching time, the observer time after (30); the Lemma 1 t_f certificate; verdicts and their criteria; what is measured on a trace |
-//! | 8 | [`growth`] | fixed-time claims tested over decades of initial error |
+//! | 8 | [`decades`] | fixed-time claims tested over decades of initial error |
 //! | 9 | [`scenario`] | Section 5 presets (errata R3), scenario files |
-//! | 10 | [`report`], [`sweep`] | Section 5 traces, Figures 1–17, claims-vs-measured report; beyond the paper: the uniform observer, Figure 18; the studies of `studies/*.toml` (siblings) |
+//! | 10 | [`report`], [`studies`] | Section 5 traces, Figures 1–17, claims-vs-measured report; beyond the paper: the uniform observer, Figure 18; the studies of `studies/*.toml` (siblings) |
 //!
 //! ## Example
 //!
@@ -58,7 +58,7 @@ pub use asv_fixed_time_core::{
 
 // Simulation, analysis, the decade sweeps, scenario files.
 pub mod analysis;
-pub mod growth;
+pub mod decades;
 pub mod scenario;
 pub mod sim;
 
@@ -70,4 +70,4 @@ pub use analysis::{bounds, certificate, verdict};
 pub mod plot;
 #[cfg(feature = "report")]
 pub mod report;
-pub mod sweep;
+pub mod studies;

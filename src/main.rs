@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result};
 use asv_fixed_time::report::{self, ReportOptions};
 use asv_fixed_time::scenario::{Scenario, SECTION5_RUNS, UNIFORM_OBSERVER_RUNS};
-use asv_fixed_time::sweep::Study;
+use asv_fixed_time::studies::Study;
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -62,7 +62,7 @@ enum Command {
         #[arg(required_unless_present = "preset", conflicts_with = "preset")]
         study: Option<PathBuf>,
         /// A preset study by name.
-        #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(asv_fixed_time::sweep::PRESETS))]
+        #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(asv_fixed_time::studies::PRESETS))]
         preset: Option<String>,
         /// Output directory.
         #[arg(long, value_name = "DIR")]
@@ -188,7 +188,7 @@ fn run(cli: Cli) -> Result<()> {
                 )
                 .expect("a valid template"),
             );
-            let rows = asv_fixed_time::sweep::sweep(&study, &out, &|| progress_bar.inc(1))?;
+            let rows = asv_fixed_time::studies::sweep(&study, &out, &|| progress_bar.inc(1))?;
             progress_bar.finish_and_clear();
             let diverged = rows.iter().filter(|r| r.diverged_at.is_some()).count();
             eprintln!(

@@ -25,10 +25,10 @@ const LAYERS: [&[&str]; 11] = [
     // `plot` is a leaf: figures as data and their drawing, nothing of ours.
     &["sim", "plot"],
     &["analysis"],
-    &["growth"],
+    &["decades"],
     &["scenario"],
     // Siblings: the Section 5 report and the studies share no code.
-    &["report", "sweep"],
+    &["report", "studies"],
 ];
 
 /// The layers the core crate holds.
@@ -65,7 +65,7 @@ fn a_planted_super_import_that_climbs_a_layer_fails() {
     scan_file(
         "src",
         Path::new("analysis/bounds.rs"),
-        "use super::super::sweep::Study;\n",
+        "use super::super::studies::Study;\n",
         false,
         &mut scan,
     );
@@ -91,7 +91,7 @@ fn a_planted_super_import_that_climbs_a_layer_fails() {
         &mut scan,
     );
     // A group over several lines hides nothing.
-    let grouped = "use super::super::{\n    control::Ismc,\n    sweep::Study,\n};\n";
+    let grouped = "use super::super::{\n    control::Ismc,\n    studies::Study,\n};\n";
     scan_file(
         "src",
         Path::new("sim/grouped.rs"),
@@ -110,25 +110,25 @@ fn a_planted_super_import_that_climbs_a_layer_fails() {
     // A bare sibling path through the parent's glob, in a circle with an
     // import back: reported as a cycle too.
     scan.children.insert(
-        "src/sweep".into(),
+        "src/studies".into(),
         ["kinds", "run"].map(String::from).into_iter().collect(),
     );
     scan_file(
         "src",
-        Path::new("sweep/run.rs"),
+        Path::new("studies/run.rs"),
         "use super::*;\nfn f(k: &dyn kinds::StudyKind) {}\n",
         false,
         &mut scan,
     );
     scan_file(
         "src",
-        Path::new("sweep/kinds/mod.rs"),
+        Path::new("studies/kinds/mod.rs"),
         "use super::run::Row;\n",
         false,
         &mut scan,
     );
     assert_eq!(
-        cycles(&scan.siblings["src/sweep"]),
+        cycles(&scan.siblings["src/studies"]),
         ["kinds -> run", "run -> kinds"]
     );
     let report_cycles = cycles(&scan.siblings["src/report"]);
@@ -138,9 +138,9 @@ fn a_planted_super_import_that_climbs_a_layer_fails() {
         "{:?}",
         scan.violations
     );
-    assert!(scan.violations[1].contains("analysis (layer 7) uses sweep (layer 10)"));
+    assert!(scan.violations[1].contains("analysis (layer 7) uses studies (layer 10)"));
     assert!(scan.violations[2].contains("names std::"));
-    assert!(scan.violations[3].contains("sim/grouped.rs:1: sim (layer 6) uses sweep (layer 10)"));
+    assert!(scan.violations[3].contains("sim/grouped.rs:1: sim (layer 6) uses studies (layer 10)"));
     assert!(scan.violations[4].contains("names extern crate alloc"));
     assert_eq!(report_cycles, ["a -> b", "b -> a"]);
     // Through an item the module's mod.rs re-exports from a file.
@@ -163,7 +163,7 @@ fn a_planted_super_import_that_climbs_a_layer_fails() {
     // Siblings on one layer cannot use each other: the report and the
     // studies, the plotting leaf and the simulator.
     let mut siblings = Scan::default();
-    let sweep_in_report = "use crate::sweep::Study;\n";
+    let sweep_in_report = "use crate::studies::Study;\n";
     scan_file(
         "src",
         Path::new("report/output.rs"),
@@ -180,7 +180,7 @@ fn a_planted_super_import_that_climbs_a_layer_fails() {
         &mut siblings,
     );
     assert_eq!(siblings.violations.len(), 2, "{:?}", siblings.violations);
-    assert!(siblings.violations[0].contains("report (layer 10) uses sweep (layer 10)"));
+    assert!(siblings.violations[0].contains("report (layer 10) uses studies (layer 10)"));
     assert!(siblings.violations[1].contains("plot (layer 6) uses sim (layer 6)"));
     // Downward and sideways-within-a-module imports pass.
     let mut ok = Scan::default();

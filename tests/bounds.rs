@@ -6,7 +6,7 @@
 use asv_fixed_time::analysis::metrics::measure;
 use asv_fixed_time::bounds::*;
 use asv_fixed_time::control::*;
-use asv_fixed_time::growth::{lemma1_growth, Lemma1Sweep};
+use asv_fixed_time::decades::{lemma1_growth, Lemma1Sweep};
 use asv_fixed_time::scenario::Scenario;
 use asv_fixed_time::sim::{StepSeries, STEP_LEVELS};
 use nalgebra::Vector3;
@@ -38,7 +38,7 @@ fn section5_reaching() -> [ReachingGains; 3] {
 /// Time for the scalar (25) to bring |s| below 1e-10 from s0: the law's
 /// reaching term integrated by the adaptive pair (`studies::measured_reaching_time`).
 fn integrated_reaching_time(g: &ReachingGains, s0: f64) -> f64 {
-    let t = asv_fixed_time::growth::measured_reaching_time(g, s0).unwrap();
+    let t = asv_fixed_time::decades::measured_reaching_time(g, s0).unwrap();
     assert!(t.is_finite(), "s0 = {s0}: not reached within 10 T0");
     t
 }
@@ -144,7 +144,7 @@ fn printed_lemma1_is_not_fixed_time_and_corrected_is() {
         "{}",
         printed.evidence
     );
-    let last = |g: &asv_fixed_time::growth::Growth| g.times.last().unwrap().unwrap();
+    let last = |g: &asv_fixed_time::decades::Growth| g.times.last().unwrap().unwrap();
     assert!(
         last(&printed) > 15.0 && last(&corrected) < t_f,
         "printed {} corrected {}",

@@ -9,7 +9,7 @@ use std::collections::BTreeMap;
 use asv_fixed_time::analysis::metrics::{
     AssumptionCheck, ObserverMetrics, RunMetrics, SettlingTimes,
 };
-use asv_fixed_time::growth::assess;
+use asv_fixed_time::decades::assess;
 use asv_fixed_time::report::{
     fixed_time_claims, judge, Claim, ClaimEvidence, RunBounds, RunSummary, StepHalving, SweepClaim,
 };

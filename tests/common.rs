@@ -270,7 +270,7 @@ pub fn fresh_dir(tag: &str) -> tempfile::TempDir {
 /// advance (the library's loop builds its own).
 pub fn scenario_reference(
     sc: &Scenario,
-    built: &asv_fixed_time::scenario::Built,
+    built: &asv_fixed_time::scenario::ScenarioParts,
 ) -> asv_fixed_time::reference::ReferenceModel<asv_fixed_time::reference::PeriodicThrust> {
     asv_fixed_time::reference::ReferenceModel::new(asv_fixed_time::reference::ReferenceModelSpec {
         model: built.model,
@@ -286,7 +286,7 @@ pub fn scenario_reference(
 /// The built scenario's plant (6)–(7) under its disturbance over `n` RK4
 /// steps of `h` from t with τ held: the tests' own loops' plant.
 pub fn plant_over(
-    built: &asv_fixed_time::scenario::Built,
+    built: &asv_fixed_time::scenario::ScenarioParts,
     tau: &nalgebra::Vector3<f64>,
     t: f64,
     x: nalgebra::SVector<f64, 6>,

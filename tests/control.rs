@@ -355,7 +355,7 @@ fn an_inertia_model_must_be_symmetric_positive_definite() {
     // M⁻¹ from the Cholesky factor against nalgebra's general inverse.
     let m = Vessel::cybership2().mass_matrix();
     let inertia = InertiaModel::new(m).unwrap();
-    let inverse = inertia.mass_inverse::<f64>();
+    let inverse = inertia.mass_matrix_inverse_in::<f64>();
     assert!((inverse * m - nalgebra::Matrix3::identity()).amax() < 1e-14);
     assert!((inverse - m.try_inverse().unwrap()).amax() < 1e-14);
     // Asymmetric: names the upper entry by row-major index (0, 1) → 1.

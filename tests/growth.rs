@@ -6,7 +6,7 @@
 
 use asv_fixed_time::bounds::*;
 use asv_fixed_time::control::*;
-use asv_fixed_time::growth::{observer_growth, Growth, ObserverErrorSweep};
+use asv_fixed_time::decades::{observer_growth, Growth, ObserverErrorSweep};
 use asv_fixed_time::scenario::Scenario;
 use asv_fixed_time::sim::Sensor;
 use nalgebra::Vector3;
@@ -78,7 +78,7 @@ fn the_observer_error_time_grows_with_the_initial_error() {
 /// that drifts from t += h, and a gain of the wrong axis.
 #[test]
 fn the_observer_sweep_fixed_phase_equals_a_plain_loop() {
-    let (h, window) = (1e-4, asv_fixed_time::growth::OBSERVER_SETTLING_WINDOW);
+    let (h, window) = (1e-4, asv_fixed_time::decades::OBSERVER_SETTLING_WINDOW);
     let mut paper = ObserverGains::section_5_2();
     // Unequal gains and γ ≠ 1.5 on the axis used, so a mix-up shows.
     paper.lambda_1[1] = 4.0;
@@ -253,7 +253,7 @@ fn tracking_error(x: &asv_fixed_time::sim::ClosedLoopState) -> f64 {
 /// which test builds keep.)
 #[test]
 fn the_closed_loop_sweep_agrees_with_a_plain_fixed_step_run() {
-    use asv_fixed_time::growth::{closed_loop_growth, ClosedLoopSweep, ErrorKind};
+    use asv_fixed_time::decades::{closed_loop_growth, ClosedLoopSweep, ErrorKind};
     for (name, kind, threshold, step, adaptive_descent, allowed) in [
         (
             "ismc-case1",
@@ -374,7 +374,7 @@ fn the_closed_loop_sweep_agrees_with_a_plain_fixed_step_run() {
 /// loosened (0.2/e → 2/e).
 #[test]
 fn the_error_scaled_step_carries_the_sweep_where_a_fixed_step_diverges() {
-    use asv_fixed_time::growth::{closed_loop_growth, ClosedLoopSweep, ErrorKind};
+    use asv_fixed_time::decades::{closed_loop_growth, ClosedLoopSweep, ErrorKind};
     let sc = Scenario::preset("ftdo-ismc").unwrap();
     let built = sc.build().unwrap();
     let cl = built.closed_loop();

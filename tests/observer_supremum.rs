@@ -5,7 +5,7 @@
 
 use asv_fixed_time::bounds::condition_margin;
 use asv_fixed_time::control::{ObserverGains, ObserverLaw, UniformObserverGains};
-use asv_fixed_time::growth::{
+use asv_fixed_time::decades::{
     observer_settling_time, observer_supremum, ObserverErrorSweep, SupremumGrid,
     OBSERVER_SETTLING_WINDOW,
 };

@@ -202,8 +202,8 @@ fn reproduce_writes_every_file() {
             );
             let w = e.supremum.worst.unwrap();
             let rerun = |step: f64| {
-                asv_fixed_time::growth::observer_settling_time(
-                    &asv_fixed_time::growth::ObserverErrorSweep {
+                asv_fixed_time::decades::observer_settling_time(
+                    &asv_fixed_time::decades::ObserverErrorSweep {
                         observer: asv_fixed_time::control::ObserverLaw::Uniform(
                             uniform.law.uniform_observer().unwrap(),
                         ),

@@ -339,7 +339,7 @@ fn the_laws_and_the_reference_model_are_built_from_the_model_not_the_plant() {
             vessel: *built.plant.params(),
             ..nominal.clone()
         };
-        let tau_of = |sc: &Scenario, b: &asv_fixed_time::scenario::Built| {
+        let tau_of = |sc: &Scenario, b: &asv_fixed_time::scenario::ScenarioParts| {
             let y = Measurement {
                 eta: Vector3::new(1.3, 1.8, 0.9),
                 nu: Vector3::new(0.2, -0.1, 0.05),

@@ -4,7 +4,7 @@
 //! fixed-step runs alike, and the model-error points and step-size twins.
 //! What a study hands on (figure, point runs, joined rows): tests/sweep_rows.rs.
 
-use asv_fixed_time::sweep::{mean_observed_order, rows_csv, run_study, Row, Study, StudyError};
+use asv_fixed_time::studies::{mean_observed_order, rows_csv, run_study, Row, Study, StudyError};
 
 fn small_fixed_time(seed: u64) -> Study {
     Study::from_toml(&format!(
@@ -163,7 +163,7 @@ fn a_bad_study_file_is_refused_with_its_line() {
         "{e}"
     );
     // Every preset parses.
-    for name in asv_fixed_time::sweep::PRESETS {
+    for name in asv_fixed_time::studies::PRESETS {
         assert!(Study::preset(name).is_some(), "{name}");
     }
 }
@@ -183,7 +183,7 @@ pub(crate) fn blank_row(law: &str) -> Row {
         bound_held: None,
         diverged_at: None,
         extra: vec![],
-        integrator: asv_fixed_time::sweep::Integrator::Rk4,
+        integrator: asv_fixed_time::studies::Integrator::Rk4,
         steps: 0,
         rejected_steps: 0,
     }
@@ -222,7 +222,7 @@ fn observed_order_is_the_mean_log2_ratio_of_successive_differences() {
 /// no panic on a law that is not a preset, no negative box.
 #[test]
 fn an_unvalidated_study_is_refused_not_run() {
-    let study = Study::ModelError(asv_fixed_time::sweep::ModelErrorStudy {
+    let study = Study::ModelError(asv_fixed_time::studies::ModelErrorStudy {
         seed: 1,
         runs: 2,
         horizon: 1.0,
@@ -254,7 +254,7 @@ fn adaptive_and_fixed_step_study_runs_agree() {
     .unwrap();
     let rows = run_study(&study, &|| {}).unwrap();
     let row = &rows[0];
-    assert_eq!(row.integrator, asv_fixed_time::sweep::Integrator::Dopri5);
+    assert_eq!(row.integrator, asv_fixed_time::studies::Integrator::Dopri5);
     assert_eq!(row.integrator.name(), "dopri5");
     assert!(row.steps > 0);
     let (r, direction, heading) = (row.inputs[0], row.inputs[1], row.inputs[2]);

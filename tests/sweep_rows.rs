@@ -1,8 +1,8 @@
 //! What a study hands on: its figure (lines apart, unsettled runs marked),
 //! a point run alone equal to the study's row, and the observed order
-//! joined across rows (`sweep::join_rows`).
+//! joined across rows (`studies::join_rows`).
 
-use asv_fixed_time::sweep::{rows_csv, run_study, Row, Study};
+use asv_fixed_time::studies::{rows_csv, run_study, Row, Study};
 
 use crate::sweep::blank_row;
 
@@ -21,7 +21,7 @@ fn study_figures_keep_lines_apart_and_mark_runs_that_never_settle() {
         inputs: vec![rate, limit, limit, limit / 5.0],
         settling: [None, settle, None],
         extra: vec![Some(0.0)],
-        integrator: asv_fixed_time::sweep::Integrator::Sampled,
+        integrator: asv_fixed_time::studies::Integrator::Sampled,
         ..blank_row(law)
     };
     let mut rows = Vec::new();
@@ -39,7 +39,7 @@ fn study_figures_keep_lines_apart_and_mark_runs_that_never_settle() {
     // A third limited case of one law (a limit not in the file): neither
     // dashed nor dotted in the law's colour again.
     rows.push(row("ismc-case1", 25.0, 50.0, Some(4.2)));
-    let figure = asv_fixed_time::sweep::study_figure(&study, &rows);
+    let figure = asv_fixed_time::studies::study_figure(&study, &rows);
     assert_eq!(figure.heading, "Study sampling-and-limits");
     let panel = &figure.panels[0];
     let lines: Vec<_> = panel
@@ -126,7 +126,7 @@ fn study_figures_keep_lines_apart_and_mark_runs_that_never_settle() {
 /// point run with another's inputs or bound, and an order left unjoined.
 #[test]
 fn a_point_run_alone_is_the_studys_row_at_its_index() {
-    use asv_fixed_time::sweep::{join_rows, run_study_point};
+    use asv_fixed_time::studies::{join_rows, run_study_point};
     let fixed = Study::from_toml(
         "study = \"fixed-time\"\nseed = 3\ndecades = [0, 1]\nsamples_per_decade = 1\nhorizon = 10.0\nlaws = [\"fixed-time\", \"exponential\"]\n",
     )
@@ -160,7 +160,7 @@ fn a_point_run_alone_is_the_studys_row_at_its_index() {
 /// cargo-mutants that the runs above missed).
 #[test]
 fn join_rows_pairs_only_successive_levels_of_one_law_with_positive_differences() {
-    use asv_fixed_time::sweep::join_rows;
+    use asv_fixed_time::studies::join_rows;
     let steps = Study::from_toml(
         "study = \"step-size\"\ncoarsest = 0.01\nlevels = 2\nhorizon = 1.0\nlaws = [\"ismc-case1\"]\n",
     )
@@ -288,7 +288,7 @@ fn the_sampling_study_runs_a_delayed_point_with_one_period_of_delay() {
     let study = Study::from_toml(text).unwrap();
     assert_eq!(study.input_names().last(), Some(&"delay_periods"));
     let rows: Vec<Row> = (0..2)
-        .map(|i| asv_fixed_time::sweep::run_study_point(&study, i).unwrap())
+        .map(|i| asv_fixed_time::studies::run_study_point(&study, i).unwrap())
         .collect();
     assert_eq!((rows[0].inputs[4], rows[1].inputs[4]), (0.0, 1.0));
     let sc = asv_fixed_time::scenario::Scenario::preset("ftuo-ismc").unwrap();

@@ -91,7 +91,7 @@ pub struct Panel {
     /// Equal scaling of both axes (planar trajectories).
     pub equal_aspect: bool,
     /// A legend entry under the others, after a black cross: what the
-    /// crosses mean. Drawn only where the panel draws crosses.
+    /// crosses mean. StyledTrace only where the panel draws crosses.
     pub note: Option<String>,
 }
 

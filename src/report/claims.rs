@@ -8,7 +8,7 @@ use super::{Claim, ClaimEvidence, RunSummary, SweepClaim};
 use crate::analysis::verdict::{
     all_below, converged_below, level_key, similar, within, Criteria, Verdict,
 };
-use crate::growth::Growth;
+use crate::decades::Growth;
 use crate::scenario::Preset;
 
 /// When a run tracked to a level: both ‖η_e‖∞ and ‖σ_e‖∞ below it.

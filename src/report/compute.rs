@@ -5,13 +5,13 @@ use std::collections::BTreeMap;
 
 use rayon::prelude::*;
 
-use super::beyond::uniform_observer_study;
 use super::claims::{fixed_time_claims, judge};
 use super::error::ReportError;
 use super::evidence::{certificates_of, fixed_time_evidence};
 use super::experiments::{
     add_step_study, finer_traces, observer_variant, run_at_h_and_half, ReportOptions,
 };
+use super::observer_comparison::uniform_observer_study;
 use super::schema::{
     derivations, CertificateSummary, Integration, RunOutcome, RunSummary, Summary, SUMMARY_SCHEMA,
 };
@@ -100,8 +100,7 @@ fn variants_and_sweeps(
 ///
 /// [`ReportError::NoScenarios`] for an empty `scenarios`,
 /// [`ReportError::Run`] naming the run or the phase that failed (a
-/// parameter outside its domain, a divergence),
-/// [`ReportError::UntaggedEvidence`] for a sweep no claim judges, and
+/// parameter outside its domain, a divergence), and
 /// [`ReportError::Derivations`] if the committed derivation table does not
 /// parse.
 ///

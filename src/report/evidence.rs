@@ -13,7 +13,7 @@ use crate::analysis::certificate::{
 };
 use crate::analysis::metrics::AssumptionCheck;
 use crate::control::{EstimateKind, FixedTimeLaw, Lemma1Form, ObserverLaw};
-use crate::growth::{
+use crate::decades::{
     closed_loop_growth, lemma1_growth, observer_growth, reaching_growth, ClosedLoopSweep,
     ErrorKind, Growth, Lemma1Sweep, ObserverErrorSweep,
 };

@@ -4,7 +4,7 @@
 
 use super::schema::{BeyondThePaper, RunSummary, StepConvergence, Summary};
 use crate::control::UniformCondition;
-use crate::growth::Growth;
+use crate::decades::Growth;
 
 /// A Markdown table cell: `|` escaped.
 fn cell(text: &str) -> String {
@@ -178,8 +178,8 @@ fn supremum_table(b: &BeyondThePaper) -> String {
             "\nWhere the condition holds: its margins (k₂/δ − 1, k₁/(√(k₂ + δ) − √(k₂ − δ)) − 1), and the uniform observer's time to |χ₁| < {threshold} (held {window} s), supremum over {phases} phases φ of ḋ = κ cos(ωt + φ) and over the initial states (χ₀, χ₁) with each of 0, {magnitudes} (of x and −x one: the error system is odd, and −x at φ settles as x at φ + π), at h = {step} s; that run again at h/2, h/4 and at the decade sweeps' step; beside it the largest time of the decade sweep's own starts (φ = 0, χ₀ = 0, χ₁ > 0) in the same grid.\n\n",
             "| section | axis | margin k₂/δ − 1 | margin k₁ | supremum (s) | at φ (rad) | at (χ₀, χ₁) | h/2, h/4, sweep step (s) | φ = 0, χ₀ = 0 only (s) | unsettled |\n|---|---|---|---|---|---|---|---|---|---|\n"
         ),
-        threshold = super::beyond::SWEEP_THRESHOLD,
-        window = crate::growth::OBSERVER_SETTLING_WINDOW,
+        threshold = super::observer_comparison::SWEEP_THRESHOLD,
+        window = crate::decades::OBSERVER_SETTLING_WINDOW,
         phases = first.grid.phases,
         magnitudes = magnitudes.join(", "),
         step = first.step,

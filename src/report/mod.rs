@@ -16,7 +16,6 @@
 //! commands and their files) and `error`. What is measured on a trace is
 //! [`crate::analysis::metrics`].
 
-mod beyond;
 mod claims;
 mod compute;
 mod csv;
@@ -24,6 +23,7 @@ mod error;
 mod evidence;
 mod experiments;
 mod markdown;
+mod observer_comparison;
 mod output;
 mod paper_figures;
 mod schema;

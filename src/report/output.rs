@@ -3,13 +3,13 @@
 
 use std::path::Path;
 
-use super::beyond::convergence_figure;
 use super::compute::{run, Report, Scope};
 use super::csv;
 use super::error::ReportError;
 use super::experiments::ReportOptions;
 use super::markdown::markdown;
-use super::paper_figures::{self, write_paper_figures, Drawn, FIRST};
+use super::observer_comparison::convergence_figure;
+use super::paper_figures::{self, write_paper_figures, StyledTrace, FIRST};
 use super::schema::Summary;
 use crate::plot;
 use crate::scenario::{Scenario, SECTION5_RUNS, UNIFORM_OBSERVER_RUNS};
@@ -111,7 +111,7 @@ pub fn simulate(
     let run = &outcomes[&scenario.name];
     let dir = out.join("figures");
     mkdir(&dir)?;
-    let drawn = |n| Drawn {
+    let drawn = |n| StyledTrace {
         trace: &run.trace,
         name: n,
         color: FIRST,

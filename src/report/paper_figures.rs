@@ -14,7 +14,7 @@ use crate::scenario::Preset;
 use crate::sim::Trace;
 
 /// A run as drawn: its trace, legend name and colour.
-pub(crate) struct Drawn<'a> {
+pub(crate) struct StyledTrace<'a> {
     /// The trace.
     pub trace: &'a Trace,
     /// Legend name.
@@ -60,7 +60,7 @@ fn time_panel(
 }
 
 /// Planar trajectory (x, y) of each run and of the desired trajectory.
-pub(crate) fn planar(number: u8, title: &str, runs: &[Drawn]) -> Figure {
+pub(crate) fn planar(number: u8, title: &str, runs: &[StyledTrace]) -> Figure {
     let mut s: Vec<Series> = runs
         .iter()
         .map(|r| {
@@ -98,7 +98,7 @@ pub(crate) fn planar(number: u8, title: &str, runs: &[Drawn]) -> Figure {
 fn tracking(
     number: u8,
     title: &str,
-    runs: &[Drawn],
+    runs: &[StyledTrace],
     names: [(&str, &str); 3],
     actual: fn(&crate::sim::Sample) -> [f64; 3],
     desired: fn(&crate::sim::Sample) -> [f64; 3],
@@ -136,7 +136,7 @@ fn tracking(
 }
 
 /// Position tracking: x, y, φ against x_d, y_d, φ_d.
-pub(crate) fn position(number: u8, title: &str, runs: &[Drawn]) -> Figure {
+pub(crate) fn position(number: u8, title: &str, runs: &[StyledTrace]) -> Figure {
     tracking(
         number,
         title,
@@ -148,7 +148,7 @@ pub(crate) fn position(number: u8, title: &str, runs: &[Drawn]) -> Figure {
 }
 
 /// Velocity tracking: u, v, r against u_d, v_d, r_d.
-pub(crate) fn velocity(number: u8, title: &str, runs: &[Drawn]) -> Figure {
+pub(crate) fn velocity(number: u8, title: &str, runs: &[StyledTrace]) -> Figure {
     tracking(
         number,
         title,
@@ -162,7 +162,7 @@ pub(crate) fn velocity(number: u8, title: &str, runs: &[Drawn]) -> Figure {
 fn errors(
     number: u8,
     title: &str,
-    runs: &[Drawn],
+    runs: &[StyledTrace],
     names: [(&str, &str); 3],
     bounds: &[(f64, String)],
     x_range: (f64, f64),
@@ -203,7 +203,7 @@ fn errors(
 pub(crate) fn position_errors(
     number: u8,
     title: &str,
-    runs: &[Drawn],
+    runs: &[StyledTrace],
     bounds: &[(f64, String)],
     x_range: (f64, f64),
 ) -> Figure {
@@ -216,7 +216,7 @@ pub(crate) fn position_errors(
 pub(crate) fn velocity_errors(
     number: u8,
     title: &str,
-    runs: &[Drawn],
+    runs: &[StyledTrace],
     bounds: &[(f64, String)],
     x_range: (f64, f64),
 ) -> Figure {
@@ -227,7 +227,7 @@ pub(crate) fn velocity_errors(
 }
 
 /// The control input τ of one run.
-pub(crate) fn input(number: u8, title: &str, run: &Drawn, x_range: (f64, f64)) -> Figure {
+pub(crate) fn input(number: u8, title: &str, run: &StyledTrace, x_range: (f64, f64)) -> Figure {
     let panels = (0..3)
         .map(|i| {
             time_panel(
@@ -256,7 +256,7 @@ pub(crate) fn input(number: u8, title: &str, run: &Drawn, x_range: (f64, f64)) -
 pub(crate) fn estimate(
     number: u8,
     title: &str,
-    run: &Drawn,
+    run: &StyledTrace,
     symbol: &str,
     bounds: &[(f64, String)],
 ) -> Figure {
@@ -313,8 +313,8 @@ pub(crate) fn write_paper_figures(
         get(Preset::FtdoIsmc.name())?,
         get(Preset::FtuoIsmc.name())?,
     );
-    fn dr<'a>(r: &'a RunOutcome, name: &'a str, color: Rgb) -> Drawn<'a> {
-        Drawn {
+    fn dr<'a>(r: &'a RunOutcome, name: &'a str, color: Rgb) -> StyledTrace<'a> {
+        StyledTrace {
             trace: &r.trace,
             name,
             color,

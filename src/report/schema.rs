@@ -10,7 +10,7 @@ use crate::analysis::certificate::{SettlingCertificate, CERTIFICATE_DIRECTIONS};
 use crate::analysis::metrics::RunMetrics;
 use crate::analysis::verdict::{Criteria, Verdict};
 use crate::control::UniformCondition;
-use crate::growth::{Growth, ObserverSupremum, SupremumGrid};
+use crate::decades::{Growth, ObserverSupremum, SupremumGrid};
 use crate::scenario::{Law, Scenario};
 use crate::sim::{SimConfig, StepSeries, Trace};
 

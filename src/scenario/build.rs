@@ -15,7 +15,7 @@ use super::*;
 
 impl Scenario {
     /// Builds plant, controller, disturbance and reference thrust.
-    pub fn build(&self) -> Result<Built, ParameterError> {
+    pub fn build(&self) -> Result<ScenarioParts, ParameterError> {
         let model = Vessel::new(self.vessel).map_err(|e| prefix("vessel", e))?;
         let plant = match &self.plant {
             None => model,
@@ -68,7 +68,7 @@ impl Scenario {
                 ));
             }
         }
-        Ok(Built {
+        Ok(ScenarioParts {
             actuator: self.actuator,
             noise: self.noise,
             plant,
@@ -81,7 +81,7 @@ impl Scenario {
 }
 
 /// The parts of a scenario, ready to simulate.
-pub struct Built {
+pub struct ScenarioParts {
     /// The plant the simulator integrates.
     pub plant: Vessel,
     /// The nominal model: the laws' knowledge and the reference model (13)–(14).
@@ -98,7 +98,7 @@ pub struct Built {
     pub thrust: PeriodicThrust,
 }
 
-impl Built {
+impl ScenarioParts {
     /// The closed loop of these parts.
     pub fn closed_loop(&self) -> ClosedLoop<'_> {
         ClosedLoop {

@@ -17,7 +17,7 @@ mod law;
 mod plant;
 mod presets;
 
-pub use build::Built;
+pub use build::ScenarioParts;
 pub use law::{Law, LawSpec, LawTableError, TableProblem};
 pub use plant::{PlantSpec, VesselOverrides};
 pub use presets::Preset;

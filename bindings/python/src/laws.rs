@@ -343,7 +343,7 @@ impl PyInertiaModel {
 
     /// M, shape (3, 3).
     fn mass<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
-        array2(py, &self.inner.mass::<f64>())
+        array2(py, &self.inner.mass_matrix_in::<f64>())
     }
 
     /// ``InertiaModel.of(Vessel(…))`` or ``InertiaModel([[…], […], […]])``:
@@ -369,7 +369,10 @@ impl PyInertiaModel {
     }
 
     fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {
-        let (m, n) = (self.inner.mass::<f64>(), self.inner.mass_inverse::<f64>());
+        let (m, n) = (
+            self.inner.mass_matrix_in::<f64>(),
+            self.inner.mass_matrix_inverse_in::<f64>(),
+        );
         let entries: Vec<f64> = m.iter().chain(n.iter()).map(|x| x + 0.0).collect();
         PyTuple::new(py, entries)?.hash()
     }

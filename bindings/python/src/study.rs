@@ -12,7 +12,7 @@ use pyo3::types::{PyDict, PyList};
 use asv_fixed_time::bounds::{observer_time_bounds, reaching_time_bound as t0_of_27};
 use asv_fixed_time::certificate::standard_lemma1_certificate as certificate;
 use asv_fixed_time::control::FixedTimeLaw;
-use asv_fixed_time::sweep::{
+use asv_fixed_time::studies::{
     join_rows, rows_csv, run_study, run_study_point, Integrator, Row, Study, StudyError, PRESETS,
 };
 

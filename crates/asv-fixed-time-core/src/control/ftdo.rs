@@ -140,7 +140,7 @@ impl FtdoIsmc {
     ) -> Vector3<T> {
         let (e, b) = self.law.bracket(y, yd, z);
         thrust_from_bracket(
-            &self.law.model().mass_matrix_as(),
+            &self.law.model().mass_matrix_in(),
             &e.rotation,
             &(b - d_hat),
         )
@@ -212,7 +212,7 @@ impl<T: RealField + Copy> Controller<T> for FtdoIsmc {
     ) -> (Vector3<T>, ObserverLawState<T>) {
         let k = self.law.terms(y, yd, &xc.z);
         let tau = limit(thrust_from_bracket(
-            &self.law.model().mass_matrix_as(),
+            &self.law.model().mass_matrix_in(),
             &k.errors.rotation,
             &(k.bracket - xc.estimate),
         ));

@@ -84,12 +84,12 @@ impl InertiaModel {
         }
     }
     /// M of eq. (10) in the scalar `T`.
-    pub fn mass<T: RealField + Copy>(&self) -> Matrix3<T> {
-        self.mass.map(crate::scalar::cst)
+    pub fn mass_matrix_in<T: RealField + Copy>(&self) -> Matrix3<T> {
+        self.mass.map(crate::scalar::constant)
     }
     /// M⁻¹ of eq. (10) in the scalar `T`.
-    pub fn mass_inverse<T: RealField + Copy>(&self) -> Matrix3<T> {
-        self.mass_inverse.map(crate::scalar::cst)
+    pub fn mass_matrix_inverse_in<T: RealField + Copy>(&self) -> Matrix3<T> {
+        self.mass_inverse.map(crate::scalar::constant)
     }
 }
 
@@ -147,7 +147,7 @@ impl Ftuo {
         e_state: &Vector3<T>,
         phi_hat: &Vector3<T>,
     ) -> (Vector3<T>, Vector3<T>) {
-        let m_inv = self.inertia.mass_inverse::<T>();
+        let m_inv = self.inertia.mass_matrix_inverse_in::<T>();
         let e0 = e.sigma_e - e_state;
         let theta_d = yd.theta();
         let e_dot = e.rotation * (m_inv * tau) - e.rotation_d * (m_inv * yd.thrust()) - theta_d
@@ -254,7 +254,7 @@ impl FtuoIsmc {
         phi_hat: &Vector3<T>,
     ) -> (TrackingErrors<T>, Vector3<T>, Vector3<T>) {
         let e = TrackingErrors::new(y, yd);
-        let m_inv = self.inertia.mass_inverse::<T>();
+        let m_inv = self.inertia.mass_matrix_inverse_in::<T>();
         let theta_d = yd.theta();
         let known = e.rotation_d * (m_inv * yd.thrust()) + theta_d - skew_product(&e.sigma);
         let u_n = self.fixed_time.output(&e.eta_e, &e.sigma_e);
@@ -277,7 +277,7 @@ impl FtuoIsmc {
         phi_hat: &Vector3<T>,
     ) -> Vector3<T> {
         let (e, b) = self.bracket(y, yd, z, phi_hat);
-        thrust_from_bracket(&self.inertia.mass(), &e.rotation, &b)
+        thrust_from_bracket(&self.inertia.mass_matrix_in(), &e.rotation, &b)
     }
 
     /// Explicit ∂τ/∂(η_e, σ_e) of the completed (39), z and Φ̂ fixed:
@@ -342,7 +342,11 @@ impl<T: RealField + Copy> Controller<T> for FtuoIsmc {
         limit: &mut dyn FnMut(Vector3<T>) -> Vector3<T>,
     ) -> (Vector3<T>, ObserverLawState<T>) {
         let (e, u_n, b) = self.terms(y, yd, &xc.z, &xc.estimate);
-        let tau = limit(thrust_from_bracket(&self.inertia.mass(), &e.rotation, &b));
+        let tau = limit(thrust_from_bracket(
+            &self.inertia.mass_matrix_in(),
+            &e.rotation,
+            &b,
+        ));
         let (observer, estimate) =
             self.observer
                 .derivative_from(&e, yd, &tau, &xc.observer, &xc.estimate);

@@ -126,7 +126,7 @@ impl Ismc {
         z: &Vector3<T>,
     ) -> Vector3<T> {
         let (e, b) = self.bracket(y, yd, z);
-        thrust_from_bracket(&self.model.mass_matrix_as(), &e.rotation, &b)
+        thrust_from_bracket(&self.model.mass_matrix_in(), &e.rotation, &b)
     }
 
     /// Explicit ∂b/∂(η_e, σ_e) of the bracket of (24), desired state fixed:
@@ -196,7 +196,7 @@ impl<T: RealField + Copy> Controller<T> for Ismc {
     ) -> (Vector3<T>, Vector3<T>) {
         let k = self.terms(y, yd, z);
         let tau = limit(thrust_from_bracket(
-            &self.model.mass_matrix_as(),
+            &self.model.mass_matrix_in(),
             &k.errors.rotation,
             &k.bracket,
         ));

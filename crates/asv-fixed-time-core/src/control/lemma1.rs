@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{require_open_interval, require_positive, ParameterError};
 use crate::scalar::math;
-use crate::scalar::{cst, signed_powers, signed_powers_summing_to_two};
+use crate::scalar::{constant, signed_powers, signed_powers_summing_to_two};
 
 /// Which form of eq. (2) to evaluate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -195,18 +195,18 @@ impl FixedTimeLaw {
         let (p1, p1b, p2, p2b, k1b) = self.third_terms();
         let [k1, k1p, k1b, k2, k2p, k2pp] = self.kept_gains(k1b);
         if self.terms == Lemma1Terms::Exponential {
-            return cst::<T>(k1p) * x1 + cst::<T>(k2p) * x2;
+            return constant::<T>(k1p) * x1 + constant::<T>(k2p) * x2;
         }
         // The two powers of x₁ share one ln|x₁| (and, ϱ₁ + ϱ₁' = 2 in the
         // corrected (3), one exp), those of x₂ one ln|x₂|.
         let [x1_p1, x1_p1b] = signed_powers_summing_to_two(x1, [p1, p1b]);
         let [x2_p2, x2_p2b] = signed_powers(x2, [p2, p2b]);
-        cst::<T>(k1) * x1_p1
-            + cst::<T>(k1p) * x1
-            + cst::<T>(k1b) * x1_p1b
-            + cst::<T>(k2) * x2_p2
-            + cst::<T>(k2p) * x2
-            + cst::<T>(k2pp) * x2_p2b
+        constant::<T>(k1) * x1_p1
+            + constant::<T>(k1p) * x1
+            + constant::<T>(k1b) * x1_p1b
+            + constant::<T>(k2) * x2_p2
+            + constant::<T>(k2p) * x2
+            + constant::<T>(k2pp) * x2_p2b
     }
 
     /// u_n(η_e, σ_e) of eq. (23), componentwise.

@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{require_finite, require_positive, Field, ParameterError, Requirement};
 use crate::scalar::math;
-use crate::scalar::{cst, sign, signed_powers};
+use crate::scalar::{constant, sign, signed_powers};
 
 /// Observer gains of (29) and (37), one per axis.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -269,12 +269,14 @@ impl ObserverLaw {
             ObserverLaw::Paper(g) => {
                 // ⌈x⌋^½ as √|x| sign(x); ⌈x⌋^γ from ln|x|.
                 let [root, power] = signed_powers(x, [0.5, g.gamma[i]]);
-                cst::<T>(g.lambda_1[i]) * root + cst::<T>(g.lambda_2[i]) * power
+                constant::<T>(g.lambda_1[i]) * root + constant::<T>(g.lambda_2[i]) * power
             }
             ObserverLaw::Uniform(g) => {
                 // k₁(μ₁⌈x⌋^(1/2) + μ₂⌈x⌋^(3/2)) = k₁⌈x⌋^(1/2)(μ₁ + μ₂|x|).
                 let [root] = signed_powers(x, [0.5]);
-                cst::<T>(g.k_1[i]) * root * (cst::<T>(g.mu_1[i]) + cst::<T>(g.mu_2[i]) * x.abs())
+                constant::<T>(g.k_1[i])
+                    * root
+                    * (constant::<T>(g.mu_1[i]) + constant::<T>(g.mu_2[i]) * x.abs())
             }
         }
     }
@@ -283,13 +285,13 @@ impl ObserverLaw {
     #[inline]
     pub fn estimate_rate_axis<T: RealField + Copy>(&self, i: usize, x: T) -> T {
         match self {
-            ObserverLaw::Paper(g) => cst::<T>(g.beta[i]) * sign(x),
+            ObserverLaw::Paper(g) => constant::<T>(g.beta[i]) * sign(x),
             ObserverLaw::Uniform(g) => {
-                let (m1, m2) = (cst::<T>(g.mu_1[i]), cst::<T>(g.mu_2[i]));
-                let half: T = cst(0.5);
-                let three_halves: T = cst(1.5);
-                let two: T = cst(2.0);
-                cst::<T>(g.k_2[i])
+                let (m1, m2) = (constant::<T>(g.mu_1[i]), constant::<T>(g.mu_2[i]));
+                let half: T = constant(0.5);
+                let three_halves: T = constant(1.5);
+                let two: T = constant(2.0);
+                constant::<T>(g.k_2[i])
                     * (half * m1 * m1 * sign(x)
                         + two * m1 * m2 * x
                         + three_halves * m2 * m2 * x * x.abs())

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{require_open_interval, require_positive, ParameterError};
 use crate::scalar::math;
-use crate::scalar::{cst, signed_powers};
+use crate::scalar::{constant, signed_powers};
 
 /// Integral sliding surface s = σ_e + z, z = ∫u_n dt, eq. (22).
 pub fn sliding_surface<T: RealField + Copy>(sigma_e: &Vector3<T>, z: &Vector3<T>) -> Vector3<T> {
@@ -62,7 +62,7 @@ impl ReachingLaw {
         // ⌈sᵢ⌋^α and ⌈sᵢ⌋^β share one ln|sᵢ| (none when β = 2).
         s.map(|si| {
             let [s_alpha, s_beta] = signed_powers(si, [g.alpha, g.beta]);
-            s_alpha * cst::<T>(g.xi_1) + s_beta * cst::<T>(g.xi_2)
+            s_alpha * constant::<T>(g.xi_1) + s_beta * constant::<T>(g.xi_2)
         })
     }
 

@@ -10,7 +10,7 @@ use nalgebra::{RealField, Vector3};
 /// Converts an `f64` parameter into the generic scalar `T` (exact for `f64`,
 /// a constant with zero derivative for dual numbers).
 #[inline]
-pub fn cst<T: RealField + Copy>(x: f64) -> T {
+pub fn constant<T: RealField + Copy>(x: f64) -> T {
     nalgebra::convert(x)
 }
 
@@ -59,7 +59,7 @@ pub fn signed_powers<T: RealField + Copy, const N: usize>(x: T, exponents: [f64;
         } else if a == 2.0 {
             abs * abs
         } else {
-            math::exp(cst::<T>(a) * ln)
+            math::exp(constant::<T>(a) * ln)
         };
         magnitude * sign
     })
@@ -88,7 +88,7 @@ pub fn signed_powers_summing_to_two<T: RealField + Copy>(x: T, [a, b]: [f64; 2])
     // (valgrind, examples/closed_loop_steps.rs), the comparisons 40.
     #[allow(clippy::manual_range_contains)]
     let complementary = (b - (2.0 - a)).abs() <= f64::EPSILON && a <= 1.0 && a >= 0.0;
-    if !(complementary && abs >= cst::<T>(1e-8) && abs <= cst::<T>(1e8)) {
+    if !(complementary && abs >= constant::<T>(1e-8) && abs <= constant::<T>(1e8)) {
         return signed_powers(x, [a, b]);
     }
     let [first] = signed_powers(x, [a]);

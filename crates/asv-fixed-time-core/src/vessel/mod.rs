@@ -19,7 +19,7 @@ use nalgebra::{Matrix3, Matrix6, RealField, Vector3};
 
 use crate::error::ParameterError;
 use crate::geometry::{rotation, rotation_derivative, skew};
-use crate::scalar::cst;
+use crate::scalar::constant;
 
 /// A validated vessel: its parameters, and M, M⁻¹ of eq. (10) computed once.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,13 +80,13 @@ impl Vessel {
     }
 
     /// M of eq. (10) in the scalar `T`.
-    pub fn mass_matrix_as<T: RealField + Copy>(&self) -> Matrix3<T> {
-        self.mass.map(cst)
+    pub fn mass_matrix_in<T: RealField + Copy>(&self) -> Matrix3<T> {
+        self.mass.map(constant)
     }
 
     /// M⁻¹ of eq. (10) in the scalar `T`.
     pub fn mass_matrix_inverse_as<T: RealField + Copy>(&self) -> Matrix3<T> {
-        self.mass_inverse.map(cst)
+        self.mass_inverse.map(constant)
     }
 
     /// Coriolis and centripetal matrix C(ν) of eq. (11), with the corrected
@@ -98,7 +98,7 @@ impl Vessel {
     }
 
     fn coriolis_entries<T: RealField + Copy>(&self, nu: &Vector3<T>) -> (T, T) {
-        let m = self.mass_matrix_as::<T>();
+        let m = self.mass_matrix_in::<T>();
         let c13 = -(m[(1, 1)] * nu[1]) - m[(1, 2)] * nu[2];
         let c23 = m[(0, 0)] * nu[0];
         (c13, c23)
@@ -110,11 +110,21 @@ impl Vessel {
         let p = &self.params;
         let (u, v, r) = (nu[0], nu[1], nu[2]);
         let (au, av, ar) = (u.abs(), v.abs(), r.abs());
-        let d11 = -cst::<T>(p.x_u) - cst::<T>(p.x_abs_u_u) * au - cst::<T>(p.x_uuu) * u * u;
-        let d22 = -cst::<T>(p.y_v) - cst::<T>(p.y_abs_v_v) * av - cst::<T>(p.y_abs_r_v) * ar;
-        let d23 = -cst::<T>(p.y_r) - cst::<T>(p.y_abs_v_r) * av - cst::<T>(p.y_abs_r_r) * ar;
-        let d32 = -cst::<T>(p.n_v) - cst::<T>(p.n_abs_v_v) * av - cst::<T>(p.n_abs_r_v) * ar;
-        let d33 = -cst::<T>(p.n_r) - cst::<T>(p.n_abs_v_r) * av - cst::<T>(p.n_abs_r_r) * ar;
+        let d11 = -constant::<T>(p.x_u)
+            - constant::<T>(p.x_abs_u_u) * au
+            - constant::<T>(p.x_uuu) * u * u;
+        let d22 = -constant::<T>(p.y_v)
+            - constant::<T>(p.y_abs_v_v) * av
+            - constant::<T>(p.y_abs_r_v) * ar;
+        let d23 = -constant::<T>(p.y_r)
+            - constant::<T>(p.y_abs_v_r) * av
+            - constant::<T>(p.y_abs_r_r) * ar;
+        let d32 = -constant::<T>(p.n_v)
+            - constant::<T>(p.n_abs_v_v) * av
+            - constant::<T>(p.n_abs_r_v) * ar;
+        let d33 = -constant::<T>(p.n_r)
+            - constant::<T>(p.n_abs_v_r) * av
+            - constant::<T>(p.n_abs_r_r) * ar;
         let o = T::zero();
         Matrix3::new(d11, o, o, o, d22, d23, o, d32, d33)
     }
@@ -153,14 +163,14 @@ impl Vessel {
     /// (11)–(12) with d|x|/dx = sign(x) (valid away from u, v, r = 0).
     pub fn hydrodynamic_force_jacobian<T: RealField + Copy>(&self, nu: &Vector3<T>) -> Matrix3<T> {
         let p = &self.params;
-        let m = self.mass_matrix_as::<T>();
+        let m = self.mass_matrix_in::<T>();
         let (m11, m22, m23) = (m[(0, 0)], m[(1, 1)], m[(1, 2)]);
         let (u, v, r) = (nu[0], nu[1], nu[2]);
         let (au, av, ar) = (u.abs(), v.abs(), r.abs());
         let (sv, sr) = (v.signum(), r.signum());
-        let two = cst::<T>(2.0);
-        let three = cst::<T>(3.0);
-        let k = |x: f64| cst::<T>(x);
+        let two = constant::<T>(2.0);
+        let three = constant::<T>(3.0);
+        let k = |x: f64| constant::<T>(x);
         // C(ν)ν = [c13 r, c23 r, −c13 u − c23 v].
         let coriolis = Matrix3::new(
             T::zero(),
@@ -270,7 +280,7 @@ impl Vessel {
 
     /// Kinetic energy ½ νᵀ M ν (M symmetric, eq. (10)).
     pub fn kinetic_energy<T: RealField + Copy>(&self, nu: &Vector3<T>) -> T {
-        nu.dot(&(self.mass_matrix_as::<T>() * nu)) * cst(0.5)
+        nu.dot(&(self.mass_matrix_in::<T>() * nu)) * constant(0.5)
     }
 }
 

@@ -10,7 +10,7 @@ use crate::error::ParameterError;
 use crate::scalar::math;
 use crate::scenario::{Preset, Scenario};
 
-use super::super::points::{How, Point};
+use super::super::points::{Point, RunMode};
 use super::super::row::{step_for, Row};
 use super::super::spec::{rule, terms_name};
 use super::{law_line, FigurePoint, StudyKind};
@@ -94,7 +94,7 @@ impl StudyKind for FixedTimeStudy {
                         scenario: sc.clone(),
                         horizon: self.horizon,
                         scale: r,
-                        how: How::Continuous,
+                        mode: RunMode::Continuous,
                     });
                 }
             }

@@ -23,7 +23,7 @@ use super::row::Row;
 use super::Study;
 
 /// Where one row lands in its study's figure.
-pub(in crate::sweep) struct FigurePoint {
+pub(in crate::studies) struct FigurePoint {
     /// The line it belongs to (its legend label).
     pub key: String,
     /// Which case of the law the line is: 0 the law alone (solid), 1, 2, …
@@ -38,7 +38,7 @@ pub(in crate::sweep) struct FigurePoint {
 /// What a kind of study is made of. Every method reads only the kind's own
 /// fields; the checks every study shares (the horizon, the step budget) are
 /// [`Study::validate`]'s.
-pub(in crate::sweep) trait StudyKind: Sync {
+pub(in crate::studies) trait StudyKind: Sync {
     /// The `study` tag of its file.
     fn name(&self) -> &'static str;
     /// Its own fields checked against their domains, naming the field.
@@ -71,7 +71,7 @@ pub(in crate::sweep) trait StudyKind: Sync {
 
 impl Study {
     /// The study's kind: the one match over the variants.
-    pub(in crate::sweep) fn kind(&self) -> &dyn StudyKind {
+    pub(in crate::studies) fn kind(&self) -> &dyn StudyKind {
         match self {
             Study::FixedTime(s) => s,
             Study::InitialConditions(s) => s,

@@ -15,13 +15,13 @@
 //! a study are drawn from a ChaCha8 stream seeded by the file, in order,
 //! before any run; the runs go in parallel (rayon) and are collected in
 //! order, so the CSV is the same for a seed whatever the thread count (the
-//! test `sweep::same_seed_same_csv_on_one_and_two_threads` pins it).
+//! test `studies::same_seed_same_csv_on_one_and_two_threads` pins it).
 //!
 //! A continuous-time run is the fixed-step RK4 closed loop of [`crate::sim`]
 //! at h = 0.01/⌈0.01/min(h₀, 0.2/r)⌉ for an initial error of size r (h₀ the
 //! preset's 1 ms): the stiffness of the ϱ' terms grows with the error and
 //! RK4 at 1 ms leaves its stability region from r ≈ 1e2 on (measured in
-//! [`crate::growth::closed_loop_growth`]). A sampled run is
+//! [`crate::decades::closed_loop_growth`]). A sampled run is
 //! [`crate::sim::run_sampled`] (plant RK4 at ≤ 1 ms inside each period).
 
 mod csv;
@@ -37,7 +37,7 @@ pub use figure::study_figure;
 pub use kinds::{
     FixedTimeStudy, InitialConditionsStudy, ModelErrorStudy, SamplingAndLimitsStudy, StepSizeStudy,
 };
-pub use points::{How, Point};
+pub use points::{Point, RunMode};
 pub use row::{Integrator, Row};
 pub use run::{join_rows, mean_observed_order, run_study, run_study_point};
 

@@ -5,7 +5,7 @@
 //! observer's convergence condition checked on each axis against the rate
 //! bound of its perturbation, and the two observers' error dynamics swept
 //! over decades of initial estimation error with the same verdict as the
-//! paper's claims ([`crate::growth::assess`]).
+//! paper's claims ([`crate::decades::assess`]).
 
 use std::collections::BTreeMap;
 
@@ -18,7 +18,7 @@ use super::schema::{
 use crate::analysis::bounds::condition_margin;
 use crate::analysis::verdict::Verdict;
 use crate::control::{EstimateKind, ObserverLaw, UniformCondition};
-use crate::growth::{
+use crate::decades::{
     observer_growth, observer_settling_time, observer_supremum, Growth, ObserverErrorSweep,
     SupremumGrid,
 };

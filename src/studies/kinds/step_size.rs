@@ -8,7 +8,7 @@ use crate::error::{ParameterError, Requirement};
 use crate::scalar::math;
 use crate::scenario::{Preset, Scenario};
 
-use super::super::points::{How, Point};
+use super::super::points::{Point, RunMode};
 use super::super::row::Row;
 use super::super::spec::{check_runs_and_laws, rule};
 use super::{law_line, FigurePoint, StudyKind};
@@ -78,7 +78,7 @@ impl StudyKind for StepSizeStudy {
                     scenario: sc.clone(),
                     horizon: self.horizon,
                     scale: 1.0,
-                    how: How::StepHalving { step },
+                    mode: RunMode::StepHalving { step },
                 });
             }
         }

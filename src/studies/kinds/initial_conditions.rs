@@ -9,7 +9,7 @@ use crate::control::Lemma1Terms;
 use crate::error::ParameterError;
 use crate::scenario::{Preset, Scenario};
 
-use super::super::points::{How, Point};
+use super::super::points::{Point, RunMode};
 use super::super::row::{step_for, Row};
 use super::super::spec::{check_runs_and_laws, rule};
 use super::{law_line, FigurePoint, StudyKind};
@@ -111,7 +111,7 @@ impl StudyKind for InitialConditionsStudy {
                     scenario: sc,
                     horizon: self.horizon,
                     scale,
-                    how: How::Continuous,
+                    mode: RunMode::Continuous,
                 });
             }
         }

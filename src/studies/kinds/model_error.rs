@@ -11,7 +11,7 @@ use crate::error::ParameterError;
 use crate::scenario::{PlantSpec, Preset, Scenario};
 use crate::sim::{settling_time, Trace};
 
-use super::super::points::{How, Point};
+use super::super::points::{Point, RunMode};
 use super::super::row::Row;
 use super::super::spec::{check_runs_and_laws, rule};
 use super::{law_line, FigurePoint, StudyKind};
@@ -80,7 +80,7 @@ impl StudyKind for ModelErrorStudy {
                     scenario: sc,
                     horizon: self.horizon,
                     scale: 1.0,
-                    how: How::Continuous,
+                    mode: RunMode::Continuous,
                 });
             }
         }

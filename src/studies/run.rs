@@ -58,11 +58,11 @@ pub(super) fn run_point(
 ) -> Result<Row, SimulationError> {
     let extras = kind.extra_names().len();
     let built = p.scenario.build()?;
-    if let How::Sampled {
+    if let RunMode::Sampled {
         rate,
         limit,
         delayed,
-    } = p.how
+    } = p.mode
     {
         let limits = limit
             .map(crate::control::ActuatorLimits::magnitude)
@@ -119,8 +119,8 @@ pub(super) fn run_point(
         actuator: built.actuator.as_ref(),
         noise: None,
     };
-    let step = match p.how {
-        How::StepHalving { step } => step,
+    let step = match p.mode {
+        RunMode::StepHalving { step } => step,
         _ => step_for(p.scenario.sim.step, p.scale),
     };
     let config = SimConfig {
@@ -136,7 +136,7 @@ pub(super) fn run_point(
     // wastes nearly every step after it. Where its step control collapses
     // (the budget: near the origin the fractional powers are not smooth),
     // the fixed step after all; the row says which ran.
-    if matches!(p.how, How::Continuous)
+    if matches!(p.mode, RunMode::Continuous)
         && step < p.scenario.sim.step
         && controller.observer().is_none()
     {
@@ -156,7 +156,7 @@ pub(super) fn run_point(
     };
     let beta = controller.observer().map(|o| o.law().switching_gain());
     let metrics = fill_from_trace(&mut row, &trace, beta);
-    if matches!(p.how, How::Continuous) {
+    if matches!(p.mode, RunMode::Continuous) {
         for (slot, value) in row
             .extra
             .iter_mut()
@@ -165,7 +165,7 @@ pub(super) fn run_point(
             *slot = value;
         }
     }
-    if let How::StepHalving { step } = p.how {
+    if let RunMode::StepHalving { step } = p.mode {
         // The same run at h/2: max over the common 10 ms records of the
         // plant state's difference (a diverged twin leaves it empty).
         let half = SimConfig {
@@ -280,7 +280,7 @@ pub(super) fn bounds_of(points: &[Point]) -> Result<Vec<Option<f64>>, StudyError
                 && sc.plant.is_none()
                 && sc.actuator.is_none()
                 && p.terms == Lemma1Terms::FixedTime
-                && !matches!(p.how, How::Sampled { .. });
+                && !matches!(p.mode, RunMode::Sampled { .. });
             if !theorem1 {
                 return Ok(None);
             }
@@ -349,7 +349,7 @@ pub fn run_study(study: &Study, progress: &(dyn Fn() + Sync)) -> Result<Vec<Row>
 /// --release -- sweep --preset step-size`).
 ///
 /// ```
-/// use asv_fixed_time::sweep::{run_study_point, Study, StudyError};
+/// use asv_fixed_time::studies::{run_study_point, Study, StudyError};
 ///
 /// let study = Study::preset("step-size").unwrap();
 /// let row = run_study_point(&study, 0).unwrap();

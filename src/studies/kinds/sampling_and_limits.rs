@@ -10,7 +10,7 @@ use crate::error::{Field, ParameterError};
 use crate::scalar::math;
 use crate::scenario::{Preset, Scenario};
 
-use super::super::points::{How, Point};
+use super::super::points::{Point, RunMode};
 use super::super::row::Row;
 use super::super::spec::{check_runs_and_laws, rule};
 use super::{FigurePoint, StudyKind};
@@ -120,7 +120,7 @@ impl StudyKind for SamplingAndLimitsStudy {
                             scenario: sc.clone(),
                             horizon: self.horizon,
                             scale: 1.0,
-                            how: How::Sampled {
+                            mode: RunMode::Sampled {
                                 rate,
                                 limit,
                                 delayed: delay == 1,

@@ -36,13 +36,13 @@ pub struct Point {
     /// Size of the initial error, for the step rule.
     pub scale: f64,
     /// How the point is run.
-    pub how: How,
+    pub mode: RunMode,
 }
 
 /// How a point is run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
-pub enum How {
+pub enum RunMode {
     /// The continuous-time closed loop at the step rule's h.
     Continuous,
     /// Sampled at `rate` Hz, τ limited per axis if `limit` is given.
