@@ -50,6 +50,7 @@
 //! code follows the reading in `docs/errata.md` of this repository, and each such
 //! place cites its entry (`errata E1` … `E17` for misprints, `R1` … `R7` for readings).
 #![warn(missing_docs)]
+#![warn(clippy::missing_errors_doc)]
 
 // The embeddable core (no_std, no allocation), at today's paths.
 pub use asv_fixed_time_core::{

@@ -186,6 +186,12 @@ impl core::fmt::Display for ObserverBoundUndefined {
 /// ε free). Source: the formula as printed after (30), from refs. \[36\], \[37\].
 /// The printed "1/m(1/M − h(λ₁)/λ₁)" is read as 1/(m·(1/M − h(λ₁)/λ₁)); the
 /// typesetting leaves this open (errata E9).
+///
+/// # Errors
+///
+/// [`ObserverBoundUndefined::GammaNotAboveOne`] if γ ≤ 1,
+/// [`ObserverBoundUndefined::GainNotAboveRateBound`] if β ≤ κ, and
+/// [`ObserverBoundUndefined::NonPositiveFactor`] if 1/M − h(λ₁)/λ₁ ≤ 0.
 pub fn observer_time_bound(
     lambda_1: f64,
     lambda_2: f64,

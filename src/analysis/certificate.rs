@@ -28,6 +28,11 @@ pub const CERTIFICATE_DIRECTIONS: usize = 24;
 /// Settling time of the Lemma 1 double integrator (1)–(2) from x(0) = `x0`
 /// to |x|∞ < `threshold` (adaptive pair; see [`lemma1_settling_certificate`]
 /// for the early stop).
+///
+/// # Errors
+///
+/// As [`integrate_adaptive_until`]: a step budget exceeded or a diverged
+/// run. A run that has not settled by `horizon` is `Ok(None)`, not an error.
 pub fn lemma1_settling_time(
     law: &FixedTimeLaw,
     x0: Vector2<f64>,
@@ -95,6 +100,11 @@ pub struct SettlingCertificate {
 /// decades and adds the geometric tail Δ·q/(1−q) of the last increment Δ; it is
 /// a numerical certificate, not a proof, and says so. An integration that
 /// exceeds its step budget is an error, not an infinite bound.
+///
+/// # Errors
+///
+/// As [`lemma1_settling_time`], for the first run of the grid that fails; a
+/// run that does not settle gives an infinite bound, not an error.
 pub fn lemma1_settling_certificate(
     law: &FixedTimeLaw,
     directions: usize,
@@ -165,8 +175,8 @@ pub fn lemma1_settling_certificate(
 ///
 /// # Errors
 ///
-/// As [`lemma1_settling_certificate`]: a run that does not settle within the
-/// horizon, or an integration failure.
+/// As [`lemma1_settling_certificate`]: a run of the grid that exceeds its
+/// step budget or diverges (one that does not settle gives an infinite bound).
 pub fn standard_lemma1_certificate(
     law: &FixedTimeLaw,
 ) -> Result<SettlingCertificate, SimulationError> {

@@ -69,6 +69,12 @@ pub struct ClosedLoopSweep {
 /// below the threshold over `sweep`, for the closed loop `cl` of the run
 /// `name` from `initial`: the fixed-time claims of Theorems 1–3 (a time
 /// bounded whatever the initial error), tested over decades of it.
+///
+/// # Errors
+///
+/// [`SimulationError::Parameter`] naming `step`, `horizon` or `threshold` if
+/// not finite and positive; else as [`integrate_decade`], for the first
+/// decade that fails.
 pub fn closed_loop_growth(
     name: &str,
     cl: &ClosedLoop<'_>,

@@ -68,6 +68,12 @@ pub const CLOSED_LOOP_STEP_BUDGET: usize = 5_000_000;
 /// sweep's threshold for the closed loop `cl` from `ic`, whose initial error
 /// has size `r` (which scales the divergence bound), and the integration
 /// work; `None` where the run diverged or did not settle within the horizon.
+///
+/// # Errors
+///
+/// [`SimulationError::StepBudgetExceeded`] if a chunk of the adaptive descent
+/// exceeds its step budget, or RK4 exceeds [`CLOSED_LOOP_STEP_BUDGET`] while
+/// the error is at most max(r, 1); a divergence is `Ok` with `None`.
 pub fn integrate_decade(
     cl: &ClosedLoop<'_>,
     ic: &InitialConditions,

@@ -32,6 +32,10 @@ pub struct Lemma1Sweep {
 /// Lemma 1 settling times over `sweep`. With θ and the offset off the
 /// certificate's grid (directions kπ/24, whole decades), the sweep tests the
 /// certificate out of sample.
+///
+/// # Errors
+///
+/// As [`lemma1_settling_time`], for the first radius whose run fails.
 pub fn lemma1_growth(law: &FixedTimeLaw, sweep: &Lemma1Sweep) -> Result<Growth, SimulationError> {
     let (lo, hi) = sweep.decades;
     let scales: Vec<f64> = (lo..=hi)
@@ -80,6 +84,11 @@ pub fn reaching_growth(gains: &ReachingGains, lo: i32, hi: i32, t0: f64) -> Grow
 /// closed form of `bounds`. At s0 = 1e6 it is the measured supremum the
 /// report puts beside T₀ and T*. Infinite if |s| is not below 1e-10 within
 /// 10·T₀.
+///
+/// # Errors
+///
+/// [`SimulationError::Parameter`] for gains [`ReachingLaw::new`] rejects;
+/// otherwise as [`integrate_adaptive_until`].
 pub fn measured_reaching_time(gains: &ReachingGains, s0: f64) -> Result<f64, SimulationError> {
     let law = ReachingLaw::new(*gains)?;
     let f = |_t: f64, s: &nalgebra::SVector<f64, 1>| {

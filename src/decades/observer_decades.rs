@@ -64,6 +64,11 @@ pub const OBSERVER_FIXED_STEP_BUDGET: usize = 600_000;
 /// [`NotSettled`]). Invalid sweep settings (axis ≥ 3, a threshold or step
 /// that is not positive, non-finite κ, ω or φ, decades out of order) are a
 /// parameter error.
+///
+/// # Errors
+///
+/// [`SimulationError::Parameter`] for those settings, naming `axis`,
+/// `threshold`, `step`, `kappa`, `omega`, `phase` or `decades`.
 pub fn observer_growth(sweep: &ObserverErrorSweep) -> Result<Growth, SimulationError> {
     let ObserverErrorSweep {
         observer,
@@ -154,6 +159,12 @@ fn validate(sweep: &ObserverErrorSweep) -> Result<(), SimulationError> {
 /// inside 8× the threshold without settling: the sign term does
 /// not cover ḋ); or a non-finite state. Invalid settings or a non-finite
 /// start are a parameter error.
+///
+/// # Errors
+///
+/// [`SimulationError::Parameter`] naming `axis`, `threshold`, `step`,
+/// `kappa`, `omega` or `phase` (as [`observer_growth`] checks them),
+/// `start[0]` or `start[1]`; every failure to settle is the inner `Err`.
 pub fn observer_settling_time(
     sweep: &ObserverErrorSweep,
     start: [f64; 2],

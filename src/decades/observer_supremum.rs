@@ -113,6 +113,11 @@ pub struct ObserverSupremum {
 /// The outcome does not
 /// depend on the thread count: the runs are collected in grid order and the
 /// first largest time wins.
+///
+/// # Errors
+///
+/// [`SimulationError::Parameter`] naming `phases` (odd or < 2) or `exponents`
+/// (empty, repeated or outside ±100); else as [`observer_settling_time`].
 pub fn observer_supremum(
     sweep: &ObserverErrorSweep,
     grid: &SupremumGrid,

@@ -328,6 +328,11 @@ pub fn size(figure: &Figure) -> (u32, u32) {
 }
 
 /// Writes `figNN.svg` and `figNN.png` into `dir`.
+///
+/// # Errors
+///
+/// [`FigureError`] naming the SVG or PNG file that could not be drawn or
+/// written, with plotters' message.
 pub fn write_figure(dir: &Path, figure: &Figure) -> Result<(), FigureError> {
     register_fonts();
     let dims = size(figure);

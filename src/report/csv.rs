@@ -102,6 +102,11 @@ pub(crate) fn write_trace<W: std::io::Write>(
 }
 
 /// The trace as CSV text, keeping every `stride`-th sample.
+///
+/// # Errors
+///
+/// A [`csv::Error`](::csv::Error) if a row cannot be serialized (not expected:
+/// every field is a number and the output is memory).
 pub fn trace_csv(trace: &Trace, stride: usize) -> Result<String, ::csv::Error> {
     let mut out = Vec::new();
     write_trace(trace, stride, &mut out)?;

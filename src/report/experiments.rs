@@ -52,6 +52,10 @@ impl ReportOptions {
     /// The observer runs' step study at h, h/2, …, h/2^(levels − 1); a count
     /// outside [`Self::MIN_STEP_LEVELS`]…[`Self::MAX_STEP_LEVELS`] is a
     /// parameter error naming `step_levels`.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming `step_levels` if `levels` is outside 3 ..= 7.
     pub fn with_step_levels(levels: usize) -> Result<Self, ParameterError> {
         if !(Self::MIN_STEP_LEVELS..=Self::MAX_STEP_LEVELS).contains(&levels) {
             return Err(ParameterError::rule(

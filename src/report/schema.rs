@@ -40,6 +40,11 @@ pub struct DerivationRecord {
 
 /// The derivation table (a parse error means the committed JSON is broken;
 /// `tests/verification.rs` checks it against its scripts).
+///
+/// # Errors
+///
+/// A [`serde_json::Error`] if the committed `verification/derivations.json`
+/// does not parse as a list of [`DerivationRecord`].
 pub fn derivations() -> Result<Vec<DerivationRecord>, serde_json::Error> {
     serde_json::from_str(DERIVATIONS_JSON)
 }

@@ -15,6 +15,13 @@ use super::*;
 
 impl Scenario {
     /// Builds plant, controller, disturbance and reference thrust.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] for a value outside its domain, its field in its table
+    /// (`vessel`, `plant`, `fixed_time`, `reaching`, `observer`, `uniform_observer`,
+    /// `initial`, `reference`, `sim`, `noise`, `actuator` or `disturbance`); also a
+    /// finite `actuator.rate[i]`, which only sampled loops apply.
     pub fn build(&self) -> Result<ScenarioParts, ParameterError> {
         let model = Vessel::new(self.vessel).map_err(|e| prefix("vessel", e))?;
         let plant = match &self.plant {

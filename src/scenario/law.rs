@@ -123,6 +123,11 @@ impl LawSpec {
     /// The law `kind` with the tables a scenario file gave, or what is
     /// wrong with them: a table the law needs and the file lacks, or one it
     /// does not use.
+    ///
+    /// # Errors
+    ///
+    /// [`LawTableError`] naming the table: [`TableProblem::Missing`] for one
+    /// the law needs and lacks, [`TableProblem::Unused`] for one it does not use.
     pub fn from_tables(
         kind: Law,
         observer: Option<ObserverGains>,

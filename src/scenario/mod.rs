@@ -60,6 +60,11 @@ impl DisturbanceSpec {
     }
 
     /// The disturbance model.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] in table `disturbance`, as
+    /// [`SinusoidalDisturbance::validate`].
     pub fn build(&self) -> Result<Box<dyn Disturbance>, ParameterError> {
         Ok(match *self {
             DisturbanceSpec::None => Box::new(NoDisturbance),
@@ -197,11 +202,19 @@ impl Scenario {
     }
 
     /// Checks every value's domain by building the run's parts.
+    ///
+    /// # Errors
+    ///
+    /// As [`Self::build`].
     pub fn validate(&self) -> Result<(), ParameterError> {
         self.build().map(|_| ())
     }
 
     /// Builds and runs the scenario with its own settings.
+    ///
+    /// # Errors
+    ///
+    /// As [`Self::run_with`].
     pub fn run(&self) -> Result<Trace, SimulationError> {
         self.run_with(&self.sim)
     }
@@ -210,6 +223,11 @@ impl Scenario {
     /// conditions ([`crate::sim::run_sampled`]: τ held over each period, the
     /// plant (6)–(7) by RK4 inside), under `limits` if given (the scenario's
     /// own `[actuator]` is not applied: the caller chooses).
+    ///
+    /// # Errors
+    ///
+    /// [`SimulationError::Parameter`] as [`Self::build`]; otherwise as
+    /// [`crate::sim::run_sampled`].
     pub fn run_sampled(
         &self,
         limits: Option<ActuatorLimits>,
@@ -229,6 +247,11 @@ impl Scenario {
     }
 
     /// Builds and runs the scenario with other integration settings.
+    ///
+    /// # Errors
+    ///
+    /// [`SimulationError::Parameter`] as [`Self::build`]; otherwise as
+    /// [`ClosedLoop::run`](crate::sim::ClosedLoop::run) with `config`.
     pub fn run_with(&self, config: &SimConfig) -> Result<Trace, SimulationError> {
         let built = self.build()?;
         built.closed_loop().run(&self.initial, config)

@@ -142,6 +142,12 @@ impl Default for PlantSpec {
 impl PlantSpec {
     /// The plant's parameters: `model` scaled, then the single fields set.
     /// Scales must be finite and > 0; the result is validated as a vessel.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming `inertia_scale` or `damping_scale` if not finite
+    /// and positive; else as [`VesselParams::validate`] on the result, in table
+    /// `plant.set` for a field `set` gives.
     pub fn apply(&self, model: &VesselParams) -> Result<VesselParams, ParameterError> {
         crate::error::require_positive("inertia_scale", self.inertia_scale)?;
         crate::error::require_positive("damping_scale", self.damping_scale)?;

@@ -86,6 +86,10 @@ impl<const N: usize> Event<f64, SVector<f64, N>> for StopBelow<'_, N> {
 /// Integrates ẏ = f(t, y) from t0 to t1 with Dormand–Prince 5(4), reporting
 /// y every `output_interval`. A solver failure (step size underflow, too many
 /// steps) or a non-finite state is an error with the time and state.
+///
+/// # Errors
+///
+/// As [`integrate_adaptive_until`].
 pub fn integrate_adaptive<const N: usize>(
     f: impl Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
     t0: f64,
@@ -101,6 +105,12 @@ pub fn integrate_adaptive<const N: usize>(
 /// falls below `level` for `stop = Some((measure, level))` (the crossing is
 /// located by root finding and is the last output point). Used for systems that reach the origin in finite time,
 /// where the error control would otherwise grind on with ever smaller steps.
+///
+/// # Errors
+///
+/// [`SimulationError::StepBudgetExceeded`] if the solver needs more than
+/// `tolerances.max_steps` steps; [`SimulationError::Diverged`] for any other
+/// solver failure (reported at `t1` with `y0`) or a non-finite output state.
 pub fn integrate_adaptive_until<const N: usize>(
     f: impl Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
     t0: f64,

@@ -257,6 +257,14 @@ impl ClosedLoop<'_> {
 
     /// Runs from `ic` over `config`, recording every `record_interval`.
     /// The trace buffer is allocated once; a step allocates nothing.
+    ///
+    /// # Errors
+    ///
+    /// [`SimulationError::Parameter`] as [`InitialConditions::validate`],
+    /// [`SimConfig::steps`], [`ActuatorLimits::validate`] or
+    /// [`MeasurementNoise::validate`](super::MeasurementNoise::validate);
+    /// [`SimulationError::Diverged`] with the time and state once a state
+    /// component is non-finite or past the divergence bound.
     pub fn run(
         &self,
         ic: &InitialConditions,

@@ -83,6 +83,11 @@ impl MeasurementNoise {
     }
 
     /// Every deviation finite and ≥ 0, every bias finite.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming the first `eta_std[i]` or `nu_std[i]` that is
+    /// not finite or is negative, or `eta_bias[i]` or `nu_bias[i]` not finite.
     pub fn validate(&self) -> Result<(), ParameterError> {
         for (name, v) in [("eta_std", &self.eta_std), ("nu_std", &self.nu_std)] {
             for (i, x) in v.iter().enumerate() {

@@ -50,6 +50,11 @@ impl InitialConditions {
     }
 
     /// Checks every value is finite, naming the field.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming the first non-finite `eta[i]`, `nu[i]`,
+    /// `eta_d[i]` or `nu_d[i]`.
     pub fn validate(&self) -> Result<(), ParameterError> {
         for (name, v) in [
             ("eta", &self.eta),
@@ -92,6 +97,12 @@ impl Default for SimConfig {
 
 impl SimConfig {
     /// Validates the fields and returns (number of steps, steps per record).
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming `step`, `horizon`, `record_interval` or
+    /// `divergence_bound` if not finite and positive, or `horizon` or
+    /// `record_interval` if not 1 to 1e9 whole steps ([`Requirement::MultipleOf`]).
     pub fn steps(&self) -> Result<(usize, usize), ParameterError> {
         require_positive("step", self.step)?;
         require_positive("horizon", self.horizon)?;

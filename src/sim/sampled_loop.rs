@@ -80,6 +80,14 @@ pub struct SampledConfig {
 /// A non-finite or unbounded plant state is [`SimulationError::Diverged`]
 /// with its time; a controller whose τ or state is not finite is reported
 /// the same way (the sampled controller names the field in the reason).
+///
+/// # Errors
+///
+/// [`SimulationError::Parameter`] for invalid `ic`, a `rate`, `plant_step`, `horizon` or
+/// `divergence_bound` not finite and positive, a horizon not 1 to 1e8 periods, a `rate` off
+/// the nanosecond clock, `limits` that fail [`ActuatorLimits::validate`], or a reference model
+/// that fails ([`ReferenceModel::new`], [`ReferenceModel::advance`]); else
+/// [`SimulationError::Diverged`] as above.
 #[allow(clippy::too_many_arguments)]
 pub fn run_sampled<C, R: ReferenceThrust>(
     plant: &Vessel,

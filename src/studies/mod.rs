@@ -132,6 +132,11 @@ pub const PRESETS: [&str; 6] = [
 /// `DIR/STUDY-figures/fig01.{svg,png}`; returns the rows (feature `plot`;
 /// without it, [`run_study`], [`rows_csv`] and [`study_figure`] compute the
 /// same rows, file and figure data).
+///
+/// # Errors
+///
+/// As [`run_study`]; [`StudyError::Io`] naming the directory or CSV file that
+/// could not be made or written; [`StudyError::Figure`] for the figure.
 #[cfg(feature = "plot")]
 pub fn sweep(
     study: &Study,

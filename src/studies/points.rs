@@ -10,6 +10,10 @@ use super::*;
 impl Study {
     /// The study's points, drawn from its seed in order; the study is
     /// validated first.
+    ///
+    /// # Errors
+    ///
+    /// As [`Study::validate`].
     pub fn points(&self) -> Result<Vec<Point>, ParameterError> {
         self.validate()?;
         Ok(self.points_of_valid())

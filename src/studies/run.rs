@@ -307,6 +307,12 @@ pub(super) fn bounds_of(points: &[Point]) -> Result<Vec<Option<f64>>, StudyError
 /// finished run (from any thread), and returns the rows in point order (an
 /// error: the first in point order, whatever the schedule). The study is
 /// validated first.
+///
+/// # Errors
+///
+/// [`StudyError::Invalid`] (with no line) as [`Study::points`];
+/// [`StudyError::Run`] naming the point whose run or Theorem 1 bound could
+/// not be set up (a divergence is a row, not an error).
 pub fn run_study(study: &Study, progress: &(dyn Fn() + Sync)) -> Result<Vec<Row>, StudyError> {
     let points = study
         .points()

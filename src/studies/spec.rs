@@ -28,6 +28,12 @@ impl Study {
     }
 
     /// Parses and validates a study file.
+    ///
+    /// # Errors
+    ///
+    /// [`StudyError::Parse`] for malformed TOML, an unknown key or a missing
+    /// field, with its line where known; [`StudyError::Invalid`] for a value
+    /// [`Self::validate`] rejects, with the key's line.
     pub fn from_toml(text: &str) -> Result<Study, StudyError> {
         let study: Study = toml::from_str(text).map_err(|e| parse_error(text, &e))?;
         study.validate().map_err(|error| StudyError::Invalid {
@@ -45,6 +51,12 @@ impl Study {
     /// Checks every value against its domain, naming the field: the kind's
     /// own fields, then what every study shares (the horizon, a whole number
     /// of 10 ms records, the step budget of one run).
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming the kind's field outside its domain, or
+    /// `horizon` if not in (0, 1e4] s, not a whole number of 10 ms, or needing
+    /// more than 2e7 RK4 steps at the study's finest step.
     pub fn validate(&self) -> Result<(), ParameterError> {
         let kind = self.kind();
         kind.validate_fields()?;

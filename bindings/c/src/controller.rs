@@ -94,11 +94,20 @@ fn observer_law(config: &AsvControllerConfig) -> Result<ObserverLaw, Failure> {
 
 impl AsvController {
     /// The controller of `config` on the model `model`, every gain validated.
+    ///
+    /// # Errors
+    ///
+    /// [`Failure`] with code `ASV_INVALID_PARAMETER` naming a parameter outside its
+    /// domain, or `ASV_INVALID_KIND` for a `law` or `observer` outside its constants.
     pub fn new(model: &VesselParams, config: &AsvControllerConfig) -> Result<Self, Failure> {
         build(model, config)
     }
 
     /// One sample ([`SampledController::step`]).
+    ///
+    /// # Errors
+    ///
+    /// As [`SampledController::step`].
     pub fn step(
         &mut self,
         dt: f64,
@@ -171,6 +180,10 @@ fn build(model: &VesselParams, config: &AsvControllerConfig) -> Result<AsvContro
 /// copied before any output is written, so an output buffer may be the
 /// same memory as an input (no reference to both is ever held).
 ///
+/// # Errors
+///
+/// [`Failure::null`] (`ASV_NULL_POINTER`) naming `name` if `p` is NULL.
+///
 /// # Safety
 /// `p` is NULL or valid for reads of `T`.
 pub unsafe fn read<T: Copy>(p: *const T, name: &str) -> Result<T, Failure> {
@@ -183,6 +196,10 @@ pub unsafe fn read<T: Copy>(p: *const T, name: &str) -> Result<T, Failure> {
 
 /// `*p` for a handle, or a NULL-pointer failure naming `name`.
 ///
+/// # Errors
+///
+/// [`Failure::null`] (`ASV_NULL_POINTER`) naming `name` if `p` is NULL.
+///
 /// # Safety
 /// `p` is NULL or a live handle.
 pub unsafe fn handle<'a, T>(p: *const T, name: &str) -> Result<&'a T, Failure> {
@@ -191,6 +208,10 @@ pub unsafe fn handle<'a, T>(p: *const T, name: &str) -> Result<&'a T, Failure> {
 }
 
 /// `*p` mutably, or a NULL-pointer failure naming `name`.
+///
+/// # Errors
+///
+/// [`Failure::null`] (`ASV_NULL_POINTER`) naming `name` if `p` is NULL.
 ///
 /// # Safety
 /// `p` is NULL or valid for writes of `T`, with no other reference to it.

@@ -21,6 +21,7 @@
 //! `ASV_PANIC`, never an unwind into C.
 #![cfg_attr(not(feature = "export"), allow(dead_code, unused_imports))]
 #![warn(missing_docs)]
+#![warn(clippy::missing_errors_doc)]
 
 pub mod controller;
 pub mod reference;

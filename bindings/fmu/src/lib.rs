@@ -27,6 +27,7 @@
 //! `python3 bindings/fmu/build_fmu.py` builds `target/fmu/AsvFixedTimeController.fmu`
 //! and `target/fmu/AsvCyberShip2.fmu`.
 #![warn(missing_docs)]
+#![warn(clippy::missing_errors_doc)]
 
 pub mod fmi2;
 pub mod fmi2_values;

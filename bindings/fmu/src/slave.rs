@@ -26,6 +26,11 @@ pub enum Phase {
 
 impl Phase {
     /// fmi2SetupExperiment's precondition and the start time's domain.
+    ///
+    /// # Errors
+    ///
+    /// A message if the instance is not [`Phase::Instantiated`] or `start` is
+    /// not finite.
     pub fn check_setup(self, start: f64) -> Result<(), String> {
         if self != Phase::Instantiated {
             return Err(format!(
@@ -39,6 +44,10 @@ impl Phase {
     }
 
     /// fmi2EnterInitializationMode.
+    ///
+    /// # Errors
+    ///
+    /// A message if the instance is not [`Phase::Instantiated`].
     pub fn enter_initialization(&mut self) -> Result<(), String> {
         if *self != Phase::Instantiated {
             return Err("fmi2EnterInitializationMode is allowed only after fmi2Instantiate".into());
@@ -48,6 +57,10 @@ impl Phase {
     }
 
     /// fmi2Terminate.
+    ///
+    /// # Errors
+    ///
+    /// A message if the instance is not in [`Phase::StepMode`].
     pub fn terminate(&mut self) -> Result<(), String> {
         if *self != Phase::StepMode {
             return Err("fmi2Terminate is allowed only in step mode".into());
@@ -57,6 +70,10 @@ impl Phase {
     }
 
     /// fmi2ExitInitializationMode's precondition.
+    ///
+    /// # Errors
+    ///
+    /// A message if the instance is not in [`Phase::Initialization`].
     pub fn check_exit_initialization(self) -> Result<(), String> {
         if self != Phase::Initialization {
             return Err("fmi2ExitInitializationMode is allowed only in initialization mode".into());
@@ -65,6 +82,11 @@ impl Phase {
     }
 
     /// fmi2DoStep's precondition, and that the master is at the FMU's time.
+    ///
+    /// # Errors
+    ///
+    /// A message if the instance is not in [`Phase::StepMode`], or if `t`
+    /// differs from `now` by more than 1e-9 (1 + |t|).
     pub fn check_step(self, t: f64, now: f64) -> Result<(), String> {
         if self != Phase::StepMode {
             return Err(
@@ -80,6 +102,10 @@ impl Phase {
     }
 
     /// Whether a parameter may be set now (before initialization ends).
+    ///
+    /// # Errors
+    ///
+    /// A message naming `vr` in [`Phase::StepMode`] or [`Phase::Terminated`].
     pub fn parameters_settable(self, vr: u32) -> Result<(), String> {
         match self {
             Phase::Instantiated | Phase::Initialization => Ok(()),
@@ -98,43 +124,97 @@ pub trait Slave {
     /// The instance's time (the current communication point).
     fn time_mut(&mut self) -> &mut f64;
     /// fmi2SetReal of one variable.
+    ///
+    /// # Errors
+    ///
+    /// A message if `vr` is no settable Real of the model (unknown, or an
+    /// output), a parameter after initialization ([`Phase::parameters_settable`])
+    /// or an input after fmi2Terminate.
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String>;
     /// fmi2GetReal of one variable.
+    ///
+    /// # Errors
+    ///
+    /// A message if `vr` is no Real of the model; for [`Instance`], also an
+    /// output that cannot be computed now (before initialization mode, read
+    /// out of order with direct feedthrough, an invalid parameter or a
+    /// sample that fails).
     fn get_real(&mut self, vr: u32) -> Result<f64, String>;
     /// fmi2SetInteger of one variable.
+    ///
+    /// # Errors
+    ///
+    /// By default, a message that there is no Integer `vr`; [`Instance`] also
+    /// refuses a parameter after initialization.
     fn set_integer(&mut self, vr: u32, _value: i32) -> Result<(), String> {
         Err(format!("no Integer with value reference {vr}"))
     }
     /// fmi2GetInteger of one variable.
+    ///
+    /// # Errors
+    ///
+    /// By default, a message that there is no Integer `vr`.
     fn integer(&self, vr: u32) -> Result<i32, String> {
         Err(format!("no Integer with value reference {vr}"))
     }
     /// fmi2SetBoolean of one variable.
+    ///
+    /// # Errors
+    ///
+    /// By default, a message that there is no Boolean `vr`; [`Instance`] also
+    /// refuses a parameter after initialization.
     fn set_boolean(&mut self, vr: u32, _value: bool) -> Result<(), String> {
         Err(format!("no Boolean with value reference {vr}"))
     }
     /// fmi2GetBoolean of one variable.
+    ///
+    /// # Errors
+    ///
+    /// By default, a message that there is no Boolean `vr`.
     fn boolean(&self, vr: u32) -> Result<bool, String> {
         Err(format!("no Boolean with value reference {vr}"))
     }
     /// fmi2SetupExperiment: the start time.
+    ///
+    /// # Errors
+    ///
+    /// As [`Phase::check_setup`].
     fn setup(&mut self, start: f64) -> Result<(), String> {
         self.phase_mut().check_setup(start)?;
         *self.time_mut() = start;
         Ok(())
     }
     /// fmi2EnterInitializationMode.
+    ///
+    /// # Errors
+    ///
+    /// As [`Phase::enter_initialization`].
     fn enter_initialization(&mut self) -> Result<(), String> {
         self.phase_mut().enter_initialization()
     }
     /// fmi2ExitInitializationMode: builds the model from its parameters;
     /// returns a line for the `logEvents` category.
+    ///
+    /// # Errors
+    ///
+    /// A message if the instance is not in initialization mode
+    /// ([`Phase::check_exit_initialization`]) or a parameter is invalid, named.
     fn initialize(&mut self) -> Result<String, String>;
     /// fmi2Terminate.
+    ///
+    /// # Errors
+    ///
+    /// As [`Phase::terminate`].
     fn terminate(&mut self) -> Result<(), String> {
         self.phase_mut().terminate()
     }
     /// fmi2DoStep(t, h).
+    ///
+    /// # Errors
+    ///
+    /// A message if the instance is not in step mode at `t` ([`Phase::check_step`]),
+    /// `h` is not a step the model takes (one period for [`Instance`], finite and
+    /// > 0 for [`VesselInstance`]), or the step fails (a non-finite input or state).
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String>;
 }
 

@@ -58,6 +58,11 @@ impl SinusoidalDisturbance {
     }
 
     /// Checks every field is finite.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming the first non-finite `amplitude[i]`,
+    /// `angular_frequency[i]` or `phase[i]`.
     pub fn validate(&self) -> Result<(), ParameterError> {
         for i in 0..3 {
             require_finite(Field::at("amplitude", i), self.amplitude[i])?;

@@ -190,6 +190,11 @@ impl ParameterError {
 }
 
 /// Checks that `value` is finite.
+///
+/// # Errors
+///
+/// [`ParameterError`] with [`Requirement::Finite`] naming `field` if `value`
+/// is NaN or infinite.
 pub fn require_finite(field: impl Into<Field>, value: f64) -> Result<(), ParameterError> {
     if value.is_finite() {
         Ok(())
@@ -199,6 +204,11 @@ pub fn require_finite(field: impl Into<Field>, value: f64) -> Result<(), Paramet
 }
 
 /// Checks that `value` is finite and strictly positive.
+///
+/// # Errors
+///
+/// [`ParameterError`] naming `field`: [`Requirement::Finite`] if `value` is
+/// not finite, [`Requirement::Positive`] if it is ≤ 0.
 pub fn require_positive(field: impl Into<Field>, value: f64) -> Result<(), ParameterError> {
     let field = field.into();
     require_finite(field, value)?;
@@ -210,6 +220,11 @@ pub fn require_positive(field: impl Into<Field>, value: f64) -> Result<(), Param
 }
 
 /// Checks that `value` lies in the open interval (`low`, `high`).
+///
+/// # Errors
+///
+/// [`ParameterError`] naming `field`: [`Requirement::Finite`] if `value` is
+/// not finite, [`Requirement::OpenInterval`] if it is outside (`low`, `high`).
 pub fn require_open_interval(
     field: impl Into<Field>,
     value: f64,

@@ -32,6 +32,7 @@
 //! for readings).
 #![no_std]
 #![warn(missing_docs)]
+#![warn(clippy::missing_errors_doc)]
 
 pub mod control;
 pub mod disturbance;

@@ -144,6 +144,10 @@ impl PeriodicThrust {
     }
 
     /// Checks every field is finite.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming the first non-finite field.
     pub fn validate(&self) -> Result<(), ParameterError> {
         require_finite("surge", self.surge)?;
         require_finite("sway", self.sway)?;
@@ -287,6 +291,11 @@ impl<R: ReferenceThrust> ReferenceModel<R> {
     /// Advances by `dt` > 0 (finite) in ⌈dt/max_step⌉ equal RK4 sub-steps and
     /// returns the new [`Desired`]. A non-finite state after the step is an
     /// error naming the time; the model is then left unchanged.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming `dt` if it is not finite and positive, needs
+    /// more than 1e9 sub-steps, or leaves the state non-finite.
     pub fn advance(&mut self, dt: f64) -> Result<Desired<f64>, ParameterError> {
         require_positive("dt", dt)?;
         let n = (dt / self.max_step).ceil().max(1.0);

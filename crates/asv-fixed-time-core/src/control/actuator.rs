@@ -59,6 +59,10 @@ impl ActuatorLimits {
     }
 
     /// Magnitude limits only, with anti-windup.
+    ///
+    /// # Errors
+    ///
+    /// As [`Self::validate`]: a limit that is NaN or ≤ 0.
     pub fn magnitude(limits: [f64; 3]) -> Result<Self, ParameterError> {
         let l = Self {
             magnitude: limits,
@@ -70,6 +74,11 @@ impl ActuatorLimits {
     }
 
     /// Every limit > 0 (infinity allowed), none NaN.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming `magnitude[i]` or `rate[i]` if it is NaN or
+    /// ≤ 0.
     pub fn validate(&self) -> Result<(), ParameterError> {
         for (name, v) in [("magnitude", &self.magnitude), ("rate", &self.rate)] {
             for (i, x) in v.iter().enumerate() {

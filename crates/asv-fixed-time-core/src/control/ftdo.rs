@@ -20,6 +20,10 @@ pub struct Ftdo {
 
 impl Ftdo {
     /// Validates the gains (γᵢ ≤ 1 is accepted with a warning).
+    ///
+    /// # Errors
+    ///
+    /// As [`SlidingObserver::new`]: a gain that is not finite and positive.
     pub fn new(gains: ObserverGains) -> Result<Self, ParameterError> {
         Ok(Self {
             core: SlidingObserver::new(gains)?,
@@ -29,6 +33,10 @@ impl Ftdo {
     /// The FTDO's structure with either observer law in the slots of (29):
     /// [`ObserverLaw::Paper`] is (29) itself, [`ObserverLaw::Uniform`] the
     /// uniform observer beyond the paper.
+    ///
+    /// # Errors
+    ///
+    /// As [`SlidingObserver::from_law`].
     pub fn with_law(law: ObserverLaw) -> Result<Self, ParameterError> {
         Ok(Self {
             core: SlidingObserver::from_law(law)?,

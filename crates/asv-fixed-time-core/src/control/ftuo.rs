@@ -44,6 +44,11 @@ impl InertiaModel {
     /// symmetric (to 1e-12 of its largest entry) and positive definite (its
     /// Cholesky factor exists). The field named in an error is `mass[(i, j)]`
     /// by its row-major index i·3 + j.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming `mass[k]` for a non-finite or asymmetric
+    /// entry, or `mass` (with det M) if M has no Cholesky factor.
     pub fn new(mass: Matrix3<f64>) -> Result<Self, ParameterError> {
         for (k, v) in mass.transpose().iter().enumerate() {
             crate::error::require_finite(crate::error::Field::at("mass", k), *v)?;
@@ -103,6 +108,10 @@ pub struct Ftuo {
 
 impl Ftuo {
     /// An FTUO knowing only the inertia M.
+    ///
+    /// # Errors
+    ///
+    /// As [`SlidingObserver::new`]: a gain that is not finite and positive.
     pub fn new(inertia: InertiaModel, gains: ObserverGains) -> Result<Self, ParameterError> {
         Ok(Self {
             inertia,
@@ -113,6 +122,10 @@ impl Ftuo {
     /// The FTUO's structure with either observer law in the slots of (37):
     /// [`ObserverLaw::Paper`] is (37) itself, [`ObserverLaw::Uniform`] the
     /// uniform observer beyond the paper.
+    ///
+    /// # Errors
+    ///
+    /// As [`SlidingObserver::from_law`].
     pub fn with_law(inertia: InertiaModel, law: ObserverLaw) -> Result<Self, ParameterError> {
         Ok(Self {
             inertia,

@@ -114,6 +114,11 @@ pub enum Lemma1Terms {
 
 impl FixedTimeLaw {
     /// Validates ϱ ∈ (0, 1) and every gain > 0, and computes the exponents (3).
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming `rho` if it is not finite or outside (0, 1),
+    /// or the first gain that is not finite and positive.
     pub fn new(gains: FixedTimeGains) -> Result<Self, ParameterError> {
         require_open_interval("rho", gains.rho, 0.0, 1.0)?;
         require_positive("k1", gains.k1)?;

@@ -65,6 +65,11 @@ impl ObserverGains {
 
     /// Validates every gain > 0 and reports the γᵢ ≤ 1 that void the
     /// fixed-time observer guarantee (errata E8) as warnings.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming the first `lambda_1[i]`, `lambda_2[i]`,
+    /// `beta[i]` or `gamma[i]` that is not finite and positive.
     pub fn validate(&self) -> Result<ObserverWarnings, ParameterError> {
         let mut warnings = ObserverWarnings::default();
         for i in 0..3 {
@@ -133,6 +138,11 @@ impl UniformObserverGains {
     /// second power, now 3/2 in place of γ), k₂μ₁²/2 = β (the switching gain);
     /// with μ₁ = μ₂ = 1, k₁ = λ₁ and k₂ = 2β. Requires λ₁ = λ₂ on every axis
     /// (as in Section 5); otherwise the error names the axis.
+    ///
+    /// # Errors
+    ///
+    /// As [`ObserverGains::validate`]; [`ParameterError`] naming
+    /// `lambda_2[i]` where λ₂ᵢ ≠ λ₁ᵢ.
     pub fn matching(paper: &ObserverGains) -> Result<Self, ParameterError> {
         paper.validate()?;
         for i in 0..3 {
@@ -156,6 +166,11 @@ impl UniformObserverGains {
     }
 
     /// Validates every gain finite and > 0.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming the first `k_1[i]`, `k_2[i]`, `mu_1[i]` or
+    /// `mu_2[i]` that is not finite and positive.
     pub fn validate(&self) -> Result<(), ParameterError> {
         for i in 0..3 {
             require_positive(Field::at("k_1", i), self.k_1[i])?;
@@ -178,6 +193,12 @@ impl UniformObserverGains {
     /// k₁ > √(k₂ + δ) − √(k₂ − δ) (a common quadratic Lyapunov function of the
     /// two vertex matrices exists). An axis ≥ 3, a negative or non-finite
     /// bound, or invalid gains are a parameter error.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming `axis` if it is ≥ 3, `rate_bound` if it is
+    /// negative or not finite, or a gain as [`Self::validate`]. A failing
+    /// condition is an `Ok` outcome, not an error.
     pub fn condition(
         &self,
         axis: usize,
@@ -388,6 +409,10 @@ pub struct SlidingObserver {
 
 impl SlidingObserver {
     /// The paper's observer; validates the gains (γᵢ ≤ 1 is accepted with a warning).
+    ///
+    /// # Errors
+    ///
+    /// As [`ObserverGains::validate`].
     pub fn new(gains: ObserverGains) -> Result<Self, ParameterError> {
         let warnings = gains.validate()?;
         Ok(Self {
@@ -397,6 +422,10 @@ impl SlidingObserver {
     }
 
     /// The uniform observer; validates the gains.
+    ///
+    /// # Errors
+    ///
+    /// As [`UniformObserverGains::validate`].
     pub fn uniform(gains: UniformObserverGains) -> Result<Self, ParameterError> {
         gains.validate()?;
         Ok(Self {
@@ -406,6 +435,10 @@ impl SlidingObserver {
     }
 
     /// Either observer from its law.
+    ///
+    /// # Errors
+    ///
+    /// As [`Self::new`] or [`Self::uniform`], for the gains of `law`.
     pub fn from_law(law: ObserverLaw) -> Result<Self, ParameterError> {
         match law {
             ObserverLaw::Paper(g) => Self::new(g),

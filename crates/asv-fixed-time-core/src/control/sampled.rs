@@ -207,6 +207,10 @@ where
     /// clamped in magnitude; while any axis is limited, ż is suspended
     /// ([`ActuatorLimits::integrated_rate`]) if `anti_windup` is set; the
     /// observers see the applied τ.
+    ///
+    /// # Errors
+    ///
+    /// As [`ActuatorLimits::validate`]: a limit that is NaN or ≤ 0.
     pub fn with_limits(mut self, limits: ActuatorLimits) -> Result<Self, ParameterError> {
         limits.validate()?;
         self.limits = Some(limits);
@@ -241,6 +245,10 @@ where
     /// Sets the controller's state (a warm start, or a state restored after
     /// a restart); every entry must be finite (the error names the first
     /// that is not).
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming the first non-finite entry of `state`.
     pub fn set_state(&mut self, state: C::State) -> Result<(), ParameterError> {
         check_state(&state)?;
         self.state = Some(state);
@@ -249,6 +257,10 @@ where
 
     /// Forgets the state and restarts the clock at `t0` (finite): the next
     /// step initialises x_c again from its (y, y_d).
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming `t0` if it is not finite.
     pub fn reset(&mut self, t0: T) -> Result<(), ParameterError> {
         require_finite("t0", as_f64(t0))?;
         self.state = None;
@@ -278,6 +290,11 @@ where
     /// the same law and settings): the next step is the one that would have
     /// followed. Every number must be finite (the error names the first
     /// that is not: an entry of the state, `time`, `held[i]` or `pending[i]`).
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming the first non-finite entry of the state,
+    /// `time`, `held[i]` or `pending[i]`; the controller is then unchanged.
     pub fn resume(&mut self, progress: SampledProgress<C::State, T>) -> Result<(), ParameterError> {
         if let Some(s) = &progress.state {
             check_state(s)?;
@@ -307,6 +324,11 @@ where
     /// finite and > 0, a non-finite `eta[i]`, `nu[i]`, `eta_d[i]`, `nu_d[i]`,
     /// `tau_d[i]`, `theta_d[i]` or `rotation_d[i]`, or a law whose `tau[i]` or
     /// state came out non-finite (the state is then left as it was).
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming the field, as above; also `dt` if it needs
+    /// more than 1e9 sub-steps or more than `T` counts exactly.
     pub fn step(
         &mut self,
         dt: T,

@@ -42,6 +42,11 @@ pub struct ReachingLaw {
 
 impl ReachingLaw {
     /// Validates α ∈ (0, 1), β > 1, ξ₁, ξ₂ > 0.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming `xi_1` or `xi_2` if not finite and positive,
+    /// `alpha` outside (0, 1), or `beta` not finite or ≤ 1.
     pub fn new(gains: ReachingGains) -> Result<Self, ParameterError> {
         require_positive("xi_1", gains.xi_1)?;
         require_positive("xi_2", gains.xi_2)?;

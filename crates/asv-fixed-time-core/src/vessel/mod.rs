@@ -31,6 +31,10 @@ pub struct Vessel {
 
 impl Vessel {
     /// Validates `params` (see [`VesselParams::validate`]) and computes M, M⁻¹.
+    ///
+    /// # Errors
+    ///
+    /// As [`VesselParams::validate`]; a singular M, named `n_r_dot`.
     pub fn new(params: VesselParams) -> Result<Self, ParameterError> {
         params.validate()?;
         let p = &params;

@@ -132,6 +132,12 @@ impl VesselParams {
 
     /// Checks the domain of eq. (10): every value finite, m > 0, I_z > 0, and
     /// M = Mᵀ > 0. A failure names the field to change.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming the field: a non-finite value, `m` or `i_z`
+    /// not positive, `n_v_dot` ≠ `y_r_dot`, or a leading minor of M that is
+    /// not positive (named `x_u_dot`, `y_v_dot` or `n_r_dot`).
     pub fn validate(&self) -> Result<(), ParameterError> {
         for (name, value) in self.fields() {
             require_finite(name, value)?;
