@@ -25,6 +25,10 @@ pub struct PackedState {
     estimate: Vector3<f64>,
 }
 
+/// The packed state is the simulator's, not part of the C ABI (whose state
+/// array is `AsvControllerState_DIM` long), so cbindgen leaves it out:
+///
+/// cbindgen:ignore
 impl PackedState {
     /// Number of scalars in the packed state.
     pub const DIM: usize = 9;
