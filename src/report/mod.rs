@@ -22,6 +22,7 @@ mod csv;
 mod error;
 mod evidence;
 mod experiments;
+mod html;
 mod markdown;
 mod observer_comparison;
 mod output;

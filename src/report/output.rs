@@ -82,6 +82,8 @@ pub fn reproduce(
         progress("figure 18 (beyond the paper)");
         plot::write_figure(&dir, &convergence_figure(b))?;
     }
+    progress("report.html");
+    super::html::write_html(out, &summary, &outcomes)?;
     Ok(summary)
 }
 
@@ -170,5 +172,7 @@ pub fn simulate(
     for f in &figs {
         plot::write_figure(&dir, f)?;
     }
+    progress("report.html");
+    super::html::write_html(out, &summary, &outcomes)?;
     Ok(summary)
 }
