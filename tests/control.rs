@@ -372,3 +372,60 @@ fn an_inertia_model_must_be_symmetric_positive_definite() {
     c[(2, 0)] = f64::NAN;
     assert_eq!(InertiaModel::new(c).unwrap_err().field, "mass[6]");
 }
+
+/// A law behind a reference is the same law to the analysis: `&law` forwards
+/// every `Analysis` method (a forwarding that answered the default instead
+/// would lose the observer of an FTDO-ISMC handed over as `&dyn`), and the
+/// simulator's packed view of `&law` gives the law's own τ.
+#[test]
+fn a_law_behind_a_reference_is_the_same_law() {
+    let vessel = Vessel::cybership2();
+    let law = FtdoIsmc::new(
+        Ismc::new(vessel, fixed_time(0.7), reaching(0.5)),
+        Ftdo::new(ObserverGains {
+            gamma: [0.3; 3],
+            ..ObserverGains::section_5_2()
+        })
+        .unwrap(),
+    );
+    let by_ref = &law;
+    assert_eq!(Analysis::name(&by_ref), "ftdo-ismc");
+    assert_eq!(
+        Analysis::estimate_kind(&by_ref),
+        Some(EstimateKind::Disturbance)
+    );
+    assert_eq!(
+        Analysis::observer(&by_ref).map(|o| o.law().switching_gain()),
+        Some(ObserverGains::section_5_2().beta)
+    );
+    assert_eq!(Analysis::warnings(&by_ref), law.warnings());
+    assert!(!law.warnings().is_empty(), "γ = 0.3 ≤ 1 warns (errata E8)");
+    assert_eq!(
+        Analysis::reaching_law(&by_ref).gains(),
+        law.reaching_law().gains()
+    );
+    assert_eq!(
+        Analysis::fixed_time_law(&by_ref).gains(),
+        law.fixed_time_law().gains()
+    );
+    let y = Measurement {
+        eta: Vector3::new(1.2, 1.9, 0.6),
+        nu: Vector3::new(0.1, 0.05, -0.02),
+    };
+    let yd = Desired::of_model(
+        &vessel,
+        Vector3::new(1.0, 2.0, 0.7),
+        Vector3::zeros(),
+        Vector3::new(3.0, 1.0, 0.5),
+    );
+    let x = ObserverLawState {
+        z: Vector3::new(0.01, -0.02, 0.0),
+        observer: Vector3::new(0.1, 0.0, 0.0),
+        estimate: Vector3::new(0.5, -0.3, 0.1),
+    };
+    let packed = Pack::pack(&x);
+    assert_eq!(
+        SimulatedController::output_packed(&by_ref, 0.0, &packed, &y, &yd),
+        Controller::output(&law, 0.0, &x, &y, &yd)
+    );
+}

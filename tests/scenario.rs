@@ -482,3 +482,40 @@ fn each_law_takes_exactly_its_own_observer_table() {
         }
     }
 }
+
+#[test]
+fn the_observer_accessors_reach_the_gains_the_law_is_built_with() {
+    use asv_fixed_time::control::ObserverLaw;
+    use asv_fixed_time::scenario::LawSpec;
+    // The paper's observer: its gains changed through paper_observer_mut
+    // are the ones the built law runs (β is the observer's switching gain).
+    let mut sc = Scenario::preset("ftdo-ismc").unwrap();
+    assert!(sc.law.uniform_observer_mut().is_none());
+    sc.law.paper_observer_mut().unwrap().beta = [7.5, 5.5, 2.5];
+    let built = sc.build().unwrap();
+    assert_eq!(
+        built.controller.observer().unwrap().law().switching_gain(),
+        [7.5, 5.5, 2.5]
+    );
+    assert_eq!(sc.law.paper_observer().unwrap().beta, [7.5, 5.5, 2.5]);
+    // The uniform one, through uniform_observer_mut and observer_mut.
+    let mut sc = Scenario::preset("ftuo-ismc-uniform").unwrap();
+    assert!(sc.law.paper_observer_mut().is_none());
+    let u = sc.law.uniform_observer_mut().unwrap();
+    u.k_2 = [20.0, 14.0, 8.0];
+    let want = sc.law.uniform_observer().unwrap().switching_gain();
+    match sc.law.observer_mut() {
+        Some(ObserverLaw::Uniform(g)) => g.mu_1 = [1.0; 3],
+        other => panic!("the uniform law's observer is {other:?}"),
+    }
+    let built = sc.build().unwrap();
+    assert_eq!(
+        built.controller.observer().unwrap().law().switching_gain(),
+        want
+    );
+    assert_eq!(want, [10.0, 7.0, 4.0], "k₂μ₁²/2 with μ₁ = 1");
+    // The ISMC has none to change.
+    let mut ismc = Scenario::preset("ismc-case1").unwrap();
+    assert_eq!(ismc.law, LawSpec::Ismc);
+    assert!(ismc.law.observer_mut().is_none() && ismc.law.paper_observer_mut().is_none());
+}
