@@ -20,6 +20,7 @@ mod lyapunov;
 mod notation;
 mod observer_bound;
 mod observer_supremum;
+mod packed_state;
 mod passivity;
 mod precision;
 mod report;
