@@ -67,6 +67,35 @@ fn a_law_sampled_through_its_packed_state_steps_as_the_law_itself() {
     for (boxed, own) in laws {
         let packed = rollout(boxed.as_ref());
         assert_eq!(packed, own, "{}", boxed.name());
+        // A reference to the boxed law is a simulated law too, its own state
+        // the packed one (the blanket impl over `&dyn SimulatedController`).
+        let by_ref = boxed.as_ref();
+        let xc = PackedState::from_array(&own[20].1);
+        let (y, yd) = (
+            Measurement {
+                eta: Vector3::new(1.5, 1.3, 0.6),
+                nu: Vector3::new(0.1, 0.0, 0.02),
+            },
+            Desired::of_model(
+                &Vessel::cybership2(),
+                Vector3::new(1.0, 2.0, 0.7),
+                Vector3::zeros(),
+                Vector3::new(5.0, 2.0, 1.0),
+            ),
+        );
+        let tau = boxed.output_packed(0.4, &xc, &y, &yd);
+        assert_eq!(
+            SimulatedController::output_packed(&by_ref, 0.4, &xc, &y, &yd),
+            tau
+        );
+        assert_eq!(
+            SimulatedController::derivative_packed(&by_ref, 0.4, &xc, &y, &yd, &tau),
+            boxed.derivative_packed(0.4, &xc, &y, &yd, &tau)
+        );
+        assert_eq!(
+            SimulatedController::initial_packed(&by_ref, &y, &yd),
+            boxed.initial_packed(&y, &yd)
+        );
         let last = own.last().unwrap().1;
         assert!(
             last[3..6].iter().any(|v| *v != 0.0) && last[6..].iter().any(|v| *v != 0.0),
