@@ -13,17 +13,16 @@ use core::ops::{Add, Mul};
 
 use nalgebra::Vector3;
 
-use super::state::{first_non_finite_of, IntegrableState, ObserverLawState};
+use super::state::{IntegrableState, ObserverLawState};
 use crate::error::Field;
 
 /// A law's state x_c as the simulator carries it: z of (22), then the
 /// observer's auxiliary state and its estimate, zero for a law without one.
+/// It holds the three slots in an [`ObserverLawState`], whose arithmetic
+/// (entry by entry, as RK4 adds and scales) and checks it shares; a law sees
+/// the slots only through [`Pack`].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct PackedState {
-    z: Vector3<f64>,
-    observer: Vector3<f64>,
-    estimate: Vector3<f64>,
-}
+pub struct PackedState(ObserverLawState);
 
 /// The packed state is the simulator's, not part of the C ABI (whose state
 /// array is `AsvControllerState_DIM` long), so cbindgen leaves it out:
@@ -35,32 +34,27 @@ impl PackedState {
 
     /// z = ∫u_n dt of (22): every law of Section 4 has it, so s = σ_e + z.
     pub fn z(&self) -> Vector3<f64> {
-        self.z
+        self.0.z
     }
 
     /// χ of (29) or e of (37); zero for a law without an observer.
     pub fn observer(&self) -> Vector3<f64> {
-        self.observer
+        self.0.observer
     }
 
     /// d̂ of (29) or Φ̂ of (37); zero for a law without an observer.
     pub fn estimate(&self) -> Vector3<f64> {
-        self.estimate
+        self.0.estimate
     }
 
     /// The nine numbers (z, observer, estimate).
     pub fn to_array(&self) -> [f64; 9] {
-        let (z, o, e) = (&self.z, &self.observer, &self.estimate);
-        [z[0], z[1], z[2], o[0], o[1], o[2], e[0], e[1], e[2]]
+        self.0.to_array()
     }
 
     /// The inverse of [`Self::to_array`].
     pub fn from_array(a: &[f64; 9]) -> Self {
-        Self {
-            z: Vector3::new(a[0], a[1], a[2]),
-            observer: Vector3::new(a[3], a[4], a[5]),
-            estimate: Vector3::new(a[6], a[7], a[8]),
-        }
+        Self(ObserverLawState::from_array(a))
     }
 }
 
@@ -68,11 +62,7 @@ impl Add for PackedState {
     type Output = Self;
     /// Entry by entry.
     fn add(self, other: Self) -> Self {
-        Self {
-            z: self.z + other.z,
-            observer: self.observer + other.observer,
-            estimate: self.estimate + other.estimate,
-        }
+        Self(self.0 + other.0)
     }
 }
 
@@ -80,20 +70,14 @@ impl Mul<f64> for PackedState {
     type Output = Self;
     /// Every entry times `k`.
     fn mul(self, k: f64) -> Self {
-        Self {
-            z: self.z * k,
-            observer: self.observer * k,
-            estimate: self.estimate * k,
-        }
+        Self(self.0 * k)
     }
 }
 
 impl IntegrableState<f64> for PackedState {
     /// Named after the slot: `z[i]`, `observer[i]` or `estimate[i]`.
     fn first_non_finite(&self) -> Option<(Field, f64)> {
-        first_non_finite_of("z", &self.z)
-            .or_else(|| first_non_finite_of("observer", &self.observer))
-            .or_else(|| first_non_finite_of("estimate", &self.estimate))
+        self.0.first_non_finite()
     }
 }
 
@@ -109,31 +93,23 @@ pub trait Pack: Sized {
 /// The ISMC's z of (22): the first slot.
 impl Pack for Vector3<f64> {
     fn pack(&self) -> PackedState {
-        PackedState {
+        PackedState(ObserverLawState {
             z: *self,
-            ..PackedState::default()
-        }
+            ..ObserverLawState::default()
+        })
     }
     fn unpack(packed: &PackedState) -> Self {
-        packed.z
+        packed.0.z
     }
 }
 
 /// The observer laws' x_c: slot for slot.
 impl Pack for ObserverLawState {
     fn pack(&self) -> PackedState {
-        PackedState {
-            z: self.z,
-            observer: self.observer,
-            estimate: self.estimate,
-        }
+        PackedState(*self)
     }
     fn unpack(packed: &PackedState) -> Self {
-        ObserverLawState {
-            z: packed.z,
-            observer: packed.observer,
-            estimate: packed.estimate,
-        }
+        packed.0
     }
 }
 

@@ -108,7 +108,7 @@ pub trait IntegrableState<T>: Copy + Add<Output = Self> + Mul<T, Output = Self> 
     fn first_non_finite(&self) -> Option<(Field, T)>;
 }
 
-pub(super) fn first_non_finite_of<T: RealField + Copy>(
+fn first_non_finite_of<T: RealField + Copy>(
     name: &'static str,
     v: &Vector3<T>,
 ) -> Option<(Field, T)> {
