@@ -175,6 +175,30 @@ def check_log_switch(driver, chart_id=LOG_CHART):
     box.click()
 
 
+def check_print_layout(driver):
+    """Printed, each figure ends its page and fits in one, and the controls
+    are hidden; the PDF Chromium prints has a page at least per figure."""
+    import base64
+    driver.execute_cdp_cmd("Emulation.setEmulatedMedia", {"media": "print"})
+    try:
+        layout = driver.execute_script("""
+            const h = window.innerHeight;
+            return [...document.querySelectorAll('figure.paper-figure')].map(f => [
+                getComputedStyle(f).breakAfter,
+                f.querySelector('svg').getBoundingClientRect().height <= 0.93 * h]);""")
+        controls = driver.execute_script(
+            "return [...document.querySelectorAll('.chart-controls, nav')]"
+            ".every(e => getComputedStyle(e).display === 'none');")
+    finally:
+        driver.execute_cdp_cmd("Emulation.setEmulatedMedia", {"media": ""})
+    assert layout and all(b == "page" for b, _ in layout), f"figures do not end their page: {layout}"
+    assert all(fits for _, fits in layout), "a printed figure is taller than its page"
+    assert controls, "the chart controls and the navigation are printed"
+    pdf = base64.b64decode(driver.print_page())
+    pages = len(re.findall(rb"/Type\s*/Page[^s]", pdf))
+    assert pages >= len(layout), f"{pages} printed pages for {len(layout)} figures"
+
+
 # ---- the tests ----
 
 def test_the_page_works_offline_and_shows_the_claims_figures_and_traces(driver, page, summary):
@@ -184,6 +208,7 @@ def test_the_page_works_offline_and_shows_the_claims_figures_and_traces(driver, 
     check_charts_drawn(driver, summary)
     check_zoom_and_pan(driver)
     check_log_switch(driver)
+    check_print_layout(driver)
     check_no_console_error(driver)
     check_no_network_request(driver, page)
     SHOTS.mkdir(parents=True, exist_ok=True)
@@ -224,6 +249,8 @@ BROKEN = {
                         lambda d, p, s: check_no_console_error(d)),
     "the wheel ignored": (lambda h: h.replace('this.svg.addEventListener("wheel"', 'this.svg.addEventListener("x-wheel"'),
                           lambda d, p, s: check_zoom_and_pan(d)),
+    "no print stylesheet": (lambda h: h.replace("@media print", "@media not-a-medium"),
+                            lambda d, p, s: check_print_layout(d)),
     "the log switch ignored": (lambda h: h.replace("this.log = box.checked;", ""),
                                lambda d, p, s: check_log_switch(d)),
 }
