@@ -143,3 +143,58 @@ fn the_sampled_controller_suspends_z_by_the_laws_own_rule() {
         );
     }
 }
+
+/// While limited, anti-windup suspends ż and nothing else: the observer of
+/// an FTDO-ISMC keeps running on the applied τ (the rates of χ and d̂ are
+/// those without anti-windup), as `ActuatorLimits` says. A suspension that
+/// zeroed the whole packed rate would stop the observer too.
+#[test]
+fn anti_windup_keeps_the_observer_running() {
+    let vessel = Vessel::cybership2();
+    let thrust = PeriodicThrust::paper();
+    let law = FtdoIsmc::new(
+        Ismc::new(
+            vessel,
+            FixedTimeLaw::new(FixedTimeGains::uniform(0.7, 5.0)).unwrap(),
+            ReachingLaw::new(ReachingGains {
+                xi_1: 4.0,
+                xi_2: 4.0,
+                alpha: 0.5,
+                beta: 2.0,
+            })
+            .unwrap(),
+        ),
+        Ftdo::new(ObserverGains::section_5_2()).unwrap(),
+    );
+    let d = asv_fixed_time::disturbance::SinusoidalDisturbance::paper();
+    let rate = |limits: &ActuatorLimits| {
+        let cl = ClosedLoop {
+            plant: &vessel,
+            reference_model: &vessel,
+            thrust: &thrust,
+            disturbance: &d,
+            controller: &law,
+            actuator: Some(limits),
+            noise: None,
+        };
+        let x0 = cl.initial_state(&InitialConditions::case1(), &Sensor::Exact);
+        // A state off the initial one, so that the observer's rates are not zero.
+        let x = cl.step(0.0, &x0, 0.05);
+        cl.rhs(0.05, &x, &Sensor::Exact).0.controller()
+    };
+    let kept = rate(&tight(false));
+    let suspended = rate(&tight(true));
+    assert!(kept.z().amax() > 0.0);
+    assert_eq!(suspended.z(), Vector3::zeros(), "ż not suspended");
+    assert!(kept.observer().amax() > 0.0 && kept.estimate().amax() > 0.0);
+    assert_eq!(
+        suspended.observer(),
+        kept.observer(),
+        "the observer stopped"
+    );
+    assert_eq!(
+        suspended.estimate(),
+        kept.estimate(),
+        "the estimate stopped"
+    );
+}
