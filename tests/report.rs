@@ -17,6 +17,30 @@ fn reproduce_writes_every_file() {
     })
     .unwrap();
     assert!(messages.len() >= 6, "progress: {messages:?}");
+    // report.html: a row per claim, Figures 1-18 inline, the trace data, and
+    // nothing that would reach the network (the browser test in tests/browser
+    // checks the page itself).
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert_eq!(
+        html.matches("<tr id=\"claim-").count(),
+        summary.claims.len()
+    );
+    for n in 1..=18 {
+        assert!(
+            html.contains(&format!("id=\"fig-{n}\"")),
+            "Figure {n} not on the page"
+        );
+    }
+    assert!(html.contains("id=\"trace-data\""));
+    assert!(
+        !html.contains("http://") && !html.contains("https://") || {
+            // The only URLs allowed are the SVG namespace's.
+            html.replace("http://www.w3.org/2000/svg", "")
+                .matches("://")
+                .count()
+                == 0
+        }
+    );
     for run in [
         "ismc-case1",
         "ismc-case2",
@@ -418,7 +442,17 @@ fn the_scope_not_the_scenarios_decides_the_sweeps() {
     assert_eq!(runs.summary.schema, report::SUMMARY_SCHEMA);
     // `simulate` writes what `run` computes at `Scope::Runs`.
     let guard = fresh_dir("scope");
+    // A folder a reproduction used before: its Figure 12 is not this run's,
+    // and report.html must not show it.
+    std::fs::create_dir_all(guard.path().join("figures")).unwrap();
+    std::fs::write(
+        guard.path().join("figures/fig12.svg"),
+        "<svg><text>\nstale\n</text></svg>",
+    )
+    .unwrap();
     let written = report::simulate(&presets[1], guard.path(), &options, &mut |_| {}).unwrap();
+    let html = std::fs::read_to_string(guard.path().join("report.html")).unwrap();
+    assert!(html.contains("id=\"fig-6\"") && !html.contains("id=\"fig-12\""));
     let alone = report::run(&presets[1..], report::Scope::Runs, &options, &mut |_| {}).unwrap();
     // As JSON: a summary holds NaN (an undefined order), and NaN != NaN.
     let json = |s: &report::Summary| serde_json::to_string_pretty(s).unwrap() + "\n";

@@ -501,19 +501,17 @@ fn the_observer_accessors_reach_the_gains_the_law_is_built_with() {
     // The uniform one, through uniform_observer_mut and observer_mut.
     let mut sc = Scenario::preset("ftuo-ismc-uniform").unwrap();
     assert!(sc.law.paper_observer_mut().is_none());
-    let u = sc.law.uniform_observer_mut().unwrap();
-    u.k_2 = [20.0, 14.0, 8.0];
-    let want = sc.law.uniform_observer().unwrap().switching_gain();
+    sc.law.uniform_observer_mut().unwrap().k_2 = [20.0, 14.0, 8.0];
     match sc.law.observer_mut() {
-        Some(ObserverLaw::Uniform(g)) => g.mu_1 = [1.0; 3],
+        Some(ObserverLaw::Uniform(g)) => g.mu_1 = [1.5; 3],
         other => panic!("the uniform law's observer is {other:?}"),
     }
     let built = sc.build().unwrap();
+    // The switching gain k₂μ₁²/2 of both changes: [20, 14, 8] · 2.25 / 2.
     assert_eq!(
         built.controller.observer().unwrap().law().switching_gain(),
-        want
+        [22.5, 15.75, 9.0]
     );
-    assert_eq!(want, [10.0, 7.0, 4.0], "k₂μ₁²/2 with μ₁ = 1");
     // The ISMC has none to change.
     let mut ismc = Scenario::preset("ismc-case1").unwrap();
     assert_eq!(ismc.law, LawSpec::Ismc);

@@ -83,7 +83,11 @@ pub fn reproduce(
         plot::write_figure(&dir, &convergence_figure(b))?;
     }
     progress("report.html");
-    super::html::write_html(out, &summary, &outcomes)?;
+    let mut written: Vec<u8> = (1..=17).collect();
+    if summary.beyond.is_some() {
+        written.push(18);
+    }
+    super::html::write_html(out, &summary, &outcomes, &written)?;
     Ok(summary)
 }
 
@@ -173,6 +177,7 @@ pub fn simulate(
         plot::write_figure(&dir, f)?;
     }
     progress("report.html");
-    super::html::write_html(out, &summary, &outcomes)?;
+    let written: Vec<u8> = figs.iter().map(|f| f.number).collect();
+    super::html::write_html(out, &summary, &outcomes, &written)?;
     Ok(summary)
 }

@@ -39,6 +39,9 @@
     this.log = false;
     let t0 = Infinity, t1 = -Infinity;
     for (const s of spec.series) for (const p of s.points) { t0 = Math.min(t0, p[0]); t1 = Math.max(t1, p[0]); }
+    // No points, or one instant: a unit range, so the axes stay finite.
+    if (!isFinite(t0)) { t0 = 0; t1 = 1; }
+    if (!(t1 > t0)) t1 = t0 + 1;
     this.full = [t0, t1];
     this.range = [t0, t1];
     const bar = document.createElement("div");
@@ -86,19 +89,27 @@
   };
 
   Chart.prototype.wheel = function (e) {
+    if (e.deltaY === 0) return; // a sideways scroll is not a zoom
     e.preventDefault();
     const c = this.timeAt(e.clientX), k = e.deltaY < 0 ? 0.8 : 1.25;
     this.setRange(c - (c - this.range[0]) * k, c + (this.range[1] - c) * k);
   };
 
   Chart.prototype.press = function (e) {
+    if (e.button !== 0) return;
+    this.svg.setPointerCapture(e.pointerId);
     const start = e.clientX, [a, b] = this.range;
     const box = this.svg.getBoundingClientRect();
     const perPx = (b - a) / ((W - L - R) * box.width / W);
     const move = (m) => { const d = (m.clientX - start) * perPx; this.setRange(a - d, b - d); };
-    const up = () => { window.removeEventListener("pointermove", move); window.removeEventListener("pointerup", up); };
-    window.addEventListener("pointermove", move);
-    window.addEventListener("pointerup", up);
+    const up = () => {
+      this.svg.removeEventListener("pointermove", move);
+      this.svg.removeEventListener("pointerup", up);
+      this.svg.removeEventListener("pointercancel", up);
+    };
+    this.svg.addEventListener("pointermove", move);
+    this.svg.addEventListener("pointerup", up);
+    this.svg.addEventListener("pointercancel", up);
   };
 
   Chart.prototype.draw = function () {
@@ -106,7 +117,7 @@
     while (svg.firstChild) svg.removeChild(svg.firstChild);
     const visible = spec.series.map((s) => {
       // The points in range and one beyond each end, so lines reach the edges.
-      let i = s.points.findIndex((p) => p[0] >= a), j = s.points.length;
+      let i = s.points.findIndex((p) => p[0] >= a), j = 0;
       for (let k = s.points.length - 1; k >= 0; k--) if (s.points[k][0] <= b) { j = k + 1; break; }
       if (i < 0) i = s.points.length;
       return s.points.slice(Math.max(0, i - 1), Math.min(s.points.length, j + 1))
@@ -119,7 +130,13 @@
     }
     if (!isFinite(lo)) { lo = 0; hi = 1; }
     if (hi - lo < 1e-12) { lo -= 0.5; hi += 0.5; }
-    const pad = (hi - lo) * 0.05; lo -= pad; hi += pad;
+    if (log) {
+      // Whole decades, so that the axis always carries powers of ten.
+      lo = Math.floor(lo); hi = Math.ceil(hi);
+      if (hi === lo) hi = lo + 1;
+    } else {
+      const pad = (hi - lo) * 0.05; lo -= pad; hi += pad;
+    }
     const X = (t) => L + (t - a) / (b - a) * (W - L - R);
     const Y = (v) => T + (hi - (log ? Math.log10(v) : v)) / (hi - lo) * (H - T - B);
     const axis = el("g", { class: "axis" }, svg);

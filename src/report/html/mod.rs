@@ -47,7 +47,10 @@ impl Provenance {
         Self {
             version: env!("CARGO_PKG_VERSION"),
             commit,
-            command: std::env::args().collect::<Vec<_>>().join(" "),
+            command: std::env::args_os()
+                .map(|a| a.to_string_lossy().into_owned())
+                .collect::<Vec<_>>()
+                .join(" "),
         }
     }
 }
@@ -56,7 +59,7 @@ impl Provenance {
 pub(crate) struct PageFigure {
     /// Its number (the file `figNN.svg`).
     pub number: u8,
-    /// Its caption, as the SVG's first text line.
+    /// Its caption, as the SVG's first text line (XML text, escaped already).
     pub caption: String,
     /// The SVG document.
     pub svg: String,
@@ -78,8 +81,10 @@ pub(crate) fn escape(s: &str) -> String {
     out
 }
 
-/// The figures `figNN.svg` of `dir`, in number order, with their captions.
-pub(crate) fn read_figures(dir: &Path) -> Result<Vec<PageFigure>, ReportError> {
+/// The figures `figNN.svg` of `dir` whose numbers are in `numbers` (those
+/// this run wrote: a folder used before may hold others), in number order,
+/// with their captions.
+pub(crate) fn read_figures(dir: &Path, numbers: &[u8]) -> Result<Vec<PageFigure>, ReportError> {
     let io = |e| ReportError::Io {
         path: dir.to_path_buf(),
         source: e,
@@ -95,6 +100,9 @@ pub(crate) fn read_figures(dir: &Path) -> Result<Vec<PageFigure>, ReportError> {
         else {
             continue;
         };
+        if !numbers.contains(&number) {
+            continue;
+        }
         let svg = std::fs::read_to_string(&path).map_err(|e| ReportError::Io {
             path: path.clone(),
             source: e,
@@ -208,7 +216,7 @@ fn figures_section(html: &mut String, figures: &[PageFigure]) {
             "<figure class=\"paper-figure\" id=\"fig-{n}\">{svg}<figcaption>{cap}</figcaption></figure>",
             n = f.number,
             svg = f.svg.trim_start_matches("<?xml version=\"1.0\" encoding=\"UTF-8\"?>"),
-            cap = escape(&f.caption),
+            cap = f.caption,
         );
     }
     html.push_str("</section>\n");
@@ -321,11 +329,11 @@ pub(crate) fn page(
     traces_section(&mut html, &charts, runs);
     errata_section(&mut html, summary);
     provenance_section(&mut html, summary, provenance);
-    // `</` cannot occur inside JSON strings of ours, but escape it anyway so
-    // the data can never close its script element.
+    // Every `<` as its JSON escape, so that no text of a run (a scenario's
+    // name) can close the data's script element or open a comment in it.
     let data = serde_json::json!({ "charts": charts })
         .to_string()
-        .replace("</", "<\\/");
+        .replace('<', "\\u003c");
     let _ = write!(
         html,
         "<script type=\"application/json\" id=\"trace-data\">{data}</script>\n<script>{SCRIPT}</script>\n</body></html>\n"
@@ -334,14 +342,28 @@ pub(crate) fn page(
 }
 
 /// Writes `out/report.html` from `summary`, the runs and the figures
-/// already written to `out/figures`.
+/// `figure_numbers` that this run wrote to `out/figures`.
 pub(crate) fn write_html(
     out: &Path,
     summary: &Summary,
     runs: &BTreeMap<String, RunOutcome>,
+    figure_numbers: &[u8],
 ) -> Result<(), ReportError> {
-    let figures = read_figures(&out.join("figures"))?;
+    let figures = read_figures(&out.join("figures"), figure_numbers)?;
     let html = page(summary, runs, &figures, &Provenance::of_this_process());
     let path = out.join("report.html");
     std::fs::write(&path, html).map_err(|e| ReportError::Io { path, source: e })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::escape;
+
+    #[test]
+    fn the_five_markup_characters_are_escaped() {
+        assert_eq!(
+            escape(r#"<a href="x">T₀ & 'T*'</a>"#),
+            "&lt;a href=&quot;x&quot;&gt;T₀ &amp; &#39;T*&#39;&lt;/a&gt;"
+        );
+    }
 }

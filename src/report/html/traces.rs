@@ -79,7 +79,9 @@ fn round4(x: f64) -> f64 {
 /// [`FULL_RESOLUTION_UNTIL`], then each bucket's minimum and maximum in
 /// time order. Non-finite values are left out (a chart cannot draw them).
 pub(crate) fn decimate(samples: &[Sample], y: impl Fn(&Sample) -> f64) -> Vec<[f64; 2]> {
-    let point = |s: &Sample| [round4(s.t), round4(y(s))];
+    // Times to 0.1 ms (they are multiples of the record interval), values
+    // to four significant digits.
+    let point = |s: &Sample| [(s.t * 1e4).round() / 1e4, round4(y(s))];
     let split = samples
         .iter()
         .position(|s| s.t > FULL_RESOLUTION_UNTIL)
@@ -148,6 +150,9 @@ pub(crate) fn markers(run: &RunOutcome) -> Vec<Marker> {
             label: format!("{name} = {total:.2} s (t_f = {:.2} s)", b.lemma1),
         });
     }
+    // A bound that is infinite (a certificate that did not settle) has no
+    // place on a time axis.
+    m.retain(|marker| marker.t.is_finite());
     m
 }
 
@@ -155,8 +160,13 @@ pub(crate) fn markers(run: &RunOutcome) -> Vec<Marker> {
 pub(crate) fn run_charts(name: &str, run: &RunOutcome) -> Vec<Chart> {
     let samples = &run.trace.samples;
     let markers = || markers(run);
+    // An element id of letters, digits and dashes, whatever the run's name.
+    let safe: String = name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '-' })
+        .collect();
     let chart = |key: &str, title: &str, y_label: &str, log_allowed, series| Chart {
-        id: format!("chart-{name}-{key}"),
+        id: format!("chart-{safe}-{key}"),
         run: name.to_string(),
         title: title.to_string(),
         y_label: y_label.to_string(),
@@ -287,7 +297,7 @@ mod tests {
             .count();
         assert_eq!(start, 201);
         for (k, p) in kept.iter().take(start).enumerate() {
-            assert_eq!(p[0], round4(k as f64 * 0.01));
+            assert_eq!(p[0], ((k as f64 * 0.01) * 1e4).round() / 1e4);
         }
         assert!(
             kept.windows(2).all(|w| w[0][0] < w[1][0]),

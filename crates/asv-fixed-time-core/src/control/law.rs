@@ -4,8 +4,8 @@
 //! A law of Section 4 — (24), (31) or (39) — is an output map
 //! τ = h(t, x_c, y, y_d) and a state derivative ẋ_c = f(t, x_c, y, y_d, τ).
 //! Implement [`Controller<T>`] and the law can be sampled
-//! (`SampledController`); implement [`Analysis`] too and, when its
-//! state has a packed form (`Pack`), it is a
+//! (`SampledController`); implement [`Analysis`] too and, when the law is
+//! `Sync` and its state has a packed form (`Pack`), it is a
 //! `SimulatedController` with nothing more to write.
 
 use nalgebra::{RealField, Vector3};
@@ -56,6 +56,9 @@ pub trait Controller<T: RealField + Copy = f64> {
     /// `ActuatorLimits::integrated_rate`, which decides when. A law
     /// without a surface integral keeps the default, `dx` unchanged; the
     /// laws of (24), (31) and (39) set ż = 0 and keep the observer running.
+    /// A user's law with an integral state gets anti-windup only by
+    /// overriding this, simulated and sampled alike (before issue 30 the
+    /// simulator zeroed the first packed slot of any law).
     fn suspend_integral(&self, dx: Self::State) -> Self::State {
         dx
     }
