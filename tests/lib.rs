@@ -29,6 +29,7 @@ mod sampled_delay;
 mod sampled_sections;
 mod scalar;
 mod scenario;
+mod scenario_law;
 mod sim;
 mod sim_guards;
 mod sim_inputs;
