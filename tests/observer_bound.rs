@@ -131,3 +131,34 @@ proptest! {
         prop_assert!((bound - minimum).abs() <= 1e-12 * minimum, "{bound} vs minimum {minimum}");
     }
 }
+
+/// The post-convergence band of `measure` is max |x − x̂| over the second
+/// half of the record (`Criteria::REPORT.observer_band_from` = ½), written
+/// here from the trace's own samples: an error read as x + x̂ instead
+/// (cargo-mutants' survivor in `metrics.rs`) would give about twice the
+/// peak disturbance, not the band.
+#[test]
+fn the_band_is_the_largest_estimation_error_over_the_second_half() {
+    use asv_fixed_time::analysis::metrics::measure;
+    let sc = asv_fixed_time::scenario::Scenario::preset("ftdo-ismc").unwrap();
+    let config = asv_fixed_time::sim::SimConfig {
+        horizon: 10.0,
+        ..sc.sim
+    };
+    let trace = sc.run_with(&config).unwrap();
+    let m = measure(&trace, sc.law.paper_observer().map(|g| g.beta));
+    let band = m.observer.expect("an observer run has a band").band;
+    let half = trace.samples.len() / 2;
+    for i in 0..3 {
+        let want = trace.samples[half..]
+            .iter()
+            .map(|p| (p.disturbance[i] - p.controller.estimate()[i]).abs())
+            .fold(0.0, f64::max);
+        assert_eq!(band[i], want, "axis {}", i + 1);
+        assert!(
+            want < 1.0,
+            "axis {}: the estimate has not converged ({want})",
+            i + 1
+        );
+    }
+}
