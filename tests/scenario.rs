@@ -3,7 +3,8 @@
 
 use asv_fixed_time::scenario::{Scenario, ScenarioError, SECTION5_RUNS, UNIFORM_OBSERVER_RUNS};
 
-fn preset_file(name: &str) -> String {
+/// A shipped preset file, `scenarios/NAME.toml`.
+pub(crate) fn preset_file(name: &str) -> String {
     std::fs::read_to_string(format!(
         "{}/scenarios/{name}.toml",
         env!("CARGO_MANIFEST_DIR")

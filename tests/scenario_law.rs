@@ -5,14 +5,7 @@
 
 use asv_fixed_time::scenario::{Scenario, ScenarioError};
 
-/// A shipped preset file, `scenarios/NAME.toml`.
-fn preset_file(name: &str) -> String {
-    std::fs::read_to_string(format!(
-        "{}/scenarios/{name}.toml",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap()
-}
+use crate::scenario::preset_file;
 
 #[test]
 fn each_law_takes_exactly_its_own_observer_table() {
