@@ -149,12 +149,12 @@ fn the_band_is_the_largest_estimation_error_over_the_second_half() {
     let m = measure(&trace, sc.law.paper_observer().map(|g| g.beta));
     let band = m.observer.expect("an observer run has a band").band;
     let half = trace.samples.len() / 2;
-    for i in 0..3 {
+    for (i, got) in band.iter().enumerate() {
         let want = trace.samples[half..]
             .iter()
             .map(|p| (p.disturbance[i] - p.controller.estimate()[i]).abs())
             .fold(0.0, f64::max);
-        assert_eq!(band[i], want, "axis {}", i + 1);
+        assert_eq!(*got, want, "axis {}", i + 1);
         assert!(
             want < 1.0,
             "axis {}: the estimate has not converged ({want})",
