@@ -32,14 +32,11 @@ fn reproduce_writes_every_file() {
         );
     }
     assert!(html.contains("id=\"trace-data\""));
+    // The only URL on the page is the SVG namespace's.
+    let without_namespace = html.replace("http://www.w3.org/2000/svg", "");
     assert!(
-        !html.contains("http://") && !html.contains("https://") || {
-            // The only URLs allowed are the SVG namespace's.
-            html.replace("http://www.w3.org/2000/svg", "")
-                .matches("://")
-                .count()
-                == 0
-        }
+        !without_namespace.contains("://"),
+        "report.html names a URL"
     );
     for run in [
         "ismc-case1",
