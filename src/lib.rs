@@ -25,7 +25,7 @@
 //! | 3 | [`transform`] | Section 4.1: Θ (17), (19), the transformed dynamics (16) |
 //! | 4 | [`reference`](mod@reference), [`disturbance`] | desired trajectory (13)–(14), Θ_d of (19), the reference model for a user's loop; d(t) of (7) and (42) |
 //! | 5 | [`control`] | Section 4: Lemma 1 (2)–(3), (22)–(24), FTDO (29)–(31), FTUO (36)–(39) |
-//! | 6 | [`sim`]; [`plot`] | closed loop of (6)–(7), (13)–(14) and the controller states; RK4, DOPRI5; measurement noise; figures as data (a leaf) |
+//! | 6 | [`sim`]; [`plot`]; `page` | closed loop of (6)–(7), (13)–(14) and the controller states; RK4, DOPRI5; measurement noise; figures as data (a leaf); the HTML pages' frame, figures and charts (a leaf) |
 //! | 7 | [`analysis`]: [`bounds`], [`certificate`], [`verdict`], [`analysis::metrics`] | T₀ of Lemma 2 on (27), the exact reaching time, the observer time after (30); the Lemma 1 t_f certificate; verdicts and their criteria; what is measured on a trace |
 //! | 8 | [`decades`] | fixed-time claims tested over decades of initial error |
 //! | 9 | [`scenario`] | Section 5 presets (errata R3), scenario files |
@@ -66,8 +66,11 @@ pub mod sim;
 // The analysis modules at the paths they had before the folder.
 pub use analysis::{bounds, certificate, verdict};
 
-// Figures as data (drawn with the feature `plot`), the studies beyond the
-// paper, and the Section 5 report (feature `report`).
+// Figures as data (drawn with the feature `plot`), the self-contained HTML
+// pages (feature `plot`), the studies beyond the paper, and the Section 5
+// report (feature `report`).
+#[cfg(feature = "plot")]
+pub(crate) mod page;
 pub mod plot;
 #[cfg(feature = "report")]
 pub mod report;

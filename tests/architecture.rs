@@ -22,8 +22,9 @@ const LAYERS: [&[&str]; 11] = [
     &["transform"],
     &["reference", "disturbance"],
     &["control"],
-    // `plot` is a leaf: figures as data and their drawing, nothing of ours.
-    &["sim", "plot"],
+    // `plot` and `page` are leaves: figures as data and their drawing, the
+    // HTML pages' frame; nothing of ours.
+    &["sim", "plot", "page"],
     &["analysis"],
     &["decades"],
     &["scenario"],
@@ -204,7 +205,10 @@ fn every_module_of_the_crate_roots_is_in_a_layer() {
     let lib = std::fs::read_to_string(root.join("src/lib.rs")).unwrap();
     let declared = |text: &str| -> Vec<String> {
         text.lines()
-            .filter_map(|l| l.strip_prefix("pub mod "))
+            .filter_map(|l| {
+                l.strip_prefix("pub mod ")
+                    .or_else(|| l.strip_prefix("pub(crate) mod "))
+            })
             .map(|l| l.trim_end_matches(';').to_string())
             .collect()
     };
@@ -294,26 +298,33 @@ fn no_code_file_is_over_500_lines() {
     assert!(long.is_empty(), "over 500 lines: {long:?}");
 }
 
-/// `plot` is a leaf: figures as plain data and their drawing, nothing of
-/// this crate or the core. Its layer (beside `sim`) would let it import
-/// the core's modules; this reads every file of `src/plot` for a path into
-/// another module. Checked by hand: a `use crate::control::Ismc;` planted
-/// in `src/plot/mod.rs` fails it.
+/// `plot` and `page` are leaves: figures as plain data and their drawing,
+/// the HTML pages' frame, nothing of this crate or the core. Their layer
+/// (beside `sim`) would let them import the core's modules; this reads
+/// every file of `src/plot` and `src/page` for a path into another module.
+/// Checked by hand: a `use crate::control::Ismc;` planted in
+/// `src/plot/mod.rs`, or a `use crate::sim::Trace;` in `src/page/chart.rs`,
+/// fails it.
 #[test]
-fn the_plot_module_imports_nothing_of_ours() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/plot");
-    let mut files = 0;
-    for entry in std::fs::read_dir(&dir).unwrap() {
-        let path = entry.unwrap().path();
-        let text = std::fs::read_to_string(&path).unwrap();
-        for (n, line) in text.lines().enumerate() {
-            let code = line.split("//").next().unwrap_or("");
-            let outside = code.contains("crate::") && !code.contains("crate::plot")
-                || code.contains("asv_fixed_time")
-                || code.contains("super::super");
-            assert!(!outside, "{}:{}: {line}", path.display(), n + 1);
+fn the_leaf_modules_import_nothing_of_ours() {
+    for (leaf, least) in [("plot", 2), ("page", 2)] {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("src").join(leaf);
+        let mut files = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().and_then(|e| e.to_str()) != Some("rs") {
+                continue;
+            }
+            let text = std::fs::read_to_string(&path).unwrap();
+            for (n, line) in text.lines().enumerate() {
+                let code = line.split("//").next().unwrap_or("");
+                let outside = code.contains("crate::") && !code.contains(&format!("crate::{leaf}"))
+                    || code.contains("asv_fixed_time")
+                    || code.contains("super::super");
+                assert!(!outside, "{}:{}: {line}", path.display(), n + 1);
+            }
+            files += 1;
         }
-        files += 1;
+        assert!(files >= least, "src/{leaf} holds {files} Rust files");
     }
-    assert!(files >= 2, "src/plot holds mod.rs and render.rs");
 }

@@ -4,7 +4,8 @@
 //! charts, the errata checks and the run's provenance. It works opened from
 //! disk with the network off: the figures are inline SVG, the traces JSON
 //! in the page, the charts a small script of this crate (`chart.js`, no
-//! library: see `docs/report_html.md` for why).
+//! library: see `docs/report_html.md` for why). The frame, the escaping,
+//! the inlined figures and the charts' data are [`crate::page`]'s.
 
 mod claim_links;
 mod traces;
@@ -17,111 +18,7 @@ use serde::Serialize;
 
 use super::error::ReportError;
 use super::schema::{RunOutcome, Summary};
-
-const CSS: &str = include_str!("page.css");
-const SCRIPT: &str = include_str!("chart.js");
-
-/// Where the page came from: the crate's version, the commit where known,
-/// the command that wrote it.
-#[derive(Debug, Clone)]
-pub(crate) struct Provenance {
-    /// `CARGO_PKG_VERSION`.
-    pub version: &'static str,
-    /// `git rev-parse --short HEAD` in the working directory, if it answers.
-    pub commit: Option<String>,
-    /// The process's command line.
-    pub command: String,
-}
-
-impl Provenance {
-    /// Of this process, now.
-    pub(crate) fn of_this_process() -> Self {
-        let commit = std::process::Command::new("git")
-            .args(["rev-parse", "--short", "HEAD"])
-            .output()
-            .ok()
-            .filter(|o| o.status.success())
-            .and_then(|o| String::from_utf8(o.stdout).ok())
-            .map(|s| s.trim().to_string())
-            .filter(|s| !s.is_empty());
-        Self {
-            version: env!("CARGO_PKG_VERSION"),
-            commit,
-            command: std::env::args_os()
-                .map(|a| a.to_string_lossy().into_owned())
-                .collect::<Vec<_>>()
-                .join(" "),
-        }
-    }
-}
-
-/// A figure as the page inlines it.
-pub(crate) struct PageFigure {
-    /// Its number (the file `figNN.svg`).
-    pub number: u8,
-    /// Its caption, as the SVG's first text line (XML text, escaped already).
-    pub caption: String,
-    /// The SVG document.
-    pub svg: String,
-}
-
-/// HTML text of `s` (the five characters that markup reads).
-pub(crate) fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c => out.push(c),
-        }
-    }
-    out
-}
-
-/// The figures `figNN.svg` of `dir` whose numbers are in `numbers` (those
-/// this run wrote: a folder used before may hold others), in number order,
-/// with their captions.
-pub(crate) fn read_figures(dir: &Path, numbers: &[u8]) -> Result<Vec<PageFigure>, ReportError> {
-    let io = |e| ReportError::Io {
-        path: dir.to_path_buf(),
-        source: e,
-    };
-    let mut figures = Vec::new();
-    for entry in std::fs::read_dir(dir).map_err(io)? {
-        let path = entry.map_err(io)?.path();
-        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
-        let Some(number) = name
-            .strip_prefix("fig")
-            .and_then(|n| n.strip_suffix(".svg"))
-            .and_then(|n| n.parse::<u8>().ok())
-        else {
-            continue;
-        };
-        if !numbers.contains(&number) {
-            continue;
-        }
-        let svg = std::fs::read_to_string(&path).map_err(|e| ReportError::Io {
-            path: path.clone(),
-            source: e,
-        })?;
-        let caption = svg
-            .split_once("<text")
-            .and_then(|(_, rest)| rest.split_once('>'))
-            .and_then(|(_, rest)| rest.split_once("</text>"))
-            .map(|(text, _)| text.trim().to_string())
-            .unwrap_or_else(|| format!("Figure {number}"));
-        figures.push(PageFigure {
-            number,
-            caption,
-            svg,
-        });
-    }
-    figures.sort_by_key(|f| f.number);
-    Ok(figures)
-}
+use crate::page::{self, escape, figures_section, Chart, PageFigure, Provenance};
 
 /// The verdict's word as `summary.json` writes it.
 fn verdict_word<T: Serialize>(v: &T) -> String {
@@ -205,28 +102,7 @@ fn fixed_time_section(html: &mut String, summary: &Summary) {
     html.push_str("</tbody></table></section>\n");
 }
 
-fn figures_section(html: &mut String, figures: &[PageFigure]) {
-    if figures.is_empty() {
-        return;
-    }
-    html.push_str("<section id=\"figures\"><h2>Figures</h2>\n");
-    for f in figures {
-        let _ = writeln!(
-            html,
-            "<figure class=\"paper-figure\" id=\"fig-{n}\">{svg}<figcaption>{cap}</figcaption></figure>",
-            n = f.number,
-            svg = f.svg.trim_start_matches("<?xml version=\"1.0\" encoding=\"UTF-8\"?>"),
-            cap = f.caption,
-        );
-    }
-    html.push_str("</section>\n");
-}
-
-fn traces_section(
-    html: &mut String,
-    charts: &[traces::Chart],
-    runs: &BTreeMap<String, RunOutcome>,
-) {
+fn traces_section(html: &mut String, charts: &[Chart], runs: &BTreeMap<String, RunOutcome>) {
     html.push_str("<section id=\"traces\"><h2>Traces</h2>\n<p>Wheel over a chart zooms its time axis, dragging pans it, a double click (or <i>reset zoom</i>) shows the whole run. Dotted lines mark the run's theoretical times. ");
     let _ = writeln!(
         html,
@@ -242,7 +118,7 @@ fn traces_section(
             law = escape(run.summary.law.name()),
             sec = escape(&run.summary.section),
         );
-        for c in charts.iter().filter(|c| &c.run == name) {
+        for c in charts.iter().filter(|c| &c.group == name) {
             let _ = writeln!(
                 html,
                 "<div class=\"chart\"><h4>{}</h4><div id=\"{}\"></div></div>",
@@ -287,10 +163,8 @@ fn provenance_section(html: &mut String, summary: &Summary, p: &Provenance) {
     let i = &summary.integration;
     let _ = writeln!(
         html,
-        "<section id=\"provenance\"><h2>Provenance</h2><table><tbody><tr><th>version</th><td>asv-fixed-time {}</td></tr><tr><th>commit</th><td>{}</td></tr><tr><th>command</th><td><code>{}</code></td></tr><tr><th>integration</th><td>{}; h = {} s, horizon {} s, recorded every {} s</td></tr>",
-        p.version,
-        escape(p.commit.as_deref().unwrap_or("unknown")),
-        escape(&p.command),
+        "<section id=\"provenance\"><h2>Provenance</h2><table><tbody>{}<tr><th>integration</th><td>{}; h = {} s, horizon {} s, recorded every {} s</td></tr>",
+        p.rows(),
         escape(&i.method),
         i.step,
         i.horizon,
@@ -311,34 +185,34 @@ fn provenance_section(html: &mut String, summary: &Summary, p: &Provenance) {
 }
 
 /// The page of `summary`, the runs' traces and `figures`.
-pub(crate) fn page(
+pub(crate) fn report_page(
     summary: &Summary,
     runs: &BTreeMap<String, RunOutcome>,
     figures: &[PageFigure],
     provenance: &Provenance,
 ) -> String {
     let charts = traces::all_charts(runs);
-    let mut html = String::new();
-    let _ = write!(
-        html,
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>asv-fixed-time: Cui &amp; Sun (2020) reproduced</title><style>{CSS}</style></head><body>\n<h1>Fixed-time trajectory tracking of an ASV (Cui &amp; Sun, Complexity 2020), reproduced</h1>\n<nav><a href=\"#claims\">claims</a><a href=\"#fixed-time\">fixed time</a><a href=\"#figures\">figures</a><a href=\"#traces\">traces</a><a href=\"#errata\">errata</a><a href=\"#provenance\">provenance</a></nav>\n"
-    );
-    claims_section(&mut html, summary, figures);
-    fixed_time_section(&mut html, summary);
-    figures_section(&mut html, figures);
-    traces_section(&mut html, &charts, runs);
-    errata_section(&mut html, summary);
-    provenance_section(&mut html, summary, provenance);
-    // Every `<` as its JSON escape, so that no text of a run (a scenario's
-    // name) can close the data's script element or open a comment in it.
-    let data = serde_json::json!({ "charts": charts })
-        .to_string()
-        .replace('<', "\\u003c");
-    let _ = write!(
-        html,
-        "<script type=\"application/json\" id=\"trace-data\">{data}</script>\n<script>{SCRIPT}</script>\n</body></html>\n"
-    );
-    html
+    let mut body = String::new();
+    claims_section(&mut body, summary, figures);
+    fixed_time_section(&mut body, summary);
+    figures_section(&mut body, figures);
+    traces_section(&mut body, &charts, runs);
+    errata_section(&mut body, summary);
+    provenance_section(&mut body, summary, provenance);
+    page::document(
+        "asv-fixed-time: Cui & Sun (2020) reproduced",
+        "Fixed-time trajectory tracking of an ASV (Cui &amp; Sun, Complexity 2020), reproduced",
+        &[
+            ("claims", "claims"),
+            ("fixed-time", "fixed time"),
+            ("figures", "figures"),
+            ("traces", "traces"),
+            ("errata", "errata"),
+            ("provenance", "provenance"),
+        ],
+        &body,
+        &charts,
+    )
 }
 
 /// Writes `out/report.html` from `summary`, the runs and the figures
@@ -349,21 +223,12 @@ pub(crate) fn write_html(
     runs: &BTreeMap<String, RunOutcome>,
     figure_numbers: &[u8],
 ) -> Result<(), ReportError> {
-    let figures = read_figures(&out.join("figures"), figure_numbers)?;
-    let html = page(summary, runs, &figures, &Provenance::of_this_process());
+    let figures =
+        page::read_figures(&out.join("figures"), figure_numbers).map_err(|e| ReportError::Io {
+            path: e.path,
+            source: e.source,
+        })?;
+    let html = report_page(summary, runs, &figures, &Provenance::of_this_process());
     let path = out.join("report.html");
     std::fs::write(&path, html).map_err(|e| ReportError::Io { path, source: e })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::escape;
-
-    #[test]
-    fn the_five_markup_characters_are_escaped() {
-        assert_eq!(
-            escape(r#"<a href="x">T₀ & 'T*'</a>"#),
-            "&lt;a href=&quot;x&quot;&gt;T₀ &amp; &#39;T*&#39;&lt;/a&gt;"
-        );
-    }
 }

@@ -13,8 +13,7 @@
 
 use std::collections::BTreeMap;
 
-use serde::Serialize;
-
+use crate::page::{Chart, ChartSeries, Line, Marker};
 use crate::report::schema::RunOutcome;
 use crate::sim::Sample;
 
@@ -23,47 +22,6 @@ pub(crate) const FULL_RESOLUTION_UNTIL: f64 = 2.0;
 
 /// After it, each bucket of this many samples gives its minimum and maximum.
 pub(crate) const BUCKET: usize = 20;
-
-/// One chart: a panel of series over time with marked times.
-#[derive(Debug, Serialize)]
-pub(crate) struct Chart {
-    /// Its element id on the page.
-    pub id: String,
-    /// The run it belongs to.
-    pub run: String,
-    /// What it shows.
-    pub title: String,
-    /// The quantity's axis label.
-    pub y_label: String,
-    /// Whether a log scale makes sense (a norm is positive).
-    pub log_allowed: bool,
-    /// The series.
-    pub series: Vec<ChartSeries>,
-    /// The theoretical times of the run.
-    pub markers: Vec<Marker>,
-}
-
-/// One line of a chart.
-#[derive(Debug, Serialize)]
-pub(crate) struct ChartSeries {
-    /// Legend text.
-    pub label: String,
-    /// CSS colour.
-    pub color: &'static str,
-    /// Drawn dashed (an estimate beside its truth).
-    pub dashed: bool,
-    /// (t, value) pairs in time order.
-    pub points: Vec<[f64; 2]>,
-}
-
-/// A vertical line at a theoretical time.
-#[derive(Debug, Serialize)]
-pub(crate) struct Marker {
-    /// The time (s).
-    pub t: f64,
-    /// Its label.
-    pub label: String,
-}
 
 const AXIS_COLORS: [&str; 3] = ["#0072b2", "#d55e00", "#009e73"];
 
@@ -109,8 +67,9 @@ fn axes(samples: &[Sample], name: &str, value: impl Fn(&Sample, usize) -> f64) -
     (0..3)
         .map(|i| ChartSeries {
             label: format!("{name}{}", i + 1),
-            color: AXIS_COLORS[i],
-            dashed: false,
+            color: AXIS_COLORS[i].to_string(),
+            line: Line::Solid,
+            dots: false,
             points: decimate(samples, |s| value(s, i)),
         })
         .collect()
@@ -167,8 +126,9 @@ pub(crate) fn run_charts(name: &str, run: &RunOutcome) -> Vec<Chart> {
         .collect();
     let chart = |key: &str, title: &str, y_label: &str, log_allowed, series| Chart {
         id: format!("chart-{safe}-{key}"),
-        run: name.to_string(),
+        group: name.to_string(),
         title: title.to_string(),
+        x_label: "t (s)".to_string(),
         y_label: y_label.to_string(),
         log_allowed,
         series,
@@ -183,14 +143,16 @@ pub(crate) fn run_charts(name: &str, run: &RunOutcome) -> Vec<Chart> {
             vec![
                 ChartSeries {
                     label: "‖η_e‖".into(),
-                    color: AXIS_COLORS[0],
-                    dashed: false,
+                    color: AXIS_COLORS[0].to_string(),
+                    line: Line::Solid,
+                    dots: false,
                     points: decimate(samples, |s| s.eta_e.norm()),
                 },
                 ChartSeries {
                     label: "‖σ_e‖".into(),
-                    color: AXIS_COLORS[1],
-                    dashed: false,
+                    color: AXIS_COLORS[1].to_string(),
+                    line: Line::Solid,
+                    dots: false,
                     points: decimate(samples, |s| s.sigma_e.norm()),
                 },
             ],
@@ -219,16 +181,18 @@ pub(crate) fn run_charts(name: &str, run: &RunOutcome) -> Vec<Chart> {
         for (i, color) in AXIS_COLORS.into_iter().enumerate() {
             series.push(ChartSeries {
                 label: format!("{truth}{}", i + 1),
-                color,
-                dashed: false,
+                color: color.to_string(),
+                line: Line::Solid,
+                dots: false,
                 points: decimate(samples, |s| {
                     s.estimated_truth(Some(kind)).map_or(f64::NAN, |v| v[i])
                 }),
             });
             series.push(ChartSeries {
                 label: format!("{hat}{}", i + 1),
-                color,
-                dashed: true,
+                color: color.to_string(),
+                line: Line::Dashed,
+                dots: false,
                 points: decimate(samples, |s| s.controller.estimate()[i]),
             });
         }

@@ -1,6 +1,7 @@
-// Interactive trace charts of report.html, hand-written (no library, no
-// network): each chart is an SVG of polylines over time. Wheel zooms the
-// time axis around the pointer, dragging pans it, double-click resets it;
+// Interactive charts of the pages (report.html, a study's page), hand-written
+// (no library, no network): each chart is an SVG of polylines (and dots)
+// over its x axis, a run's time or a study's input. Wheel zooms the x axis
+// around the pointer, dragging pans it, double-click resets it;
 // "log scale" switches the value axis. The visible range and the number of
 // points drawn are kept on the SVG (data-t0, data-t1, data-points) for the
 // browser test and for a reader's console.
@@ -152,7 +153,7 @@
         .textContent = log ? "1e" + Math.round(Math.log10(v)) : fmt(v);
     }
     el("rect", { x: L, y: T, width: W - L - R, height: H - T - B, class: "frame" }, axis);
-    el("text", { x: (L + W - R) / 2, y: H - 6, "text-anchor": "middle", class: "label" }, axis).textContent = "t (s)";
+    el("text", { x: (L + W - R) / 2, y: H - 6, "text-anchor": "middle", class: "label" }, axis).textContent = spec.x_label;
     el("text", { x: 14, y: (T + H - B) / 2, transform: `rotate(-90 14 ${(T + H - B) / 2})`, "text-anchor": "middle",
       class: "label" }, axis).textContent = spec.y_label + (log ? " (log)" : "");
     const clip = "clip-" + spec.id;
@@ -162,8 +163,14 @@
     spec.series.forEach((s, k) => {
       const pts = visible[k];
       drawn += pts.filter((p) => p[0] >= a && p[0] <= b).length;
-      el("polyline", { points: pts.map((p) => X(p[0]).toFixed(1) + "," + Y(p[1]).toFixed(1)).join(" "),
-        stroke: s.color, class: "series" + (s.dashed ? " dashed" : ""), "data-label": s.label }, plot);
+      if (s.line !== "none") {
+        el("polyline", { points: pts.map((p) => X(p[0]).toFixed(1) + "," + Y(p[1]).toFixed(1)).join(" "),
+          stroke: s.color, class: "series " + s.line, "data-label": s.label }, plot);
+      }
+      if (s.dots) for (const p of pts) {
+        el("circle", { cx: X(p[0]).toFixed(1), cy: Y(p[1]).toFixed(1), r: 3, fill: s.color, class: "dot",
+          "data-label": s.label }, plot);
+      }
     });
     for (const m of spec.markers) {
       if (m.t < a || m.t > b) continue;
@@ -171,10 +178,10 @@
       el("text", { x: X(m.t) + 3, y: T + 12, class: "marker-label" }, plot).textContent = m.label;
     }
     const legend = el("g", { class: "legend" }, svg);
-    spec.series.forEach((s, k) => {
+    spec.series.filter((s) => s.label).forEach((s, k) => {
       const x = L + 8 + (k % 6) * 110, y = T + 28 + Math.floor(k / 6) * 14;
       el("line", { x1: x, x2: x + 18, y1: y - 4, y2: y - 4, stroke: s.color,
-        class: "series" + (s.dashed ? " dashed" : "") }, legend);
+        class: "series " + (s.line === "none" ? "solid" : s.line) }, legend);
       el("text", { x: x + 22, y: y, class: "legend-label" }, legend).textContent = s.label;
     });
     svg.setAttribute("data-t0", a);
