@@ -32,7 +32,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run Section 5 (five runs, sweeps, certificates) and write traces/,
-    /// figures/, report.md and summary.json.
+    /// figures/, report.md, report.html and summary.json.
     Reproduce {
         /// Output directory.
         #[arg(long, value_name = "DIR", default_value = "out")]
@@ -55,8 +55,8 @@ enum Command {
         step_levels: Option<ReportOptions>,
     },
     /// Run a study (many closed-loop runs in parallel): a study file or a
-    /// preset (fixed-time, initial-conditions, model-error). Writes
-    /// STUDY.csv (one row per run) and STUDY-figures/.
+    /// preset (see --preset). Writes STUDY.csv (one row per run),
+    /// STUDY-figures/ and the study's page STUDY-report.html.
     Sweep {
         /// The study file (TOML; see studies/ for the presets).
         #[arg(required_unless_present = "preset", conflicts_with = "preset")]

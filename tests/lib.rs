@@ -33,6 +33,7 @@ mod scenario_law;
 mod sim;
 mod sim_guards;
 mod sim_inputs;
+mod study_page;
 mod sweep;
 mod sweep_rows;
 mod tmax;

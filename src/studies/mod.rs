@@ -27,6 +27,8 @@
 mod csv;
 mod figure;
 mod kinds;
+#[cfg(feature = "plot")]
+mod page;
 mod points;
 mod row;
 mod run;
@@ -104,7 +106,8 @@ pub enum StudyError {
         #[source]
         error: SimulationError,
     },
-    /// Writing the CSV or making its directory failed.
+    /// Writing the CSV or the page, making a directory, or reading the
+    /// figure back for the page failed.
     #[error("writing {}", path.display())]
     Io {
         /// The file or directory.
@@ -128,8 +131,10 @@ pub const PRESETS: [&str; 6] = [
     "step-size",
 ];
 
-/// Runs `study` and writes `DIR/STUDY.csv` and
-/// `DIR/STUDY-figures/fig01.{svg,png}`; returns the rows (feature `plot`;
+/// Runs `study` and writes `DIR/STUDY.csv`,
+/// `DIR/STUDY-figures/fig01.{svg,png}` and the study's page
+/// `DIR/STUDY-report.html` (named by the study, as the CSV is, so that one
+/// directory can hold several studies); returns the rows (feature `plot`;
 /// without it, [`run_study`], [`rows_csv`] and [`study_figure`] compute the
 /// same rows, file and figure data).
 ///
@@ -153,6 +158,20 @@ pub fn sweep(
     std::fs::write(&csv_path, rows_csv(study, &rows)).map_err(io(&csv_path))?;
     let dir = out.join(format!("{}-figures", study.name()));
     std::fs::create_dir_all(&dir).map_err(io(&dir))?;
-    write_figure(&dir, &study_figure(study, &rows))?;
+    let figure = study_figure(study, &rows);
+    write_figure(&dir, &figure)?;
+    let svg = crate::page::read_figures(&dir, &[figure.number]).map_err(|e| StudyError::Io {
+        path: e.path,
+        source: e.source,
+    })?;
+    let html = page::study_page(
+        study,
+        &rows,
+        &figure,
+        &svg,
+        &crate::page::Provenance::of_this_process(),
+    );
+    let page_path = out.join(format!("{}-report.html", study.name()));
+    std::fs::write(&page_path, html).map_err(io(&page_path))?;
     Ok(rows)
 }

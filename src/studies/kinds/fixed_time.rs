@@ -37,6 +37,9 @@ impl StudyKind for FixedTimeStudy {
     fn name(&self) -> &'static str {
         "fixed-time"
     }
+    fn question(&self) -> &'static str {
+        "Theorem 1's fixed time: does the ISMC's settling time plateau below T₀ + T_f of Lemma 1 while the finite-time (k'' = 0) and exponential (linear) laws of the same surface grow?"
+    }
 
     fn validate_fields(&self) -> Result<(), ParameterError> {
         let [lo, hi] = self.decades;

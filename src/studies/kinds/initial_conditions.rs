@@ -39,6 +39,9 @@ impl StudyKind for InitialConditionsStudy {
     fn name(&self) -> &'static str {
         "initial-conditions"
     }
+    fn question(&self) -> &'static str {
+        "Cases 1 and 2 of Section 5 generalised: the distribution of each law's settling times over initial states in a box."
+    }
 
     fn validate_fields(&self) -> Result<(), ParameterError> {
         for (field, value, max, why) in [

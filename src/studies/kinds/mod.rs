@@ -41,6 +41,8 @@ pub(in crate::studies) struct FigurePoint {
 pub(in crate::studies) trait StudyKind: Sync {
     /// The `study` tag of its file.
     fn name(&self) -> &'static str;
+    /// The question it asks (the table of [`crate::studies`]), for its page.
+    fn question(&self) -> &'static str;
     /// Its own fields checked against their domains, naming the field.
     fn validate_fields(&self) -> Result<(), ParameterError>;
     /// Simulated time per run (s).

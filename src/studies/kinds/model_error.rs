@@ -37,6 +37,9 @@ impl StudyKind for ModelErrorStudy {
     fn name(&self) -> &'static str {
         "model-error"
     }
+    fn question(&self) -> &'static str {
+        "The title's model uncertainty: where FTDO-ISMC and FTUO-ISMC still track a plant whose inertia and damping are scaled apart from the model, and where they diverge."
+    }
 
     fn validate_fields(&self) -> Result<(), ParameterError> {
         let spread = self.spread;

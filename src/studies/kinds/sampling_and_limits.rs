@@ -46,6 +46,9 @@ impl StudyKind for SamplingAndLimitsStudy {
     fn name(&self) -> &'static str {
         "sampling-and-limits"
     }
+    fn question(&self) -> &'static str {
+        "What a real loop does to each law: settling, peak demand and chattering when τ is sampled (and delayed) and limited per axis."
+    }
 
     fn validate_fields(&self) -> Result<(), ParameterError> {
         check_runs_and_laws(1, &self.laws)?;

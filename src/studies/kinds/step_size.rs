@@ -32,6 +32,9 @@ impl StudyKind for StepSizeStudy {
     fn name(&self) -> &'static str {
         "step-size"
     }
+    fn question(&self) -> &'static str {
+        "The observed order of the closed loop under RK4 (the mean log₂ ratio of successive differences), with and without the sign() observers."
+    }
 
     fn validate_fields(&self) -> Result<(), ParameterError> {
         check_runs_and_laws(1, &self.laws)?;
