@@ -29,10 +29,13 @@
     return out;
   }
 
-  function fmt(v) {
+  // A tick's label, with the digits its tick step needs (so that ticks
+  // 0.0005 apart over 5.94 read 5.9405, 5.9410, not 5.941 twice).
+  function fmt(v, step) {
     if (v === 0) return "0";
-    const a = Math.abs(v);
-    return a >= 1e4 || a < 1e-3 ? v.toExponential(0) : String(+v.toPrecision(4));
+    const a = Math.abs(v), e = Math.floor(Math.log10(step) + 1e-9);
+    if (a >= 1e4 || a < 1e-3) return v.toExponential(Math.max(0, Math.min(6, Math.floor(Math.log10(a)) - e)));
+    return v.toFixed(Math.max(0, Math.min(8, -e)));
   }
 
   function Chart(spec, host) {
@@ -141,16 +144,18 @@
     const X = (t) => L + (t - a) / (b - a) * (W - L - R);
     const Y = (v) => T + (hi - (log ? Math.log10(v) : v)) / (hi - lo) * (H - T - B);
     const axis = el("g", { class: "axis" }, svg);
-    for (const t of ticks(a, b, 8)) {
+    const xt = ticks(a, b, 8), xstep = xt.length > 1 ? xt[1] - xt[0] : b - a;
+    for (const t of xt) {
       el("line", { x1: X(t), x2: X(t), y1: T, y2: H - B, class: "grid" }, axis);
-      el("text", { x: X(t), y: H - B + 16, "text-anchor": "middle", class: "tick x-tick" }, axis).textContent = fmt(t);
+      el("text", { x: X(t), y: H - B + 16, "text-anchor": "middle", class: "tick x-tick" }, axis).textContent = fmt(t, xstep);
     }
     const yt = log ? ticks(Math.ceil(lo), Math.floor(hi), 6).filter(Number.isInteger).map((e) => Math.pow(10, e))
       : ticks(lo, hi, 6);
+    const ystep = yt.length > 1 ? yt[1] - yt[0] : hi - lo;
     for (const v of yt) {
       el("line", { x1: L, x2: W - R, y1: Y(v), y2: Y(v), class: "grid" }, axis);
       el("text", { x: L - 6, y: Y(v) + 4, "text-anchor": "end", class: "tick y-tick" }, axis)
-        .textContent = log ? "1e" + Math.round(Math.log10(v)) : fmt(v);
+        .textContent = log ? "1e" + Math.round(Math.log10(v)) : fmt(v, ystep);
     }
     el("rect", { x: L, y: T, width: W - L - R, height: H - T - B, class: "frame" }, axis);
     el("text", { x: (L + W - R) / 2, y: H - 6, "text-anchor": "middle", class: "label" }, axis).textContent = spec.x_label;
@@ -165,11 +170,11 @@
       drawn += pts.filter((p) => p[0] >= a && p[0] <= b).length;
       if (s.line !== "none") {
         el("polyline", { points: pts.map((p) => X(p[0]).toFixed(1) + "," + Y(p[1]).toFixed(1)).join(" "),
-          stroke: s.color, class: "series " + s.line, "data-label": s.label }, plot);
+          stroke: s.color, class: "series " + s.line, "data-label": s.label, "data-series": k }, plot);
       }
       if (s.dots) for (const p of pts) {
         el("circle", { cx: X(p[0]).toFixed(1), cy: Y(p[1]).toFixed(1), r: 3, fill: s.color, class: "dot",
-          "data-label": s.label }, plot);
+          "data-series": k }, plot);
       }
     });
     for (const m of spec.markers) {
@@ -177,13 +182,24 @@
       el("line", { x1: X(m.t), x2: X(m.t), y1: T, y2: H - B, class: "marker" }, plot);
       el("text", { x: X(m.t) + 3, y: T + 12, class: "marker-label" }, plot).textContent = m.label;
     }
+    // The legend: each labelled series' line and dot as drawn, then the
+    // note (what the dots without a line mean), wrapped to the plot's width.
     const legend = el("g", { class: "legend" }, svg);
-    spec.series.filter((s) => s.label).forEach((s, k) => {
-      const x = L + 8 + (k % 6) * 110, y = T + 28 + Math.floor(k / 6) * 14;
-      el("line", { x1: x, x2: x + 18, y1: y - 4, y2: y - 4, stroke: s.color,
-        class: "series " + (s.line === "none" ? "solid" : s.line) }, legend);
-      el("text", { x: x + 22, y: y, class: "legend-label" }, legend).textContent = s.label;
-    });
+    const entries = spec.series.filter((s) => s.label);
+    if (spec.note) entries.push({ label: spec.note, color: "#000", line: "none", dots: true });
+    let x = L + 8, y = T + 28;
+    for (const s of entries) {
+      const text = el("text", { class: "legend-label" }, legend);
+      text.textContent = s.label;
+      const width = 22 + text.getComputedTextLength() + 14;
+      if (x > L + 8 && x + width > W - R) { x = L + 8; y += 14; }
+      text.setAttribute("x", x + 22);
+      text.setAttribute("y", y);
+      if (s.line !== "none") el("line", { x1: x, x2: x + 18, y1: y - 4, y2: y - 4, stroke: s.color,
+        class: "series " + s.line }, legend);
+      if (s.dots) el("circle", { cx: x + 9, cy: y - 4, r: 3, fill: s.color, class: "legend-dot" }, legend);
+      x += width;
+    }
     svg.setAttribute("data-t0", a);
     svg.setAttribute("data-t1", b);
     svg.setAttribute("data-points", drawn);

@@ -23,6 +23,9 @@ pub(crate) struct Chart {
     pub series: Vec<ChartSeries>,
     /// Marked abscissae (a run's theoretical times).
     pub markers: Vec<Marker>,
+    /// A last legend entry, after a black dot: what the dots without a
+    /// line mean (a study's runs that never settled).
+    pub note: Option<String>,
 }
 
 /// How a series' points are joined.

@@ -20,7 +20,9 @@ pub(crate) use chart::{Chart, ChartSeries, Line, Marker};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+/// The style sheet every page inlines (screen and print).
 const CSS: &str = include_str!("page.css");
+/// The chart script every page inlines.
 const SCRIPT: &str = include_str!("chart.js");
 
 /// A file of a page that could not be read.
@@ -199,7 +201,43 @@ pub(crate) fn document(
 
 #[cfg(test)]
 mod tests {
-    use crate::page::escape;
+    use crate::page::{escape, Provenance};
+
+    /// The version, the commit (or "unknown") and the command, escaped.
+    /// Catches a row left out, a commit shown when there is none, and a
+    /// command that reaches the page unescaped.
+    #[test]
+    fn the_provenance_rows_name_version_commit_and_command() {
+        let p = Provenance {
+            version: "9.8.7",
+            commit: Some("abc1234".into()),
+            command: "asv-fixed-time sweep <x> & y".into(),
+        };
+        assert_eq!(
+            p.rows(),
+            "<tr><th>version</th><td>asv-fixed-time 9.8.7</td></tr><tr><th>commit</th><td>abc1234</td></tr><tr><th>command</th><td><code>asv-fixed-time sweep &lt;x&gt; &amp; y</code></td></tr>"
+        );
+        let none = Provenance { commit: None, ..p };
+        assert!(none.rows().contains("<td>unknown</td>"));
+    }
+
+    /// The commit is what `git rev-parse --short HEAD` says here, run by
+    /// this test itself; None where git does not answer (a tarball).
+    /// Catches a commit dropped when git answers, or a blank one kept.
+    #[test]
+    fn the_commit_is_gits_where_git_answers() {
+        let here = std::process::Command::new("git")
+            .args(["rev-parse", "--short", "HEAD"])
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
+        assert_eq!(Provenance::of_this_process().commit, here);
+        assert_eq!(
+            Provenance::of_this_process().version,
+            env!("CARGO_PKG_VERSION")
+        );
+    }
 
     #[test]
     fn the_five_markup_characters_are_escaped() {

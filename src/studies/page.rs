@@ -46,6 +46,9 @@ pub(super) fn figure_charts(study: &Study, figure: &Figure) -> Vec<Chart> {
                 })
                 .collect();
             let positive = series.iter().flat_map(|s| &s.points).all(|p| p[1] > 0.0);
+            // The note says what the dots without a line are: only where
+            // there are some.
+            let crosses = series.iter().any(|s| s.line == Line::None);
             Chart {
                 id: format!("chart-study-{k}"),
                 group: study.name().to_string(),
@@ -55,6 +58,7 @@ pub(super) fn figure_charts(study: &Study, figure: &Figure) -> Vec<Chart> {
                 log_allowed: positive,
                 series,
                 markers: Vec::new(),
+                note: panel.note.clone().filter(|_| crosses),
             }
         })
         .collect()
@@ -98,7 +102,7 @@ fn summary_section(html: &mut String, rows: &[Row]) {
         let judged: Vec<bool> = of.iter().filter_map(|r| r.bound_held).collect();
         let bounds = of.iter().filter_map(|r| r.bound);
         let held = match (bounds.clone().reduce(f64::min), bounds.reduce(f64::max)) {
-            (Some(lo), Some(hi)) if !judged.is_empty() => format!(
+            (Some(lo), Some(hi)) => format!(
                 "{} of {} (bound {})",
                 judged.iter().filter(|h| **h).count(),
                 judged.len(),
@@ -158,7 +162,7 @@ pub(super) fn study_page(
     );
     summary_section(&mut body, rows);
     figures_section(&mut body, svg);
-    body.push_str("<section id=\"charts\"><h2>The figure's data</h2><p>Wheel over the chart zooms its x axis, dragging pans it, a double click (or <i>reset zoom</i>) shows it whole.</p>\n");
+    body.push_str("<section id=\"charts\"><h2>The figure's data</h2><p>Wheel over the chart zooms its x axis, dragging pans it, a double click (or <i>reset zoom</i>) shows it whole. Dots without a line, above the data, are runs that never settled, a row per line in its colour (the figure's crosses).</p>\n");
     for c in &charts {
         let _ = writeln!(
             body,
@@ -196,4 +200,139 @@ pub(super) fn study_page(
         &body,
         &charts,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{figure_charts, summary_section};
+    use crate::plot::{Figure, Mark, Panel, Rgb, Series, Stroke};
+    use crate::studies::{Integrator, Row, Study};
+
+    fn row(law: &str, settling: [Option<f64>; 3], bound: Option<f64>, diverged: bool) -> Row {
+        Row {
+            index: 0,
+            law: law.into(),
+            inputs: vec![1.0],
+            step: 1e-3,
+            settling,
+            surface_time: None,
+            peak_tau: 1.0,
+            chattering_ratio: 1.0,
+            bound,
+            bound_held: bound.map(|b| settling[2].is_some_and(|t| t <= b)),
+            diverged_at: diverged.then_some(2.0),
+            extra: Vec::new(),
+            integrator: Integrator::Rk4,
+            steps: 1,
+            rejected_steps: 0,
+        }
+    }
+
+    /// The per-law row, written out for four runs of one law and two of
+    /// another: counts per level, the largest 1e-3 time (not the 1e-2
+    /// one), the runs within the bound and the bounds' range. Catches a
+    /// level off by one, min for max, a bound range shown as one value,
+    /// and a law's runs counted under another.
+    #[test]
+    fn the_per_law_row_counts_each_level_and_shows_the_bounds_range() {
+        let rows = vec![
+            row("a", [Some(1.0), Some(2.0), Some(3.0)], Some(5.0), false),
+            row("a", [Some(1.0), Some(2.0), Some(7.0)], Some(6.0), false),
+            row("a", [Some(1.0), Some(9.5), None], Some(6.0), false),
+            row("a", [None, None, None], Some(5.5), true),
+            row("b", [Some(0.5), None, None], None, false),
+            row("b", [Some(0.25), Some(0.75), Some(1.5)], None, false),
+        ];
+        let mut html = String::new();
+        summary_section(&mut html, &rows);
+        assert!(html.contains(
+            "<tr class=\"law\" data-law=\"a\" data-runs=\"4\" data-diverged=\"1\"><td>a</td><td>4</td><td>1</td><td data-level=\"0\">3</td><td data-level=\"1\">3</td><td data-level=\"2\">2</td><td>7.000</td><td>1 of 4 (bound 5.000–6.000 s)</td></tr>"
+        ), "{html}");
+        assert!(html.contains(
+            "<tr class=\"law\" data-law=\"b\" data-runs=\"2\" data-diverged=\"0\"><td>b</td><td>2</td><td>0</td><td data-level=\"0\">2</td><td data-level=\"1\">1</td><td data-level=\"2\">1</td><td>1.500</td><td>no bound</td></tr>"
+        ), "{html}");
+        assert!(html.find("data-law=\"a\"") < html.find("data-law=\"b\""));
+    }
+
+    fn series(label: &str, stroke: Stroke, mark: Mark, points: Vec<(f64, f64)>) -> Series {
+        Series {
+            label: label.into(),
+            points,
+            color: Rgb(0, 114, 178),
+            stroke,
+            mark,
+        }
+    }
+
+    /// The figure's styles as the chart script reads them, written out:
+    /// solid, dashed and dotted lines keep their stroke, crosses become dots
+    /// without a line, a lone point of a plain line gets its dot. Catches a
+    /// stroke mapped to another, crosses drawn as a line, lost dots, and a
+    /// log scale offered over a value ≤ 0 or refused over positive ones.
+    #[test]
+    fn each_figure_style_maps_to_its_chart_style() {
+        let study = Study::preset("fixed-time").unwrap();
+        let panel = |series: Vec<Series>| Panel {
+            x_label: "x".into(),
+            y_label: "y".into(),
+            series,
+            vertical_lines: Vec::new(),
+            x_range: None,
+            equal_aspect: false,
+            note: None,
+        };
+        let figure = Figure {
+            number: 1,
+            heading: "h".into(),
+            title: "t".into(),
+            panels: vec![
+                panel(vec![
+                    series(
+                        "a",
+                        Stroke::Solid,
+                        Mark::LineAndDots,
+                        vec![(1.0, 2.0), (2.0, 3.0)],
+                    ),
+                    series("b", Stroke::Dashed, Mark::LineAndDots, vec![(1.0, 1.0)]),
+                    series(
+                        "c",
+                        Stroke::Dotted,
+                        Mark::Line,
+                        vec![(1.0, 4.0), (2.0, 5.0)],
+                    ),
+                    series("d", Stroke::Solid, Mark::Crosses, vec![(3.0, 6.0)]),
+                    series("e", Stroke::Solid, Mark::Line, vec![(2.0, 7.0)]),
+                ]),
+                panel(vec![series(
+                    "f",
+                    Stroke::Solid,
+                    Mark::Line,
+                    vec![(1.0, 0.0), (2.0, 1.0)],
+                )]),
+            ],
+        };
+        let charts = figure_charts(&study, &figure);
+        assert_eq!(charts.len(), 2);
+        let got: Vec<serde_json::Value> = charts[0]
+            .series
+            .iter()
+            .map(|s| serde_json::json!([s.label, s.line, s.dots, s.points, s.color]))
+            .collect();
+        let want = serde_json::json!([
+            ["a", "solid", true, [[1.0, 2.0], [2.0, 3.0]], "#0072b2"],
+            ["b", "dashed", true, [[1.0, 1.0]], "#0072b2"],
+            ["c", "dotted", false, [[1.0, 4.0], [2.0, 5.0]], "#0072b2"],
+            ["d", "none", true, [[3.0, 6.0]], "#0072b2"],
+            ["e", "solid", true, [[2.0, 7.0]], "#0072b2"],
+        ]);
+        assert_eq!(serde_json::Value::Array(got), want);
+        assert!(charts[0].log_allowed, "every value is positive");
+        assert!(!charts[1].log_allowed, "a value is 0");
+        assert_eq!(
+            (charts[0].id.as_str(), charts[1].id.as_str()),
+            ("chart-study-0", "chart-study-1")
+        );
+        assert_eq!(charts[0].x_label, "x");
+        assert_eq!(charts[0].y_label, "y");
+    }
 }

@@ -133,6 +133,7 @@ pub(crate) fn run_charts(name: &str, run: &RunOutcome) -> Vec<Chart> {
         log_allowed,
         series,
         markers: markers(),
+        note: None,
     };
     let mut charts = vec![
         chart(
