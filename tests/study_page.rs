@@ -19,11 +19,15 @@ fn study(horizon: f64) -> Study {
     .unwrap()
 }
 
+/// What one sweep wrote: the CSV's cells (header first) and the page.
 struct Written {
+    /// The CSV, a `Vec` of cells per line.
     csv: Vec<Vec<String>>,
+    /// The page's text.
     html: String,
 }
 
+/// Sweeps `study` into a fresh directory and reads what it wrote.
 fn run(study: &Study) -> Written {
     let dir = tempfile::tempdir().unwrap();
     sweep(study, dir.path(), &|| {}).unwrap();
@@ -46,6 +50,7 @@ fn between<'a>(text: &'a str, open: &str, close: &str) -> Vec<&'a str> {
         .collect()
 }
 
+/// The text of HTML `s` (the escapes the page writes undone).
 fn unescape(s: &str) -> String {
     s.replace("&lt;", "<")
         .replace("&gt;", ">")
@@ -72,6 +77,7 @@ fn table(html: &str) -> Vec<Vec<String>> {
     out
 }
 
+/// The index of the CSV column `name`.
 fn column(csv: &[Vec<String>], name: &str) -> usize {
     csv[0].iter().position(|c| c == name).unwrap()
 }
@@ -116,6 +122,17 @@ fn the_page_holds_every_row_of_the_csv_its_counts_and_its_figure() {
                 summary[0]
             );
         }
+        // The largest settling time to 1e-3, from the CSV's column.
+        let largest = rows
+            .iter()
+            .filter_map(|r| r[settle[2]].parse::<f64>().ok())
+            .reduce(f64::max)
+            .map_or("—".to_string(), |t| format!("{t:.3}"));
+        assert!(
+            summary[0].contains(&format!("<td>{largest}</td><td>")),
+            "{name}: the largest settling time should be {largest}: {}",
+            summary[0]
+        );
         // Theorem 1's bound where the law has one (the fixed-time law's
         // T₀ + t_f, one value for every run), with the runs within it.
         let bounds: Vec<f64> = rows.iter().filter_map(|r| r[bound].parse().ok()).collect();
@@ -173,6 +190,10 @@ fn the_chart_draws_the_csvs_settling_times_against_the_decade() {
     let chart = &data["charts"][0];
     assert_eq!(data["charts"].as_array().unwrap().len(), 1);
     assert!(chart["x_label"].as_str().unwrap().contains("log"));
+    assert!(
+        chart["note"].is_null(),
+        "a note for dots that are not there"
+    );
     for (name, mut points) in want {
         points.sort_by(|a, b| a[0].total_cmp(&b[0]));
         let series = chart["series"]
@@ -235,6 +256,31 @@ fn runs_that_never_settled_are_dots_without_a_line() {
                 .map(|p| p[0].as_f64().unwrap())
         })
         .collect();
+    // Above every settled point, and explained by the legend's note.
+    let series = data["charts"][0]["series"].as_array().unwrap();
+    let top = series
+        .iter()
+        .filter(|s| s["line"] != "none")
+        .flat_map(|s| {
+            s["points"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|p| p[1].as_f64().unwrap())
+        })
+        .fold(f64::NEG_INFINITY, f64::max);
+    for s in series.iter().filter(|s| s["line"] == "none") {
+        for p in s["points"].as_array().unwrap() {
+            assert!(
+                p[1].as_f64().unwrap() > top,
+                "a never-settled dot at {p} is not above {top}"
+            );
+        }
+    }
+    assert!(data["charts"][0]["note"]
+        .as_str()
+        .unwrap()
+        .contains("did not settle"));
     let mut never_sorted = never.clone();
     never_sorted.sort_by(f64::total_cmp);
     dotted.sort_by(f64::total_cmp);
