@@ -47,19 +47,11 @@ pub(crate) struct Provenance {
 }
 
 impl Provenance {
-    /// Of this process, now.
+    /// Of this process, now (the commit of the working directory).
     pub(crate) fn of_this_process() -> Self {
-        let commit = std::process::Command::new("git")
-            .args(["rev-parse", "--short", "HEAD"])
-            .output()
-            .ok()
-            .filter(|o| o.status.success())
-            .and_then(|o| String::from_utf8(o.stdout).ok())
-            .map(|s| s.trim().to_string())
-            .filter(|s| !s.is_empty());
         Self {
             version: env!("CARGO_PKG_VERSION"),
-            commit,
+            commit: commit_of(Path::new(".")),
             command: std::env::args_os()
                 .map(|a| a.to_string_lossy().into_owned())
                 .collect::<Vec<_>>()
@@ -76,6 +68,20 @@ impl Provenance {
             escape(&self.command),
         )
     }
+}
+
+/// `git rev-parse --short HEAD` run in `dir`: `None` where git is missing,
+/// `dir` is not in a repository or the repository has no commit.
+pub(crate) fn commit_of(dir: &Path) -> Option<String> {
+    std::process::Command::new("git")
+        .args(["rev-parse", "--short", "HEAD"])
+        .current_dir(dir)
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .and_then(|o| String::from_utf8(o.stdout).ok())
+        .map(|s| s.trim().to_string())
+        .filter(|s| !s.is_empty())
 }
 
 /// A figure as a page inlines it.
@@ -201,7 +207,7 @@ pub(crate) fn document(
 
 #[cfg(test)]
 mod tests {
-    use crate::page::{escape, Provenance};
+    use crate::page::{commit_of, escape, Provenance};
 
     /// The version, the commit (or "unknown") and the command, escaped.
     /// Catches a row left out, a commit shown when there is none, and a
@@ -221,18 +227,49 @@ mod tests {
         assert!(none.rows().contains("<td>unknown</td>"));
     }
 
-    /// The commit is what `git rev-parse --short HEAD` says here, run by
-    /// this test itself; None where git does not answer (a tarball).
-    /// Catches a commit dropped when git answers, or a blank one kept.
+    /// In a repository made here with one commit, the commit is that
+    /// commit's short hash (read back with `git log`); in a repository with
+    /// no commit, or a directory outside any, there is none. Catches a
+    /// commit dropped when git answers, and a failed `rev-parse`'s output
+    /// taken for one. Skipped where git is not installed.
     #[test]
-    fn the_commit_is_gits_where_git_answers() {
-        let here = std::process::Command::new("git")
-            .args(["rev-parse", "--short", "HEAD"])
-            .output()
-            .ok()
-            .filter(|o| o.status.success())
-            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
-        assert_eq!(Provenance::of_this_process().commit, here);
+    fn the_commit_is_the_repositorys_where_git_answers() {
+        let git = |dir: &std::path::Path, args: &[&str]| {
+            std::process::Command::new("git")
+                .args([
+                    "-c",
+                    "user.name=t",
+                    "-c",
+                    "user.email=t@t",
+                    "-c",
+                    "commit.gpgsign=false",
+                ])
+                .args(args)
+                .current_dir(dir)
+                .output()
+        };
+        let dir = std::env::temp_dir().join(format!("asv-page-commit-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let Ok(init) = git(&dir, &["init", "-q"]) else {
+            return; // no git here
+        };
+        assert!(init.status.success());
+        assert_eq!(commit_of(&dir), None, "a repository without a commit");
+        git(&dir, &["commit", "-q", "--allow-empty", "-m", "one"]).unwrap();
+        let logged = git(&dir, &["log", "-1", "--format=%h"]).unwrap();
+        let hash = String::from_utf8(logged.stdout).unwrap().trim().to_string();
+        assert!(hash.len() >= 7, "{hash:?}");
+        assert_eq!(commit_of(&dir), Some(hash));
+        std::fs::remove_dir_all(&dir).unwrap();
+        let outside = std::env::temp_dir().join(format!("asv-page-none-{}", std::process::id()));
+        std::fs::create_dir_all(&outside).unwrap();
+        // /tmp is in no repository on the machines this runs on; where it
+        // is, the check says nothing.
+        if git(&outside, &["rev-parse", "--git-dir"]).is_ok_and(|o| !o.status.success()) {
+            assert_eq!(commit_of(&outside), None);
+        }
+        std::fs::remove_dir_all(&outside).unwrap();
         assert_eq!(
             Provenance::of_this_process().version,
             env!("CARGO_PKG_VERSION")
