@@ -24,8 +24,10 @@
     if (!(span > 0)) return [a];
     const raw = span / n, mag = Math.pow(10, Math.floor(Math.log10(raw)));
     const step = [1, 2, 5, 10].map((m) => m * mag).find((s) => span / s <= n) || 10 * mag;
+    // Each tick a whole multiple of the step (not a running sum, whose
+    // rounding would label zero -3e-17).
     const out = [];
-    for (let v = Math.ceil(a / step) * step; v <= b + step * 1e-9; v += step) out.push(+v.toPrecision(12));
+    for (let k = Math.ceil(a / step - 1e-9); k * step <= b + step * 1e-9; k++) out.push(+(k * step).toPrecision(12));
     return out;
   }
 
@@ -177,17 +179,27 @@
           "data-series": k }, plot);
       }
     });
-    for (const m of spec.markers) {
-      if (m.t < a || m.t > b) continue;
+    // Marked times left to right, a label a row lower where it would run
+    // into the one before it (T* and T₀ are often a few pixels apart).
+    const ends = [];
+    for (const m of spec.markers.filter((m) => m.t >= a && m.t <= b).sort((p, q) => p.t - q.t)) {
       el("line", { x1: X(m.t), x2: X(m.t), y1: T, y2: H - B, class: "marker" }, plot);
-      el("text", { x: X(m.t) + 3, y: T + 12, class: "marker-label" }, plot).textContent = m.label;
+      const label = el("text", { x: X(m.t) + 3, class: "marker-label" }, plot);
+      label.textContent = m.label;
+      let row = 0;
+      while (row < ends.length && ends[row] > X(m.t)) row++;
+      ends[row] = X(m.t) + 3 + label.getComputedTextLength() + 4;
+      label.setAttribute("y", T + 12 + 14 * row);
     }
-    // The legend: each labelled series' line and dot as drawn, then the
-    // note (what the dots without a line mean), wrapped to the plot's width.
+    // The legend, below the axis label (inside the plot it would hide
+    // lines and the dots of runs that never settled, drawn at its top):
+    // each labelled series' line and dot as drawn, then the note (what the
+    // dots without a line mean), wrapped to the plot's width; the SVG grows
+    // to hold its rows.
     const legend = el("g", { class: "legend" }, svg);
     const entries = spec.series.filter((s) => s.label);
     if (spec.note) entries.push({ label: spec.note, color: "#000", line: "none", dots: true });
-    let x = L + 8, y = T + 28;
+    let x = L + 8, y = H + 12;
     for (const s of entries) {
       const text = el("text", { class: "legend-label" }, legend);
       text.textContent = s.label;
@@ -200,6 +212,7 @@
       if (s.dots) el("circle", { cx: x + 9, cy: y - 4, r: 3, fill: s.color, class: "legend-dot" }, legend);
       x += width;
     }
+    svg.setAttribute("viewBox", `0 0 ${W} ${entries.length ? y + 8 : H}`);
     svg.setAttribute("data-t0", a);
     svg.setAttribute("data-t1", b);
     svg.setAttribute("data-points", drawn);

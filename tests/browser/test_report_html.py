@@ -27,8 +27,7 @@ from selenium.webdriver.common.by import By  # noqa: E402
 
 from pages import (  # noqa: E402
     SHOTS, check_figures_drawn, check_no_console_error, check_no_network_request, check_print_layout,
-    check_printed_figures_fit,
-    check_zoom_and_pan, drawn_area, load,
+    check_chart_text_clear, check_printed_figures_fit, check_zoom_and_pan, drawn_area, load,
 )
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -100,6 +99,7 @@ def test_the_page_works_offline_and_shows_the_claims_figures_and_traces(driver, 
     check_claims_table(driver, summary)
     check_figures_drawn(driver, list(range(1, 19)))
     check_charts_drawn(driver, summary)
+    check_chart_text_clear(driver)
     check_zoom_and_pan(driver, ZOOM_CHART)
     check_log_switch(driver)
     check_print_layout(driver)
@@ -148,6 +148,14 @@ BROKEN = {
                             lambda d, p, s: check_print_layout(d)),
     "printed figures taller than a page": (lambda h: h.replace("max-height: 92vh", "max-height: none"),
                                            lambda d, p, s: check_printed_figures_fit(d, 18)),
+    "the legend over the plot": (lambda h: h.replace("y = H + 12;", "y = T + 28;"),
+                                 lambda d, p, s: check_chart_text_clear(d)),
+    "ticks summed step by step": (lambda h: h.replace(
+        "for (let k = Math.ceil(a / step - 1e-9); k * step <= b + step * 1e-9; k++) out.push(+(k * step).toPrecision(12));",
+        "for (let v = Math.ceil(a / step) * step; v <= b + step * 1e-9; v += step) out.push(+v.toPrecision(12));"),
+        lambda d, p, s: check_chart_text_clear(d)),
+    "marked times' labels on one row": (lambda h: h.replace("T + 12 + 14 * row", "T + 12"),
+                                        lambda d, p, s: check_chart_text_clear(d)),
     "the log switch ignored": (lambda h: h.replace("this.log = box.checked;", ""),
                                lambda d, p, s: check_log_switch(d)),
 }
