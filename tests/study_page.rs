@@ -194,6 +194,10 @@ fn the_chart_draws_the_csvs_settling_times_against_the_decade() {
         chart["note"].is_null(),
         "a note for dots that are not there"
     );
+    assert!(
+        !w.html.contains("Dots without a line, above the data"),
+        "the page explains dots that are not there"
+    );
     for (name, mut points) in want {
         points.sort_by(|a, b| a[0].total_cmp(&b[0]));
         let series = chart["series"]
@@ -281,6 +285,9 @@ fn runs_that_never_settled_are_dots_without_a_line() {
         .as_str()
         .unwrap()
         .contains("did not settle"));
+    assert!(w
+        .html
+        .contains("Dots without a line, above the data, are runs that never settled"));
     let mut never_sorted = never.clone();
     never_sorted.sort_by(f64::total_cmp);
     dotted.sort_by(f64::total_cmp);

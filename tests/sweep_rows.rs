@@ -119,6 +119,40 @@ fn study_figures_keep_lines_apart_and_mark_runs_that_never_settle() {
         .any(|m| m.color == ftuo_limited.color && m.points[0].0 == 1.0));
 }
 
+/// Where several runs of one line share an input, the line goes through the
+/// largest of their settling times there (the worst case, as the figure's
+/// doc says), once. Settling times 3, 5, 4 s at 50 Hz and 2 s at 100 Hz,
+/// written by hand: the first (3), the last (4) or the smallest (3) in
+/// place of 5 fail, and so does a point per run.
+#[test]
+fn a_line_goes_through_the_largest_settling_time_at_each_input() {
+    let study = Study::preset("sampling-and-limits").unwrap();
+    let row = |rate: f64, settle: f64| Row {
+        inputs: vec![rate, f64::INFINITY, f64::INFINITY, f64::INFINITY],
+        settling: [None, Some(settle), None],
+        extra: vec![Some(0.0)],
+        integrator: asv_fixed_time::studies::Integrator::Sampled,
+        ..blank_row("ismc-case1")
+    };
+    let rows = [
+        row(50.0, 3.0),
+        row(50.0, 5.0),
+        row(100.0, 2.0),
+        row(50.0, 4.0),
+    ];
+    let figure = asv_fixed_time::studies::study_figure(&study, &rows);
+    let series = &figure.panels[0].series;
+    assert_eq!(series.len(), 1, "one line, no crosses");
+    let want = [(50f64.log10(), 5.0), (2.0, 2.0)];
+    assert_eq!(series[0].points.len(), want.len(), "{:?}", series[0].points);
+    for (p, w) in series[0].points.iter().zip(want) {
+        assert!(
+            (p.0 - w.0).abs() < 1e-12 && p.1 == w.1,
+            "{p:?} against {w:?}"
+        );
+    }
+}
+
 /// Each point run alone ([`run_study_point`], what the Python binding's Dask
 /// example distributes) is the row `run_study` gives at its index, bound
 /// included (the fixed-time study's points carry T₀ + t_f), and a step-size

@@ -9,7 +9,9 @@ use serde::Serialize;
 pub(crate) struct Chart {
     /// Its element id on the page.
     pub id: String,
-    /// What it belongs to (a run's name, a study's).
+    /// What it belongs to (a run's name, a study's): for the page's writer
+    /// to place it; not written to the page.
+    #[serde(skip)]
     pub group: String,
     /// What it shows.
     pub title: String,
@@ -38,8 +40,9 @@ pub(crate) enum Line {
     Dashed,
     /// A dotted line (a second limited case).
     Dotted,
-    /// No line: the points alone (they need `dots`).
-    None,
+    /// No line: the points alone (they need `dots`); written `none`.
+    #[serde(rename = "none")]
+    DotsOnly,
 }
 
 /// One series of a chart.
@@ -53,7 +56,8 @@ pub(crate) struct ChartSeries {
     pub line: Line,
     /// A mark at every point (sampled values, not a trace).
     pub dots: bool,
-    /// (x, y) pairs in x order.
+    /// (x, y) pairs, in x order where a line joins them (dots alone may
+    /// come in any order: the chart keeps every one in its x range).
     pub points: Vec<[f64; 2]>,
 }
 

@@ -36,7 +36,7 @@ pub(super) fn figure_charts(study: &Study, figure: &Figure) -> Vec<Chart> {
                     label: s.label.clone(),
                     color: css(s.color),
                     line: match (s.mark, s.stroke) {
-                        (Mark::Crosses, _) => Line::None,
+                        (Mark::Crosses, _) => Line::DotsOnly,
                         (_, Stroke::Solid) => Line::Solid,
                         (_, Stroke::Dashed) => Line::Dashed,
                         (_, Stroke::Dotted) => Line::Dotted,
@@ -48,7 +48,7 @@ pub(super) fn figure_charts(study: &Study, figure: &Figure) -> Vec<Chart> {
             let positive = series.iter().flat_map(|s| &s.points).all(|p| p[1] > 0.0);
             // The note says what the dots without a line are: only where
             // there are some.
-            let crosses = series.iter().any(|s| s.line == Line::None);
+            let crosses = series.iter().any(|s| s.line == Line::DotsOnly);
             Chart {
                 id: format!("chart-study-{k}"),
                 group: study.name().to_string(),
@@ -162,7 +162,11 @@ pub(super) fn study_page(
     );
     summary_section(&mut body, rows);
     figures_section(&mut body, svg);
-    body.push_str("<section id=\"charts\"><h2>The figure's data</h2><p>Wheel over the chart zooms its x axis, dragging pans it, a double click (or <i>reset zoom</i>) shows it whole. Dots without a line, above the data, are runs that never settled, a row per line in its colour (the figure's crosses).</p>\n");
+    body.push_str("<section id=\"charts\"><h2>The figure's data</h2><p>Wheel over the chart zooms its x axis, dragging pans it, a double click (or <i>reset zoom</i>) shows it whole.");
+    if charts.iter().any(|c| c.note.is_some()) {
+        body.push_str(" Dots without a line, above the data, are runs that never settled, a row per line in its colour (the figure's crosses).");
+    }
+    body.push_str("</p>\n");
     for c in &charts {
         let _ = writeln!(
             body,
