@@ -56,7 +56,8 @@ enum Command {
     },
     /// Run a study (many closed-loop runs in parallel): a study file or a
     /// preset (see --preset). Writes STUDY.csv (one row per run),
-    /// STUDY-figures/ and the study's page STUDY-report.html.
+    /// STUDY-figures/ and the study's page STUDY-report.html, STUDY the
+    /// study's kind (two studies of one kind overwrite each other's files).
     Sweep {
         /// The study file (TOML; see studies/ for the presets).
         #[arg(required_unless_present = "preset", conflicts_with = "preset")]

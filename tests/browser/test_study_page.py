@@ -1,5 +1,6 @@
-"""A study's page (`sweep` writes DIR/STUDY-report.html) in a real browser:
-headless Chromium under Selenium, on the page a fresh sweep wrote.
+"""A study's page (`sweep` writes DIR/STUDY-report.html, STUDY the
+study's kind) in a real browser: headless Chromium under Selenium, on the page a
+fresh sweep wrote.
 
     cargo run --release -- sweep --preset fixed-time --out target/sweep
     python3 -m pytest -q tests/browser
@@ -25,7 +26,7 @@ from selenium.webdriver.common.by import By  # noqa: E402
 
 from pages import (  # noqa: E402
     ROOT, SHOTS, check_figures_drawn, check_no_console_error, check_no_network_request, check_print_layout,
-    check_printed_figures_fit, check_zoom_and_pan, load,
+    check_chart_text_clear, check_printed_figures_fit, check_zoom_and_pan, load,
 )
 
 OUT = pathlib.Path(os.environ.get("ASV_SWEEP_DIR", ROOT / "target" / "sweep"))
@@ -110,6 +111,7 @@ def test_the_study_page_shows_its_rows_counts_figure_and_chart(driver, page, row
     check_per_law_counts(driver, rows)
     check_figures_drawn(driver, [1])
     check_study_chart(driver, rows)
+    check_chart_text_clear(driver)
     check_zoom_and_pan(driver, "chart-study-0")
     check_print_layout(driver)
     check_printed_figures_fit(driver, 1)
@@ -136,12 +138,14 @@ def test_runs_that_never_settled_are_dots_without_a_line(driver):
     check_rows_table(driver, rows)
     check_per_law_counts(driver, rows)
     check_study_chart(driver, rows)
+    check_chart_text_clear(driver)
     check_no_console_error(driver)
 
 
 BROKEN = {
     "a run's row removed": (lambda h: re.sub(r"<tr><td>3</td>.*?</tr>\n", "", h, count=1), check_rows_table),
-    "a count changed": (lambda h: h.replace('<td data-level="2">24</td>', '<td data-level="2">23</td>', 1),
+    "a count changed": (lambda h: re.sub(r'<td data-level="2">(\d+)</td>',
+                                         lambda m: f'<td data-level="2">{int(m[1]) + 1}</td>', h, count=1),
                         check_per_law_counts),
     "chart script removed": (lambda h: h.replace("new Chart(spec, host)", "void 0"), check_study_chart),
     "dots not drawn": (lambda h: h.replace("if (s.dots) for", "if (false) for"), check_study_chart),
