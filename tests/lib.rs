@@ -24,6 +24,7 @@ mod packed_state;
 mod passivity;
 mod precision;
 mod report;
+mod report_page;
 mod sampled;
 mod sampled_delay;
 mod sampled_sections;

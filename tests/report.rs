@@ -25,6 +25,7 @@ fn reproduce_writes_every_file() {
         html.matches("<tr id=\"claim-").count(),
         summary.claims.len()
     );
+    crate::report_page::check_report_page(out);
     for n in 1..=18 {
         assert!(
             html.contains(&format!("id=\"fig-{n}\"")),

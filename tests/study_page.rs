@@ -43,7 +43,7 @@ fn run(study: &Study) -> Written {
 }
 
 /// The text between `open` and the next `close` after each `open`.
-fn between<'a>(text: &'a str, open: &str, close: &str) -> Vec<&'a str> {
+pub(crate) fn between<'a>(text: &'a str, open: &str, close: &str) -> Vec<&'a str> {
     text.split(open)
         .skip(1)
         .filter_map(|rest| rest.split_once(close).map(|(inside, _)| inside))
@@ -51,7 +51,7 @@ fn between<'a>(text: &'a str, open: &str, close: &str) -> Vec<&'a str> {
 }
 
 /// The text of HTML `s` (the escapes the page writes undone).
-fn unescape(s: &str) -> String {
+pub(crate) fn unescape(s: &str) -> String {
     s.replace("&lt;", "<")
         .replace("&gt;", ">")
         .replace("&quot;", "\"")
@@ -83,7 +83,7 @@ fn column(csv: &[Vec<String>], name: &str) -> usize {
 }
 
 /// The page's chart data.
-fn charts(html: &str) -> serde_json::Value {
+pub(crate) fn charts(html: &str) -> serde_json::Value {
     let data = between(
         html,
         "<script type=\"application/json\" id=\"trace-data\">",

@@ -76,8 +76,8 @@
     this.draw();
   }
 
-  // The time at a client x coordinate.
-  Chart.prototype.timeAt = function (clientX) {
+  // The abscissa (a time, or a study's input) at a client x coordinate.
+  Chart.prototype.xAt = function (clientX) {
     const box = this.svg.getBoundingClientRect();
     const x = (clientX - box.left) * (W / box.width);
     const f = Math.min(1, Math.max(0, (x - L) / (W - L - R)));
@@ -97,7 +97,7 @@
   Chart.prototype.wheel = function (e) {
     if (e.deltaY === 0) return; // a sideways scroll is not a zoom
     e.preventDefault();
-    const c = this.timeAt(e.clientX), k = e.deltaY < 0 ? 0.8 : 1.25;
+    const c = this.xAt(e.clientX), k = e.deltaY < 0 ? 0.8 : 1.25;
     this.setRange(c - (c - this.range[0]) * k, c + (this.range[1] - c) * k);
   };
 

@@ -152,6 +152,17 @@ pub(crate) fn read_figures(dir: &Path, numbers: &[u8]) -> Result<Vec<PageFigure>
     Ok(figures)
 }
 
+/// A chart's place on the page: its title and the element `chart.js`
+/// draws it into.
+pub(crate) fn chart_host(html: &mut String, chart: &Chart) {
+    let _ = writeln!(
+        html,
+        "<div class=\"chart\"><h4>{}</h4><div id=\"{}\"></div></div>",
+        escape(&chart.title),
+        escape(&chart.id)
+    );
+}
+
 /// The figures inline, each a `figure.paper-figure` with id `fig-N` (a
 /// printed page each); nothing for none.
 pub(crate) fn figures_section(html: &mut String, figures: &[PageFigure]) {

@@ -168,12 +168,7 @@ pub(super) fn study_page(
     }
     body.push_str("</p>\n");
     for c in &charts {
-        let _ = writeln!(
-            body,
-            "<div class=\"chart\"><h4>{}</h4><div id=\"{}\"></div></div>",
-            escape(&c.title),
-            escape(&c.id)
-        );
+        page::chart_host(&mut body, c);
     }
     body.push_str("</section>\n");
     rows_section(&mut body, &rows_csv(study, rows));

@@ -41,6 +41,19 @@ def load(driver, path):
     driver.find_element(By.ID, "provenance")
 
 
+def load_broken(driver, page, edit, tmp_path, name):
+    """Loads a copy of `page` with `edit` applied, for a check that must
+    fail on it; an edit that changes nothing (the markup it looks for moved)
+    is an error of its own, not a pass."""
+    html = page.read_text(encoding="utf-8")
+    bad = edit(html)
+    assert bad != html, f"the edit for {name!r} changed nothing: the page's markup moved"
+    copy = tmp_path / page.name
+    copy.write_text(bad, encoding="utf-8")
+    load(driver, copy)
+    return copy
+
+
 def check_no_console_error(driver):
     errors = [e for e in driver.get_log("browser") if e["level"] == "SEVERE"]
     assert not errors, f"console errors: {errors}"
@@ -95,7 +108,7 @@ def check_zoom_and_pan(driver, chart_id):
         f"dragging did not pan: [{z0}, {z1}] -> [{p0}, {p1}]"
     driver.find_element(By.CSS_SELECTOR, f"#{chart_id} .chart-controls button").click()
     _, (r0, r1, rn, _) = chart_state(driver, chart_id)
-    assert (r0, r1, rn) == (t0, t1, n), "reset zoom did not restore the whole run"
+    assert (r0, r1, rn) == (t0, t1, n), "reset zoom did not restore the whole x range"
 
 
 def check_chart_text_clear(driver):

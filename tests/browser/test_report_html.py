@@ -27,7 +27,7 @@ from selenium.webdriver.common.by import By  # noqa: E402
 
 from pages import (  # noqa: E402
     SHOTS, check_figures_drawn, check_no_console_error, check_no_network_request, check_print_layout,
-    check_chart_text_clear, check_printed_figures_fit, check_zoom_and_pan, drawn_area, load,
+    check_chart_text_clear, check_printed_figures_fit, check_zoom_and_pan, drawn_area, load, load_broken,
 )
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -164,11 +164,6 @@ BROKEN = {
 @pytest.mark.parametrize("broken", sorted(BROKEN))
 def test_each_check_fails_on_a_page_broken_for_it(driver, page, summary, tmp_path, broken):
     edit, check = BROKEN[broken]
-    html = page.read_text(encoding="utf-8")
-    bad = edit(html)
-    assert bad != html, f"the edit for {broken!r} changed nothing: the page's markup moved"
-    copy = tmp_path / "report.html"
-    copy.write_text(bad, encoding="utf-8")
-    load(driver, copy)
+    copy = load_broken(driver, page, edit, tmp_path, broken)
     with pytest.raises(AssertionError):
         check(driver, copy, summary)

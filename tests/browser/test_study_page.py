@@ -26,7 +26,7 @@ from selenium.webdriver.common.by import By  # noqa: E402
 
 from pages import (  # noqa: E402
     ROOT, SHOTS, check_figures_drawn, check_no_console_error, check_no_network_request, check_print_layout,
-    check_chart_text_clear, check_printed_figures_fit, check_zoom_and_pan, load,
+    check_chart_text_clear, check_printed_figures_fit, check_zoom_and_pan, load, load_broken,
 )
 
 OUT = pathlib.Path(os.environ.get("ASV_SWEEP_DIR", ROOT / "target" / "sweep"))
@@ -165,11 +165,6 @@ def test_each_study_check_fails_on_a_page_broken_for_it(driver, page, rows, tmp_
     if broken in BROKEN_UNSETTLED:
         page, rows = unsettled_page()
     edit, check = {**BROKEN, **BROKEN_UNSETTLED}[broken]
-    html = page.read_text(encoding="utf-8")
-    bad = edit(html)
-    assert bad != html, f"the edit for {broken!r} changed nothing: the page's markup moved"
-    copy = tmp_path / "page.html"
-    copy.write_text(bad, encoding="utf-8")
-    load(driver, copy)
+    load_broken(driver, page, edit, tmp_path, broken)
     with pytest.raises(AssertionError):
         check(driver, rows)

@@ -119,12 +119,7 @@ fn traces_section(html: &mut String, charts: &[Chart], runs: &BTreeMap<String, R
             sec = escape(&run.summary.section),
         );
         for c in charts.iter().filter(|c| &c.group == name) {
-            let _ = writeln!(
-                html,
-                "<div class=\"chart\"><h4>{}</h4><div id=\"{}\"></div></div>",
-                escape(&c.title),
-                escape(&c.id)
-            );
+            page::chart_host(html, c);
         }
         html.push_str("</div></div>\n");
     }
