@@ -451,6 +451,16 @@ fn the_scope_not_the_scenarios_decides_the_sweeps() {
     let written = report::simulate(&presets[1], guard.path(), &options, &mut |_| {}).unwrap();
     let html = std::fs::read_to_string(guard.path().join("report.html")).unwrap();
     assert!(html.contains("id=\"fig-6\"") && !html.contains("id=\"fig-12\""));
+    // Its five FTDO claims have rows, and link only the figures the page
+    // holds: Figures 1-7 of this run, not the paper's 10-13 they name in a
+    // reproduction (so, here, none).
+    assert_eq!(html.matches("<tr id=\"claim-ftdo-").count(), 5);
+    for n in crate::study_page::between(&html, "<a href=\"#fig-", "\"") {
+        assert!(
+            html.contains(&format!("id=\"fig-{n}\"")),
+            "a link to Figure {n}, which is not on the page"
+        );
+    }
     let alone = report::run(&presets[1..], report::Scope::Runs, &options, &mut |_| {}).unwrap();
     // As JSON: a summary holds NaN (an undefined order), and NaN != NaN.
     let json = |s: &report::Summary| serde_json::to_string_pretty(s).unwrap() + "\n";

@@ -26,10 +26,8 @@ pub(crate) const BUCKET: usize = 20;
 const AXIS_COLORS: [&str; 3] = ["#0072b2", "#d55e00", "#009e73"];
 
 /// Four significant digits: what a chart can show, at a third of the bytes.
+/// (Zero, infinities and NaN print and parse back as themselves.)
 fn round4(x: f64) -> f64 {
-    if x == 0.0 || !x.is_finite() {
-        return x;
-    }
     format!("{x:.3e}").parse().unwrap_or(x)
 }
 
@@ -290,5 +288,8 @@ mod tests {
         assert_eq!(round4(0.0012345678), 0.001235);
         assert_eq!(round4(-391.629), -391.6);
         assert_eq!(round4(0.0), 0.0);
+        assert_eq!(round4(f64::INFINITY), f64::INFINITY);
+        assert_eq!(round4(f64::NEG_INFINITY), f64::NEG_INFINITY);
+        assert!(round4(f64::NAN).is_nan());
     }
 }
