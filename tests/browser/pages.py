@@ -212,3 +212,19 @@ def check_printed_figures_fit(driver, figures):
     assert all(n == figures for n in counts.values()), \
         f"{figures} figures printed on {counts} pages: not one a page"
     assert not overflow, f"figures larger than their printed page (sheet, figure, width, height px): {overflow}"
+
+
+def check_page_common(driver, page, zoom_chart, figures, shot):
+    """What every page passes after its own checks: legends and ticks clear,
+    the zoom and pan of `zoom_chart`, the print layout and fit of its
+    `figures`, no console error and no request; then its screenshot, from
+    the top, written to SHOTS / shot for a reviewer."""
+    check_chart_text_clear(driver)
+    check_zoom_and_pan(driver, zoom_chart)
+    check_print_layout(driver)
+    check_printed_figures_fit(driver, figures)
+    check_no_console_error(driver)
+    check_no_network_request(driver, page)
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    driver.execute_script("window.scrollTo(0, 0);")
+    assert driver.save_screenshot(str(SHOTS / shot))

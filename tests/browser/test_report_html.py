@@ -27,7 +27,8 @@ from selenium.webdriver.common.by import By  # noqa: E402
 
 from pages import (  # noqa: E402
     SHOTS, check_figures_drawn, check_no_console_error, check_no_network_request, check_print_layout,
-    check_chart_text_clear, check_printed_figures_fit, check_zoom_and_pan, drawn_area, load, load_broken,
+    check_chart_text_clear, check_page_common, check_printed_figures_fit, check_zoom_and_pan, drawn_area, load,
+    load_broken,
 )
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -99,16 +100,8 @@ def test_the_page_works_offline_and_shows_the_claims_figures_and_traces(driver, 
     check_claims_table(driver, summary)
     check_figures_drawn(driver, list(range(1, 19)))
     check_charts_drawn(driver, summary)
-    check_chart_text_clear(driver)
-    check_zoom_and_pan(driver, ZOOM_CHART)
     check_log_switch(driver)
-    check_print_layout(driver)
-    check_printed_figures_fit(driver, 18)
-    check_no_console_error(driver)
-    check_no_network_request(driver, page)
-    SHOTS.mkdir(parents=True, exist_ok=True)
-    driver.execute_script("window.scrollTo(0, 0);")
-    assert driver.save_screenshot(str(SHOTS / "report.png"))
+    check_page_common(driver, page, ZOOM_CHART, 18, "report.png")
     size = page.stat().st_size
     print(f"report.html: {size / 1e6:.2f} MB; screenshot {SHOTS / 'report.png'}")
     assert size < 8e6, f"report.html is {size / 1e6:.1f} MB"

@@ -25,8 +25,8 @@ selenium = pytest.importorskip("selenium")
 from selenium.webdriver.common.by import By  # noqa: E402
 
 from pages import (  # noqa: E402
-    ROOT, SHOTS, check_figures_drawn, check_no_console_error, check_no_network_request, check_print_layout,
-    check_chart_text_clear, check_printed_figures_fit, check_zoom_and_pan, load, load_broken,
+    ROOT, check_chart_text_clear, check_figures_drawn, check_no_console_error, check_page_common, load,
+    load_broken,
 )
 
 OUT = pathlib.Path(os.environ.get("ASV_SWEEP_DIR", ROOT / "target" / "sweep"))
@@ -111,15 +111,7 @@ def test_the_study_page_shows_its_rows_counts_figure_and_chart(driver, page, row
     check_per_law_counts(driver, rows)
     check_figures_drawn(driver, [1])
     check_study_chart(driver, rows)
-    check_chart_text_clear(driver)
-    check_zoom_and_pan(driver, "chart-study-0")
-    check_print_layout(driver)
-    check_printed_figures_fit(driver, 1)
-    check_no_console_error(driver)
-    check_no_network_request(driver, page)
-    SHOTS.mkdir(parents=True, exist_ok=True)
-    driver.execute_script("window.scrollTo(0, 0);")
-    assert driver.save_screenshot(str(SHOTS / "study.png"))
+    check_page_common(driver, page, "chart-study-0", 1, "study.png")
 
 
 def unsettled_page():
