@@ -110,7 +110,13 @@ fn check_claims(html: &str, summary: &Value) {
             runs,
             "{id}: run links"
         );
-        for (run, pre) in runs.iter().zip(between(row, "<pre>", "</pre>")) {
+        let numbers = between(row, "<pre>", "</pre>");
+        assert_eq!(
+            numbers.len(),
+            runs.len() + usize::from(sweeps),
+            "{id}: a block of numbers per run (and one for the sweeps)"
+        );
+        for (run, pre) in runs.iter().zip(numbers) {
             let shown: Value = serde_json::from_str(&unescape(pre)).unwrap();
             assert_eq!(shown, summary["runs"][*run], "{id}: {run}'s numbers");
         }

@@ -27,7 +27,10 @@
     // Each tick a whole multiple of the step (not a running sum, whose
     // rounding would label zero -3e-17).
     const out = [];
-    for (let k = Math.ceil(a / step - 1e-9); k * step <= b + step * 1e-9; k++) out.push(+(k * step).toPrecision(12));
+    // (At most 100: where |a / step| passes 2^53, k++ would not move k.)
+    for (let k = Math.ceil(a / step - 1e-9); k * step <= b + step * 1e-9 && out.length < 100; k++) {
+      out.push(+(k * step).toPrecision(12));
+    }
     return out;
   }
 
@@ -189,7 +192,8 @@
       let row = 0;
       while (row < ends.length && ends[row] > X(m.t)) row++;
       ends[row] = X(m.t) + 3 + label.getComputedTextLength() + 4;
-      label.setAttribute("y", T + 12 + 14 * row);
+      // Rows a label's own height apart (it depends on the font).
+      label.setAttribute("y", T + 12 + row * (label.getBBox().height + 1));
     }
     // The legend, below the axis label (inside the plot it would hide
     // lines and the dots of runs that never settled, drawn at its top):

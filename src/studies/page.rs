@@ -156,7 +156,7 @@ pub(super) fn study_page(
     let _ = writeln!(
         body,
         "<p class=\"question\">{}</p><p>{} runs; a run is one row of <code>{}.csv</code>. Settling is max(‖η_e‖∞, ‖σ_e‖∞) of (20) sampled every 10 ms.</p>",
-        escape(study.kind().question()),
+        escape(study.question()),
         rows.len(),
         escape(name)
     );

@@ -48,6 +48,12 @@ impl Study {
         self.kind().name()
     }
 
+    /// The question the study asks of the paper, in a sentence (its page's
+    /// first line).
+    pub fn question(&self) -> &'static str {
+        self.kind().question()
+    }
+
     /// Checks every value against its domain, naming the field: the kind's
     /// own fields, then what every study shares (the horizon, a whole number
     /// of 10 ms records, the step budget of one run).

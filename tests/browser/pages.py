@@ -112,27 +112,36 @@ def check_zoom_and_pan(driver, chart_id):
 
 
 def check_chart_text_clear(driver):
-    """On every chart: the legend lies below the plot's frame (over it, it
-    hides lines and the dots drawn at the plot's top), no two labels of
+    """On every chart: the legend lies below the plot's frame and the axis
+    label (over the plot, it hides lines and the dots drawn at the plot's
+    top) and inside the SVG's view box (which grows to hold it), no two labels of
     marked times overlap, and each linear tick label is a whole multiple of
     its axis's step, the tick at zero reading "0" (a running sum of steps
     labels it -3e-17)."""
     charts = driver.execute_script("""
         return [...document.querySelectorAll('svg.trace-chart')].map(svg => {
           const f = svg.querySelector('.frame').getBBox(), g = svg.querySelector('.legend');
-          const l = g && g.childNodes.length ? g.getBBox() : null;
+          const b = g && g.childNodes.length ? g.getBBox() : null;
+          const label = [...svg.querySelectorAll('.axis .label')].map(t => t.getBBox())
+            .reduce((low, t) => Math.max(low, t.y + t.height), 0);
+          const l = b && [b.y, b.y + b.height, label, svg.viewBox.baseVal.height];
           const ticks = (cls) => [...svg.querySelectorAll('.' + cls)].map(t => t.textContent);
           const m = [...svg.querySelectorAll('.marker-label')].map(t => t.getBBox())
             .map(b => [b.x, b.y, b.x + b.width, b.y + b.height]);
           const overlaps = m.filter((p, i) => m.slice(i + 1).some(q =>
             p[0] < q[2] && q[0] < p[2] && p[1] < q[3] && q[1] < p[3])).length;
-          return [svg.parentNode.id, f.y + f.height, l && l.y, overlaps, ticks('x-tick'),
+          return [svg.parentNode.id, f.y + f.height, l, overlaps, ticks('x-tick'),
                   svg.dataset.scale === 'log' ? [] : ticks('y-tick')]; });""")
     assert charts, "no chart on the page"
     bad = []
-    for chart, frame_bottom, legend_top, overlaps, *axes in charts:
-        if legend_top is not None and legend_top < frame_bottom:
-            bad.append((chart, f"legend at y {legend_top:.0f} inside the plot (bottom {frame_bottom:.0f})"))
+    for chart, frame_bottom, legend, overlaps, *axes in charts:
+        if legend is not None:
+            top, bottom, label_bottom, view_height = legend
+            if top < max(frame_bottom, label_bottom):
+                bad.append((chart, f"legend at y {top:.0f} above the plot's bottom {frame_bottom:.0f} "
+                                   f"or its axis label's {label_bottom:.0f}"))
+            if bottom > view_height:
+                bad.append((chart, f"legend down to y {bottom:.0f}, outside the view box ({view_height:.0f})"))
         if overlaps:
             bad.append((chart, f"{overlaps} marked times' labels overlap another"))
         for labels in axes:
@@ -140,6 +149,9 @@ def check_chart_text_clear(driver):
             if len(values) < 2:
                 continue
             step = min(b - a for a, b in zip(values, values[1:]))
+            if not step > 0:
+                bad.append((chart, f"ticks not increasing: {labels}"))
+                continue
             for label, v in zip(labels, values):
                 if abs(v / step - round(v / step)) > 1e-6 or (round(v / step) == 0 and label != "0"):
                     bad.append((chart, f"tick {label!r} off the step {step:g}"))
