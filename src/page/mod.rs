@@ -275,7 +275,7 @@ mod tests {
         std::fs::remove_dir_all(&dir).unwrap();
         let outside = std::env::temp_dir().join(format!("asv-page-none-{}", std::process::id()));
         std::fs::create_dir_all(&outside).unwrap();
-        // /tmp is in no repository on the machines this runs on; where it
+        // The temporary directory is in no repository where CI runs; where it
         // is, the check says nothing.
         if git(&outside, &["rev-parse", "--git-dir"]).is_ok_and(|o| !o.status.success()) {
             assert_eq!(commit_of(&outside), None);
