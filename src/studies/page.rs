@@ -119,24 +119,37 @@ fn summary_section(html: &mut String, rows: &[Row]) {
     html.push_str("</tbody></table></section>\n");
 }
 
-/// Every row, its cells those of the CSV.
+/// Every row, its cells those of the CSV (read back with the `csv` crate,
+/// so a quoted cell would stay one cell).
 fn rows_section(html: &mut String, csv: &str) {
-    let mut lines = csv.lines();
-    let header = lines.next().unwrap_or("");
-    let _ = write!(
-        html,
-        "<section id=\"rows\"><h2>Every run</h2><p>The cells of the study's CSV (an empty cell: not settled, no bound, not diverged).</p><div class=\"wide\"><table id=\"rows-table\"><thead><tr>"
-    );
-    for name in header.split(',') {
-        let _ = write!(html, "<th>{}</th>", escape(name));
-    }
-    html.push_str("</tr></thead><tbody>\n");
-    for line in lines {
-        html.push_str("<tr>");
-        for cell in line.split(',') {
-            let _ = write!(html, "<td>{}</td>", escape(cell));
+    let mut reader = ::csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_reader(csv.as_bytes());
+    html.push_str("<section id=\"rows\"><h2>Every run</h2><p>The cells of the study's CSV (an empty cell: not settled, no bound, not diverged).</p><div class=\"wide\"><table id=\"rows-table\">");
+    for (k, record) in reader.records().enumerate() {
+        // The CSV is this crate's own, so a record that does not parse is
+        // not expected; if one did, the page says so in its place.
+        let record = match record {
+            Ok(record) => record,
+            Err(e) => {
+                let _ = writeln!(
+                    html,
+                    "<tr><td>unreadable CSV record: {}</td></tr>",
+                    escape(&e.to_string())
+                );
+                continue;
+            }
+        };
+        let cell = if k == 0 { "th" } else { "td" };
+        html.push_str(if k == 0 { "<thead><tr>" } else { "<tr>" });
+        for value in &record {
+            let _ = write!(html, "<{cell}>{}</{cell}>", escape(value));
         }
-        html.push_str("</tr>\n");
+        html.push_str(if k == 0 {
+            "</tr></thead><tbody>\n"
+        } else {
+            "</tr>\n"
+        });
     }
     html.push_str("</tbody></table></div></section>\n");
 }
